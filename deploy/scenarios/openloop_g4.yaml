@@ -1,0 +1,10 @@
+# Open loop, 1-cos gust of G = 4 m/s at 2 Hz from t = 0, zero initial state (model.md figures).
+description: open-loop response to a 4 m/s 1-cos gust
+duration_s: 5.0
+gust:
+  amplitude_mps: 4
+  frequency_hz: 2.0
+  start_s: 0.0
+parameters: paper
+controller:
+  scheme: open_loop

@@ -1,0 +1,5 @@
+add_subdirectory(config)
+add_subdirectory(model)
+add_subdirectory(scenario)
+add_subdirectory(scheme)
+add_subdirectory(sim)

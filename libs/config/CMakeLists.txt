@@ -1,0 +1,3 @@
+add_library(gg_config src/reader.cpp)
+target_include_directories(gg_config PUBLIC include)
+target_link_libraries(gg_config PUBLIC yaml-cpp)

@@ -1,0 +1,102 @@
+#pragma once
+// A run's description, loaded from a scenario YAML file (deploy/scenarios/) and validated before
+// anything runs. The defaults filled in here are what manifest.json records.
+#include <array>
+#include <map>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "gustguard/model/gust.hpp"
+#include "gustguard/model/params.hpp"
+#include "gustguard/model/types.hpp"
+
+namespace gustguard::scenario {
+
+struct NmpcConfig {
+  int horizon_steps = 15;       // N
+  double step_s = 0.01;         // T / N [s]
+  int rk4_substeps = 1;         // RK4 steps per shooting interval
+  double Q_u = 0.01;            // input weight on the scaled input (the paper leaves it blank)
+  double slack_l1 = 1.0e3;      // exact-penalty weight, linear, per rad of slack (scaled cost units)
+  double slack_l2 = 1.0e4;      // quadratic penalty weight per rad^2
+  int max_iterations = 50;      // Ipopt max_iter
+  double tolerance = 1.0e-6;    // Ipopt tol
+  bool hessian_exact = true;    // false: limited-memory quasi-Newton
+};
+
+struct TighteningConfig {
+  double lipschitz = 15.0;      // l [1/s]
+  double limit_deg = 20.0;      // nominal pitch constraint [deg]
+  double margin_deg = 5.0;      // the tightened bound is never tighter than this [deg]
+};
+
+struct ControllerConfig {
+  std::string scheme = "open_loop";  // open_loop | nmpc | robust_nmpc | indi_robust_nmpc
+  int nmpc_period_ticks = 1;         // 1: 100 Hz; 15: the paper's 6.67 Hz
+  bool wbar_online = false;          // wbar: online
+  double wbar = 0.0;                 // [rad/s^2] offline bound (0: nominal constraints)
+  double control_period_s = 0.01;    // 100 Hz control tick
+  NmpcConfig nmpc;
+  TighteningConfig tightening;
+};
+
+struct IndiConfig {
+  int filter_order = 2;             // 1 or 2
+  double filter_cutoff_hz = 20.0;   // [Hz]
+  double filter_damping = 0.7071;   // second-order filter damping ratio
+  double k_u = 4.0;                 // actuator tracking gain (eq. 23)
+};
+
+struct BoundConfig {
+  double window_s = 0.15;           // t_s of eq. 16 [s]
+  double initial_wbar = 0.0;        // [rad/s^2] online bound before the window has data
+};
+
+struct SensorConfig {
+  std::array<double, model::kNx> noise_std = {0, 0, 0, 0, 0};  // per state, SI units
+  double delay_ms = 0.0;            // [ms] whole samples at 1 kHz
+  unsigned long seed = 1;
+};
+
+struct RealtimeConfig {
+  double plan_deadline_periods = 1.5;   // plan deadline as a multiple of the plan period
+  double command_hold_ms = 30.0;        // plant holds a stale command this long, then zeroes it
+  double plan_max_age_ms = 150.0;       // indi shifts an old plan this long, then falls back
+};
+
+struct Scenario {
+  std::string name;
+  std::string file;                 // absolute path it was loaded from
+  double duration_s = 5.0;          // [s]
+  double dt_s = 0.001;              // [s] plant step (1 kHz)
+  model::Gust gust{4.0, 2.0, 0.0};
+  std::string parameters = "paper"; // parameter set name or file
+  std::map<std::string, double> parameter_overrides;
+  model::Params params;             // resolved set with overrides applied
+  model::State initial_state = model::State::Zero();
+  ControllerConfig controller;
+  IndiConfig indi;
+  BoundConfig bound;
+  SensorConfig sensors;
+  RealtimeConfig realtime;
+
+  long samples() const;             // number of 1 kHz steps
+  bool closed_loop() const { return controller.scheme != "open_loop"; }
+};
+
+// The schemes the runner knows (for validation of controller.scheme).
+const std::vector<std::string>& known_schemes();
+
+// Loads and validates; throws config::ConfigError (file, key, line, expected).
+Scenario load_scenario(const std::string& path);
+
+// The scenario as loaded, defaults filled in, as YAML-compatible JSON text (for manifests).
+nlohmann::json to_json(const Scenario& s);
+nlohmann::json to_json(const model::Params& p);
+
+// Directory of the project's scenarios.
+std::string scenarios_dir();
+
+}  // namespace gustguard::scenario

@@ -1,0 +1,199 @@
+#include "gustguard/scenario/scenario.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include "gustguard/config/reader.hpp"
+
+namespace gustguard::scenario {
+
+using config::ConfigError;
+using config::ConfigReader;
+using config::Range;
+
+const std::vector<std::string>& known_schemes() {
+  static const std::vector<std::string> s = {"open_loop", "nmpc", "robust_nmpc",
+                                             "indi_robust_nmpc"};
+  return s;
+}
+
+std::string scenarios_dir() {
+  if (const char* env = std::getenv("GUSTGUARD_SCENARIOS_DIR")) return env;
+  return std::string(GUSTGUARD_SOURCE_DIR) + "/deploy/scenarios";
+}
+
+long Scenario::samples() const { return std::lround(duration_s / dt_s); }
+
+Scenario load_scenario(const std::string& path) {
+  ConfigReader r(path);
+  Scenario s;
+  s.file = std::filesystem::absolute(path).string();
+  s.name = r.string("name", std::filesystem::path(path).stem().string());
+  r.string("description", std::string());
+  s.duration_s = r.number("duration_s", std::nullopt, {0.0, 3600.0, true, false});
+
+  s.gust.amplitude_mps = r.number("gust.amplitude_mps", 0.0, Range::closed(0.0, 50.0));
+  s.gust.frequency_hz = r.number("gust.frequency_hz", 2.0, {0.0, 100.0, true, false});
+  s.gust.start_s = r.number("gust.start_s", 0.0, Range::non_negative());
+
+  s.parameters = r.string("parameters", std::string("paper"));
+  for (const std::string& k : r.keys("parameter_overrides")) {
+    s.parameter_overrides[k] = r.number("parameter_overrides." + k, std::nullopt);
+  }
+  const std::vector<double> x0 =
+      r.numbers("initial_state", std::vector<double>(model::kNx, 0.0), model::kNx);
+  for (int i = 0; i < model::kNx; ++i) s.initial_state[i] = x0[i];
+  if (std::fabs(s.initial_state[model::kAlpha]) > 1.0) {
+    r.fail("initial_state", "expected |alpha| (second entry) <= 1 rad");
+  }
+
+  ControllerConfig& c = s.controller;
+  c.scheme = r.string("controller.scheme", std::string("open_loop"), known_schemes());
+  c.nmpc_period_ticks =
+      static_cast<int>(r.integer("controller.nmpc_period_ticks", 1, Range::closed(1, 100)));
+  const std::string w = r.number_or_word("controller.wbar", 0.0, &c.wbar, {"online"},
+                                         Range::closed(0.0, 1.0e6));
+  c.wbar_online = (w == "online");
+  NmpcConfig& n = c.nmpc;
+  n.horizon_steps = static_cast<int>(r.integer("controller.horizon_steps", n.horizon_steps,
+                                               Range::closed(1, 100)));
+  n.rk4_substeps = static_cast<int>(r.integer("controller.rk4_substeps", n.rk4_substeps,
+                                              Range::closed(1, 100)));
+  n.Q_u = r.number("controller.Q_u", n.Q_u, Range::non_negative());
+  n.slack_l1 = r.number("controller.slack_l1", n.slack_l1, Range::non_negative());
+  n.slack_l2 = r.number("controller.slack_l2", n.slack_l2, Range::non_negative());
+  n.max_iterations = static_cast<int>(r.integer("controller.max_iterations", n.max_iterations,
+                                                Range::closed(1, 10000)));
+  n.tolerance = r.number("controller.tolerance", n.tolerance, {0.0, 1.0, true, false});
+  n.hessian_exact =
+      r.string("controller.hessian", std::string("exact"), {"exact", "quasi_newton"}) == "exact";
+  TighteningConfig& t = c.tightening;
+  t.lipschitz = r.number("controller.lipschitz", t.lipschitz, Range::positive());
+  t.limit_deg = r.number("controller.limit_deg", t.limit_deg, {0.0, 90.0, true, false});
+  t.margin_deg = r.number("controller.margin_deg", t.margin_deg, Range::closed(0.0, 90.0));
+  if (t.margin_deg > t.limit_deg) r.fail("controller.margin_deg", "expected <= controller.limit_deg");
+  if (!c.wbar_online && c.wbar > 0.0 && c.scheme == "nmpc") {
+    r.fail("controller.wbar", "nominal nmpc uses no bound: expected 0 or use robust_nmpc");
+  }
+  if (c.wbar_online && c.scheme != "indi_robust_nmpc") {
+    r.fail("controller.wbar", "'online' needs scheme indi_robust_nmpc (the residue comes from INDI)");
+  }
+
+  s.indi.filter_order = static_cast<int>(r.integer("indi.filter_order", 2, Range::closed(1, 2)));
+  s.indi.filter_cutoff_hz =
+      r.number("indi.filter_cutoff_hz", s.indi.filter_cutoff_hz, {0.0, 500.0, true, true});
+  s.indi.filter_damping =
+      r.number("indi.filter_damping", s.indi.filter_damping, {0.0, 10.0, true, false});
+  s.indi.k_u = r.number("indi.k_u", s.indi.k_u, Range::positive());
+
+  s.bound.window_s = r.number("bound.window_s", s.bound.window_s, {0.0, 10.0, true, false});
+  s.bound.initial_wbar = r.number("bound.initial_wbar", s.bound.initial_wbar,
+                                  Range::closed(0.0, 1.0e6));
+
+  const std::vector<double> ns =
+      r.numbers("sensors.noise_std", std::vector<double>(model::kNx, 0.0), model::kNx,
+                Range::non_negative());
+  for (int i = 0; i < model::kNx; ++i) s.sensors.noise_std[i] = ns[i];
+  s.sensors.delay_ms = r.number("sensors.delay_ms", 0.0, Range::closed(0.0, 1000.0));
+  if (s.sensors.delay_ms != std::floor(s.sensors.delay_ms)) {
+    r.fail("sensors.delay_ms", "expected a whole number of milliseconds (1 kHz samples)");
+  }
+  s.sensors.seed = static_cast<unsigned long>(r.integer("sensors.seed", 1, Range::non_negative()));
+
+  RealtimeConfig& rt = s.realtime;
+  rt.plan_deadline_periods = r.number("realtime.plan_deadline_periods", rt.plan_deadline_periods,
+                                      {1.0, 100.0, true, false});
+  rt.command_hold_ms = r.number("realtime.command_hold_ms", rt.command_hold_ms, Range::positive());
+  rt.plan_max_age_ms = r.number("realtime.plan_max_age_ms", rt.plan_max_age_ms, Range::positive());
+
+  r.finish();
+
+  // The parameter set: errors there name the parameter file; overrides name the scenario.
+  s.params = model::load_params(s.parameters.find('/') != std::string::npos &&
+                                        !std::filesystem::path(s.parameters).is_absolute()
+                                    ? (std::filesystem::path(s.file).parent_path() / s.parameters)
+                                          .string()
+                                    : s.parameters);
+  model::apply_overrides(s.params, s.parameter_overrides, s.file);
+  return s;
+}
+
+nlohmann::json to_json(const model::Params& p) {
+  return {{"name", p.name},
+          {"source_file", p.source_file},
+          {"gust_coupling", model::to_string(p.gust_coupling)},
+          {"U", p.U},
+          {"rho", p.rho},
+          {"b", p.b},
+          {"s", p.s},
+          {"a_e", p.a_e},
+          {"m_t", p.m_t},
+          {"m_w", p.m_w},
+          {"x_cg", p.x_cg},
+          {"I_cg", p.I_cg},
+          {"x_a", p.x_a()},
+          {"I_a", p.I_a()},
+          {"c_h", p.c_h},
+          {"c_a", p.c_a},
+          {"k_h0", p.k_h0},
+          {"k_h2", p.k_h2},
+          {"k_a", p.k_a},
+          {"c_la", p.c_la},
+          {"c_lb", p.c_lb},
+          {"c_mb", p.c_mb},
+          {"w_c", p.w_c},
+          {"beta_max", p.beta_max}};
+}
+
+nlohmann::json to_json(const Scenario& s) {
+  const ControllerConfig& c = s.controller;
+  nlohmann::json controller = {
+      {"scheme", c.scheme},
+      {"nmpc_period_ticks", c.nmpc_period_ticks},
+      {"horizon_steps", c.nmpc.horizon_steps},
+      {"rk4_substeps", c.nmpc.rk4_substeps},
+      {"Q_u", c.nmpc.Q_u},
+      {"slack_l1", c.nmpc.slack_l1},
+      {"slack_l2", c.nmpc.slack_l2},
+      {"max_iterations", c.nmpc.max_iterations},
+      {"tolerance", c.nmpc.tolerance},
+      {"hessian", c.nmpc.hessian_exact ? "exact" : "quasi_newton"},
+      {"lipschitz", c.tightening.lipschitz},
+      {"limit_deg", c.tightening.limit_deg},
+      {"margin_deg", c.tightening.margin_deg}};
+  if (c.wbar_online) {
+    controller["wbar"] = "online";
+  } else {
+    controller["wbar"] = c.wbar;
+  }
+  std::vector<double> x0(s.initial_state.data(), s.initial_state.data() + model::kNx);
+  return {{"name", s.name},
+          {"file", s.file},
+          {"duration_s", s.duration_s},
+          {"dt_s", s.dt_s},
+          {"gust",
+           {{"amplitude_mps", s.gust.amplitude_mps},
+            {"frequency_hz", s.gust.frequency_hz},
+            {"start_s", s.gust.start_s}}},
+          {"parameters", s.parameters},
+          {"parameter_overrides", s.parameter_overrides},
+          {"initial_state", x0},
+          {"controller", controller},
+          {"indi",
+           {{"filter_order", s.indi.filter_order},
+            {"filter_cutoff_hz", s.indi.filter_cutoff_hz},
+            {"filter_damping", s.indi.filter_damping},
+            {"k_u", s.indi.k_u}}},
+          {"bound", {{"window_s", s.bound.window_s}, {"initial_wbar", s.bound.initial_wbar}}},
+          {"sensors",
+           {{"noise_std", s.sensors.noise_std},
+            {"delay_ms", s.sensors.delay_ms},
+            {"seed", s.sensors.seed}}},
+          {"realtime",
+           {{"plan_deadline_periods", s.realtime.plan_deadline_periods},
+            {"command_hold_ms", s.realtime.command_hold_ms},
+            {"plan_max_age_ms", s.realtime.plan_max_age_ms}}}};
+}
+
+}  // namespace gustguard::scenario

@@ -1,5 +1,8 @@
 add_subdirectory(config)
 add_subdirectory(model)
 add_subdirectory(scenario)
+add_subdirectory(nmpc)
+add_subdirectory(indi)
+add_subdirectory(bound)
 add_subdirectory(scheme)
 add_subdirectory(sim)

@@ -1,1 +1,29 @@
-add_subdirectory(unit)
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# gg_add_test(NAME TIER SOURCES... LIBS libs...): one GoogleTest executable whose cases are
+# registered with CTest as "<tier>.<Suite>.<Case>" and labelled with the tier, so that
+# `ctest -L unit` or `ctest -R '^closedloop\.'` picks a tier.
+function(gg_add_test name tier)
+  cmake_parse_arguments(ARG "SERIAL" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main ${ARG_LIBS})
+  target_compile_definitions(${name} PRIVATE GUSTGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                             GUSTGUARD_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  set(props LABELS ${tier} TIMEOUT ${ARG_TIMEOUT})
+  if(ARG_SERIAL)
+    list(APPEND props RUN_SERIAL TRUE)
+  endif()
+  gtest_discover_tests(${name} TEST_PREFIX "${tier}." DISCOVERY_TIMEOUT 60
+                       PROPERTIES ${props})
+endfunction()
+
+foreach(dir unit closedloop system bench)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

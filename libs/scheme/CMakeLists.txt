@@ -1,3 +1,10 @@
-add_library(gg_scheme src/registry.cpp)
+set(sources src/registry.cpp)
+foreach(f staged_scheme nmpc_stage indi_stage bound_stage)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${f}.cpp)
+    list(APPEND sources src/${f}.cpp)
+  endif()
+endforeach()
+add_library(gg_scheme ${sources})
 target_include_directories(gg_scheme PUBLIC include)
-target_link_libraries(gg_scheme PUBLIC gg_scenario gg_model)
+target_link_libraries(gg_scheme PUBLIC gg_scenario gg_model gg_nmpc gg_indi gg_bound
+                      nlohmann_json::nlohmann_json)

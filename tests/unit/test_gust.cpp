@@ -1,0 +1,27 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gustguard/model/gust.hpp"
+
+using gustguard::model::Gust;
+using gustguard::model::kPi;
+
+TEST(gust, OneMinusCosineShape) {
+  const Gust g{4.0, 2.0, 0.3};
+  EXPECT_DOUBLE_EQ(g.velocity(0.3), 0.0);
+  EXPECT_NEAR(g.velocity(0.3 + 0.25), 4.0, 1e-12);  // peak at half the period
+  for (double tau = 0.0; tau <= 0.5; tau += 0.01) {
+    EXPECT_NEAR(g.velocity(0.3 + tau), 2.0 * (1.0 - std::cos(2.0 * kPi * 2.0 * tau)), 1e-12);
+  }
+  EXPECT_NEAR(g.velocity(0.3 + 0.125), g.velocity(0.3 + 0.375), 1e-12);  // symmetric
+}
+
+TEST(gust, ZeroOutsideItsWindow) {
+  const Gust g{4.0, 2.0, 0.3};
+  EXPECT_EQ(g.velocity(0.0), 0.0);
+  EXPECT_EQ(g.velocity(0.2999), 0.0);
+  EXPECT_EQ(g.velocity(0.8001), 0.0);
+  EXPECT_EQ(g.velocity(10.0), 0.0);
+  EXPECT_NEAR(g.end_s(), 0.8, 1e-15);
+}

@@ -1,0 +1,200 @@
+// Bad scenario and parameter files are refused before anything runs, with one message that names
+// the file, the key, its line and what was expected; gustguard-sim exits 2 on them.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "gustguard/config/reader.hpp"
+#include "gustguard/scenario/scenario.hpp"
+
+namespace fs = std::filesystem;
+using gustguard::config::ConfigError;
+using gustguard::scenario::load_scenario;
+
+namespace {
+
+class Validation : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("gg_validation_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+
+  // Expects load_scenario to refuse the file naming `key` at `line` with `expected` in the text.
+  void expect_refused(const std::string& text, const std::string& key, int line,
+                      const std::string& expected) {
+    const std::string path = write("s.yaml", text);
+    try {
+      load_scenario(path);
+      FAIL() << "accepted:\n" << text;
+    } catch (const ConfigError& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(e.file(), path);
+      EXPECT_EQ(e.key(), key) << msg;
+      if (line > 0) {
+        EXPECT_EQ(e.line(), line) << msg;
+      }
+      EXPECT_NE(msg.find(path), std::string::npos) << msg;
+      EXPECT_NE(msg.find("'" + key + "'"), std::string::npos) << msg;
+      EXPECT_NE(msg.find(expected), std::string::npos) << msg;
+    }
+  }
+
+  fs::path dir_;
+};
+
+const std::string kGood =
+    "duration_s: 1.0\n"
+    "gust:\n"
+    "  amplitude_mps: 4\n"
+    "  frequency_hz: 2\n"
+    "controller:\n"
+    "  scheme: open_loop\n";
+
+std::string paper_params_text() {
+  std::ifstream in(std::string(GUSTGUARD_SOURCE_DIR) + "/deploy/params/paper.yaml");
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const size_t p = s.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  if (p != std::string::npos) s.replace(p, from.size(), to);
+  return s;
+}
+
+}  // namespace
+
+TEST_F(Validation, GoodScenarioLoadsWithDefaults) {
+  const auto s = load_scenario(write("good.yaml", kGood));
+  EXPECT_EQ(s.name, "good");
+  EXPECT_DOUBLE_EQ(s.duration_s, 1.0);
+  EXPECT_DOUBLE_EQ(s.gust.start_s, 0.0);
+  EXPECT_EQ(s.controller.scheme, "open_loop");
+  EXPECT_EQ(s.params.name, "paper");
+  EXPECT_NEAR(s.params.x_a(), 0.3313667, 1e-7);
+  EXPECT_NEAR(s.params.I_a(), 0.0558004, 1e-7);
+}
+
+TEST_F(Validation, UnknownKeyIsRefused) {
+  expect_refused(kGood + "gust_size: 3\n", "gust_size", 7, "unknown key");
+  expect_refused(replace(kGood, "  frequency_hz: 2\n", "  frequency_hz: 2\n  phase: 1\n"),
+                 "gust.phase", 5, "unknown key");
+}
+
+TEST_F(Validation, WrongTypeIsRefused) {
+  expect_refused(replace(kGood, "duration_s: 1.0", "duration_s: long"), "duration_s", 1,
+                 "expected a number");
+  expect_refused(replace(kGood, "  amplitude_mps: 4", "  amplitude_mps: [4, 5]"),
+                 "gust.amplitude_mps", 3, "expected a number");
+  expect_refused(replace(kGood, "scheme: open_loop", "scheme: pid"), "controller.scheme", 6,
+                 "one of");
+}
+
+TEST_F(Validation, MissingRequiredValueIsRefused) {
+  expect_refused(replace(kGood, "duration_s: 1.0\n", ""), "duration_s", 0, "required");
+}
+
+TEST_F(Validation, OutOfRangeValuesAreRefused) {
+  expect_refused(replace(kGood, "duration_s: 1.0", "duration_s: 0"), "duration_s", 1, "> 0");
+  expect_refused(replace(kGood, "duration_s: 1.0", "duration_s: -2"), "duration_s", 1, "> 0");
+  expect_refused(replace(kGood, "amplitude_mps: 4", "amplitude_mps: -1"), "gust.amplitude_mps", 3,
+                 "[0, 50]");
+  expect_refused(replace(kGood, "frequency_hz: 2", "frequency_hz: 0"), "gust.frequency_hz", 4,
+                 "(0, 100]");
+}
+
+TEST_F(Validation, NonFiniteNumbersAreRefused) {
+  expect_refused(replace(kGood, "duration_s: 1.0", "duration_s: .inf"), "duration_s", 1, "finite");
+  expect_refused(replace(kGood, "amplitude_mps: 4", "amplitude_mps: .nan"), "gust.amplitude_mps",
+                 3, "finite");
+  expect_refused(replace(kGood, "amplitude_mps: 4", "amplitude_mps: nan"), "gust.amplitude_mps",
+                 3, "finite");
+}
+
+TEST_F(Validation, MissingFileNamesThePath) {
+  const std::string path = (dir_ / "nope.yaml").string();
+  try {
+    load_scenario(path);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("not found"), std::string::npos);
+  }
+}
+
+TEST_F(Validation, BadParameterFileNamesThatFile) {
+  const std::string good = paper_params_text();
+  struct Case {
+    std::string from, to, key, expected;
+  } cases[] = {
+      {"m_t:      {value: 12.387,", "m_t:      {value: -12.387,", "m_t.value", "> 0"},
+      {"m_w:      {value: 2.049,", "m_w:      {value: .nan,", "m_w.value", "finite"},
+      {"U:        {value: 15,", "U:        {value: fast,", "U.value", "expected a number"},
+      {"c_h:      {value: 27.43,", "c_hh:     {value: 27.43,", "c_h.value", "required"},
+      {"w_c:      {value: 60,", "w_c:      {value: 60, color: red,", "w_c.color", "unknown key"},
+  };
+  for (const Case& c : cases) {
+    const std::string params = write("bad_params.yaml", replace(good, c.from, c.to));
+    const std::string scen = write("s.yaml", kGood + "parameters: " + params + "\n");
+    try {
+      load_scenario(scen);
+      FAIL() << c.to;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.file(), params) << e.what();
+      EXPECT_EQ(e.key(), c.key) << e.what();
+      EXPECT_GT(e.line(), 0) << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST_F(Validation, ParameterOverridesAreChecked) {
+  const auto s = load_scenario(write("o.yaml", kGood + "parameter_overrides:\n  c_lb: 6.716\n"));
+  EXPECT_DOUBLE_EQ(s.params.c_lb, 6.716);
+  try {
+    load_scenario(write("o2.yaml", kGood + "parameter_overrides:\n  m_t: -1\n"));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "parameter_overrides.m_t");
+  }
+  try {
+    load_scenario(write("o3.yaml", kGood + "parameter_overrides:\n  wingspan: 3\n"));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "parameter_overrides.wingspan");
+  }
+}
+
+TEST_F(Validation, SimulatorExitsTwoWithTheMessage) {
+  const std::string sim = std::string(GUSTGUARD_BINARY_DIR) + "/bin/gustguard-sim";
+  const std::string bad = write("bad.yaml", replace(kGood, "duration_s: 1.0", "duration_s: -1"));
+  const std::string missing = (dir_ / "missing.yaml").string();
+  for (const std::string& path : {bad, missing}) {
+    const std::string cmd = sim + " --scenario " + path + " --out " + (dir_ / "out").string() + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    ASSERT_NE(p, nullptr);
+    std::string out;
+    std::array<char, 512> buf{};
+    while (fgets(buf.data(), buf.size(), p) != nullptr) out += buf.data();
+    const int status = pclose(p);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 2) << out;
+    EXPECT_NE(out.find(path), std::string::npos) << out;
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << "nothing may run on a bad file";
+  }
+}

@@ -64,7 +64,9 @@ INSTANTIATE_TEST_SUITE_P(model, OpenLoopTable,
                                            TableRow{3, 18.82, -4.83, 8.62},
                                            TableRow{4, 24.08, -4.50, 9.45}),
                          [](const auto& info) {
-                           return "G" + std::to_string(static_cast<int>(info.param.G));
+                           std::string name = "G";  // (operator+ trips GCC 12's -Wrestrict)
+                           name += std::to_string(static_cast<int>(info.param.G));
+                           return name;
                          });
 
 TEST(model, EveryGustSettlesOnTheSameLimitCycle) {
@@ -160,12 +162,12 @@ TEST(model, AeroOnlyCouplingKeepsTheRestoringMomentAtAlpha) {
 }
 
 TEST(model, SmallOffsetDecaysUnderRk4) {
-  // RK4 at 1 ms keeps the unforced, slightly displaced wing bounded and decaying toward the
-  // stable origin (the LCO is hard-excited; a small offset decays).
+  // RK4 at 1 ms keeps the unforced, slightly displaced wing decaying toward the stable origin
+  // (the LCO is hard-excited; a small offset decays, the slowest mode as exp(-0.338 t)).
   const WingModel m(paper());
   State x = State::Zero();
   x[kAlpha] = deg2rad(0.5);
   const Gust none{0.0, 2.0, 0.0};
-  for (int i = 0; i < 5000; ++i) x = rk4_step(m, x, 0.0, i * 1e-3, 1e-3, none);
+  for (int i = 0; i < 10000; ++i) x = rk4_step(m, x, 0.0, i * 1e-3, 1e-3, none);
   EXPECT_LT(std::fabs(x[kAlpha]), deg2rad(0.5) * 0.1);
 }

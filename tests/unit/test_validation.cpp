@@ -110,8 +110,8 @@ TEST_F(Validation, MissingRequiredValueIsRefused) {
 }
 
 TEST_F(Validation, OutOfRangeValuesAreRefused) {
-  expect_refused(replace(kGood, "duration_s: 1.0", "duration_s: 0"), "duration_s", 1, "> 0");
-  expect_refused(replace(kGood, "duration_s: 1.0", "duration_s: -2"), "duration_s", 1, "> 0");
+  expect_refused(replace(kGood, "duration_s: 1.0", "duration_s: 0"), "duration_s", 1, "(0, 3600]");
+  expect_refused(replace(kGood, "duration_s: 1.0", "duration_s: -2"), "duration_s", 1, "(0, 3600]");
   expect_refused(replace(kGood, "amplitude_mps: 4", "amplitude_mps: -1"), "gust.amplitude_mps", 3,
                  "[0, 50]");
   expect_refused(replace(kGood, "frequency_hz: 2", "frequency_hz: 0"), "gust.frequency_hz", 4,
@@ -157,7 +157,10 @@ TEST_F(Validation, BadParameterFileNamesThatFile) {
     } catch (const ConfigError& e) {
       EXPECT_EQ(e.file(), params) << e.what();
       EXPECT_EQ(e.key(), c.key) << e.what();
-      EXPECT_GT(e.line(), 0) << e.what();
+      // A missing key has no line of its own; every other error points at its line.
+      if (c.expected != "required") {
+        EXPECT_GT(e.line(), 0) << e.what();
+      }
       EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
     }
   }

@@ -1,3 +1,5 @@
-# placeholder until the bound library lands
-add_library(gg_bound INTERFACE)
-target_include_directories(gg_bound INTERFACE include)
+# The bound on the pitch residue (paper eq. 15, 16, 21; model.md "Bound on the residue"): the
+# online sliding-window supremum, the offline supremum over a run, the offline identification of
+# wbar from predicted-versus-real pitch deviations, and eq. 21's deviation bound. No DDS.
+add_library(gg_bound src/sliding_supremum.cpp src/identification.cpp)
+target_include_directories(gg_bound PUBLIC include)

@@ -1,3 +1,5 @@
-# placeholder until the indi library lands
-add_library(gg_indi INTERFACE)
-target_include_directories(gg_indi INTERFACE include)
+# INDI (paper eq. 11-14, 22-24; model.md "INDI"): the sensor filter, the disturbance estimator,
+# the desired deflection, the bounded command law and the residue. No DDS.
+add_library(gg_indi src/sensor_filter.cpp src/disturbance_estimator.cpp src/command_law.cpp)
+target_include_directories(gg_indi PUBLIC include)
+target_link_libraries(gg_indi PUBLIC gg_model Eigen3::Eigen)

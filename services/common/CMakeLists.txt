@@ -1,0 +1,27 @@
+# gg_dds: the DDS plumbing every service shares (participant from the XML profile, typed readers
+# and writers, conversions, validation, waitset loop, signals, status). With the services, the
+# only code that includes DDS headers.
+
+# Topic types: generated from idl/ into the build tree at build time.
+set(GG_IDL ${CMAKE_SOURCE_DIR}/idl/gustguard_topics.idl)
+set(GG_IDL_OUT ${CMAKE_BINARY_DIR}/generated/idl)
+set(GG_IDL_SOURCES ${GG_IDL_OUT}/gustguard_topics.cxx ${GG_IDL_OUT}/gustguard_topicsPubSubTypes.cxx)
+set(GG_IDL_HEADERS ${GG_IDL_OUT}/gustguard_topics.h ${GG_IDL_OUT}/gustguard_topicsPubSubTypes.h)
+add_custom_command(
+  OUTPUT ${GG_IDL_SOURCES} ${GG_IDL_HEADERS}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${GG_IDL_OUT}
+  COMMAND fastddsgen -replace -d ${GG_IDL_OUT} ${GG_IDL}
+  DEPENDS ${GG_IDL}
+  WORKING_DIRECTORY ${GG_IDL_OUT}/..
+  COMMENT "fastddsgen idl/gustguard_topics.idl"
+  VERBATIM)
+add_library(gg_topics STATIC ${GG_IDL_SOURCES})
+# Generated code is not ours to make warning-clean.
+set_source_files_properties(${GG_IDL_SOURCES} PROPERTIES COMPILE_OPTIONS "-w")
+target_include_directories(gg_topics PUBLIC ${GG_IDL_OUT})
+target_link_libraries(gg_topics PUBLIC fastcdr fastrtps)
+
+add_library(gg_dds STATIC src/node.cpp src/convert.cpp src/service_main.cpp src/status_board.cpp)
+target_include_directories(gg_dds PUBLIC include)
+target_link_libraries(gg_dds PUBLIC gg_topics gg_scheme gg_scenario gg_model spdlog::spdlog
+                      CLI11::CLI11 Threads::Threads)

@@ -1,0 +1,263 @@
+#pragma once
+// A service's DDS side: the participant (from the default XML profile), typed writers and readers
+// (QoS from named XML profiles, deadlines from the scenario), a waitset that wakes on data, on a
+// stop request or when the status is due, and the health counters every status carries.
+//
+// No callbacks: readers are drained from the waitset loop on the service's own thread, so no
+// service ever blocks inside a DDS callback.
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fastdds/dds/core/condition/GuardCondition.hpp>
+#include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "gustguard_topics.h"
+#include "gustguard_topicsPubSubTypes.h"
+
+namespace gustguard::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+using Duration = eprosima::fastrtps::Duration_t;
+
+enum class Clock { kLockstep = 0, kRealtime = 1 };
+Clock parse_clock(const std::string& s);  // throws std::invalid_argument
+const char* to_string(Clock c);
+
+// Topic names (architecture.md, "Topics"); a service's status topic is status_topic(name).
+namespace topic {
+inline constexpr const char* kState = "gustguard/state";
+inline constexpr const char* kTruth = "gustguard/truth";
+inline constexpr const char* kPlan = "gustguard/plan";
+inline constexpr const char* kCommand = "gustguard/command";
+inline constexpr const char* kResidue = "gustguard/residue";
+inline constexpr const char* kBound = "gustguard/bound";
+}  // namespace topic
+std::string status_topic(const std::string& service);
+inline const std::vector<std::string>& service_names() {
+  static const std::vector<std::string> n = {"plant", "indi", "nmpc", "bound", "logger"};
+  return n;
+}
+
+// XML profile names (deploy/qos/*.xml): one per clock for the data topics, one for the logger's
+// readers, one for status, one for monitors (gustguard-top).
+std::string data_profile(Clock c);  // "gg.lockstep" | "gg.realtime"
+inline constexpr const char* kLoggerProfile = "gg.logger";
+inline constexpr const char* kStatusProfile = "gg.status";
+inline constexpr const char* kMonitorProfile = "gg.monitor";
+
+std::uint64_t wall_ns();  // CLOCK_REALTIME [ns]: publish stamps, comparable across hosts
+
+// Service states published in ServiceHealth.service_state.
+enum class ServiceState : std::uint16_t { kStarting = 0, kReady = 1, kRunning = 2, kFinished = 3, kFailed = 4 };
+const char* to_string(ServiceState s);
+
+class Participant {
+ public:
+  // From the default participant profile of FASTRTPS_DEFAULT_PROFILES_FILE. Refuses to start
+  // without one (throws): the built-in transports would bind every interface and multicast out
+  // of the machine.
+  Participant(int domain, const std::string& name);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  fdds::DomainParticipant* get() const { return participant_; }
+  fdds::Publisher* publisher() const { return publisher_; }
+  fdds::Subscriber* subscriber() const { return subscriber_; }
+  // Registers the type on first use and creates (or finds) the topic.
+  fdds::Topic* topic(const std::string& name, fdds::TypeSupport type);
+
+  fdds::DataWriterQos writer_qos(const std::string& profile) const;  // throws if absent
+  fdds::DataReaderQos reader_qos(const std::string& profile) const;
+
+ private:
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+};
+
+// Deadline period [s] applied on top of a profile (0: none, as in lockstep).
+Duration to_duration(double seconds);
+
+template <class Msg, class PubSub>
+class Writer {
+ public:
+  Writer(Participant& p, const std::string& topic_name, const std::string& profile,
+         double deadline_s = 0.0)
+      : topic_name_(topic_name) {
+    fdds::DataWriterQos q = p.writer_qos(profile);
+    if (deadline_s > 0.0) q.deadline().period = to_duration(deadline_s);
+    fdds::Topic* t = p.topic(topic_name, fdds::TypeSupport(new PubSub()));
+    writer_ = p.publisher()->create_datawriter(t, q);
+    if (writer_ == nullptr) throw std::runtime_error("cannot create writer on " + topic_name);
+  }
+  const std::string& topic_name() const { return topic_name_; }
+  // Writes msg; false (logged by the caller) if Fast DDS refused it.
+  bool write(Msg& msg) {
+    const bool ok = writer_->write(&msg);
+    if (ok) ++written_;
+    return ok;
+  }
+  int matched() const {
+    fdds::PublicationMatchedStatus s;
+    writer_->get_publication_matched_status(s);
+    return s.current_count;
+  }
+  // Until every matched reader acknowledged every sample (reliable), at most `timeout`.
+  bool wait_acked(std::chrono::milliseconds timeout) {
+    const Duration d(static_cast<int32_t>(timeout.count() / 1000),
+                             static_cast<uint32_t>((timeout.count() % 1000) * 1000000));
+    return writer_->wait_for_acknowledgments(d) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+  std::uint64_t deadline_misses() const {
+    fdds::OfferedDeadlineMissedStatus s;
+    writer_->get_offered_deadline_missed_status(s);
+    return static_cast<std::uint64_t>(s.total_count);
+  }
+  std::uint64_t written() const { return written_; }
+  fdds::DataWriter* get() const { return writer_; }
+
+ private:
+  std::string topic_name_;
+  fdds::DataWriter* writer_ = nullptr;
+  std::uint64_t written_ = 0;
+};
+
+template <class Msg, class PubSub>
+class Reader {
+ public:
+  Reader(Participant& p, const std::string& topic_name, const std::string& profile,
+         double deadline_s = 0.0)
+      : topic_name_(topic_name) {
+    fdds::DataReaderQos q = p.reader_qos(profile);
+    if (deadline_s > 0.0) q.deadline().period = to_duration(deadline_s);
+    fdds::Topic* t = p.topic(topic_name, fdds::TypeSupport(new PubSub()));
+    reader_ = p.subscriber()->create_datareader(t, q);
+    if (reader_ == nullptr) throw std::runtime_error("cannot create reader on " + topic_name);
+    fdds::StatusMask m = fdds::StatusMask::data_available();
+    if (deadline_s > 0.0) m << fdds::StatusMask::requested_deadline_missed();
+    reader_->get_statuscondition().set_enabled_statuses(m);
+  }
+  const std::string& topic_name() const { return topic_name_; }
+  fdds::Condition& condition() { return reader_->get_statuscondition(); }
+  // Takes the next sample with valid data; false when none is left. Call until false on every
+  // wake-up: the data-available status is reset by a take, not by the last one.
+  bool take(Msg& out, std::uint64_t* receipt_ns = nullptr) {
+    fdds::SampleInfo info;
+    while (reader_->take_next_sample(&out, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      ++taken_;
+      if (receipt_ns != nullptr) *receipt_ns = wall_ns();
+      return true;
+    }
+    return false;
+  }
+  int matched() const {
+    fdds::SubscriptionMatchedStatus s;
+    reader_->get_subscription_matched_status(s);
+    return s.current_count;
+  }
+  std::uint64_t deadline_misses() const {
+    fdds::RequestedDeadlineMissedStatus s;
+    reader_->get_requested_deadline_missed_status(s);
+    return static_cast<std::uint64_t>(s.total_count);
+  }
+  std::uint64_t taken() const { return taken_; }
+  fdds::DataReader* get() const { return reader_; }
+
+ private:
+  std::string topic_name_;
+  fdds::DataReader* reader_ = nullptr;
+  std::uint64_t taken_ = 0;
+};
+
+using StateWriter = Writer<msg::State, msg::StatePubSubType>;
+using StateReader = Reader<msg::State, msg::StatePubSubType>;
+using TruthWriter = Writer<msg::Truth, msg::TruthPubSubType>;
+using TruthReader = Reader<msg::Truth, msg::TruthPubSubType>;
+using PlanWriter = Writer<msg::Plan, msg::PlanPubSubType>;
+using PlanReader = Reader<msg::Plan, msg::PlanPubSubType>;
+using CommandWriter = Writer<msg::Command, msg::CommandPubSubType>;
+using CommandReader = Reader<msg::Command, msg::CommandPubSubType>;
+using ResidueWriter = Writer<msg::Residue, msg::ResiduePubSubType>;
+using ResidueReader = Reader<msg::Residue, msg::ResiduePubSubType>;
+using BoundWriter = Writer<msg::Bound, msg::BoundPubSubType>;
+using BoundReader = Reader<msg::Bound, msg::BoundPubSubType>;
+
+// Health counters every status sample carries (ServiceHealth).
+struct Health {
+  ServiceState state = ServiceState::kStarting;
+  long long last_seq = -1;
+  std::uint64_t samples_in = 0, samples_out = 0, rejected = 0, deadline_misses = 0, fallbacks = 0;
+};
+
+// The waitset loop's frame: participant, stop guard, status timer.
+class Node {
+ public:
+  Node(const std::string& service, int domain, Clock clock);
+  ~Node();
+
+  const std::string& service() const { return service_; }
+  Clock clock() const { return clock_; }
+  Participant& participant() { return *participant_; }
+  Health& health() { return health_; }
+
+  void attach(fdds::Condition& c);
+  // Thread-safe, async-signal context excluded (the signal thread calls it).
+  void request_stop();
+  bool stop_requested() const { return stop_.load(); }
+
+  // Blocks until an attached condition triggers, a stop is requested or `max` elapses; calls the
+  // status publisher when a second has passed since the last status. Returns !stop_requested().
+  bool wait(std::chrono::nanoseconds max = std::chrono::milliseconds(200));
+
+  // The service's status publisher: called once a second from wait() and by publish_status().
+  void set_status_publisher(std::function<void()> f) { publish_status_ = std::move(f); }
+  void publish_status();
+  void set_state(ServiceState s);  // publishes at each transition
+  void fill(msg::ServiceHealth& h) const;
+
+  double uptime_s() const;
+
+ private:
+  std::string service_;
+  Clock clock_;
+  std::unique_ptr<Participant> participant_;
+  fdds::GuardCondition stop_guard_;
+  fdds::WaitSet waitset_;
+  std::atomic<bool> stop_{false};
+  Health health_;
+  std::function<void()> publish_status_;
+  std::chrono::steady_clock::time_point start_, last_status_;
+};
+
+// A status writer for one service's status type (reliable, transient-local, keep-last 1, so a
+// late reader, the plant's start barrier or gustguard-top, sees the newest one).
+template <class Msg, class PubSub>
+using StatusWriter = Writer<Msg, PubSub>;
+template <class Msg, class PubSub>
+StatusWriter<Msg, PubSub> make_status_writer(Node& n) {
+  return StatusWriter<Msg, PubSub>(n.participant(), status_topic(n.service()), kStatusProfile);
+}
+
+// Fills a Header (version, seq, tick, simulated time; publish_ns now).
+void stamp(msg::Header& h, long long seq, long long tick, double sim_time_s, std::uint32_t flags = 0);
+
+}  // namespace gustguard::dds

@@ -1,0 +1,36 @@
+#pragma once
+// The skeleton every service's main() shares: the common options (--scenario, --domain, --clock,
+// --log-level), the scenario loaded and validated before any DDS entity exists, SIGINT/SIGTERM
+// turned into a stop request on a thread of their own, and exit codes (0 done or stopped, 1
+// runtime failure, 2 configuration error).
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "gustguard/dds/node.hpp"
+#include "gustguard/scenario/scenario.hpp"
+
+namespace gustguard::dds {
+
+struct ServiceOptions {
+  std::string scenario_path;
+  int domain = 0;
+  std::string clock_name = "lockstep";
+  std::string log_level = "info";
+  Clock clock = Clock::kLockstep;
+  scenario::Scenario scenario;
+};
+
+// Called on the signal thread when SIGINT or SIGTERM arrives (set it to the node's request_stop).
+void set_stop_handler(std::function<void()> f);
+bool stop_signalled();
+
+// Adds the common options to `app` (the caller may add its own first), parses argv, loads the
+// scenario, sets up logging and signals, then calls run(opt), which builds the service's adapter
+// and runs it to the end. `need_scenario` false makes --scenario optional (tools).
+int service_main(const std::string& name, int argc, char** argv, CLI::App& app,
+                 ServiceOptions& opt, const std::function<int(ServiceOptions&)>& run,
+                 bool need_scenario = true);
+
+}  // namespace gustguard::dds

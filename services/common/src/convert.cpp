@@ -1,0 +1,233 @@
+#include "gustguard/dds/convert.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+namespace gustguard::dds {
+
+namespace {
+// Physical envelopes far outside anything the wing can do: a value beyond them is a corrupt
+// sample, not a state. [m, rad, m/s, rad/s, rad]
+constexpr double kStateLimit[model::kNx] = {100.0, 10.0, 1.0e3, 1.0e4, 10.0};
+constexpr double kAngleLimit = 10.0;     // [rad] commands, plan inputs
+constexpr double kAccelLimit = 1.0e7;    // [m/s^2 or rad/s^2] disturbance estimates and bounds
+
+bool finite(double v) { return std::isfinite(v); }
+
+std::string check_x(const std::array<double, 5>& x, const char* what) {
+  static const char* names[model::kNx] = {"h", "alpha", "hdot", "alphadot", "beta"};
+  for (int i = 0; i < model::kNx; ++i) {
+    if (!finite(x[i])) return fmt::format("{}.{} is not finite", what, names[i]);
+    if (std::fabs(x[i]) > kStateLimit[i]) {
+      return fmt::format("{}.{} = {} outside +-{}", what, names[i], x[i], kStateLimit[i]);
+    }
+  }
+  return {};
+}
+std::string check_value(double v, double limit, const char* what) {
+  if (!finite(v)) return fmt::format("{} is not finite", what);
+  if (std::fabs(v) > limit) return fmt::format("{} = {} outside +-{}", what, v, limit);
+  return {};
+}
+#define GG_CHECK(expr)          \
+  do {                          \
+    std::string why_ = (expr);  \
+    if (!why_.empty()) return why_; \
+  } while (0)
+}  // namespace
+
+std::string check(const msg::Header& h) {
+  if (h.version() != msg::kIdlVersion) {
+    return fmt::format("IDL version {} (this build speaks {})", h.version(), msg::kIdlVersion);
+  }
+  if (h.seq() < 0) return fmt::format("seq {} < 0", h.seq());
+  if (!finite(h.sim_time_s()) || h.sim_time_s() < 0.0) return "sim_time_s not finite or < 0";
+  return {};
+}
+
+std::string check(const msg::State& m) {
+  GG_CHECK(check(m.hdr()));
+  return check_x(m.x(), "x");
+}
+
+std::string check(const msg::Truth& m) {
+  GG_CHECK(check(m.hdr()));
+  GG_CHECK(check_x(m.x(), "x"));
+  GG_CHECK(check_value(m.gust_mps(), 1.0e3, "gust_mps"));
+  return check_value(m.beta_c(), kAngleLimit, "beta_c");
+}
+
+std::string check(const msg::Plan& m) {
+  GG_CHECK(check(m.hdr()));
+  if (m.horizon() < 1 || m.horizon() > msg::kMaxHorizon) {
+    return fmt::format("horizon {} outside 1..{}", m.horizon(), msg::kMaxHorizon);
+  }
+  if (m.status() > static_cast<uint16_t>(nmpc::SolveStatus::kNotSolved)) {
+    return fmt::format("status {} unknown", m.status());
+  }
+  GG_CHECK(check_value(m.step_s(), 1.0, "step_s"));
+  if (m.step_s() <= 0.0) return "step_s <= 0";
+  GG_CHECK(check_value(m.wbar(), kAccelLimit, "wbar"));
+  // A failed solve's numbers are not used; a usable one's must all be sound.
+  const nmpc::SolveStatus st = static_cast<nmpc::SolveStatus>(m.status());
+  if (st == nmpc::SolveStatus::kSuccess || st == nmpc::SolveStatus::kAcceptable) {
+    for (int i = 0; i < m.horizon(); ++i) {
+      GG_CHECK(check_value(m.u()[i], kAngleLimit, "u"));
+      GG_CHECK(check_x(m.x()[i + 1], "x*"));
+    }
+    GG_CHECK(check_x(m.x()[0], "x*"));
+  }
+  return {};
+}
+
+std::string check(const msg::Command& m) {
+  GG_CHECK(check(m.hdr()));
+  GG_CHECK(check_value(m.beta_c(), kAngleLimit, "beta_c"));
+  if (m.plan_age() < 0) return "plan_age < 0";
+  return {};
+}
+
+std::string check(const msg::Residue& m) {
+  GG_CHECK(check(m.hdr()));
+  if (!m.valid()) return {};  // an unsettled estimate's numbers are not used
+  GG_CHECK(check_value(m.w_h(), kAccelLimit, "w_h"));
+  GG_CHECK(check_value(m.w_alpha(), kAccelLimit, "w_alpha"));
+  GG_CHECK(check_value(m.w_res_h(), kAccelLimit, "w_res_h"));
+  return check_value(m.w_res_alpha(), kAccelLimit, "w_res_alpha");
+}
+
+std::string check(const msg::Bound& m) {
+  GG_CHECK(check(m.hdr()));
+  GG_CHECK(check_value(m.wbar(), kAccelLimit, "wbar"));
+  if (m.wbar() < 0.0) return "wbar < 0";
+  return {};
+}
+
+model::State to_state(const msg::State& m) {
+  model::State x;
+  for (int i = 0; i < model::kNx; ++i) x[i] = m.x()[i];
+  return x;
+}
+
+void from_state(const model::State& x, msg::State* m) {
+  for (int i = 0; i < model::kNx; ++i) m->x()[i] = x[i];
+}
+
+nmpc::Plan to_plan(const msg::Plan& m) {
+  nmpc::Plan p;
+  p.seq = m.hdr().seq();
+  p.tick = m.hdr().tick();
+  p.t = m.hdr().sim_time_s();
+  p.horizon = m.horizon();
+  p.step_s = m.step_s();
+  p.wbar = m.wbar();
+  for (int i = 0; i < nmpc::kMaxHorizon; ++i) {
+    p.u[i] = m.u()[i];
+    p.alpha_lo[i] = m.alpha_lo()[i];
+    p.alpha_hi[i] = m.alpha_hi()[i];
+    p.slack[i] = m.slack()[i];
+  }
+  for (int i = 0; i <= nmpc::kMaxHorizon; ++i) {
+    for (int j = 0; j < model::kNx; ++j) p.x[i][j] = m.x()[i][j];
+  }
+  p.status = static_cast<nmpc::SolveStatus>(m.status());
+  p.iterations = m.iterations();
+  p.solve_ms = m.solve_ms();
+  p.cost = m.cost();
+  return p;
+}
+
+void from_plan(const nmpc::Plan& p, msg::Plan* m) {
+  m->horizon(static_cast<uint16_t>(p.horizon));
+  m->step_s(p.step_s);
+  m->wbar(p.wbar);
+  for (int i = 0; i < nmpc::kMaxHorizon; ++i) {
+    m->u()[i] = p.u[i];
+    m->alpha_lo()[i] = p.alpha_lo[i];
+    m->alpha_hi()[i] = p.alpha_hi[i];
+    m->slack()[i] = p.slack[i];
+  }
+  for (int i = 0; i <= nmpc::kMaxHorizon; ++i) {
+    for (int j = 0; j < model::kNx; ++j) m->x()[i][j] = p.x[i][j];
+  }
+  m->status(static_cast<uint16_t>(p.status));
+  m->iterations(static_cast<uint16_t>(std::max(0, p.iterations)));
+  m->solve_ms(p.solve_ms);
+  m->cost(p.cost);
+}
+
+scheme::CommandSample to_command(const msg::Command& m) {
+  scheme::CommandSample c;
+  c.seq = m.hdr().seq();
+  c.tick = m.hdr().tick();
+  c.beta_c = m.beta_c();
+  c.u0 = m.u0();
+  c.beta_ref = m.beta_ref();
+  c.beta_d = m.beta_d();
+  c.beta_f = m.beta_f();
+  c.plan_age = m.plan_age();
+  c.saturated = m.saturated();
+  c.fallback = m.fallback();
+  c.nonfinite = m.nonfinite();
+  return c;
+}
+
+void from_command(const scheme::CommandSample& c, msg::Command* m) {
+  m->beta_c(c.beta_c);
+  m->u0(c.u0);
+  m->beta_ref(c.beta_ref);
+  m->beta_d(c.beta_d);
+  m->beta_f(c.beta_f);
+  m->plan_age(c.plan_age);
+  m->saturated(c.saturated);
+  m->fallback(c.fallback);
+  m->nonfinite(c.nonfinite);
+}
+
+scheme::ResidueSample to_residue(const msg::Residue& m) {
+  scheme::ResidueSample r;
+  r.seq = m.hdr().seq();
+  r.tick = m.hdr().tick();
+  r.w_h = m.w_h();
+  r.w_alpha = m.w_alpha();
+  r.w_res_h = m.w_res_h();
+  r.w_res_alpha = m.w_res_alpha();
+  r.valid = m.valid();
+  return r;
+}
+
+void from_residue(const scheme::ResidueSample& r, msg::Residue* m) {
+  m->w_h(r.w_h);
+  m->w_alpha(r.w_alpha);
+  m->w_res_h(r.w_res_h);
+  m->w_res_alpha(r.w_res_alpha);
+  m->valid(r.valid);
+}
+
+scheme::BoundSample to_bound(const msg::Bound& m) {
+  scheme::BoundSample b;
+  b.seq = m.hdr().seq();
+  b.tick = m.hdr().tick();
+  b.wbar = m.wbar();
+  b.window_fill = m.window_fill();
+  return b;
+}
+
+void from_bound(const scheme::BoundSample& b, msg::Bound* m) {
+  m->wbar(b.wbar);
+  m->window_fill(b.window_fill);
+}
+
+bool Rejections::accept(const std::string& topic_name, long long seq, const std::string& why) {
+  if (why.empty()) return true;
+  ++count_;
+  if (count_ <= 10 || count_ % 1000 == 0) {
+    spdlog::warn("{}: rejected {} sample seq {}: {} ({} rejected so far)", service_, topic_name,
+                 seq, why, count_);
+  }
+  return false;
+}
+
+}  // namespace gustguard::dds

@@ -1,0 +1,204 @@
+#include "gustguard/dds/node.hpp"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <spdlog/spdlog.h>
+
+namespace gustguard::dds {
+
+using eprosima::fastrtps::types::ReturnCode_t;
+
+Clock parse_clock(const std::string& s) {
+  if (s == "lockstep") return Clock::kLockstep;
+  if (s == "realtime") return Clock::kRealtime;
+  throw std::invalid_argument("--clock must be lockstep or realtime, not '" + s + "'");
+}
+const char* to_string(Clock c) { return c == Clock::kLockstep ? "lockstep" : "realtime"; }
+
+const char* to_string(ServiceState s) {
+  switch (s) {
+    case ServiceState::kStarting: return "starting";
+    case ServiceState::kReady: return "ready";
+    case ServiceState::kRunning: return "running";
+    case ServiceState::kFinished: return "finished";
+    case ServiceState::kFailed: return "failed";
+  }
+  return "?";
+}
+
+std::string status_topic(const std::string& service) { return "gustguard/status/" + service; }
+std::string data_profile(Clock c) { return c == Clock::kLockstep ? "gg.lockstep" : "gg.realtime"; }
+
+std::uint64_t wall_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
+Duration to_duration(double seconds) {
+  const auto sec = static_cast<int32_t>(seconds);
+  const auto nsec = static_cast<uint32_t>((seconds - sec) * 1e9);
+  return Duration(sec, nsec);
+}
+
+void stamp(msg::Header& h, long long seq, long long tick, double sim_time_s, std::uint32_t flags) {
+  h.version(msg::kIdlVersion);
+  h.seq(seq);
+  h.tick(tick);
+  h.sim_time_s(sim_time_s);
+  h.flags(flags);
+  h.publish_ns(wall_ns());
+}
+
+namespace {
+std::string profiles_file() {
+  const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+  if (env != nullptr && *env != '\0') {
+    if (!std::filesystem::exists(env)) {
+      throw std::runtime_error(std::string("FASTRTPS_DEFAULT_PROFILES_FILE=") + env +
+                               " does not exist");
+    }
+    return env;
+  }
+  if (std::filesystem::exists("DEFAULT_FASTRTPS_PROFILES.xml")) return "./DEFAULT_FASTRTPS_PROFILES.xml";
+  throw std::runtime_error(
+      "no QoS profile: set FASTRTPS_DEFAULT_PROFILES_FILE (deploy/qos/loopback.xml keeps all "
+      "traffic on this machine); the built-in transports would use every interface");
+}
+}  // namespace
+
+Participant::Participant(int domain, const std::string& name) {
+  const std::string file = profiles_file();
+  auto* f = fdds::DomainParticipantFactory::get_instance();
+  if (f->load_profiles() != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("cannot load the QoS profiles of " + file);
+  }
+  fdds::DomainParticipantQos q = f->get_default_participant_qos();
+  q.name(name);
+  participant_ = f->create_participant(static_cast<fdds::DomainId_t>(domain), q);
+  if (participant_ == nullptr) {
+    throw std::runtime_error("cannot create a participant on domain " + std::to_string(domain) +
+                             " from " + file);
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    throw std::runtime_error("cannot create publisher/subscriber");
+  }
+  spdlog::debug("participant '{}' on domain {} (profiles {})", name, domain, file);
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Participant::topic(const std::string& name, fdds::TypeSupport type) {
+  if (auto* d = participant_->lookup_topicdescription(name)) {
+    return dynamic_cast<fdds::Topic*>(d);
+  }
+  const std::string type_name = type.get_type_name();
+  if (participant_->find_type(type_name).empty()) {
+    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("cannot register type " + type_name);
+    }
+  }
+  fdds::Topic* t = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr) throw std::runtime_error("cannot create topic " + name);
+  return t;
+}
+
+fdds::DataWriterQos Participant::writer_qos(const std::string& profile) const {
+  fdds::DataWriterQos q;
+  if (publisher_->get_datawriter_qos_from_profile(profile, q) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("no <data_writer profile_name=\"" + profile + "\"> in " +
+                             profiles_file());
+  }
+  return q;
+}
+
+fdds::DataReaderQos Participant::reader_qos(const std::string& profile) const {
+  fdds::DataReaderQos q;
+  if (subscriber_->get_datareader_qos_from_profile(profile, q) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("no <data_reader profile_name=\"" + profile + "\"> in " +
+                             profiles_file());
+  }
+  return q;
+}
+
+Node::Node(const std::string& service, int domain, Clock clock)
+    : service_(service),
+      clock_(clock),
+      participant_(std::make_unique<Participant>(domain, "gustguard-" + service)),
+      start_(std::chrono::steady_clock::now()),
+      last_status_(start_) {
+  waitset_.attach_condition(stop_guard_);
+}
+
+Node::~Node() {
+  // The waitset holds raw pointers to reader conditions: let it go before the participant.
+  waitset_.detach_condition(stop_guard_);
+}
+
+void Node::attach(fdds::Condition& c) { waitset_.attach_condition(c); }
+
+void Node::request_stop() {
+  stop_.store(true);
+  stop_guard_.set_trigger_value(true);
+}
+
+bool Node::wait(std::chrono::nanoseconds max) {
+  if (stop_.load()) return false;
+  const auto now = std::chrono::steady_clock::now();
+  const auto status_due = last_status_ + std::chrono::seconds(1);
+  auto timeout = std::min<std::chrono::nanoseconds>(max, status_due - now);
+  if (timeout.count() < 0) timeout = std::chrono::nanoseconds(0);
+  fdds::ConditionSeq active;
+  waitset_.wait(active, Duration(static_cast<int32_t>(timeout.count() / 1000000000),
+                                         static_cast<uint32_t>(timeout.count() % 1000000000)));
+  if (std::chrono::steady_clock::now() >= status_due) publish_status();
+  return !stop_.load();
+}
+
+void Node::publish_status() {
+  last_status_ = std::chrono::steady_clock::now();
+  if (publish_status_) publish_status_();
+}
+
+void Node::set_state(ServiceState s) {
+  if (health_.state == s) return;
+  spdlog::info("{}: {} -> {}", service_, to_string(health_.state), to_string(s));
+  health_.state = s;
+  publish_status();
+}
+
+double Node::uptime_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void Node::fill(msg::ServiceHealth& h) const {
+  h.version(msg::kIdlVersion);
+  h.publish_ns(wall_ns());
+  h.service_state(static_cast<uint16_t>(health_.state));
+  h.clock(static_cast<uint16_t>(clock_));
+  h.pid(static_cast<uint32_t>(getpid()));
+  std::array<char, 64> host{};
+  gethostname(host.data(), host.size() - 1);
+  h.host(host);
+  h.last_seq(health_.last_seq);
+  h.samples_in(health_.samples_in);
+  h.samples_out(health_.samples_out);
+  h.rejected(health_.rejected);
+  h.deadline_misses(health_.deadline_misses);
+  h.fallbacks(health_.fallbacks);
+  h.uptime_s(uptime_s());
+}
+
+}  // namespace gustguard::dds

@@ -1,0 +1,96 @@
+#include "gustguard/dds/service_main.hpp"
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <atomic>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "gustguard/config/reader.hpp"
+
+namespace gustguard::dds {
+
+namespace {
+std::mutex g_mutex;
+std::function<void()> g_stop;
+std::atomic<bool> g_signalled{false};
+
+// SIGINT/SIGTERM are blocked in every thread (set before any DDS thread exists, so they inherit
+// the mask) and taken here with sigwait: the stop request then runs in a normal thread context.
+void signal_thread(sigset_t set) {
+  for (;;) {
+    int sig = 0;
+    if (sigwait(&set, &sig) != 0) continue;
+    if (sig == SIGUSR2) return;  // our own wake-up at exit
+    g_signalled.store(true);
+    spdlog::info("signal {}: stopping", sig);
+    std::lock_guard<std::mutex> l(g_mutex);
+    if (g_stop) g_stop();
+  }
+}
+}  // namespace
+
+void set_stop_handler(std::function<void()> f) {
+  std::lock_guard<std::mutex> l(g_mutex);
+  g_stop = std::move(f);
+  if (g_signalled.load() && g_stop) g_stop();
+}
+
+bool stop_signalled() { return g_signalled.load(); }
+
+int service_main(const std::string& name, int argc, char** argv, CLI::App& app,
+                 ServiceOptions& opt, const std::function<int(ServiceOptions&)>& run,
+                 bool need_scenario) {
+  auto* sc = app.add_option("--scenario", opt.scenario_path, "scenario YAML file");
+  if (need_scenario) sc->required();
+  app.add_option("--domain", opt.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--clock", opt.clock_name, "lockstep | realtime")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--log-level", opt.log_level, "trace, debug, info, warn, error, off");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  spdlog::set_level(spdlog::level::from_str(opt.log_level));
+  spdlog::set_pattern("[%H:%M:%S.%e] [" + name + "] [%^%l%$] %v");
+  opt.clock = parse_clock(opt.clock_name);
+  if (!opt.scenario_path.empty()) {
+    try {
+      opt.scenario = scenario::load_scenario(opt.scenario_path);
+    } catch (const config::ConfigError& e) {
+      std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
+      return 2;
+    }
+  }
+
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGUSR2);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::thread sig(signal_thread, set);
+
+  int rc = 0;
+  try {
+    rc = run(opt);
+  } catch (const config::ConfigError& e) {
+    spdlog::error("{}", e.what());
+    rc = 2;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    rc = 1;
+  }
+  set_stop_handler({});
+  pthread_kill(sig.native_handle(), SIGUSR2);
+  sig.join();
+  return rc;
+}
+
+}  // namespace gustguard::dds

@@ -1,0 +1,110 @@
+#include "gustguard/dds/status_board.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "gustguard/dds/fields.hpp"
+
+namespace gustguard::dds {
+
+struct StatusBoard::Entry {
+  virtual ~Entry() = default;
+  virtual fdds::Condition& condition() = 0;
+  // Takes one sample: its health into *h, and a visitor of all its fields.
+  virtual bool take(msg::ServiceHealth* h, std::function<void(const FieldSink&)>* visit) = 0;
+  virtual int matched() const = 0;
+  std::string service;
+};
+
+namespace {
+template <class Msg, class PubSub>
+struct TypedEntry final : StatusBoard::Entry {
+  TypedEntry(Participant& p, const std::string& svc, const std::string& profile)
+      : reader(p, status_topic(svc), profile) {
+    service = svc;
+  }
+  fdds::Condition& condition() override { return reader.condition(); }
+  bool take(msg::ServiceHealth* h, std::function<void(const StatusBoard::FieldSink&)>* visit) override {
+    if (!reader.take(last)) return false;
+    *h = last.health();
+    *visit = [this](const StatusBoard::FieldSink& sink) {
+      fields::visit(last, [&](const std::string& n, auto v) { sink(n, StatusBoard::FieldValue(v)); });
+    };
+    return true;
+  }
+  int matched() const override { return reader.matched(); }
+  Reader<Msg, PubSub> reader;
+  Msg last;
+};
+
+std::unique_ptr<StatusBoard::Entry> make_entry(Participant& p, const std::string& s,
+                                               const std::string& profile) {
+  if (s == "plant") return std::make_unique<TypedEntry<msg::PlantStatus, msg::PlantStatusPubSubType>>(p, s, profile);
+  if (s == "indi") return std::make_unique<TypedEntry<msg::IndiStatus, msg::IndiStatusPubSubType>>(p, s, profile);
+  if (s == "nmpc") return std::make_unique<TypedEntry<msg::NmpcStatus, msg::NmpcStatusPubSubType>>(p, s, profile);
+  if (s == "bound") return std::make_unique<TypedEntry<msg::BoundStatus, msg::BoundStatusPubSubType>>(p, s, profile);
+  if (s == "logger") return std::make_unique<TypedEntry<msg::LoggerStatus, msg::LoggerStatusPubSubType>>(p, s, profile);
+  throw std::invalid_argument("no service '" + s + "'");
+}
+
+int rank(ServiceState s) {
+  switch (s) {
+    case ServiceState::kStarting: return 0;
+    case ServiceState::kReady: return 1;
+    case ServiceState::kRunning: return 2;
+    case ServiceState::kFinished: return 3;
+    case ServiceState::kFailed: return -1;
+  }
+  return -1;
+}
+}  // namespace
+
+StatusBoard::StatusBoard(Participant& p, const std::vector<std::string>& services,
+                         const std::string& profile) {
+  for (const auto& s : services) entries_.push_back(make_entry(p, s, profile));
+}
+
+StatusBoard::~StatusBoard() = default;
+
+void StatusBoard::attach(Node& n) {
+  for (auto& e : entries_) n.attach(e->condition());
+}
+
+int StatusBoard::poll(const OnSample& on_sample) {
+  int n = 0;
+  for (auto& e : entries_) {
+    msg::ServiceHealth h;
+    std::function<void(const FieldSink&)> visit;
+    while (e->take(&h, &visit)) {
+      ++n;
+      const auto it = latest_.find(e->service);
+      if (it == latest_.end() || it->second.service_state() != h.service_state()) {
+        spdlog::debug("status: {} is {}", e->service,
+                      to_string(static_cast<ServiceState>(h.service_state())));
+      }
+      latest_[e->service] = h;
+      if (on_sample) on_sample(e->service, h, visit);
+    }
+  }
+  return n;
+}
+
+std::optional<msg::ServiceHealth> StatusBoard::latest(const std::string& service) const {
+  const auto it = latest_.find(service);
+  if (it == latest_.end()) return std::nullopt;
+  return it->second;
+}
+
+bool StatusBoard::at_least(const std::string& service, ServiceState s) const {
+  const auto h = latest(service);
+  if (!h) return false;
+  return rank(static_cast<ServiceState>(h->service_state())) >= rank(s);
+}
+
+int StatusBoard::matched(const std::string& service) const {
+  for (const auto& e : entries_) {
+    if (e->service == service) return e->matched();
+  }
+  return 0;
+}
+
+}  // namespace gustguard::dds

@@ -1,0 +1,277 @@
+#include "plant_service.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <spdlog/spdlog.h>
+
+namespace gustguard {
+
+using dds::Clock;
+using dds::ServiceState;
+using std::chrono::steady_clock;
+
+namespace {
+bool has(const std::vector<std::string>& v, const char* s) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
+}  // namespace
+
+PlantService::PlantService(const dds::ServiceOptions& opt, const Options& po)
+    : s_(opt.scenario),
+      clock_(opt.clock),
+      po_(po),
+      closed_loop_(opt.scenario.closed_loop()),
+      n_(opt.scenario.samples()),
+      ticks_per_period_(std::lround(opt.scenario.controller.control_period_s / opt.scenario.dt_s)),
+      plant_(opt.scenario),
+      node_("plant", opt.domain, opt.clock),
+      state_w_(node_.participant(), dds::topic::kState, dds::data_profile(clock_),
+               clock_ == Clock::kRealtime ? 1.5 * opt.scenario.dt_s : 0.0),
+      truth_w_(node_.participant(), dds::topic::kTruth, dds::data_profile(clock_)),
+      cmd_r_(node_.participant(), dds::topic::kCommand, dds::data_profile(clock_),
+             clock_ == Clock::kRealtime && closed_loop_
+                 ? 1.5 * opt.scenario.controller.control_period_s
+                 : 0.0),
+      status_w_(dds::make_status_writer<msg::PlantStatus, msg::PlantStatusPubSubType>(node_)) {
+  if (po_.expect.size() == 1 && po_.expect[0] == "none") po_.expect.clear();
+  else if (po_.expect.empty()) {
+    po_.expect = {"logger"};
+    if (closed_loop_) po_.expect.insert(po_.expect.end(), {"indi", "nmpc", "bound"});
+  }
+  for (const auto& e : po_.expect) {
+    if (e == "plant" || std::find(dds::service_names().begin(), dds::service_names().end(), e) ==
+                            dds::service_names().end()) {
+      throw std::invalid_argument("--expect: no service '" + e + "'");
+    }
+  }
+  board_ = std::make_unique<dds::StatusBoard>(node_.participant(), po_.expect);
+  node_.attach(cmd_r_.condition());
+  board_->attach(node_);
+  node_.set_status_publisher([this] { publish_status(); });
+  dds::set_stop_handler([this] { node_.request_stop(); });
+  spdlog::info("scenario {}: {} scheme, {} samples, {} clock; start barrier waits for [{}]", s_.name,
+               s_.controller.scheme, n_ + 1, dds::to_string(clock_), fmt::join(po_.expect, ", "));
+}
+
+void PlantService::publish_status() {
+  msg::PlantStatus st;
+  auto& h = node_.health();
+  h.samples_in = cmd_r_.taken();
+  h.samples_out = state_w_.written() + truth_w_.written();
+  h.rejected = rejections_.count();
+  h.deadline_misses = cmd_r_.deadline_misses();
+  h.fallbacks = held_ + zeroed_;
+  node_.fill(st.health());
+  st.overruns(overruns_);
+  st.command_held(held_);
+  st.command_zeroed(zeroed_);
+  st.run_wall_s(run_wall_s_);
+  status_w_.write(st);
+}
+
+bool PlantService::start_barrier() {
+  // Samples sent before a reader matched are lost: publish nothing until every expected reader
+  // of state and truth has matched, indi's command writer has matched us, and every expected
+  // service says it is ready (its own writers have matched their readers).
+  const int want_state = has(po_.expect, "indi") + has(po_.expect, "nmpc") + has(po_.expect, "logger");
+  const int want_truth = has(po_.expect, "logger");
+  const int want_cmd = closed_loop_ && has(po_.expect, "indi") ? 1 : 0;
+  const auto t0 = steady_clock::now();
+  auto last_log = t0;
+  while (node_.wait(std::chrono::milliseconds(20))) {
+    take_commands();
+    board_->poll();
+    std::vector<std::string> missing;
+    for (const auto& e : po_.expect) {
+      if (!board_->at_least(e, ServiceState::kReady)) missing.push_back(e);
+    }
+    const bool ok = missing.empty() && state_w_.matched() >= want_state &&
+                    truth_w_.matched() >= want_truth && cmd_r_.matched() >= want_cmd;
+    if (ok) {
+      spdlog::info("start barrier passed after {:.3f} s (state readers {}, truth readers {}, "
+                   "command writers {})",
+                   std::chrono::duration<double>(steady_clock::now() - t0).count(),
+                   state_w_.matched(), truth_w_.matched(), cmd_r_.matched());
+      return true;
+    }
+    const auto now = steady_clock::now();
+    if (now - t0 > std::chrono::duration<double>(po_.start_timeout_s)) {
+      spdlog::error("start barrier: gave up after {} s; not ready: [{}]; state readers {}/{}, "
+                    "truth readers {}/{}, command writers {}/{}",
+                    po_.start_timeout_s, fmt::join(missing, ", "), state_w_.matched(), want_state,
+                    truth_w_.matched(), want_truth, cmd_r_.matched(), want_cmd);
+      return false;
+    }
+    if (now - last_log > std::chrono::seconds(2)) {
+      last_log = now;
+      spdlog::info("start barrier: waiting for [{}]; state readers {}/{}, truth readers {}/{}, "
+                   "command writers {}/{}",
+                   fmt::join(missing, ", "), state_w_.matched(), want_state, truth_w_.matched(),
+                   want_truth, cmd_r_.matched(), want_cmd);
+    }
+  }
+  return false;
+}
+
+void PlantService::take_commands() {
+  std::uint64_t rx = 0;
+  while (cmd_r_.take(cmd_msg_, &rx)) {
+    if (!rejections_.accept(dds::topic::kCommand, cmd_msg_.hdr().seq(), dds::check(cmd_msg_))) {
+      continue;
+    }
+    if (cmd_msg_.hdr().tick() <= cmd_tick_) continue;  // an older one, out of order
+    cmd_tick_ = cmd_msg_.hdr().tick();
+    cmd_beta_ = cmd_msg_.beta_c();
+    cmd_rx_ns_ = rx;
+  }
+}
+
+void PlantService::publish_state(long i, std::uint32_t flags) {
+  dds::stamp(state_msg_.hdr(), i, i / ticks_per_period_, plant_.time(), flags);
+  dds::from_state(plant_.measured(), &state_msg_);
+  if (!state_w_.write(state_msg_)) spdlog::warn("state {}: write failed", i);
+  node_.health().last_seq = i;
+}
+
+void PlantService::publish_truth(long i, double beta_c, double age_ms, int source,
+                                 std::uint32_t flags) {
+  dds::stamp(truth_msg_.hdr(), i, i / ticks_per_period_, plant_.time(), flags);
+  const model::State& x = plant_.truth();
+  for (int j = 0; j < model::kNx; ++j) truth_msg_.x()[j] = x[j];
+  truth_msg_.gust_mps(plant_.gust_velocity());
+  truth_msg_.beta_c(beta_c);
+  truth_msg_.command_age_ms(age_ms);
+  truth_msg_.command_source(static_cast<uint16_t>(source));
+  if (!truth_w_.write(truth_msg_)) spdlog::warn("truth {}: write failed", i);
+}
+
+int PlantService::run_lockstep() {
+  const auto t0 = steady_clock::now();
+  double beta_c = 0.0;
+  for (long i = 0; i <= n_; ++i) {
+    const std::uint32_t flags = i == n_ ? msg::kFlagEndOfRun : 0;
+    publish_state(i, flags);
+    if (closed_loop_ && i % ticks_per_period_ == 0) {
+      // The plant waits for the command of the tick (architecture.md, step 5).
+      const long k = i / ticks_per_period_;
+      const auto w0 = steady_clock::now();
+      for (;;) {
+        take_commands();
+        if (cmd_tick_ >= k) break;
+        if (!node_.wait(std::chrono::milliseconds(100))) return 1;
+        if (steady_clock::now() - w0 > std::chrono::duration<double>(po_.tick_timeout_s)) {
+          spdlog::error("lockstep: no command for tick {} after {} s (indi matched: {})", k,
+                        po_.tick_timeout_s, cmd_r_.matched());
+          return 1;
+        }
+      }
+      if (cmd_tick_ != k) spdlog::warn("lockstep: command of tick {} while waiting for {}", cmd_tick_, k);
+      beta_c = cmd_beta_;
+    }
+    publish_truth(i, beta_c, 0.0, closed_loop_ ? 1 : 0, flags);
+    if (i < n_) plant_.step(beta_c);
+    if (node_.stop_requested()) return 1;
+    if (i % 1000 == 0) node_.wait(std::chrono::nanoseconds(0));  // status when due
+  }
+  run_wall_s_ = std::chrono::duration<double>(steady_clock::now() - t0).count();
+  return 0;
+}
+
+int PlantService::run_realtime() {
+  // 1 kHz on the wall clock: each period takes the newest command (zero-order hold), publishes
+  // the sample, integrates one step. A command older than command_hold_ms is replaced by zero.
+  const double hold_ns = s_.realtime.command_hold_ms * 1e6;
+  const double fresh_ns = 1.5 * s_.controller.control_period_s * 1e9;
+  const long period_ns = std::lround(s_.dt_s * 1e9);
+  timespec next{};
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  const auto t0 = steady_clock::now();
+  const std::uint64_t start_ns = dds::wall_ns();
+  for (long i = 0; i <= n_; ++i) {
+    timespec now{};
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    const long late_ns = (now.tv_sec - next.tv_sec) * 1000000000L + (now.tv_nsec - next.tv_nsec);
+    if (late_ns > period_ns) ++overruns_;
+    else if (late_ns < 0) clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    next.tv_nsec += period_ns;
+    while (next.tv_nsec >= 1000000000L) {
+      next.tv_nsec -= 1000000000L;
+      ++next.tv_sec;
+    }
+
+    const std::uint32_t flags = i == n_ ? msg::kFlagEndOfRun : 0;
+    publish_state(i, flags);
+    take_commands();
+    double beta_c = 0.0, age_ms = 0.0;
+    int source = 0;
+    if (closed_loop_) {
+      const std::uint64_t wall = dds::wall_ns();
+      // Before the first command the hold counts from the start of the run.
+      const std::uint64_t since = cmd_tick_ >= 0 ? cmd_rx_ns_ : start_ns;
+      const double age_ns = static_cast<double>(wall - std::min(wall, since));
+      age_ms = age_ns * 1e-6;
+      if (age_ns <= fresh_ns) {
+        beta_c = cmd_beta_;
+        source = cmd_tick_ >= 0 ? 1 : 0;
+      } else if (age_ns <= hold_ns) {
+        beta_c = cmd_beta_;
+        source = 2;
+        ++held_;
+      } else {
+        beta_c = 0.0;
+        source = 3;
+        if (zeroed_++ % 1000 == 0) {
+          spdlog::warn("command {:.1f} ms old (hold {} ms): flap commanded to zero ({} samples so far)",
+                       age_ms, s_.realtime.command_hold_ms, zeroed_);
+        }
+      }
+    }
+    publish_truth(i, beta_c, age_ms, source, flags);
+    if (i < n_) plant_.step(beta_c);
+    if (node_.stop_requested()) return 1;
+    if (i % 100 == 0) node_.wait(std::chrono::nanoseconds(0));  // status when due
+  }
+  run_wall_s_ = std::chrono::duration<double>(steady_clock::now() - t0).count();
+  spdlog::info("realtime: {} overruns, {} samples with a held command, {} zeroed, {} command "
+               "deadline misses",
+               overruns_, held_, zeroed_, cmd_r_.deadline_misses());
+  return 0;
+}
+
+void PlantService::finish() {
+  // Every reader must have the last samples before the participant goes.
+  if (!state_w_.wait_acked(std::chrono::milliseconds(3000)) ||
+      !truth_w_.wait_acked(std::chrono::milliseconds(3000))) {
+    spdlog::warn("not every reader acknowledged the last samples");
+  }
+}
+
+int PlantService::run() {
+  node_.publish_status();
+  if (!start_barrier()) {
+    node_.set_state(ServiceState::kFailed);
+    status_w_.wait_acked(std::chrono::milliseconds(500));
+    return node_.stop_requested() ? 3 : 1;
+  }
+  node_.set_state(ServiceState::kRunning);
+  const int rc = clock_ == Clock::kLockstep ? run_lockstep() : run_realtime();
+  if (rc == 0) {
+    finish();
+    spdlog::info("run done: {} samples in {:.3f} s wall", n_ + 1, run_wall_s_);
+    node_.set_state(ServiceState::kFinished);
+  } else {
+    node_.set_state(ServiceState::kFailed);
+  }
+  status_w_.wait_acked(std::chrono::milliseconds(500));
+  if (rc != 0 && node_.stop_requested()) {
+    spdlog::warn("stopped by a signal before the end of the run");
+    return 3;
+  }
+  return rc;
+}
+
+}  // namespace gustguard

@@ -1,0 +1,60 @@
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gustguard/dds/convert.hpp"
+#include "gustguard/dds/node.hpp"
+#include "gustguard/dds/service_main.hpp"
+#include "gustguard/dds/status_board.hpp"
+#include "gustguard/sim/plant.hpp"
+
+namespace gustguard {
+
+class PlantService {
+ public:
+  struct Options {
+    std::vector<std::string> expect;  // empty: from the scheme
+    double start_timeout_s = 30.0;
+    double tick_timeout_s = 10.0;
+  };
+  PlantService(const dds::ServiceOptions& opt, const Options& po);
+  int run();  // exit code
+
+ private:
+  bool start_barrier();
+  int run_lockstep();
+  int run_realtime();
+  void publish_state(long i, std::uint32_t flags);
+  void publish_truth(long i, double beta_c, double age_ms, int source, std::uint32_t flags);
+  void take_commands();
+  void publish_status();
+  void finish();
+
+  const scenario::Scenario& s_;
+  dds::Clock clock_;
+  Options po_;
+  bool closed_loop_;
+  long n_;                 // last sample index
+  long ticks_per_period_;  // plant samples per control tick (10)
+  sim::Plant plant_;
+  dds::Node node_;
+  dds::StateWriter state_w_;
+  dds::TruthWriter truth_w_;
+  dds::CommandReader cmd_r_;
+  dds::StatusWriter<msg::PlantStatus, msg::PlantStatusPubSubType> status_w_;
+  std::unique_ptr<dds::StatusBoard> board_;
+  dds::Rejections rejections_{"plant"};
+
+  msg::State state_msg_;
+  msg::Truth truth_msg_;
+  msg::Command cmd_msg_;
+  // Newest accepted command: tick, value, wall-clock receipt.
+  long cmd_tick_ = -1;
+  double cmd_beta_ = 0.0;
+  std::uint64_t cmd_rx_ns_ = 0;
+  std::uint64_t overruns_ = 0, held_ = 0, zeroed_ = 0;
+  double run_wall_s_ = 0.0;
+};
+
+}  // namespace gustguard

@@ -1,0 +1,176 @@
+#!/usr/bin/env bash
+# Runs one scenario distributed: the five gustguard services over Fast DDS on this machine
+# (loopback and shared memory only), on a domain no other run is using.
+#
+#   deploy/launch.sh --scenario FILE --out DIR [--clock lockstep|realtime] [--domain N]
+#                    [--bin DIR] [--services plant,logger,...] [--log-level LEVEL]
+#
+# Waits for the plant to finish, lets the others finish (they exit on the end of the run) and
+# stops what is left, then writes DIR/manifest.json (the logger's, plus each service's host,
+# command line, exit code and log). DIR holds log.db, trajectory.csv, summary.json and logs/.
+# Exits 0 if every service did; otherwise non-zero, naming the services that failed. Leaves no
+# process and no /dev/shm file of its own behind.
+set -u
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/.." && pwd)
+
+scenario="" out="" clock=lockstep domain="" log_level=info
+bin="${GUSTGUARD_BIN:-$root/build/bin}"
+services="logger,bound,nmpc,indi,plant"
+usage() { sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --scenario) scenario=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --clock) clock=$2; shift 2 ;;
+    --domain) domain=$2; shift 2 ;;
+    --bin) bin=$2; shift 2 ;;
+    --services) services=$2; shift 2 ;;
+    --log-level) log_level=$2; shift 2 ;;
+    -h|--help) usage ;;
+    *) echo "launch.sh: unknown argument '$1'" >&2; usage ;;
+  esac
+done
+[ -n "$scenario" ] && [ -n "$out" ] || usage
+[ -f "$scenario" ] || { echo "launch.sh: no scenario file $scenario" >&2; exit 2; }
+case "$clock" in lockstep|realtime) ;; *) echo "launch.sh: --clock lockstep|realtime" >&2; exit 2 ;; esac
+scenario=$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")
+IFS=, read -r -a svc_list <<< "$services"
+for s in "${svc_list[@]}"; do
+  [ -x "$bin/gustguard-$s" ] || { echo "launch.sh: no executable $bin/gustguard-$s (build first, or --bin DIR)" >&2; exit 2; }
+done
+export FASTRTPS_DEFAULT_PROFILES_FILE="${FASTRTPS_DEFAULT_PROFILES_FILE:-$root/deploy/qos/loopback.xml}"
+
+# A fresh domain: one whose RTPS ports (7400 + 250 d + 0..249) nobody has bound.
+domain_in_use() {
+  local lo=$((7400 + 250 * $1)) hi=$((7400 + 250 * $1 + 249))
+  ss -Huan 2>/dev/null | awk -v lo=$lo -v hi=$hi '{ n = split($4, a, ":"); p = a[n] + 0; if (p >= lo && p <= hi) f = 1 } END { exit !f }'
+}
+if [ -z "$domain" ]; then
+  for try in $(seq 0 99); do
+    d=$(( ( $$ + try * 37 ) % 100 + 100 ))
+    if ! domain_in_use $d; then domain=$d; break; fi
+  done
+  [ -n "$domain" ] || { echo "launch.sh: no free domain in 100..199" >&2; exit 1; }
+elif domain_in_use "$domain"; then
+  echo "launch.sh: domain $domain is in use by another run" >&2; exit 1
+fi
+
+mkdir -p "$out/logs"
+out=$(cd "$out" && pwd)
+rm -f "$out/log.db" "$out/log.db-wal" "$out/log.db-shm" "$out/summary.json" "$out/trajectory.csv" "$out/manifest.json"
+shm_before=$(mktemp)
+ls -1 /dev/shm > "$shm_before" 2>/dev/null
+
+declare -A pid cmd rc
+cleanup_shm() {
+  # Files Fast DDS made during this run that no live process maps any more (a service that
+  # was killed leaves its segments behind).
+  local f
+  for f in $(ls -1 /dev/shm 2>/dev/null | grep -E '^(fastrtps_|fast_datasharing_|sem\.fastrtps_)' | grep -vxF -f "$shm_before"); do
+    if ! grep -qsF "/dev/shm/$f" /proc/[0-9]*/maps 2>/dev/null; then rm -f "/dev/shm/$f"; fi
+  done
+  rm -f "$shm_before"
+}
+stop_all() {
+  local s
+  for s in "${!pid[@]}"; do [ -z "${rc[$s]:-}" ] && kill -TERM "${pid[$s]}" 2>/dev/null; done
+  for _ in $(seq 1 30); do
+    local alive=0
+    for s in "${!pid[@]}"; do
+      if [ -z "${rc[$s]:-}" ]; then
+        if kill -0 "${pid[$s]}" 2>/dev/null; then alive=1; else wait "${pid[$s]}"; rc[$s]=$?; fi
+      fi
+    done
+    [ $alive = 0 ] && return
+    sleep 0.1
+  done
+  for s in "${!pid[@]}"; do
+    if [ -z "${rc[$s]:-}" ]; then
+      echo "launch.sh: $s did not stop within 3 s of SIGTERM: killed" >&2
+      kill -KILL "${pid[$s]}" 2>/dev/null; wait "${pid[$s]}"; rc[$s]=137
+    fi
+  done
+}
+on_signal() { echo "launch.sh: interrupted, stopping the services" >&2; stop_all; cleanup_shm; exit 130; }
+trap on_signal INT TERM
+
+start=$(date +%s.%N)
+echo "launch.sh: $(basename "$scenario") on domain $domain, $clock clock, services ${services}; logs in $out/logs" >&2
+: > "$out/services.txt"
+for s in "${svc_list[@]}"; do
+  args=("$bin/gustguard-$s" --scenario "$scenario" --domain "$domain" --clock "$clock" --log-level "$log_level")
+  [ "$s" = logger ] && args+=(--out "$out")
+  "${args[@]}" > "$out/logs/$s.log" 2>&1 &
+  pid[$s]=$!
+  cmd[$s]="${args[*]}"
+  echo "$s ${pid[$s]} ${cmd[$s]}" >> "$out/services.txt"
+done
+
+# Wait for the plant; a service that dies first ends the run.
+failed=()
+has_plant=0
+for s in "${svc_list[@]}"; do [ "$s" = plant ] && has_plant=1; done
+while :; do
+  for s in "${!pid[@]}"; do
+    if [ -z "${rc[$s]:-}" ] && ! kill -0 "${pid[$s]}" 2>/dev/null; then
+      wait "${pid[$s]}"; rc[$s]=$?
+      if [ "${rc[$s]}" != 0 ]; then failed+=("$s"); fi
+    fi
+  done
+  [ ${#failed[@]} -gt 0 ] && break
+  if [ $has_plant = 1 ]; then [ -n "${rc[plant]:-}" ] && break
+  else
+    alive=0; for s in "${!pid[@]}"; do [ -z "${rc[$s]:-}" ] && alive=1; done; [ $alive = 0 ] && break
+  fi
+  sleep 0.1
+done
+
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "launch.sh: ${failed[*]} failed (exit ${rc[${failed[0]}]}); stopping the rest" >&2
+else
+  # The others exit on the end of the run; the logger after it has every last sample.
+  for _ in $(seq 1 150); do
+    alive=0
+    for s in "${!pid[@]}"; do
+      if [ -z "${rc[$s]:-}" ]; then
+        if kill -0 "${pid[$s]}" 2>/dev/null; then alive=1; else wait "${pid[$s]}"; rc[$s]=$?; fi
+      fi
+    done
+    [ $alive = 0 ] && break
+    sleep 0.1
+  done
+fi
+stop_all
+failed=()
+for s in "${svc_list[@]}"; do [ "${rc[$s]}" != 0 ] && failed+=("$s"); done
+end=$(date +%s.%N)
+
+# manifest.json: the logger's, plus what only the launcher knows.
+manifest_in="$out/manifest.json"
+[ -f "$manifest_in" ] || echo '{}' > "$manifest_in"
+{
+  for s in "${svc_list[@]}"; do printf '%s\t%s\t%s\t%s\n' "$s" "${pid[$s]}" "${rc[$s]}" "${cmd[$s]}"; done
+} | python3 -c '
+import json, sys, socket
+path, domain, clock, wall, host = sys.argv[1], int(sys.argv[2]), sys.argv[3], float(sys.argv[4]), socket.gethostname()
+m = json.load(open(path))
+svcs = m.setdefault("services", {})
+for line in sys.stdin:
+    name, pid, rc, cmd = line.rstrip("\n").split("\t", 3)
+    e = svcs.setdefault(name, {})
+    e.update({"host": e.get("host", host), "pid": int(pid), "exit_code": int(rc),
+              "command_line": cmd, "log": "logs/%s.log" % name})
+m["launcher"] = {"script": "deploy/launch.sh", "domain": domain, "clock": clock,
+                 "wall_time_s": wall, "qos_profiles": sys.argv[5]}
+json.dump(m, open(path + ".tmp", "w"), indent=2); open(path + ".tmp", "a").write("\n")
+import os; os.replace(path + ".tmp", path)
+' "$manifest_in" "$domain" "$clock" "$(echo "$end - $start" | bc 2>/dev/null || python3 -c "print($end-$start)")" "$FASTRTPS_DEFAULT_PROFILES_FILE"
+
+cleanup_shm
+if [ ${#failed[@]} -gt 0 ]; then
+  for s in "${failed[@]}"; do echo "launch.sh: FAILED: $s (exit ${rc[$s]}), see $out/logs/$s.log" >&2; done
+  exit 1
+fi
+echo "launch.sh: done; $out/{log.db,trajectory.csv,summary.json,manifest.json}" >&2
+exit 0

@@ -1,0 +1,39 @@
+#pragma once
+#include <memory>
+
+#include "gustguard/dds/convert.hpp"
+#include "gustguard/dds/node.hpp"
+#include "gustguard/dds/service_main.hpp"
+#include "gustguard/dds/status_board.hpp"
+#include "gustguard/scheme/stages.hpp"
+
+namespace gustguard {
+
+class BoundService {
+ public:
+  explicit BoundService(const dds::ServiceOptions& opt);
+  int run();
+
+ private:
+  void take_inputs();
+  void publish_status();
+
+  const scenario::Scenario& s_;
+  dds::Clock clock_;
+  bool closed_loop_;
+  std::unique_ptr<scheme::BoundStage> stage_;
+  dds::Node node_;
+  dds::ResidueReader residue_r_;
+  dds::BoundWriter bound_w_;
+  dds::StatusWriter<msg::BoundStatus, msg::BoundStatusPubSubType> status_w_;
+  dds::StatusBoard board_;
+  dds::Rejections rejections_{"bound"};
+  msg::Bound bound_msg_;
+  double wbar_ = 0.0;
+  long fill_ = 0;
+  long last_tick_ = -1;
+  bool end_ = false;
+  std::uint64_t invalid_ = 0;
+};
+
+}  // namespace gustguard

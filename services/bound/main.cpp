@@ -1,0 +1,13 @@
+// gustguard-bound: the bound monitor. Folds each residue into the sliding window and publishes
+// the bound the next tick's tightening uses (scheme::BoundStage on DDS samples).
+#include "gustguard/dds/service_main.hpp"
+#include "bound_service.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"gustguard-bound: the online residue bound"};
+  gustguard::dds::ServiceOptions opt;
+  return gustguard::dds::service_main("bound", argc, argv, app, opt, [&](auto& o) {
+    gustguard::BoundService svc(o);
+    return svc.run();
+  });
+}

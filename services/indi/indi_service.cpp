@@ -1,0 +1,175 @@
+#include "indi_service.hpp"
+
+#include <cmath>
+
+#include <spdlog/spdlog.h>
+
+namespace gustguard {
+
+using dds::Clock;
+using dds::ServiceState;
+
+IndiService::IndiService(const dds::ServiceOptions& opt)
+    : s_(opt.scenario),
+      clock_(opt.clock),
+      closed_loop_(opt.scenario.closed_loop()),
+      ticks_per_period_(std::lround(opt.scenario.controller.control_period_s / opt.scenario.dt_s)),
+      plan_period_(opt.scenario.controller.nmpc_period_ticks),
+      stage_(closed_loop_ ? scheme::make_indi_stage(opt.scenario) : nullptr),
+      node_("indi", opt.domain, opt.clock),
+      state_r_(node_.participant(), dds::topic::kState, dds::data_profile(clock_),
+               clock_ == Clock::kRealtime ? 1.5 * opt.scenario.dt_s : 0.0),
+      // The plan deadline: about 1.5 plan periods, from the scenario (realtime only).
+      plan_r_(node_.participant(), dds::topic::kPlan, dds::data_profile(clock_),
+              clock_ == Clock::kRealtime && closed_loop_
+                  ? opt.scenario.realtime.plan_deadline_periods * plan_period_ *
+                        opt.scenario.controller.control_period_s
+                  : 0.0),
+      cmd_w_(node_.participant(), dds::topic::kCommand, dds::data_profile(clock_),
+             clock_ == Clock::kRealtime ? 1.5 * opt.scenario.controller.control_period_s : 0.0),
+      residue_w_(node_.participant(), dds::topic::kResidue, dds::data_profile(clock_)),
+      status_w_(dds::make_status_writer<msg::IndiStatus, msg::IndiStatusPubSubType>(node_)),
+      board_(node_.participant(), {"plant"}) {
+  node_.attach(state_r_.condition());
+  node_.attach(plan_r_.condition());
+  board_.attach(node_);
+  node_.set_status_publisher([this] { publish_status(); });
+  dds::set_stop_handler([this] { node_.request_stop(); });
+  spdlog::info("scenario {}: {} scheme, plan every {} ticks, {} clock", s_.name,
+               s_.controller.scheme, plan_period_, dds::to_string(clock_));
+}
+
+void IndiService::publish_status() {
+  msg::IndiStatus st;
+  auto& h = node_.health();
+  h.samples_in = state_r_.taken() + plan_r_.taken();
+  h.samples_out = cmd_w_.written() + residue_w_.written();
+  h.rejected = rejections_.count();
+  h.deadline_misses = plan_r_.deadline_misses() + state_r_.deadline_misses();
+  h.fallbacks = fallback_;
+  node_.fill(st.health());
+  st.plan_deadline_misses(plan_r_.deadline_misses());
+  st.shifted_plan_ticks(shifted_);
+  st.fallback_ticks(fallback_);
+  st.unusable_plans(unusable_);
+  status_w_.write(st);
+}
+
+bool IndiService::writers_matched() const {
+  // command: plant and logger; residue: bound monitor and logger.
+  return cmd_w_.matched() >= 2 && residue_w_.matched() >= 2 && plan_r_.matched() >= 1;
+}
+
+void IndiService::take_inputs() {
+  msg::State sm;
+  while (state_r_.take(sm)) {
+    if (!rejections_.accept(dds::topic::kState, sm.hdr().seq(), dds::check(sm))) continue;
+    states_.push_back(sm);
+  }
+  msg::Plan pm;
+  std::uint64_t rx = 0;
+  while (plan_r_.take(pm, &rx)) {
+    plan_seen_tick_ = std::max<long>(plan_seen_tick_, pm.hdr().tick());
+    if (!rejections_.accept(dds::topic::kPlan, pm.hdr().seq(), dds::check(pm))) continue;
+    if (plan_ && pm.hdr().tick() <= plan_->tick) continue;
+    plan_ = dds::to_plan(pm);
+    plan_publish_ns_ = pm.hdr().publish_ns();
+    if (!plan_->usable()) ++unusable_;
+  }
+  const std::uint64_t misses = plan_r_.deadline_misses();
+  if (misses != last_deadline_misses_) {
+    if (last_deadline_misses_ < 10 || misses / 100 != last_deadline_misses_ / 100) {
+      spdlog::warn("plan deadline missed ({} so far): shifting the last plan, then the fallback law",
+                   misses);
+    }
+    last_deadline_misses_ = misses;
+  }
+}
+
+bool IndiService::command_tick(long k, long seq, double /*t*/) {
+  const bool solving_tick = k % plan_period_ == 0;
+  if (clock_ == Clock::kLockstep && solving_tick && plan_seen_tick_ < k) return false;
+  const nmpc::Plan* p = plan_ ? &*plan_ : nullptr;
+  const int age = p ? static_cast<int>(k - p->tick) : 0;
+  scheme::ResidueSample r;
+  const scheme::CommandSample c = stage_->command(k, seq, p, age, &r);
+  if (p && age > k % plan_period_) ++shifted_;
+  if (c.fallback) {
+    if (fallback_++ % 100 == 0) {
+      spdlog::warn("tick {}: no usable plan (age {} ticks): fallback law ({} ticks so far)", k,
+                   p ? age : -1, fallback_);
+    }
+  }
+  const msg::State& st = states_.front();
+  dds::from_command(c, &cmd_msg_);
+  cmd_msg_.plan_tick(p ? p->tick : -1);
+  cmd_msg_.plan_publish_ns(p ? plan_publish_ns_ : 0);
+  dds::stamp(cmd_msg_.hdr(), seq, k, st.hdr().sim_time_s(), st.hdr().flags());
+  if (!cmd_w_.write(cmd_msg_)) spdlog::warn("command {}: write failed", k);
+  dds::from_residue(r, &residue_msg_);
+  dds::stamp(residue_msg_.hdr(), seq, k, st.hdr().sim_time_s(), st.hdr().flags());
+  if (!residue_w_.write(residue_msg_)) spdlog::warn("residue {}: write failed", k);
+  return true;
+}
+
+bool IndiService::step() {
+  while (!states_.empty()) {
+    const msg::State& st = states_.front();
+    const long seq = st.hdr().seq();
+    if (pending_tick_ < 0) {
+      if (seq != expected_seq_) {
+        gaps_ += static_cast<std::uint64_t>(std::abs(seq - expected_seq_));
+        if (clock_ == Clock::kLockstep) {
+          spdlog::error("lockstep: state {} while expecting {}", seq, expected_seq_);
+        }
+      }
+      expected_seq_ = seq + 1;
+      node_.health().last_seq = seq;
+      if (closed_loop_) stage_->on_sample(seq, st.hdr().sim_time_s(), dds::to_state(st));
+      if (closed_loop_ && seq % ticks_per_period_ == 0) pending_tick_ = seq / ticks_per_period_;
+    }
+    if (pending_tick_ >= 0) {
+      if (!command_tick(pending_tick_, seq, st.hdr().sim_time_s())) return false;
+      pending_tick_ = -1;
+    }
+    if (st.hdr().flags() & msg::kFlagEndOfRun) end_ = true;
+    states_.pop_front();
+  }
+  return true;
+}
+
+int IndiService::run() {
+  node_.publish_status();
+  bool ready = false;
+  while (node_.wait(std::chrono::milliseconds(100))) {
+    take_inputs();
+    board_.poll();
+    if (!ready && (writers_matched() || !closed_loop_)) {
+      ready = true;
+      node_.set_state(ServiceState::kReady);
+    }
+    if (ready && node_.health().state == ServiceState::kReady &&
+        board_.at_least("plant", ServiceState::kRunning)) {
+      node_.set_state(ServiceState::kRunning);
+    }
+    step();
+    if (end_) break;
+    const auto plant = board_.latest("plant");
+    if (plant && plant->service_state() == static_cast<uint16_t>(ServiceState::kFailed)) {
+      spdlog::warn("the plant failed: stopping");
+      break;
+    }
+    if (!closed_loop_ && board_.at_least("plant", ServiceState::kFinished)) break;
+  }
+  // Everything written must reach the plant, bound monitor and logger before we go.
+  cmd_w_.wait_acked(std::chrono::milliseconds(3000));
+  residue_w_.wait_acked(std::chrono::milliseconds(3000));
+  spdlog::info("done: {} commands, {} with a shifted plan, {} fallback, {} unusable plans, {} plan "
+               "deadline misses, {} state gaps",
+               cmd_w_.written(), shifted_, fallback_, unusable_, plan_r_.deadline_misses(), gaps_);
+  node_.set_state(end_ || !closed_loop_ ? ServiceState::kFinished : ServiceState::kFailed);
+  status_w_.wait_acked(std::chrono::milliseconds(500));
+  return 0;
+}
+
+}  // namespace gustguard

@@ -1,0 +1,148 @@
+#include "nmpc_service.hpp"
+
+#include <cmath>
+
+#include <spdlog/spdlog.h>
+
+namespace gustguard {
+
+using dds::Clock;
+using dds::ServiceState;
+
+NmpcService::NmpcService(const dds::ServiceOptions& opt)
+    : s_(opt.scenario),
+      clock_(opt.clock),
+      closed_loop_(opt.scenario.closed_loop()),
+      ticks_per_period_(std::lround(opt.scenario.controller.control_period_s / opt.scenario.dt_s)),
+      // Configure before any DDS entity: the solver allocates everything up front.
+      stage_(closed_loop_ ? scheme::make_nmpc_stage(opt.scenario) : nullptr),
+      bound_initial_(closed_loop_ ? scheme::make_bound_stage(opt.scenario) : nullptr),
+      node_("nmpc", opt.domain, opt.clock),
+      state_r_(node_.participant(), dds::topic::kState, dds::data_profile(clock_)),
+      bound_r_(node_.participant(), dds::topic::kBound, dds::data_profile(clock_)),
+      plan_w_(node_.participant(), dds::topic::kPlan, dds::data_profile(clock_),
+              clock_ == Clock::kRealtime && closed_loop_
+                  ? opt.scenario.realtime.plan_deadline_periods *
+                        opt.scenario.controller.nmpc_period_ticks *
+                        opt.scenario.controller.control_period_s
+                  : 0.0),
+      status_w_(dds::make_status_writer<msg::NmpcStatus, msg::NmpcStatusPubSubType>(node_)),
+      board_(node_.participant(), {"plant"}) {
+  if (bound_initial_) wbar_ = bound_initial_->initial();
+  node_.attach(state_r_.condition());
+  node_.attach(bound_r_.condition());
+  board_.attach(node_);
+  node_.set_status_publisher([this] { publish_status(); });
+  dds::set_stop_handler([this] { node_.request_stop(); });
+  spdlog::info("scenario {}: {} scheme, solves every {} ticks, wbar {}, {} clock", s_.name,
+               s_.controller.scheme, s_.controller.nmpc_period_ticks,
+               s_.controller.wbar_online ? std::string("online") : std::to_string(s_.controller.wbar),
+               dds::to_string(clock_));
+}
+
+void NmpcService::publish_status() {
+  msg::NmpcStatus st;
+  auto& h = node_.health();
+  h.samples_in = state_r_.taken() + bound_r_.taken();
+  h.samples_out = plan_w_.written();
+  h.rejected = rejections_.count();
+  h.deadline_misses = plan_w_.deadline_misses();
+  h.fallbacks = failures_;
+  node_.fill(st.health());
+  st.solves(solves_);
+  st.failures(failures_);
+  st.skipped_ticks(skipped_);
+  st.solve_ms_last(solve_ms_last_);
+  st.solve_ms_max(solve_ms_max_);
+  status_w_.write(st);
+}
+
+void NmpcService::take_inputs() {
+  msg::State sm;
+  while (state_r_.take(sm)) {
+    if (!rejections_.accept(dds::topic::kState, sm.hdr().seq(), dds::check(sm))) continue;
+    if (sm.hdr().flags() & msg::kFlagEndOfRun) end_ = true;
+    if (!closed_loop_) continue;
+    // Only the samples of the worker's own ticks matter.
+    const long seq = sm.hdr().seq();
+    if (seq % ticks_per_period_ == 0 && stage_->solves_at(seq / ticks_per_period_)) {
+      states_.push_back(sm);
+    }
+  }
+  msg::Bound bm;
+  while (bound_r_.take(bm)) {
+    bound_tick_ = std::max<long>(bound_tick_, bm.hdr().tick());
+    if (!rejections_.accept(dds::topic::kBound, bm.hdr().seq(), dds::check(bm))) continue;
+    wbar_ = bm.wbar();
+  }
+}
+
+bool NmpcService::step() {
+  while (!states_.empty()) {
+    if (clock_ == Clock::kRealtime && states_.size() > 1) {
+      // Behind the wall clock: solve from the newest tick only.
+      skipped_ += states_.size() - 1;
+      states_.erase(states_.begin(), states_.end() - 1);
+    }
+    const msg::State& st = states_.front();
+    const long seq = st.hdr().seq();
+    const long k = seq / ticks_per_period_;
+    double wbar = s_.controller.wbar;
+    if (s_.controller.wbar_online) {
+      // Lockstep: the bound of tick k-1 (bound "-1" is the configured initial value).
+      if (clock_ == Clock::kLockstep && k >= 1 && bound_tick_ < k - 1) return false;
+      wbar = (k >= 1 && bound_tick_ >= 0) ? wbar_ : bound_initial_->initial();
+    }
+    const nmpc::Plan& p = stage_->solve(k, seq, st.hdr().sim_time_s(), dds::to_state(st), wbar);
+    ++solves_;
+    solve_ms_last_ = p.solve_ms;
+    solve_ms_max_ = std::max(solve_ms_max_, p.solve_ms);
+    if (!p.usable()) {
+      if (failures_++ % 20 == 0) {
+        spdlog::warn("tick {}: solve {} ({} failures so far)", k, nmpc::to_string(p.status), failures_);
+      }
+    }
+    dds::from_plan(p, &plan_msg_);
+    dds::stamp(plan_msg_.hdr(), seq, k, st.hdr().sim_time_s(), 0);
+    if (!plan_w_.write(plan_msg_)) spdlog::warn("plan {}: write failed", k);
+    node_.health().last_seq = seq;
+    states_.pop_front();
+  }
+  return true;
+}
+
+int NmpcService::run() {
+  node_.publish_status();
+  bool ready = false;
+  while (node_.wait(std::chrono::milliseconds(100))) {
+    take_inputs();
+    board_.poll();
+    // plan: indi and logger; bound: the monitor's writer, when the bound is online.
+    if (!ready && (!closed_loop_ || (plan_w_.matched() >= 2 &&
+                                     (!s_.controller.wbar_online || bound_r_.matched() >= 1)))) {
+      ready = true;
+      node_.set_state(ServiceState::kReady);
+    }
+    if (ready && node_.health().state == ServiceState::kReady &&
+        board_.at_least("plant", ServiceState::kRunning)) {
+      node_.set_state(ServiceState::kRunning);
+    }
+    const bool idle = step();
+    if (end_ && idle) break;
+    const auto plant = board_.latest("plant");
+    if (plant && plant->service_state() == static_cast<uint16_t>(ServiceState::kFailed)) {
+      spdlog::warn("the plant failed: stopping");
+      break;
+    }
+    if (!closed_loop_ && board_.at_least("plant", ServiceState::kFinished)) break;
+  }
+  plan_w_.wait_acked(std::chrono::milliseconds(3000));
+  spdlog::info("done: {} solves, {} failed, {} ticks skipped, solve max {:.2f} ms, {} plan deadline "
+               "misses offered",
+               solves_, failures_, skipped_, solve_ms_max_, plan_w_.deadline_misses());
+  node_.set_state(end_ || !closed_loop_ ? ServiceState::kFinished : ServiceState::kFailed);
+  status_w_.wait_acked(std::chrono::milliseconds(500));
+  return 0;
+}
+
+}  // namespace gustguard

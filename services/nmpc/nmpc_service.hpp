@@ -1,0 +1,46 @@
+#pragma once
+#include <deque>
+#include <memory>
+
+#include "gustguard/dds/convert.hpp"
+#include "gustguard/dds/node.hpp"
+#include "gustguard/dds/service_main.hpp"
+#include "gustguard/dds/status_board.hpp"
+#include "gustguard/scheme/stages.hpp"
+
+namespace gustguard {
+
+class NmpcService {
+ public:
+  explicit NmpcService(const dds::ServiceOptions& opt);
+  int run();
+
+ private:
+  void take_inputs();
+  bool step();  // false: waiting (lockstep: the bound of the tick before)
+  void publish_status();
+
+  const scenario::Scenario& s_;
+  dds::Clock clock_;
+  bool closed_loop_;
+  long ticks_per_period_;
+  std::unique_ptr<scheme::NmpcStage> stage_;
+  std::unique_ptr<scheme::BoundStage> bound_initial_;  // only for bound "-1"
+  dds::Node node_;
+  dds::StateReader state_r_;
+  dds::BoundReader bound_r_;
+  dds::PlanWriter plan_w_;
+  dds::StatusWriter<msg::NmpcStatus, msg::NmpcStatusPubSubType> status_w_;
+  dds::StatusBoard board_;
+  dds::Rejections rejections_{"nmpc"};
+
+  std::deque<msg::State> states_;
+  long bound_tick_ = -1;      // newest bound received (even if rejected)
+  double wbar_ = 0.0;         // [rad/s^2] newest accepted bound
+  bool end_ = false;
+  msg::Plan plan_msg_;
+  std::uint64_t solves_ = 0, failures_ = 0, skipped_ = 0;
+  double solve_ms_last_ = 0.0, solve_ms_max_ = 0.0;
+};
+
+}  // namespace gustguard

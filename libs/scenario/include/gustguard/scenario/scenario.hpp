@@ -17,7 +17,7 @@ namespace gustguard::scenario {
 struct NmpcConfig {
   int horizon_steps = 15;       // N
   double step_s = 0.01;         // T / N [s]
-  int rk4_substeps = 1;         // RK4 steps per shooting interval
+  int rk4_substeps = 5;         // RK4 steps per shooting interval (docs/nmpc.md)
   double Q_u = 0.01;            // input weight on the scaled input (the paper leaves it blank)
   double slack_l1 = 1.0e3;      // exact-penalty weight, linear, per rad of slack (scaled cost units)
   double slack_l2 = 1.0e4;      // quadratic penalty weight per rad^2
@@ -43,9 +43,12 @@ struct ControllerConfig {
 };
 
 struct IndiConfig {
+  // Default filter: critically damped (no overshoot, so a step in the disturbance does not
+  // inflate the online supremum), 50 Hz: the lowest cutoff at which eq. 23 with k_u = 4 keeps a
+  // 25 % gain margin at 100 Hz (20 Hz, zeta 0.7071 is unstable there). docs/indi.md.
   int filter_order = 2;             // 1 or 2
-  double filter_cutoff_hz = 20.0;   // [Hz]
-  double filter_damping = 0.7071;   // second-order filter damping ratio
+  double filter_cutoff_hz = 50.0;   // [Hz] natural frequency of the sensor filter
+  double filter_damping = 1.0;      // second-order filter damping ratio
   double k_u = 4.0;                 // actuator tracking gain (eq. 23)
 };
 

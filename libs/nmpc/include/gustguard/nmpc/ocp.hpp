@@ -1,0 +1,119 @@
+#pragma once
+// The NMPC's nonlinear program (paper eq. 20, model.md "NMPC"), independent of the solver:
+// variables, bounds, cost, constraints and their exact derivatives. docs/nmpc.md describes it.
+//
+// Variables (all scaled, x~ = x ./ W_x, u~ = u / W_u; slack in rad):
+//   z = [x~_0 u~_0 | x~_1 u~_1 | ... | x~_{N-1} u~_{N-1} | x~_N | s_1 .. s_N]
+// Constraints:
+//   rows 5i .. 5i+4 (i < N):  F(x_i, u_i) ./ W_x - x~_{i+1} = 0      (multiple shooting)
+//   row 5N + 2(i-1)     :     alpha_i - s_i <= hi_i                   (tightened pitch, soft)
+//   row 5N + 2(i-1) + 1 :     alpha_i + s_i >= lo_i
+// F is RK4 on the nominal model (gust 0) with rk4_substeps steps per interval.
+#include <array>
+#include <vector>
+
+#include "gustguard/model/types.hpp"
+#include "gustguard/model/wing_model.hpp"
+#include "gustguard/nmpc/plan.hpp"
+#include "gustguard/nmpc/tightened_bounds.hpp"
+
+namespace gustguard::nmpc {
+
+enum class HessianMode {
+  kExact,        // cost + sum lambda_i * Hessian of the shooting map (central differences of the
+                 // analytic Jacobian)
+  kGaussNewton,  // cost Hessian only: constant, the constraint curvature is dropped
+  kQuasiNewton   // Ipopt's limited-memory BFGS; eval_h is never called
+};
+const char* to_string(HessianMode m);
+
+struct OcpConfig {
+  int horizon = 15;       // N
+  double step_s = 0.01;   // [s] T / N
+  int rk4_substeps = 5;   // RK4 steps per shooting interval (docs/nmpc.md: 1 is off by degrees
+                          // at the gust peak)
+  double Q_u = 0.01;      // weight of u~^2
+  double slack_l1 = 1.0e3;  // [1/rad] exact-penalty weight, linear
+  double slack_l2 = 1.0e4;  // [1/rad^2] quadratic penalty weight
+  TighteningParams tightening;
+};
+
+class Ocp {
+ public:
+  static constexpr int kStage = model::kNx + 1;  // x~_i and u~_i
+  // Scaling of model.md: W_x [m, rad, m/s, rad/s, rad] and W_u [rad].
+  static constexpr std::array<double, model::kNx> kWx = {0.0279, 0.4894, 0.4952, 6.8143, 0.3491};
+  static constexpr double kWu = 0.3491;
+  static constexpr std::array<double, model::kNx> kQx = {1.0, 10.0, 0.0, 0.0, 0.0};
+  static constexpr std::array<double, model::kNx> kQN = {15.0, 150.0, 0.0, 0.0, 0.0};
+
+  Ocp(const model::Params& p, const OcpConfig& c);
+
+  const OcpConfig& config() const { return c_; }
+  const model::WingModel& model() const { return model_; }
+  int horizon() const { return N_; }
+  int n() const { return n_; }
+  int m() const { return m_; }
+  int nnz_jacobian() const { return nnz_jac_; }
+  int nnz_hessian(HessianMode mode) const;
+
+  // Variable indices.
+  int ix(int i) const { return kStage * i; }            // x~_i, i = 0..N
+  int iu(int i) const { return kStage * i + model::kNx; }  // u~_i, i = 0..N-1
+  int is(int i) const { return kStage * N_ + model::kNx + i - 1; }  // s_i, i = 1..N
+
+  // The measured state and the residue bound of this solve. False if either is not finite.
+  bool set_problem(const model::State& x0, double wbar);
+  const model::State& x0() const { return x0_; }
+  const TightenedBounds& bounds() const { return bounds_; }
+
+  // Ipopt's derivative checker does not perturb fixed variables: it checks with x~_0 free.
+  void set_fixed_initial_state(bool fixed) { fix_x0_ = fixed; }
+  void variable_bounds(double* zl, double* zu) const;
+  void constraint_bounds(double* gl, double* gu) const;
+
+  // z changed: the next evaluation recomputes the shooting maps and their Jacobians.
+  void invalidate() { cached_ = false; }
+  double objective(const double* z) const;
+  void objective_gradient(const double* z, double* grad) const;
+  void constraints(const double* z, double* g);
+  void jacobian_structure(int* irow, int* jcol) const;
+  void jacobian(const double* z, double* values);
+  void hessian_structure(HessianMode mode, int* irow, int* jcol) const;
+  // Lower triangle of obj_factor * cost Hessian + sum lambda_k * constraint Hessian k.
+  void hessian(HessianMode mode, const double* z, double obj_factor, const double* lambda,
+               double* values) const;
+
+  // The shooting map in SI units and its Jacobians (A = dF/dx, B = dF/du; may be null).
+  void shoot(const model::State& x, double u, model::State* xn, model::StateJacobian* A,
+             model::InputJacobian* B) const;
+
+  // Cold initial guess: u = 0 and the states simulated from x0, slack = the violation.
+  void initial_guess(double* z) const;
+
+  // Largest |shooting defect| of z in scaled units.
+  double max_defect(const double* z) const;
+
+  // Unscaling helpers.
+  model::State state(const double* z, int i) const;
+  double input(const double* z, int i) const { return kWu * z[iu(i)]; }
+
+ private:
+  // Scaled shooting map of stage i at (x~, u~) and its scaled 5x6 Jacobian.
+  void stage(const double* zs, model::State* c, Eigen::Matrix<double, model::kNx, kStage>* J) const;
+  void ensure(const double* z);
+
+  model::WingModel model_;
+  OcpConfig c_;
+  int N_, n_, m_, nnz_jac_;
+  double beta_max_;  // [rad]
+  model::State x0_ = model::State::Zero();
+  TightenedBounds bounds_;
+  bool fix_x0_ = true;
+  bool cached_ = false;
+  std::vector<model::State> F_;  // scaled F(x_i, u_i) ./ W_x, per stage
+  std::vector<Eigen::Matrix<double, model::kNx, kStage>> J_;  // its Jacobian in scaled variables
+  std::vector<double> zc_;       // the point F_ and J_ were computed at
+};
+
+}  // namespace gustguard::nmpc

@@ -1,0 +1,78 @@
+#pragma once
+// The NMPC solver: the NLP of ocp.hpp on Ipopt, built once, solved every control period.
+//
+// Everything is sized at construction (the Ipopt application, the TNLP and every buffer); a
+// solve copies into those buffers and allocates nothing in this code (Ipopt 3.11 itself still
+// allocates internally per solve). Successive solves warm-start from the previous solution
+// shifted one step, primal and multipliers; the first solve and the one after a failure start
+// cold. solve() never throws: failures are a status in the plan.
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gustguard/model/params.hpp"
+#include "gustguard/model/types.hpp"
+#include "gustguard/nmpc/ocp.hpp"
+#include "gustguard/nmpc/plan.hpp"
+
+namespace gustguard::nmpc {
+
+struct SolverOptions {
+  OcpConfig ocp;
+  HessianMode hessian = HessianMode::kGaussNewton;
+  int max_iterations = 50;   // Ipopt max_iter
+  double tolerance = 1.0e-6; // Ipopt tol
+  bool warm_start = true;    // false: every solve starts cold
+  // Warm start: re-simulate the shifted states from the new measurement under the shifted
+  // inputs (true), or keep the shifted states as they are (false).
+  bool warm_rollout = true;
+  // false: Ipopt's defaults except for silence and the option file (the benchmark's baseline).
+  bool tuned = true;
+  // Extra Ipopt options "name value", applied last (experiments; empty in production).
+  std::vector<std::string> ipopt_options;
+};
+
+// What Ipopt's derivative checker reported.
+struct DerivativeCheck {
+  bool ran = false;
+  int errors = -1;            // entries beyond derivative_test_tol, as Ipopt counts them
+  int entries = 0;            // entries printed and parsed
+  double max_rel_error = -1;  // largest relative error Ipopt printed
+  std::string log;            // the checker's output
+};
+
+class Solver {
+ public:
+  Solver(const model::Params& p, const SolverOptions& o);
+  ~Solver();
+  Solver(const Solver&) = delete;
+  Solver& operator=(const Solver&) = delete;
+
+  // Solves from the measured state x0 with residue bound wbar [rad/s^2] (0: nominal bounds).
+  // The returned plan stays valid until the next call; seq, tick and t are left to the caller.
+  const Plan& solve(const model::State& x0, double wbar);
+  const Plan& plan() const { return plan_; }
+  // The next solve starts cold.
+  void reset();
+  bool next_is_warm() const;
+
+  const SolverOptions& options() const { return options_; }
+  const Ocp& ocp() const;
+  // Largest |shooting defect| of the last solution, in scaled units (x ./ W_x).
+  double last_defect() const;
+
+  // Runs Ipopt's derivative checker at the cold initial guess from x0 (first order, and second
+  // order unless the Hessian is quasi-Newton), with point_perturbation_radius = 0. Uses its own
+  // Ipopt application; for tests.
+  DerivativeCheck check_derivatives(const model::State& x0, double wbar, bool second_order,
+                                    double tolerance = 1.0e-4);
+
+ private:
+  struct Impl;
+  SolverOptions options_;
+  std::unique_ptr<Impl> impl_;
+  Plan plan_;
+};
+
+}  // namespace gustguard::nmpc

@@ -1,0 +1,337 @@
+#include "gustguard/nmpc/ocp.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gustguard::nmpc {
+
+using model::kNx;
+using model::State;
+using Stage = Eigen::Matrix<double, kNx, 1 + kNx>;
+
+namespace {
+constexpr double kInf = 1.0e20;  // beyond Ipopt's nlp_upper_bound_inf (1e19): no bound
+// Central-difference step for the exact Hessian [scaled units]: the truncation error is
+// O(h^2 F''') ~ 1e-10 and the cancellation error O(eps / h) ~ 1e-11 relative.
+constexpr double kFdStep = 1.0e-5;
+}  // namespace
+
+const char* to_string(HessianMode m) {
+  switch (m) {
+    case HessianMode::kExact:
+      return "exact";
+    case HessianMode::kGaussNewton:
+      return "gauss_newton";
+    case HessianMode::kQuasiNewton:
+      return "quasi_newton";
+  }
+  return "unknown";
+}
+
+Ocp::Ocp(const model::Params& p, const OcpConfig& c)
+    : model_(p),
+      c_(c),
+      N_(std::clamp(c.horizon, 1, kMaxHorizon)),
+      n_(kStage * N_ + kNx + N_),
+      m_(kNx * N_ + 2 * N_),
+      nnz_jac_(N_ * (kNx * kStage + kNx) + 4 * N_),
+      beta_max_(p.beta_max),
+      bounds_(c.tightening, N_, c.step_s),
+      F_(N_),
+      J_(N_),
+      zc_(n_) {
+  c_.horizon = N_;
+  c_.rk4_substeps = std::max(1, c.rk4_substeps);
+}
+
+int Ocp::nnz_hessian(HessianMode mode) const {
+  switch (mode) {
+    case HessianMode::kExact:
+      return N_ * (kStage * (kStage + 1) / 2) + kNx + N_;
+    case HessianMode::kGaussNewton:
+      return N_ * kStage + kNx + N_;
+    case HessianMode::kQuasiNewton:
+      return 0;
+  }
+  return 0;
+}
+
+bool Ocp::set_problem(const State& x0, double wbar) {
+  if (!x0.allFinite() || !std::isfinite(wbar)) return false;
+  x0_ = x0;
+  bounds_.update(wbar);
+  cached_ = false;
+  return true;
+}
+
+void Ocp::variable_bounds(double* zl, double* zu) const {
+  std::fill(zl, zl + n_, -kInf);
+  std::fill(zu, zu + n_, kInf);
+  // x~_0 is the measurement: fixed variables, which Ipopt removes from the problem.
+  if (fix_x0_) {
+    for (int j = 0; j < kNx; ++j) zl[ix(0) + j] = zu[ix(0) + j] = x0_[j] / kWx[j];
+  }
+  for (int i = 0; i < N_; ++i) {
+    zl[iu(i)] = -beta_max_ / kWu;
+    zu[iu(i)] = beta_max_ / kWu;
+  }
+  for (int i = 1; i <= N_; ++i) {
+    zl[ix(i) + model::kBeta] = -beta_max_ / kWx[model::kBeta];
+    zu[ix(i) + model::kBeta] = beta_max_ / kWx[model::kBeta];
+    zl[is(i)] = 0.0;
+  }
+}
+
+void Ocp::constraint_bounds(double* gl, double* gu) const {
+  std::fill(gl, gl + kNx * N_, 0.0);
+  std::fill(gu, gu + kNx * N_, 0.0);
+  for (int i = 1; i <= N_; ++i) {
+    const int r = kNx * N_ + 2 * (i - 1);
+    gl[r] = -kInf;
+    gu[r] = bounds_.hi(i);
+    gl[r + 1] = bounds_.lo(i);
+    gu[r + 1] = kInf;
+  }
+}
+
+void Ocp::shoot(const State& x, double u, State* xn, model::StateJacobian* A,
+                model::InputJacobian* B) const {
+  const int ns = c_.rk4_substeps;
+  const double h = c_.step_s / ns;
+  State xs = x;
+  model::StateJacobian Phi = model::StateJacobian::Identity();
+  model::InputJacobian Gam = model::InputJacobian::Zero();
+  const bool jac = (A != nullptr || B != nullptr);
+  for (int s = 0; s < ns; ++s) {
+    if (!jac) {
+      const State k1 = model_.derivative(xs, u);
+      const State k2 = model_.derivative(xs + 0.5 * h * k1, u);
+      const State k3 = model_.derivative(xs + 0.5 * h * k2, u);
+      const State k4 = model_.derivative(xs + h * k3, u);
+      xs += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      continue;
+    }
+    // Chain rule through the four stages: dk_j = A_j (I dx + c h dk_{j-1}) + B du.
+    model::StateJacobian A1, A2, A3, A4;
+    model::InputJacobian B1, B2, B3, B4;
+    const State k1 = model_.derivative(xs, u, 0.0, &A1, &B1);
+    const State k2 = model_.derivative(xs + 0.5 * h * k1, u, 0.0, &A2, &B2);
+    const State k3 = model_.derivative(xs + 0.5 * h * k2, u, 0.0, &A3, &B3);
+    const State k4 = model_.derivative(xs + h * k3, u, 0.0, &A4, &B4);
+    const model::StateJacobian I = model::StateJacobian::Identity();
+    const model::StateJacobian K1x = A1;
+    const model::StateJacobian K2x = A2 * (I + 0.5 * h * K1x);
+    const model::StateJacobian K3x = A3 * (I + 0.5 * h * K2x);
+    const model::StateJacobian K4x = A4 * (I + h * K3x);
+    const model::InputJacobian K1u = B1;
+    const model::InputJacobian K2u = A2 * (0.5 * h * K1u) + B2;
+    const model::InputJacobian K3u = A3 * (0.5 * h * K2u) + B3;
+    const model::InputJacobian K4u = A4 * (h * K3u) + B4;
+    const model::StateJacobian Px = I + (h / 6.0) * (K1x + 2.0 * K2x + 2.0 * K3x + K4x);
+    const model::InputJacobian Pu = (h / 6.0) * (K1u + 2.0 * K2u + 2.0 * K3u + K4u);
+    xs += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    Gam = Px * Gam + Pu;
+    Phi = Px * Phi;
+  }
+  *xn = xs;
+  if (A != nullptr) *A = Phi;
+  if (B != nullptr) *B = Gam;
+}
+
+void Ocp::stage(const double* zs, State* c, Stage* J) const {
+  State x;
+  for (int j = 0; j < kNx; ++j) x[j] = kWx[j] * zs[j];
+  const double u = kWu * zs[kNx];
+  State xn;
+  if (J == nullptr) {
+    shoot(x, u, &xn, nullptr, nullptr);
+  } else {
+    model::StateJacobian A;
+    model::InputJacobian B;
+    shoot(x, u, &xn, &A, &B);
+    for (int r = 0; r < kNx; ++r) {
+      for (int j = 0; j < kNx; ++j) (*J)(r, j) = A(r, j) * kWx[j] / kWx[r];
+      (*J)(r, kNx) = B[r] * kWu / kWx[r];
+    }
+  }
+  for (int r = 0; r < kNx; ++r) (*c)[r] = xn[r] / kWx[r];
+}
+
+void Ocp::ensure(const double* z) {
+  // Ipopt's new_x flag is not enough: its derivative checker evaluates perturbed points without
+  // it. Comparing the point costs 110 doubles.
+  if (cached_ && std::equal(z, z + n_, zc_.begin())) return;
+  for (int i = 0; i < N_; ++i) stage(z + ix(i), &F_[i], &J_[i]);
+  std::copy(z, z + n_, zc_.begin());
+  cached_ = true;
+}
+
+double Ocp::objective(const double* z) const {
+  double f = 0.0;
+  for (int i = 0; i < N_; ++i) {
+    for (int j = 0; j < 2; ++j) f += kQx[j] * z[ix(i) + j] * z[ix(i) + j];
+    f += c_.Q_u * z[iu(i)] * z[iu(i)];
+  }
+  for (int j = 0; j < 2; ++j) f += kQN[j] * z[ix(N_) + j] * z[ix(N_) + j];
+  for (int i = 1; i <= N_; ++i) f += c_.slack_l1 * z[is(i)] + c_.slack_l2 * z[is(i)] * z[is(i)];
+  return f;  // Q_x, Q_N are zero beyond h and alpha
+}
+
+void Ocp::objective_gradient(const double* z, double* g) const {
+  std::fill(g, g + n_, 0.0);
+  for (int i = 0; i < N_; ++i) {
+    for (int j = 0; j < kNx; ++j) g[ix(i) + j] = 2.0 * kQx[j] * z[ix(i) + j];
+    g[iu(i)] = 2.0 * c_.Q_u * z[iu(i)];
+  }
+  for (int j = 0; j < kNx; ++j) g[ix(N_) + j] = 2.0 * kQN[j] * z[ix(N_) + j];
+  for (int i = 1; i <= N_; ++i) g[is(i)] = c_.slack_l1 + 2.0 * c_.slack_l2 * z[is(i)];
+}
+
+void Ocp::constraints(const double* z, double* g) {
+  ensure(z);
+  for (int i = 0; i < N_; ++i) {
+    for (int r = 0; r < kNx; ++r) g[kNx * i + r] = F_[i][r] - z[ix(i + 1) + r];
+  }
+  const double wa = kWx[model::kAlpha];
+  for (int i = 1; i <= N_; ++i) {
+    const int r = kNx * N_ + 2 * (i - 1);
+    const double a = wa * z[ix(i) + model::kAlpha];
+    g[r] = a - z[is(i)];
+    g[r + 1] = a + z[is(i)];
+  }
+}
+
+void Ocp::jacobian_structure(int* irow, int* jcol) const {
+  int k = 0;
+  for (int i = 0; i < N_; ++i) {
+    for (int r = 0; r < kNx; ++r) {
+      for (int j = 0; j < kStage; ++j, ++k) {
+        irow[k] = kNx * i + r;
+        jcol[k] = ix(i) + j;
+      }
+      irow[k] = kNx * i + r;
+      jcol[k] = ix(i + 1) + r;
+      ++k;
+    }
+  }
+  for (int i = 1; i <= N_; ++i) {
+    const int r = kNx * N_ + 2 * (i - 1);
+    for (int q = 0; q < 2; ++q) {
+      irow[k] = r + q;
+      jcol[k++] = ix(i) + model::kAlpha;
+      irow[k] = r + q;
+      jcol[k++] = is(i);
+    }
+  }
+}
+
+void Ocp::jacobian(const double* z, double* v) {
+  ensure(z);
+  int k = 0;
+  for (int i = 0; i < N_; ++i) {
+    for (int r = 0; r < kNx; ++r) {
+      for (int j = 0; j < kStage; ++j) v[k++] = J_[i](r, j);
+      v[k++] = -1.0;
+    }
+  }
+  const double wa = kWx[model::kAlpha];
+  for (int i = 1; i <= N_; ++i) {
+    v[k++] = wa;
+    v[k++] = -1.0;
+    v[k++] = wa;
+    v[k++] = 1.0;
+  }
+}
+
+void Ocp::hessian_structure(HessianMode mode, int* irow, int* jcol) const {
+  int k = 0;
+  for (int i = 0; i < N_; ++i) {
+    if (mode == HessianMode::kExact) {
+      for (int a = 0; a < kStage; ++a) {
+        for (int b = 0; b <= a; ++b, ++k) {
+          irow[k] = ix(i) + a;
+          jcol[k] = ix(i) + b;
+        }
+      }
+    } else if (mode == HessianMode::kGaussNewton) {
+      for (int a = 0; a < kStage; ++a, ++k) irow[k] = jcol[k] = ix(i) + a;
+    }
+  }
+  if (mode == HessianMode::kQuasiNewton) return;
+  for (int j = 0; j < kNx; ++j, ++k) irow[k] = jcol[k] = ix(N_) + j;
+  for (int i = 1; i <= N_; ++i, ++k) irow[k] = jcol[k] = is(i);
+}
+
+void Ocp::hessian(HessianMode mode, const double* z, double sigma, const double* lambda,
+                  double* v) const {
+  if (mode == HessianMode::kQuasiNewton) return;
+  int k = 0;
+  for (int i = 0; i < N_; ++i) {
+    Eigen::Matrix<double, kStage, 1> cost;
+    for (int j = 0; j < kNx; ++j) cost[j] = 2.0 * kQx[j];
+    cost[kNx] = 2.0 * c_.Q_u;
+    if (mode == HessianMode::kGaussNewton) {
+      for (int a = 0; a < kStage; ++a) v[k++] = sigma * cost[a];
+      continue;
+    }
+    // Exact: the Hessian of lambda_i' F~_i is the derivative of the analytic gradient J' lambda,
+    // by central differences in each of the stage's six scaled variables.
+    Eigen::Map<const State> lam(lambda + kNx * i);
+    Eigen::Matrix<double, kStage, kStage> H;
+    double zs[kStage];
+    std::copy(z + ix(i), z + ix(i) + kStage, zs);
+    for (int d = 0; d < kStage; ++d) {
+      State c;
+      Stage Jp, Jm;
+      const double z0 = zs[d];
+      zs[d] = z0 + kFdStep;
+      stage(zs, &c, &Jp);
+      zs[d] = z0 - kFdStep;
+      stage(zs, &c, &Jm);
+      zs[d] = z0;
+      H.col(d) = (Jp - Jm).transpose() * lam / (2.0 * kFdStep);
+    }
+    for (int a = 0; a < kStage; ++a) {
+      for (int b = 0; b <= a; ++b) {
+        v[k++] = 0.5 * (H(a, b) + H(b, a)) + (a == b ? sigma * cost[a] : 0.0);
+      }
+    }
+  }
+  for (int j = 0; j < kNx; ++j) v[k++] = sigma * 2.0 * kQN[j];
+  for (int i = 1; i <= N_; ++i) v[k++] = sigma * 2.0 * c_.slack_l2;
+}
+
+State Ocp::state(const double* z, int i) const {
+  State x;
+  for (int j = 0; j < kNx; ++j) x[j] = kWx[j] * z[ix(i) + j];
+  return x;
+}
+
+void Ocp::initial_guess(double* z) const {
+  std::fill(z, z + n_, 0.0);
+  State x = x0_;
+  for (int i = 0; i <= N_; ++i) {
+    for (int j = 0; j < kNx; ++j) z[ix(i) + j] = x[j] / kWx[j];
+    if (i >= 1) {
+      const double a = x[model::kAlpha];
+      z[is(i)] = std::max({0.0, a - bounds_.hi(i), bounds_.lo(i) - a});
+    }
+    if (i < N_) {
+      State xn;
+      shoot(x, 0.0, &xn, nullptr, nullptr);
+      x = xn;
+    }
+  }
+}
+
+double Ocp::max_defect(const double* z) const {
+  double d = 0.0;
+  for (int i = 0; i < N_; ++i) {
+    State c;
+    stage(z + ix(i), &c, nullptr);
+    for (int r = 0; r < kNx; ++r) d = std::max(d, std::fabs(c[r] - z[ix(i + 1) + r]));
+  }
+  return d;
+}
+
+}  // namespace gustguard::nmpc

@@ -1,0 +1,453 @@
+#include "gustguard/nmpc/solver.hpp"
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+namespace gustguard::nmpc {
+
+using Ipopt::Index;
+using Ipopt::Number;
+using model::kNx;
+
+namespace {
+
+// The TNLP adapter: forwards to the Ocp, provides the starting point (cold guess or shifted
+// previous solution) and keeps the solution and its multipliers for the next warm start.
+class NmpcTnlp final : public Ipopt::TNLP {
+ public:
+  NmpcTnlp(const model::Params& p, const SolverOptions& o)
+      : ocp_(p, o.ocp),
+        mode_(o.hessian),
+        rollout_(o.warm_rollout),
+        z0_(ocp_.n()),
+        zl0_(ocp_.n()),
+        zu0_(ocp_.n()),
+        lam0_(ocp_.m()),
+        z_(ocp_.n()),
+        zl_(ocp_.n()),
+        zu_(ocp_.n()),
+        lam_(ocp_.m()) {}
+
+  Ocp& ocp() { return ocp_; }
+  const Ocp& ocp() const { return ocp_; }
+
+  // Starting point for the next solve.
+  void prepare_cold() {
+    ocp_.initial_guess(z0_.data());
+    have_multipliers_ = false;
+  }
+  // The previous solution shifted one step: stage i takes stage i+1's values; the last stage
+  // repeats the last input and simulates the terminal state. Multipliers shift the same way.
+  void prepare_warm() {
+    const int N = ocp_.horizon(), S = Ocp::kStage;
+    std::copy(z_.begin() + S, z_.begin() + S * N, z0_.begin());
+    std::copy(z_.begin() + S * N, z_.begin() + S * N + kNx, z0_.begin() + S * (N - 1));
+    z0_[ocp_.iu(N - 1)] = z_[ocp_.iu(N - 1)];
+    model::State xn;
+    ocp_.shoot(ocp_.state(z_.data(), N), ocp_.input(z_.data(), N - 1), &xn, nullptr, nullptr);
+    for (int j = 0; j < kNx; ++j) z0_[ocp_.ix(N) + j] = xn[j] / Ocp::kWx[j];
+    shift_slacks(z_, &z0_);
+    if (rollout_) {
+      // States re-simulated from the new measurement under the shifted inputs: the starting
+      // point then meets the dynamics, and only the slacks need to follow the pitch.
+      model::State x = ocp_.x0();
+      for (int i = 0; i < N; ++i) {
+        model::State xn;
+        ocp_.shoot(x, ocp_.input(z0_.data(), i), &xn, nullptr, nullptr);
+        x = xn;
+        for (int j = 0; j < kNx; ++j) z0_[ocp_.ix(i + 1) + j] = x[j] / Ocp::kWx[j];
+        const double a = x[model::kAlpha];
+        const TightenedBounds& b = ocp_.bounds();
+        z0_[ocp_.is(i + 1)] = std::max({0.0, a - b.hi(i + 1), b.lo(i + 1) - a});
+      }
+    }
+    for (auto [src, dst] : {std::pair{&zl_, &zl0_}, std::pair{&zu_, &zu0_}}) {
+      std::copy(src->begin() + S, src->begin() + S * N + kNx, dst->begin());
+      (*dst)[ocp_.iu(N - 1)] = (*src)[ocp_.iu(N - 1)];
+      std::copy(src->begin() + S * N, src->begin() + S * N + kNx, dst->begin() + S * N);
+      shift_slacks(*src, dst);
+    }
+    std::copy(lam_.begin() + kNx, lam_.begin() + kNx * N, lam0_.begin());
+    std::copy(lam_.begin() + kNx * (N - 1), lam_.begin() + kNx * N, lam0_.begin() + kNx * (N - 1));
+    const int p = kNx * N;
+    std::copy(lam_.begin() + p + 2, lam_.end(), lam0_.begin() + p);
+    std::copy(lam_.end() - 2, lam_.end(), lam0_.end() - 2);
+    have_multipliers_ = true;
+  }
+
+  const std::vector<double>& solution() const { return z_; }
+  Ipopt::SolverReturn status() const { return status_; }
+  int iterations() const { return iterations_; }
+  double objective() const { return objective_; }
+  bool finalized() const { return finalized_; }
+  void clear_result() {
+    finalized_ = false;
+    iterations_ = 0;
+  }
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
+                    IndexStyleEnum& style) override {
+    n = ocp_.n();
+    m = ocp_.m();
+    nnz_jac = ocp_.nnz_jacobian();
+    nnz_h = ocp_.nnz_hessian(mode_);
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index, Number* xl, Number* xu, Index, Number* gl, Number* gu) override {
+    ocp_.variable_bounds(xl, xu);
+    ocp_.constraint_bounds(gl, gu);
+    return true;
+  }
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* zl, Number* zu,
+                          Index m, bool init_lambda, Number* lambda) override {
+    if (init_x) {
+      std::copy(z0_.begin(), z0_.end(), x);
+      // The measurement replaces the shifted first state (a fixed variable).
+      for (int j = 0; j < kNx; ++j) x[ocp_.ix(0) + j] = ocp_.x0()[j] / Ocp::kWx[j];
+    }
+    if ((init_z || init_lambda) && !have_multipliers_) return false;
+    if (init_z) {
+      std::copy(zl0_.begin(), zl0_.begin() + n, zl);
+      std::copy(zu0_.begin(), zu0_.begin() + n, zu);
+    }
+    if (init_lambda) std::copy(lam0_.begin(), lam0_.begin() + m, lambda);
+    return true;
+  }
+  bool eval_f(Index, const Number* x, bool, Number& f) override {
+    f = ocp_.objective(x);
+    return std::isfinite(f);
+  }
+  bool eval_grad_f(Index, const Number* x, bool, Number* g) override {
+    ocp_.objective_gradient(x, g);
+    return true;
+  }
+  bool eval_g(Index, const Number* x, bool new_x, Index m, Number* g) override {
+    if (new_x) ocp_.invalidate();
+    ocp_.constraints(x, g);
+    return std::all_of(g, g + m, [](double v) { return std::isfinite(v); });
+  }
+  bool eval_jac_g(Index, const Number* x, bool new_x, Index, Index nele, Index* irow, Index* jcol,
+                  Number* values) override {
+    if (values == nullptr) {
+      ocp_.jacobian_structure(irow, jcol);
+      return true;
+    }
+    if (new_x) ocp_.invalidate();
+    ocp_.jacobian(x, values);
+    return std::all_of(values, values + nele, [](double v) { return std::isfinite(v); });
+  }
+  bool eval_h(Index, const Number* x, bool, Number sigma, Index, const Number* lambda, bool,
+              Index, Index* irow, Index* jcol, Number* values) override {
+    if (values == nullptr) {
+      ocp_.hessian_structure(mode_, irow, jcol);
+      return true;
+    }
+    ocp_.hessian(mode_, x, sigma, lambda, values);
+    return true;
+  }
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number,
+                             Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    iterations_ = iter;
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number* zl,
+                         const Number* zu, Index m, const Number*, const Number* lambda,
+                         Number obj, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    status_ = status;
+    objective_ = obj;
+    std::copy(x, x + n, z_.begin());
+    std::copy(zl, zl + n, zl_.begin());
+    std::copy(zu, zu + n, zu_.begin());
+    std::copy(lambda, lambda + m, lam_.begin());
+    finalized_ = true;
+  }
+
+ private:
+  void shift_slacks(const std::vector<double>& src, std::vector<double>* dst) const {
+    const int N = ocp_.horizon();
+    for (int i = 1; i < N; ++i) (*dst)[ocp_.is(i)] = src[ocp_.is(i + 1)];
+    (*dst)[ocp_.is(N)] = src[ocp_.is(N)];
+  }
+
+  Ocp ocp_;
+  HessianMode mode_;
+  bool rollout_;
+  std::vector<double> z0_, zl0_, zu0_, lam0_;  // starting point of the next solve
+  std::vector<double> z_, zl_, zu_, lam_;      // last solution
+  bool have_multipliers_ = false;
+  Ipopt::SolverReturn status_ = Ipopt::UNASSIGNED;
+  int iterations_ = 0;
+  double objective_ = 0.0;
+  bool finalized_ = false;
+};
+
+SolveStatus to_status(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded:
+      return SolveStatus::kSuccess;
+    case Ipopt::Solved_To_Acceptable_Level:
+      return SolveStatus::kAcceptable;
+    case Ipopt::Maximum_Iterations_Exceeded:
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return SolveStatus::kMaxIterations;
+    case Ipopt::Infeasible_Problem_Detected:
+      return SolveStatus::kInfeasible;
+    default:
+      return SolveStatus::kFailed;
+  }
+}
+
+std::string hessian_options(HessianMode h) {
+  switch (h) {
+    case HessianMode::kExact:
+      return "hessian_approximation exact\n";
+    case HessianMode::kGaussNewton:
+      // The cost Hessian does not depend on the iterate: Ipopt evaluates it once per solve.
+      return "hessian_approximation exact\nhessian_constant yes\n";
+    case HessianMode::kQuasiNewton:
+      return "hessian_approximation limited-memory\n";
+  }
+  return "";
+}
+
+// Sets "name value" lines with the type Ipopt registered for each name. Unlike
+// OptionsList::ReadFromStream, which sets options so that they cannot be overwritten, this lets a
+// later call change them (warm and cold starts switch options). Returns the first bad line.
+std::string set_options(Ipopt::IpoptApplication* app, const std::string& text) {
+  std::istringstream is(text);
+  std::string name, value;
+  Ipopt::SmartPtr<Ipopt::OptionsList> o = app->Options();
+  while (is >> name >> value) {
+    Ipopt::SmartPtr<const Ipopt::RegisteredOption> r = app->RegOptions()->GetOption(name);
+    bool ok = Ipopt::IsValid(r);
+    if (ok) {
+      switch (r->Type()) {
+        case Ipopt::OT_Number:
+          ok = o->SetNumericValue(name, std::stod(value));
+          break;
+        case Ipopt::OT_Integer:
+          ok = o->SetIntegerValue(name, std::stoi(value));
+          break;
+        default:
+          ok = o->SetStringValue(name, value);
+      }
+    }
+    if (!ok) return name + " " + value;
+  }
+  return "";
+}
+
+}  // namespace
+
+struct Solver::Impl {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  Ipopt::SmartPtr<NmpcTnlp> tnlp;
+  bool warm_next = false;    // the next solve may warm-start
+  bool warm_options = false; // the options currently set are the warm-start ones
+  bool solved_once = false;  // OptimizeTNLP has run (ReOptimizeTNLP needs it)
+  std::string warm_text, cold_text;  // options of the two start modes
+  std::string extra_text;            // SolverOptions::ipopt_options, applied after either
+
+  void set(const std::string& text) {
+    std::string bad;
+    try {
+      bad = set_options(Ipopt::GetRawPtr(app), text);
+    } catch (const std::exception&) {
+      bad = text;
+    }
+    if (!bad.empty()) throw std::invalid_argument("nmpc: bad Ipopt option '" + bad + "'");
+  }
+};
+
+Solver::Solver(const model::Params& p, const SolverOptions& o)
+    : options_(o), impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.tnlp = new NmpcTnlp(p, o);
+  s.app = IpoptApplicationFactory();
+  // Never read ./ipopt.opt: every option is set here.
+  s.app->Initialize("");
+  std::ostringstream base;
+  base << "sb yes\nprint_level 0\n" << hessian_options(o.hessian);
+  base << "tol " << o.tolerance << "\n";
+  if (o.tuned) {
+    base << "max_iter " << o.max_iterations << "\n";
+    // The pitch rows are linear; the variables are already scaled by W_x, W_u (model.md), so
+    // Ipopt's gradient-based scaling only costs an evaluation.
+    base << "jac_d_constant yes\n"
+         << "nlp_scaling_method none\n"
+         // The plan must satisfy the dynamics to 1e-8 (scaled) whenever it is used.
+         << "constr_viol_tol 1e-8\n"
+         << "acceptable_constr_viol_tol 1e-8\n"
+         << "acceptable_tol 1e-4\n"
+         << "acceptable_iter 5\n"
+         // MUMPS reserves 1000 % extra workspace by default, allocated and freed every solve.
+         << "mumps_mem_percent 10\n";
+    s.warm_text =
+        "warm_start_init_point yes\n"
+        "mu_init 1e-4\n"
+        "warm_start_bound_push 1e-6\n"
+        "warm_start_slack_bound_push 1e-6\n"
+        "warm_start_mult_bound_push 1e-6\n";
+    s.cold_text =
+        "warm_start_init_point no\n"
+        "mu_init 0.1\n";
+  } else {
+    base << "max_iter 3000\n";
+  }
+  for (const std::string& opt : o.ipopt_options) s.extra_text += opt + "\n";
+  s.set(base.str());
+  // Both start modes are set once here, so that a bad option fails at construction.
+  s.set(s.warm_text + s.cold_text + s.extra_text);
+  plan_.horizon = s.tnlp->ocp().horizon();
+  plan_.step_s = o.ocp.step_s;
+}
+
+Solver::~Solver() = default;
+
+const Ocp& Solver::ocp() const { return impl_->tnlp->ocp(); }
+
+void Solver::reset() { impl_->warm_next = false; }
+bool Solver::next_is_warm() const { return impl_->warm_next; }
+
+double Solver::last_defect() const {
+  return impl_->tnlp->ocp().max_defect(impl_->tnlp->solution().data());
+}
+
+const Plan& Solver::solve(const model::State& x0, double wbar) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Impl& s = *impl_;
+  NmpcTnlp& nlp = *s.tnlp;
+  Ocp& ocp = nlp.ocp();
+  Plan& P = plan_;
+  P.wbar = wbar;
+  P.iterations = 0;
+  nlp.clear_result();
+  Ipopt::ApplicationReturnStatus rs = Ipopt::Internal_Error;
+  bool ran = false;
+  if (ocp.set_problem(x0, wbar)) {
+    const bool warm = options_.warm_start && s.warm_next;
+    if (warm) {
+      nlp.prepare_warm();
+    } else {
+      nlp.prepare_cold();
+    }
+    if (options_.tuned && warm != s.warm_options) {
+      try {
+        s.set((warm ? s.warm_text : s.cold_text) + s.extra_text);
+      } catch (const std::exception&) {
+        // Checked at construction; cannot fail here.
+      }
+      s.warm_options = warm;
+    }
+    try {
+      rs = s.solved_once ? s.app->ReOptimizeTNLP(s.tnlp) : s.app->OptimizeTNLP(s.tnlp);
+      s.solved_once = true;
+      ran = true;
+    } catch (...) {
+      rs = Ipopt::Internal_Error;
+    }
+  }
+  P.status = ran ? to_status(rs) : SolveStatus::kFailed;
+  if (ran && nlp.finalized()) {
+    const double* z = nlp.solution().data();
+    const int N = ocp.horizon();
+    // x*_0 is the measurement itself (unscaling x0 ./ W_x would round it).
+    P.x[0] = x0;
+    for (int i = 1; i <= N; ++i) P.x[i] = ocp.state(z, i);
+    for (int i = 0; i < N; ++i) P.u[i] = ocp.input(z, i);
+    for (int i = 1; i <= N; ++i) P.slack[i - 1] = z[ocp.is(i)];
+    P.cost = nlp.objective();
+    P.iterations = nlp.iterations();
+  } else {
+    P.status = SolveStatus::kFailed;
+  }
+  const TightenedBounds& b = ocp.bounds();
+  for (int i = 1; i <= ocp.horizon(); ++i) {
+    P.alpha_lo[i - 1] = b.lo(i);
+    P.alpha_hi[i - 1] = b.hi(i);
+  }
+  // A failed solve leaves nothing to shift from: the next one starts cold.
+  s.warm_next = P.usable();
+  P.solve_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return P;
+}
+
+namespace {
+
+// Parses the derivative checker's lines ("... = v ~ approx [ rel ]") for the largest relative
+// error, and its summary line for the error count.
+void parse_check(const std::string& log, DerivativeCheck* r) {
+  std::istringstream is(log);
+  std::string line;
+  r->max_rel_error = 0.0;
+  while (std::getline(is, line)) {
+    int count = 0;
+    if (std::sscanf(line.c_str(), "Derivative checker detected %d error", &count) == 1) {
+      r->errors = count;
+      continue;
+    }
+    if (line.find('~') == std::string::npos) continue;
+    const auto lb = line.rfind('['), rb = line.rfind(']');
+    if (lb == std::string::npos || rb == std::string::npos || rb < lb) continue;
+    double rel = 0.0;
+    if (std::sscanf(line.c_str() + lb + 1, "%lf", &rel) == 1) {
+      r->max_rel_error = std::max(r->max_rel_error, rel);
+      ++r->entries;
+    }
+  }
+  if (r->errors < 0 && log.find("No errors detected by derivative checker") != std::string::npos) {
+    r->errors = 0;
+  }
+}
+
+}  // namespace
+
+DerivativeCheck Solver::check_derivatives(const model::State& x0, double wbar, bool second_order,
+                                          double tolerance) {
+  DerivativeCheck r;
+  NmpcTnlp& nlp = *impl_->tnlp;
+  if (!nlp.ocp().set_problem(x0, wbar)) return r;
+  nlp.prepare_cold();
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Initialize("");
+  std::ostringstream out;
+  Ipopt::SmartPtr<Ipopt::StreamJournal> j = new Ipopt::StreamJournal("check", Ipopt::J_WARNING);
+  j->SetOutputStream(&out);
+  app->Jnlst()->AddJournal(Ipopt::GetRawPtr(j));
+  std::ostringstream opts;
+  opts << "sb yes\nprint_level 0\n" << hessian_options(options_.hessian)
+       << "derivative_test "
+       << (second_order && options_.hessian != HessianMode::kQuasiNewton ? "second-order"
+                                                                         : "first-order")
+       << "\nderivative_test_print_all yes\npoint_perturbation_radius 0\n"
+       << "derivative_test_tol " << tolerance << "\nmax_iter 0\nnlp_scaling_method none\n";
+  bool ok = true;
+  nlp.ocp().set_fixed_initial_state(false);
+  try {
+    ok = set_options(Ipopt::GetRawPtr(app), opts.str()).empty();
+    if (ok) app->OptimizeTNLP(impl_->tnlp);
+  } catch (...) {
+    ok = false;
+  }
+  nlp.ocp().set_fixed_initial_state(true);
+  if (!ok) return r;
+  r.ran = true;
+  r.log = out.str();
+  parse_check(r.log, &r);
+  impl_->warm_next = false;  // the checker overwrote the stored solution
+  return r;
+}
+
+}  // namespace gustguard::nmpc

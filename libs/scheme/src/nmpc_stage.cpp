@@ -1,0 +1,51 @@
+// The NMPC worker stage (architecture.md): solves the NLP of libs/nmpc on its ticks. The same
+// object runs in-process (StagedScheme) and inside the gustguard-nmpc service.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "gustguard/nmpc/from_scenario.hpp"
+#include "gustguard/nmpc/solver.hpp"
+#include "gustguard/scheme/stages.hpp"
+
+namespace gustguard::scheme {
+namespace {
+
+class NmpcStageImpl final : public NmpcStage {
+ public:
+  explicit NmpcStageImpl(const scenario::Scenario& s)
+      : period_(std::max(1, s.controller.nmpc_period_ticks)),
+        solver_(s.params, nmpc::solver_options(s.controller)) {}
+
+  bool solves_at(long tick) const override { return tick >= 0 && tick % period_ == 0; }
+
+  const nmpc::Plan& solve(long tick, long seq, double t, const model::State& x,
+                          double wbar) override {
+    // Solver::solve reports failures as a status; the guard keeps any other surprise (e.g. an
+    // allocation failure) out of the control loop as well.
+    try {
+      plan_ = solver_.solve(x, wbar);
+    } catch (...) {
+      plan_ = solver_.plan();
+      plan_.status = nmpc::SolveStatus::kFailed;
+      solver_.reset();
+    }
+    plan_.seq = seq;
+    plan_.tick = tick;
+    plan_.t = t;
+    return plan_;
+  }
+
+ private:
+  int period_;
+  nmpc::Solver solver_;
+  nmpc::Plan plan_;
+};
+
+}  // namespace
+
+std::unique_ptr<NmpcStage> make_nmpc_stage(const scenario::Scenario& s) {
+  return std::make_unique<NmpcStageImpl>(s);
+}
+
+}  // namespace gustguard::scheme

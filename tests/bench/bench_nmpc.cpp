@@ -1,0 +1,184 @@
+// gustguard-bench-nmpc: NMPC solve times along a closed-loop G = 4 m/s run.
+//
+// 1. Closed loop: the plant (RK4, 1 ms, with the gust) under nominal NMPC at 100 Hz, u0*
+//    applied over each 10 ms tick; records the state at every tick.
+// 2. The tuned solver re-solves those states in sequence, warm-started as in the loop (timed).
+// 3. The baseline (cold start, quasi-Newton Hessian, Ipopt's default options) solves the same
+//    states, in the same process.
+// Prints one JSON line on stdout; diagnostics go to stderr.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "gustguard/model/wing_model.hpp"
+#include "gustguard/nmpc/from_scenario.hpp"
+#include "gustguard/nmpc/solver.hpp"
+#include "gustguard/scenario/scenario.hpp"
+
+namespace {
+
+using gustguard::model::State;
+namespace nmpc = gustguard::nmpc;
+namespace model = gustguard::model;
+
+struct Stats {
+  std::vector<double> ms;
+  std::vector<int> iters;
+  std::map<std::string, int> statuses;
+  int failures = 0;
+  void add(const nmpc::Plan& p) {
+    ms.push_back(p.solve_ms);
+    iters.push_back(p.iterations);
+    ++statuses[nmpc::to_string(p.status)];
+    if (!p.usable()) ++failures;
+  }
+  double pct(double q) const {
+    std::vector<double> v = ms;
+    std::sort(v.begin(), v.end());
+    if (v.empty()) return 0.0;
+    // Nearest-rank percentile.
+    const size_t k = static_cast<size_t>(std::ceil(q * v.size()));
+    return v[std::clamp<size_t>(k, 1, v.size()) - 1];
+  }
+  double mean_iters() const {
+    double s = 0.0;
+    for (int i : iters) s += i;
+    return iters.empty() ? 0.0 : s / iters.size();
+  }
+};
+
+nmpc::HessianMode parse_hessian(const std::string& s) {
+  if (s == "exact") return nmpc::HessianMode::kExact;
+  if (s == "quasi_newton") return nmpc::HessianMode::kQuasiNewton;
+  return nmpc::HessianMode::kGaussNewton;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"NMPC solve-time benchmark along a closed-loop G = 4 m/s run"};
+  double duration = 5.0, gust = 4.0, q_u = -1.0, wbar = 0.0, l1 = -1.0, l2 = -1.0;
+  int substeps = 0;
+  std::string hessian = "default", trace;
+  std::vector<std::string> opts;
+  bool no_baseline = false, rollout = false;
+  cli.add_option("--duration", duration, "simulated time [s]");
+  cli.add_option("--gust", gust, "gust amplitude G [m/s]");
+  cli.add_option("--q-u", q_u, "input weight Q_u (default: the configuration's)");
+  cli.add_option("--slack-l1", l1, "linear slack penalty [1/rad] (default: configuration)");
+  cli.add_option("--slack-l2", l2, "quadratic slack penalty [1/rad^2] (default: configuration)");
+  cli.add_option("--wbar", wbar, "residue bound for the tightening [rad/s^2]");
+  cli.add_option("--substeps", substeps, "RK4 substeps per interval (default: configuration)");
+  cli.add_option("--hessian", hessian, "exact | gauss_newton | quasi_newton");
+  cli.add_option("--opt", opts, "extra Ipopt option 'name value' for the tuned solver");
+  cli.add_option("--trace", trace, "write the closed loop's t, alpha, beta_c, solve_ms as CSV");
+  cli.add_flag("--rollout", rollout, "warm start re-simulates the shifted states");
+  cli.add_flag("--no-baseline", no_baseline, "skip the baseline");
+  CLI11_PARSE(cli, argc, argv);
+
+  gustguard::scenario::ControllerConfig cc;  // the configuration's defaults
+  nmpc::SolverOptions tuned = nmpc::solver_options(cc);
+  if (q_u >= 0.0) tuned.ocp.Q_u = q_u;
+  if (l1 >= 0.0) tuned.ocp.slack_l1 = l1;
+  if (l2 >= 0.0) tuned.ocp.slack_l2 = l2;
+  if (substeps > 0) tuned.ocp.rk4_substeps = substeps;
+  if (hessian != "default") tuned.hessian = parse_hessian(hessian);
+  tuned.ipopt_options = opts;
+  if (rollout) tuned.warm_rollout = true;
+  nmpc::SolverOptions base = tuned;
+  base.hessian = nmpc::HessianMode::kQuasiNewton;
+  base.warm_start = false;
+  base.tuned = false;
+  base.ipopt_options.clear();
+
+  const model::Params params = model::load_params("paper");
+  const model::WingModel plant(params);
+  const model::Gust g{gust, 2.0, 0.0};
+  const double dt = 0.001;
+  const int per_tick = 10;
+  const int ticks = static_cast<int>(std::lround(duration / (per_tick * dt)));
+
+  // 1. Closed loop.
+  std::vector<State> states;
+  std::vector<double> alpha_trace;
+  Stats loop;
+  {
+    nmpc::Solver solver(params, tuned);
+    State x = State::Zero();
+    FILE* tf = trace.empty() ? nullptr : std::fopen(trace.c_str(), "w");
+    if (tf) std::fprintf(tf, "t,alpha_deg,h_mm,beta_c_deg,status,iterations,solve_ms\n");
+    for (int k = 0; k < ticks; ++k) {
+      states.push_back(x);
+      const nmpc::Plan& p = solver.solve(x, wbar);
+      loop.add(p);
+      const double u = p.usable() ? p.u[0] : 0.0;
+      if (tf) {
+        std::fprintf(tf, "%.3f,%.6f,%.6f,%.6f,%s,%d,%.4f\n", k * per_tick * dt,
+                     model::rad2deg(x[model::kAlpha]), 1e3 * x[model::kH], model::rad2deg(u),
+                     nmpc::to_string(p.status), p.iterations, p.solve_ms);
+      }
+      for (int j = 0; j < per_tick; ++j) {
+        const double t = (k * per_tick + j) * dt;
+        x = model::rk4_step(plant, x, u, t, dt, g);
+        alpha_trace.push_back(x[model::kAlpha]);
+      }
+    }
+    if (tf) std::fclose(tf);
+  }
+  double peak = 0.0, lo = 1e9, hi = -1e9;
+  const size_t last_s = std::min<size_t>(alpha_trace.size(), 1000);
+  for (size_t i = 0; i < alpha_trace.size(); ++i) {
+    peak = std::max(peak, std::fabs(alpha_trace[i]));
+    if (i + last_s >= alpha_trace.size()) {
+      lo = std::min(lo, alpha_trace[i]);
+      hi = std::max(hi, alpha_trace[i]);
+    }
+  }
+  std::cerr << "closed loop: Q_u " << tuned.ocp.Q_u << ", hessian " << nmpc::to_string(tuned.hessian)
+            << ", peak |alpha| " << model::rad2deg(peak) << " deg, last 1 s alpha amplitude "
+            << model::rad2deg(0.5 * (hi - lo)) << " deg, loop failures " << loop.failures << "\n";
+
+  // 2. Tuned solver over the recorded states, warm-started in sequence.
+  Stats best;
+  {
+    nmpc::Solver solver(params, tuned);
+    for (const State& x : states) best.add(solver.solve(x, wbar));
+  }
+  // 3. Baseline.
+  Stats bl;
+  if (!no_baseline) {
+    nmpc::Solver solver(params, base);
+    for (const State& x : states) bl.add(solver.solve(x, wbar));
+  }
+  auto dump = [](const char* name, const Stats& s) {
+    std::cerr << name << ":";
+    for (const auto& [k, v] : s.statuses) std::cerr << " " << k << "=" << v;
+    int mx = 0;
+    for (int i : s.iters) mx = std::max(mx, i);
+    std::cerr << ", iterations mean " << s.mean_iters() << " max " << mx << ", ms median "
+              << s.pct(0.5) << " p99 " << s.pct(0.99) << " max " << s.pct(1.0) << "\n";
+  };
+  dump("tuned", best);
+  if (!no_baseline) dump("baseline", bl);
+
+  nlohmann::json j = {{"solves", best.ms.size()},
+                      {"median_ms", best.pct(0.5)},
+                      {"p90_ms", best.pct(0.9)},
+                      {"p99_ms", best.pct(0.99)},
+                      {"max_ms", best.pct(1.0)},
+                      {"mean_iterations", best.mean_iters()},
+                      {"failures", best.failures}};
+  if (!no_baseline) {
+    j["baseline_median_ms"] = bl.pct(0.5);
+    j["speedup_median"] = bl.pct(0.5) / best.pct(0.5);
+  }
+  std::cout << j.dump() << std::endl;
+  return best.failures == 0 ? 0 : 1;
+}

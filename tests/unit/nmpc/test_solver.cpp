@@ -1,0 +1,193 @@
+// The NMPC solver on states of the open-loop G = 4 m/s response (gust, then the LCO): it
+// converges, its plan meets the input bounds exactly, the dynamics to 1e-8 and the tightened
+// pitch bounds up to its slack; derivatives pass Ipopt's checker; an infeasible start gives slack.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "gustguard/model/params.hpp"
+#include "gustguard/model/wing_model.hpp"
+#include "gustguard/nmpc/ocp.hpp"
+#include "gustguard/nmpc/solver.hpp"
+
+namespace gustguard::nmpc {
+namespace {
+
+using model::deg2rad;
+using model::State;
+
+model::Params paper() { return model::load_params("paper"); }
+
+// States of the open-loop response (beta_c = 0) every `every_ms`, from 0 to `end_s`.
+std::vector<State> open_loop_states(double end_s, int every_ms) {
+  const model::WingModel plant(paper());
+  const model::Gust g{4.0, 2.0, 0.0};
+  std::vector<State> out;
+  State x = State::Zero();
+  const int steps = static_cast<int>(std::lround(end_s / 0.001));
+  for (int k = 0; k <= steps; ++k) {
+    if (k % every_ms == 0) out.push_back(x);
+    x = model::rk4_step(plant, x, 0.0, k * 0.001, 0.001, g);
+  }
+  return out;
+}
+
+// The shooting map re-computed independently of the Ocp: rk4_step of the model with no gust.
+State shoot(const model::WingModel& m, const State& x, double u, int substeps) {
+  State xs = x;
+  const double h = 0.01 / substeps;
+  for (int s = 0; s < substeps; ++s) xs = model::rk4_step(m, xs, u, 0.0, h, model::Gust{});
+  return xs;
+}
+
+// Checks everything a usable plan promises. Returns the largest scaled defect.
+double check_plan(const Plan& p, const State& x0, const SolverOptions& o, const char* what) {
+  const model::WingModel m(paper());
+  const double bmax = paper().beta_max;
+  EXPECT_TRUE(p.usable()) << what << ": status " << to_string(p.status);
+  EXPECT_EQ(p.horizon, o.ocp.horizon);
+  for (int j = 0; j < model::kNx; ++j) EXPECT_EQ(p.x[0][j], x0[j]) << what;
+  double defect = 0.0;
+  for (int i = 0; i < p.horizon; ++i) {
+    EXPECT_LE(std::fabs(p.u[i]), bmax) << what << " u step " << i;  // exactly, no tolerance
+    EXPECT_LE(std::fabs(p.x[i + 1][model::kBeta]), bmax) << what << " beta step " << i + 1;
+    const State pred = shoot(m, p.x[i], p.u[i], o.ocp.rk4_substeps);
+    for (int j = 0; j < model::kNx; ++j) {
+      defect = std::max(defect, std::fabs(pred[j] - p.x[i + 1][j]) / Ocp::kWx[j]);
+    }
+    const double a = p.x[i + 1][model::kAlpha], s = p.slack[i];
+    EXPECT_GE(s, 0.0) << what;
+    EXPECT_LE(a, p.alpha_hi[i] + s + 1e-8) << what << " step " << i + 1;
+    EXPECT_GE(a, p.alpha_lo[i] - s - 1e-8) << what << " step " << i + 1;
+  }
+  EXPECT_LE(defect, 1e-8) << what;
+  EXPECT_NEAR(p.beta1(), p.x[1][model::kBeta], 0.0);
+  return defect;
+}
+
+class nmpc_modes : public ::testing::TestWithParam<HessianMode> {};
+
+TEST_P(nmpc_modes, converges_along_the_open_loop_lco_warm_and_cold) {
+  SolverOptions o;
+  o.hessian = GetParam();
+  o.tolerance = 1e-9;  // so that "the same solution" can be checked tightly
+  Solver warm(paper(), o);
+  SolverOptions oc = o;
+  oc.warm_start = false;
+  Solver cold(paper(), oc);
+  // Every 20 ms over the gust and the first LCO periods (peak ~24 deg: outside +/-20 deg).
+  const std::vector<State> xs = open_loop_states(1.5, 20);
+  double worst_defect = 0.0, worst_du = 0.0;
+  int warm_solves = 0;
+  for (const State& x : xs) {
+    const bool was_warm = warm.next_is_warm();
+    const Plan pw = warm.solve(x, 0.0);
+    worst_defect = std::max(worst_defect, check_plan(pw, x, o, "warm"));
+    const Plan pc = cold.solve(x, 0.0);
+    check_plan(pc, x, oc, "cold");
+    if (was_warm) ++warm_solves;
+    if (pw.usable() && pc.usable()) {
+      for (int i = 0; i < pw.horizon; ++i) worst_du = std::max(worst_du, std::fabs(pw.u[i] - pc.u[i]));
+      EXPECT_NEAR(pw.cost, pc.cost, 1e-5 * std::max(1.0, std::fabs(pc.cost)));
+    }
+  }
+  EXPECT_GE(warm_solves, static_cast<int>(xs.size()) - 1);
+  // Warm and cold reach the same solution: 2e-4 rad = 0.01 deg. The input is weakly determined
+  // (the flap has little authority and Q_u is small), so even at tol 1e-9 it differs ~1e-4.
+  EXPECT_LE(worst_du, 2e-4);
+  std::printf("max defect %.3g, max |u_warm - u_cold| %.3g rad\n", worst_defect, worst_du);
+  RecordProperty("max_defect", std::to_string(worst_defect));
+  RecordProperty("max_du_warm_cold", std::to_string(worst_du));
+}
+
+INSTANTIATE_TEST_SUITE_P(nmpc, nmpc_modes,
+                         ::testing::Values(HessianMode::kExact, HessianMode::kGaussNewton),
+                         [](const auto& info) { return std::string(to_string(info.param)); });
+
+TEST(nmpc, tightened_bounds_are_in_the_plan_and_respected_up_to_slack) {
+  SolverOptions o;
+  Solver s(paper(), o);
+  const std::vector<State> xs = open_loop_states(0.6, 50);
+  for (const State& x : xs) {
+    const Plan& p = s.solve(x, 1200.0);
+    EXPECT_NEAR(p.alpha_hi[1], deg2rad(5.0), 1e-12);  // step 2 at wbar 1200: the margin
+    EXPECT_LT(p.alpha_hi[0], deg2rad(20.0));
+    check_plan(p, x, o, "wbar 1200");
+  }
+}
+
+// The largest slack of a plan, and whether the pitch sits on its relaxed bound there.
+double max_slack(const Plan& p, bool* on_bound) {
+  int k = 0;
+  for (int i = 1; i < p.horizon; ++i) {
+    if (p.slack[i] > p.slack[k]) k = i;
+  }
+  const double a = p.x[k + 1][model::kAlpha];
+  *on_bound = std::fabs(a - p.alpha_hi[k] - p.slack[k]) < 1e-6 ||
+              std::fabs(p.alpha_lo[k] - a - p.slack[k]) < 1e-6;
+  return p.slack[k];
+}
+
+TEST(nmpc, infeasible_start_returns_a_plan_with_slack) {
+  SolverOptions o;
+  Solver s(paper(), o);
+  State x = State::Zero();
+  // Far outside +/-20 deg. The stiffening spring swings the pitch back through zero within
+  // 10 ms and up again to ~31 deg; the flap (about 4 rad/s^2) cannot prevent either.
+  x[model::kAlpha] = deg2rad(35.0);
+  const Plan& p = s.solve(x, 0.0);
+  check_plan(p, x, o, "35 deg");
+  bool on_bound = false;
+  EXPECT_GT(max_slack(p, &on_bound), deg2rad(5.0));
+  EXPECT_TRUE(on_bound);
+  // The same start with the tightest bounds (+/-5 deg everywhere).
+  const Plan& q = s.solve(x, 1e6);
+  check_plan(q, x, o, "35 deg, wbar 1e6");
+  EXPECT_GT(max_slack(q, &on_bound), deg2rad(20.0));
+  EXPECT_TRUE(on_bound);
+}
+
+TEST(nmpc, non_finite_input_is_a_failed_plan_and_the_next_solve_is_cold) {
+  SolverOptions o;
+  Solver s(paper(), o);
+  EXPECT_TRUE(s.solve(State::Zero(), 0.0).usable());
+  EXPECT_TRUE(s.next_is_warm());
+  State bad = State::Zero();
+  bad[model::kH] = std::nan("");
+  EXPECT_EQ(s.solve(bad, 0.0).status, SolveStatus::kFailed);
+  EXPECT_FALSE(s.next_is_warm());
+  EXPECT_EQ(s.solve(State::Zero(), std::nan("")).status, SolveStatus::kFailed);
+  const Plan& p = s.solve(State::Zero(), 0.0);
+  check_plan(p, State::Zero(), o, "after failure");
+}
+
+// Ipopt's derivative checker at a state on the LCO (non-zero multipliers and curvature).
+DerivativeCheck check_at_lco(HessianMode mode, bool second_order) {
+  SolverOptions o;
+  o.hessian = mode;
+  Solver s(paper(), o);
+  const std::vector<State> xs = open_loop_states(0.3, 300);  // t = 0.3 s: pitch ~22 deg
+  return s.check_derivatives(xs.back(), 1200.0, second_order);
+}
+
+TEST(nmpc, derivative_checker_first_order) {
+  const DerivativeCheck r = check_at_lco(HessianMode::kGaussNewton, false);
+  ASSERT_TRUE(r.ran);
+  EXPECT_EQ(r.errors, 0) << r.log;
+  EXPECT_GT(r.entries, 500);  // every gradient and Jacobian entry was printed and parsed
+  EXPECT_LT(r.max_rel_error, 1e-4) << r.log;
+}
+
+TEST(nmpc, derivative_checker_second_order_exact_hessian) {
+  const DerivativeCheck r = check_at_lco(HessianMode::kExact, true);
+  ASSERT_TRUE(r.ran);
+  EXPECT_EQ(r.errors, 0) << r.log;
+  EXPECT_GT(r.entries, 800);
+  EXPECT_LT(r.max_rel_error, 1e-4) << r.log;
+}
+
+}  // namespace
+}  // namespace gustguard::nmpc

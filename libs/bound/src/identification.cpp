@@ -10,7 +10,8 @@ double deviation_shape(double l, double tau) {
   if (!(l > 0.0)) return 0.5 * tau * tau;
   const double x = l * tau;
   // exp(x) - 1 - x loses every digit to cancellation as x -> 0; its series does not.
-  const double e = x < 1e-3 ? x * x * (0.5 + x * (1.0 / 6.0 + x / 24.0)) : std::expm1(x) - x;
+  const double e =
+      x < 1e-3 ? x * x * (0.5 + x * (1.0 / 6.0 + x * (1.0 / 24.0 + x / 120.0))) : std::expm1(x) - x;
   return e / (l * l);
 }
 

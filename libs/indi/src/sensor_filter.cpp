@@ -47,8 +47,7 @@ void SensorFilter::reset(const State& x0) {
   v_.setZero();
   u_prev_ = x0;
   started_ = true;
-  samples_ = 0;
-  rejected_ = 0;
+  samples_ = 0;  // the settling clock starts again; rejected_ keeps counting
 }
 
 bool SensorFilter::update(const State& measured) {

@@ -44,8 +44,13 @@ class SensorFilter {
   const model::State& x() const { return y_; }      // x_f [SI, rad]
   const model::State& xdot() const { return v_; }   // x_f' [SI/s, rad/s]
   double beta_f() const { return y_[model::kBeta]; } // u_f [rad]
-  long samples() const { return samples_; }          // accepted + rejected since start
-  long rejected() const { return rejected_; }
+  long samples() const { return samples_; }          // since the start (or reset), all counted
+  long rejected() const { return rejected_; }        // non-finite samples, ever
+
+  // The trapezoidal map per channel, for analysis: z_{n+1} = P z_n + Q (u_n + u_{n+1}) with
+  // z = [y, y'] (order 2); order 1 uses P(0,0), Q(0) on y alone (y' = wn (u - y)).
+  const Eigen::Matrix2d& transition() const { return P_; }
+  const Eigen::Vector2d& input_gain() const { return Q_; }
 
   // The discrete filter's frequency response at f_hz, from the input to x_f and to x_f'
   // (dimensionless and [1/s]); what a sinusoidal input of that frequency comes out as.

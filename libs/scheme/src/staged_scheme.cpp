@@ -1,0 +1,150 @@
+#include "gustguard/scheme/staged_scheme.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gustguard::scheme {
+
+StagedScheme::StagedScheme(const scenario::Scenario& s)
+    : StagedScheme(s, make_nmpc_stage(s), make_indi_stage(s), make_bound_stage(s)) {}
+
+StagedScheme::StagedScheme(const scenario::Scenario& s, std::unique_ptr<NmpcStage> nmpc,
+                           std::unique_ptr<IndiStage> indi, std::unique_ptr<BoundStage> bound)
+    : name_(s.controller.scheme),
+      samples_per_tick_(std::lround(s.controller.control_period_s / s.dt_s)),
+      online_(s.controller.wbar_online),
+      wbar_offline_(s.controller.wbar),
+      nmpc_(std::move(nmpc)),
+      indi_(std::move(indi)),
+      bound_(std::move(bound)) {
+  bound_prev_ = bound_->initial();
+  ticks_.reserve(static_cast<size_t>(s.samples() / samples_per_tick_ + 2));
+}
+
+void StagedScheme::on_sample(long seq, double t, const model::State& measured) {
+  indi_->on_sample(seq, t, measured);
+  if (seq % samples_per_tick_ == 0) latest_ = measured;  // the worker solves from state 10 k
+}
+
+TickOutput StagedScheme::on_tick(long k, long seq, double t) {
+  TickRecord rec;
+  rec.tick = k;
+  rec.seq = seq;
+  // 2. The worker solves from state 10k with bound k-1 (online) or the offline value.
+  if (nmpc_->solves_at(k)) {
+    const double wbar = online_ ? bound_prev_ : wbar_offline_;
+    const nmpc::Plan& p = nmpc_->solve(k, seq, t, latest_, wbar);
+    rec.solved = true;
+    rec.status = p.status;
+    rec.iterations = p.iterations;
+    rec.solve_ms = p.solve_ms;
+    // A plan that failed is treated as stale: indi keeps shifting the last usable one.
+    if (p.usable()) {
+      plan_ = p;
+      have_plan_ = true;
+      PlanPrediction pred{k, p.horizon, {}};
+      for (int i = 0; i <= p.horizon; ++i) pred.alpha.push_back(p.x[i][model::kAlpha]);
+      predictions_.push_back(std::move(pred));
+    }
+  }
+  const int age = have_plan_ ? static_cast<int>(k - plan_.tick) : 0;
+  // 3. indi: command and residue from every sample up to 10k and the plan in use.
+  ResidueSample res;
+  rec.command = indi_->command(k, seq, have_plan_ ? &plan_ : nullptr, age, &res);
+  rec.residue = res;
+  // 4. The bound monitor folds the residue in; the next solve uses it.
+  const BoundSample b = bound_->on_residue(res);
+  bound_prev_ = b.wbar;
+  rec.bound_out = b.wbar;
+  if (have_plan_) {
+    rec.plan_tick = plan_.tick;
+    rec.plan_age = age;
+    rec.wbar_used = plan_.wbar;
+    rec.alpha_pred_1 = plan_.alpha_at(age);
+    const int i = std::clamp(age, 0, plan_.horizon - 1);
+    rec.alpha_lo_1 = plan_.alpha_lo[i];
+    rec.alpha_hi_1 = plan_.alpha_hi[i];
+    rec.slack_1 = plan_.slack[i];
+    for (int j = 0; j < plan_.horizon; ++j) rec.max_slack = std::max(rec.max_slack, plan_.slack[j]);
+  }
+  ticks_.push_back(rec);
+  return {rec.command.beta_c};
+}
+
+std::vector<std::string> StagedScheme::columns() const {
+  return {"alpha_pred_1", "solve_ms",  "w_alpha",   "w_res_alpha", "wbar_used", "wbar_online",
+          "u0",           "beta_d",    "alpha_lo_1", "alpha_hi_1", "slack_1",   "plan_age",
+          "nmpc_status",  "fallback"};
+}
+
+void StagedScheme::values(std::vector<double>* out) const {
+  out->clear();
+  if (ticks_.empty()) return;
+  const TickRecord& r = ticks_.back();
+  *out = {r.alpha_pred_1,
+          r.solve_ms,
+          r.residue.w_alpha,
+          r.residue.w_res_alpha,
+          r.wbar_used,
+          r.bound_out,
+          r.command.u0,
+          r.command.beta_d,
+          r.alpha_lo_1,
+          r.alpha_hi_1,
+          r.slack_1,
+          static_cast<double>(r.plan_age),
+          static_cast<double>(static_cast<int>(r.status)),
+          r.command.fallback ? 1.0 : 0.0};
+}
+
+namespace {
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(pos));
+  const size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+}  // namespace
+
+void StagedScheme::summarize(nlohmann::json* summary) const {
+  std::vector<double> solve_ms;
+  long failures = 0, fallbacks = 0, saturated = 0, iterations = 0;
+  double residue_sup = 0.0, online_sum = 0.0, online_max = 0.0, max_slack = 0.0;
+  long online_n = 0;
+  for (const TickRecord& r : ticks_) {
+    if (r.solved) {
+      solve_ms.push_back(r.solve_ms);
+      iterations += r.iterations;
+      if (!(r.status == nmpc::SolveStatus::kSuccess || r.status == nmpc::SolveStatus::kAcceptable)) {
+        ++failures;
+      }
+    }
+    fallbacks += r.command.fallback ? 1 : 0;
+    saturated += r.command.saturated ? 1 : 0;
+    if (r.residue.valid) residue_sup = std::max(residue_sup, std::fabs(r.residue.w_res_alpha));
+    if (online_) {
+      online_sum += r.bound_out;
+      online_max = std::max(online_max, r.bound_out);
+      ++online_n;
+    }
+    max_slack = std::max(max_slack, r.max_slack);
+  }
+  nlohmann::json& s = *summary;
+  s["nmpc"] = {{"solves", solve_ms.size()},
+               {"failures", failures},
+               {"mean_iterations", solve_ms.empty() ? 0.0 : double(iterations) / solve_ms.size()},
+               {"solve_ms_median", percentile(solve_ms, 0.5)},
+               {"solve_ms_p99", percentile(solve_ms, 0.99)},
+               {"solve_ms_max", solve_ms.empty() ? 0.0 : *std::max_element(solve_ms.begin(), solve_ms.end())}};
+  s["residue_alpha_sup"] = residue_sup;
+  s["wbar_offline"] = online_ ? nlohmann::json(nullptr) : nlohmann::json(wbar_offline_);
+  s["wbar_online_mean"] = online_n ? online_sum / online_n : 0.0;
+  s["wbar_online_max"] = online_max;
+  s["command_saturation_share"] = ticks_.empty() ? 0.0 : double(saturated) / ticks_.size();
+  s["fallback_ticks"] = fallbacks;
+  s["max_slack_deg"] = model::rad2deg(max_slack);
+}
+
+}  // namespace gustguard::scheme

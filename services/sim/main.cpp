@@ -9,16 +9,63 @@
 #include "gustguard/config/reader.hpp"
 #include "gustguard/scenario/scenario.hpp"
 #include "gustguard/sim/run.hpp"
+#include "gustguard/study/pool.hpp"
+#include "gustguard/study/suite.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"gustguard-sim: the in-process runner"};
-  std::string scenario_path, out_dir, log_level = "info";
-  app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
+  std::string scenario_path, out_dir, log_level = "info", suite;
+  int workers = gustguard::study::default_workers();
+  bool quick = false, no_figures = false;
+  auto* scen = app.add_option("--scenario", scenario_path, "scenario YAML file");
+  auto* su = app.add_option("--suite", suite, "run a study instead: paper, authority, gustmap")
+                 ->check(CLI::IsMember({"paper", "authority", "gustmap"}));
+  scen->excludes(su);
   app.add_option("--out", out_dir, "run directory to write")->required();
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
+  app.add_option("--workers", workers, "worker processes for a suite (default: cores)")
+      ->check(CLI::Range(1, 64));
+  app.add_flag("--quick", quick, "a suite's short version (fewer gusts, shorter runs), as in CI");
+  app.add_flag("--no-figures", no_figures, "a suite without its PNG figures");
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+  if (scenario_path.empty() && suite.empty()) {
+    std::fprintf(stderr, "gustguard-sim: give --scenario FILE or --suite NAME\n");
+    return 2;
+  }
+  if (!suite.empty()) {
+    gustguard::study::SuiteOptions o;
+    o.out_dir = std::filesystem::absolute(out_dir).string();
+    o.scenarios_dir = gustguard::scenario::scenarios_dir();
+    o.workers = workers;
+    o.quick = quick;
+    o.figures = !no_figures;
+    if (quick) {
+      o.duration_s = 3.0;
+      o.identification_gusts = {2.0, 4.0};
+      o.map_amplitudes = {1.0, 4.0};
+      o.map_frequencies = {1.0, 3.0};
+      o.map_schemes = {"open_loop", "indi_robust_nmpc"};
+      o.bisection_tol_mps = 0.5;
+      o.authority_scales = {1.0, 3.0};
+    }
+    const auto log = [](const std::string& m) { spdlog::info("{}", m); };
+    try {
+      std::filesystem::create_directories(o.out_dir);
+      if (suite == "paper") gustguard::study::run_paper_suite(o, log);
+      if (suite == "authority") gustguard::study::run_authority_suite(o, log);
+      if (suite == "gustmap") gustguard::study::run_gustmap_suite(o, log);
+      spdlog::info("wrote {}/report.md, summary.json, manifest.json", o.out_dir);
+    } catch (const gustguard::config::ConfigError& e) {
+      std::fprintf(stderr, "gustguard-sim: %s\n", e.what());
+      return 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "gustguard-sim: suite %s: %s\n", suite.c_str(), e.what());
+      return 1;
+    }
+    return 0;
+  }
 
   gustguard::scenario::Scenario s;
   try {

@@ -12,9 +12,41 @@ using config::ConfigError;
 using config::ConfigReader;
 using config::Range;
 
+namespace {
+
+// The scheme table: every scheme the scenario accepts, and how its own keys are read and
+// validated (docs/extending.md). The schemes are built in libs/scheme/src/registry.cpp.
+struct SchemeEntry {
+  const char* name;
+  void (*read_keys)(ConfigReader& r, Scenario& s);
+};
+
+void no_keys(ConfigReader&, Scenario&) {}
+
+// pitch_damper: beta_c = -(k_alpha alpha + k_alphadot alphadot), clamped (libs/scheme).
+void pitch_damper_keys(ConfigReader& r, Scenario& s) {
+  s.scheme_params["k_alpha"] = r.number("controller.pitch_damper.k_alpha", 0.5, Range::non_negative());
+  s.scheme_params["k_alphadot"] =
+      r.number("controller.pitch_damper.k_alphadot", 0.05, Range::non_negative());
+}
+
+const std::vector<SchemeEntry>& scheme_table() {
+  static const std::vector<SchemeEntry> t = {{"open_loop", no_keys},
+                                             {"nmpc", no_keys},
+                                             {"robust_nmpc", no_keys},
+                                             {"indi_robust_nmpc", no_keys},
+                                             {"pitch_damper", pitch_damper_keys}};
+  return t;
+}
+
+}  // namespace
+
 const std::vector<std::string>& known_schemes() {
-  static const std::vector<std::string> s = {"open_loop", "nmpc", "robust_nmpc",
-                                             "indi_robust_nmpc"};
+  static const std::vector<std::string> s = [] {
+    std::vector<std::string> v;
+    for (const SchemeEntry& e : scheme_table()) v.push_back(e.name);
+    return v;
+  }();
   return s;
 }
 
@@ -50,6 +82,9 @@ Scenario load_scenario(const std::string& path) {
 
   ControllerConfig& c = s.controller;
   c.scheme = r.string("controller.scheme", std::string("open_loop"), known_schemes());
+  for (const SchemeEntry& e : scheme_table()) {
+    if (c.scheme == e.name) e.read_keys(r, s);
+  }
   c.nmpc_period_ticks =
       static_cast<int>(r.integer("controller.nmpc_period_ticks", 1, Range::closed(1, 100)));
   const std::string w = r.number_or_word("controller.wbar", 0.0, &c.wbar, {"online"},
@@ -168,6 +203,7 @@ nlohmann::json to_json(const Scenario& s) {
     controller["wbar"] = c.wbar;
   }
   std::vector<double> x0(s.initial_state.data(), s.initial_state.data() + model::kNx);
+  for (const auto& [k, v] : s.scheme_params) controller[c.scheme][k] = v;
   return {{"name", s.name},
           {"file", s.file},
           {"duration_s", s.duration_s},

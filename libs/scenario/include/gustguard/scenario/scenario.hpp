@@ -77,6 +77,9 @@ struct Scenario {
   model::Params params;             // resolved set with overrides applied
   model::State initial_state = model::State::Zero();
   ControllerConfig controller;
+  // Keys of schemes that carry their own parameters (controller.<scheme>.<key>), as read by
+  // that scheme's entry in the scheme table (scenario.cpp) with its defaults filled in.
+  std::map<std::string, double> scheme_params;
   IndiConfig indi;
   BoundConfig bound;
   SensorConfig sensors;

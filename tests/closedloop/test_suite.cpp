@@ -1,0 +1,135 @@
+// The short version of the study suites (gustguard-sim --suite ... --quick): they run end to end
+// and their results keep the invariants the study rests on.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+
+#include "run_helpers.hpp"
+
+using gg_test::source_path;
+using gg_test::TempDir;
+using nlohmann::json;
+
+namespace {
+
+int run(const std::string& args, std::string* output) {
+  const std::string cmd = std::string(GUSTGUARD_BINARY_DIR) + "/bin/gustguard-sim " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return -1;
+  std::array<char, 1024> buf{};
+  while (fgets(buf.data(), buf.size(), p) != nullptr) *output += buf.data();
+  const int status = pclose(p);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+class PaperSuite : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    tmp_ = new TempDir("suite_paper");
+    rc_ = run("--suite paper --quick --no-figures --workers 2 --log-level warn --out '" +
+                  (tmp_->path() / "paper").string() + "'",
+              &out_);
+    if (rc_ == 0) summary_ = json::parse(gg_test::read_file(tmp_->path() / "paper/summary.json"));
+  }
+  static void TearDownTestSuite() {
+    delete tmp_;
+    tmp_ = nullptr;
+  }
+  void SetUp() override { ASSERT_EQ(rc_, 0) << out_; }
+
+  static TempDir* tmp_;
+  static int rc_;
+  static std::string out_;
+  static json summary_;
+};
+TempDir* PaperSuite::tmp_ = nullptr;
+int PaperSuite::rc_ = -1;
+std::string PaperSuite::out_;
+json PaperSuite::summary_;
+
+}  // namespace
+
+TEST_F(PaperSuite, ReportsEverySchemeAndBound) {
+  for (const char* s : {"open_loop", "nmpc", "robust_nmpc", "indi_robust_nmpc", "indi_robust_nmpc_online"}) {
+    for (const char* k : {"peak_plunge_m", "peak_pitch_deg", "plunge_reduction_pct",
+                          "pitch_reduction_pct", "lco_pitch_amplitude_deg", "time_above_20deg_s"}) {
+      EXPECT_TRUE(summary_["schemes"][s].contains(k)) << s << "." << k;
+    }
+  }
+  for (const char* k : {"nmpc_6p67hz", "nmpc_100hz", "indi_robust_nmpc", "residue_sup", "online_mean"}) {
+    EXPECT_GT(summary_["wbar"][k].get<double>(), 0.0) << k;
+  }
+  EXPECT_TRUE(summary_["prescient"].contains("peak_pitch_deg"));
+  EXPECT_TRUE(summary_["prescient"].contains("pitch_reduction_pct"));
+  const std::string report = gg_test::read_file(tmp_->path() / "paper/report.md");
+  EXPECT_NE(report.find("33.70"), std::string::npos);  // the paper's figures stand beside ours
+  EXPECT_NE(report.find("3500"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(tmp_->path() / "paper/manifest.json"));
+}
+
+TEST_F(PaperSuite, EveryClosedLoopSchemeRemovesTheLco) {
+  for (const char* s : {"nmpc", "robust_nmpc", "indi_robust_nmpc", "indi_robust_nmpc_online"}) {
+    EXPECT_LT(summary_["schemes"][s]["lco_pitch_amplitude_deg"].get<double>(), 0.5) << s;
+  }
+}
+
+TEST_F(PaperSuite, PitchOrderingOfTheSchemes) {
+  const auto& s = summary_["schemes"];
+  const double n = s["nmpc"]["peak_pitch_deg"], r = s["robust_nmpc"]["peak_pitch_deg"],
+               i = s["indi_robust_nmpc"]["peak_pitch_deg"], o = s["open_loop"]["peak_pitch_deg"];
+  EXPECT_LE(i, r);
+  EXPECT_LE(r, n);
+  EXPECT_LT(n, o);
+  // Nothing beats the prescient bound (it is a bound on every flap history of 10 ms steps).
+  EXPECT_GE(i, summary_["prescient"]["peak_pitch_deg"].get<double>() - 0.05);
+}
+
+TEST_F(PaperSuite, OnlineBoundRelaxesTheOfflineOne) {
+  EXPECT_LT(summary_["wbar"]["online_mean"].get<double>(), summary_["wbar"]["nmpc_100hz"].get<double>());
+}
+
+TEST(suite, IndiCoupledKeepsG33WithinTheLimit) {
+  // At G = 3.3 m/s the open loop just exceeds 20 deg; the INDI-coupled scheme stays inside.
+  TempDir tmp("suite_g33");
+  for (const char* base : {"openloop_g4", "indi_robust_nmpc_online_g4"}) {
+    std::string text = gg_test::read_file(source_path(std::string("deploy/scenarios/") + base + ".yaml"));
+    const auto p = text.find("amplitude_mps: 4");
+    ASSERT_NE(p, std::string::npos);
+    text.replace(p, 16, "amplitude_mps: 3.3");
+    const auto file = tmp.path() / (std::string(base) + "_g33.yaml");
+    std::ofstream(file) << text;
+    const auto r = gg_test::run_sim(file.string(), tmp.path() / base);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    if (std::string(base) == "openloop_g4") {
+      EXPECT_GT(r.summary["peak_pitch_deg"].get<double>(), 20.0);
+    } else {
+      EXPECT_LE(r.summary["peak_pitch_deg"].get<double>(), 20.0);
+      EXPECT_EQ(r.summary["time_above_20deg_s"].get<double>(), 0.0);
+    }
+  }
+}
+
+TEST(suite, SmallGustMapRunsAndIndiHoldsAtLeastOpenLoop) {
+  TempDir tmp("suite_gustmap");
+  std::string out;
+  ASSERT_EQ(run("--suite gustmap --quick --no-figures --workers 2 --log-level warn --out '" +
+                    (tmp.path() / "map").string() + "'",
+                &out),
+            0)
+      << out;
+  const json s = json::parse(gg_test::read_file(tmp.path() / "map/summary.json"));
+  EXPECT_EQ(s["cells"].size(), s["amplitudes_mps"].size() * s["frequencies_hz"].size() * s["schemes"].size());
+  for (double f : s["frequencies_hz"]) {
+    double ol = -1, indi = -1;
+    for (const auto& c : s["largest_amplitude"]) {
+      if (c["frequency_hz"] != f) continue;
+      if (c["scheme"] == "open_loop") ol = c["largest_amplitude_mps"];
+      if (c["scheme"] == "indi_robust_nmpc") indi = c["largest_amplitude_mps"];
+    }
+    EXPECT_GE(ol, 0.0);
+    EXPECT_GE(indi, ol) << "f = " << f;
+  }
+}

@@ -77,7 +77,8 @@ def paper(d):
         for a in ax:
             a.plot(dv["t"][order], B(w["nmpc_6p67hz"], l, dv["tau_s"][order]) * DEG, "g--", lw=0.8,
                    label="eq. 21, wbar = %.0f" % w["nmpc_6p67hz"])
-    ax[0].set_ylim(0, None)
+    ax[0].set_yscale("log")
+    ax[0].set_ylim(1e-3, 1e4)
     ax[1].set_xlim(0.2, 0.6)
     ax[1].set_ylim(0, 25)
     for a in ax:

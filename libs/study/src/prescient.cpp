@@ -150,7 +150,8 @@ class PrescientNlp final : public Ipopt::TNLP {
   // sensitivities to every command by forward propagation of the step's Jacobians.
   void simulate(const Number* u, bool with_sens) {
     State x = x0_;
-    Eigen::Matrix<double, 5, Eigen::Dynamic> S = Eigen::Matrix<double, 5, Eigen::Dynamic>::Zero(5, M_);
+    S_.setZero(5, M_);
+    S_next_.setZero(5, M_);
     size_t c = 0;
     const int s = o_.state_index;
     for (int k = 0; k < steps_; ++k) {
@@ -174,8 +175,9 @@ class PrescientNlp final : public Ipopt::TNLP {
         const StateJacobian Phi = I + (kDt / 6.0) * (K1 + 2 * K2 + 2 * K3 + K4);
         const InputJacobian Gam = (kDt / 6.0) * (U1 + 2 * U2 + 2 * U3 + U4);
         const int na = j + 1;
-        S.leftCols(na) = Phi * S.leftCols(na);
-        S.col(j) += Gam;
+        S_next_.leftCols(na).noalias() = Phi * S_.leftCols(na);
+        S_next_.col(j) += Gam;
+        S_.swap(S_next_);
         x = x + (kDt / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4);
       } else {
         x = model::rk4_step(m_, x, uj, t, kDt, gust_);
@@ -183,7 +185,7 @@ class PrescientNlp final : public Ipopt::TNLP {
       if (c < con_steps_.size() && k + 1 == con_steps_[c]) {
         value_[c] = x[s];
         if (with_sens) {
-          for (int i = 0; i < M_; ++i) sens_[c][i] = S(s, i);
+          for (int i = 0; i < M_; ++i) sens_[c][i] = S_(s, i);
         }
         ++c;
       }
@@ -201,6 +203,7 @@ class PrescientNlp final : public Ipopt::TNLP {
   std::vector<int> con_steps_;
   std::vector<double> value_;
   std::vector<std::vector<double>> sens_;
+  Eigen::Matrix<double, 5, Eigen::Dynamic> S_, S_next_;  // dx/du, preallocated
   bool have_values_ = false;
 };
 
@@ -263,6 +266,9 @@ PrescientResult prescient_bound(const model::Params& p, const model::Gust& g,
 
   double best = 1e300;
   for (const auto& [name, u0] : starts) {
+    if (!o.starts.empty() && std::find(o.starts.begin(), o.starts.end(), name) == o.starts.end()) {
+      continue;
+    }
     Ipopt::SmartPtr<PrescientNlp> nlp = new PrescientNlp(p, g, x0, o, u0);
     const auto ts = std::chrono::steady_clock::now();
     app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));

@@ -15,9 +15,13 @@ namespace gustguard::study {
 struct PrescientOptions {
   int state_index = model::kAlpha;  // kAlpha (pitch) or kH (plunge)
   double control_step_s = 0.01;     // flap command held over 10 ms, as the controllers do
-  double constraint_step_s = 0.005; // peak constraints every 5 ms (checked after at 1 ms)
+  double constraint_step_s = 0.01;  // peak constraints every 10 ms (the peak is checked at 1 ms)
   double tail_s = 0.5;              // horizon = gust end + tail
-  int max_iterations = 300;
+  int max_iterations = 200;
+  // Starting flap histories (names as in prescient.cpp): "zero", "sine" and the bang-bang
+  // histories "bang_pos_switch_<ms>ms" / "bang_neg_switch_<ms>ms" (full flap one way, then the
+  // other from <ms> after the gust starts). Empty: all of them.
+  std::vector<std::string> starts = {"zero", "sine", "bang_neg_switch_200ms", "bang_pos_switch_100ms"};
   double tolerance = 1e-6;
 };
 

@@ -303,6 +303,18 @@ void part_d(double duration, const std::array<double, model::kNx>& noise_ref) {
   const ClosedFigures io = closed_loop("indi_robust_nmpc", 1, 0.0, true, 4.0, duration, 0.0,
                                        noise_ref);
   print_closed("indi_robust_nmpc, online", io);
+  std::printf("\n   wbar_id per gust amplitude (paper 5.1: the largest over the gusts) [rad/s^2]\n");
+  for (double G : {1.0, 2.0, 3.0, 4.0}) {
+    const ClosedFigures a = closed_loop("nmpc", 15, 0.0, false, G, duration, 0.0, noise_ref);
+    const ClosedFigures b = closed_loop("nmpc", 1, 0.0, false, G, duration, 0.0, noise_ref);
+    const ClosedFigures c = closed_loop("indi_robust_nmpc", 1, 0.0, true, G, duration, 0.0,
+                                        noise_ref);
+    std::printf("   G = %.0f m/s: nmpc 15 ticks %7.1f (peak %5.2f deg) | nmpc 100 Hz %7.1f (peak %5.2f) "
+                "| indi_robust_nmpc online %7.1f (peak %5.2f, w_res_sup %7.1f)\n",
+                G, a.wbar_identified, a.peak_deg, b.wbar_identified, b.peak_deg,
+                c.wbar_identified, c.peak_deg, c.res_sup);
+  }
+  std::printf("\n");
   for (double scale : {1.0, 3.0, 10.0}) {
     const ClosedFigures x = closed_loop("indi_robust_nmpc", 1, 0.0, true, 4.0, duration, scale,
                                         noise_ref);

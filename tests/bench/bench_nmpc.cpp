@@ -8,6 +8,7 @@
 // Prints one JSON line on stdout; diagnostics go to stderr.
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -28,19 +29,27 @@ using gustguard::model::State;
 namespace nmpc = gustguard::nmpc;
 namespace model = gustguard::model;
 
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * ts.tv_sec + 1e-6 * ts.tv_nsec;
+}
+
 struct Stats {
   std::vector<double> ms;
+  std::vector<double> cpu;  // [ms] thread CPU time per solve (the machine is shared)
   std::vector<int> iters;
   std::map<std::string, int> statuses;
   int failures = 0;
-  void add(const nmpc::Plan& p) {
+  void add(const nmpc::Plan& p, double cpu_ms = 0.0) {
     ms.push_back(p.solve_ms);
+    cpu.push_back(cpu_ms);
     iters.push_back(p.iterations);
     ++statuses[nmpc::to_string(p.status)];
     if (!p.usable()) ++failures;
   }
-  double pct(double q) const {
-    std::vector<double> v = ms;
+  double pct(double q, bool use_cpu = false) const {
+    std::vector<double> v = use_cpu ? cpu : ms;
     std::sort(v.begin(), v.end());
     if (v.empty()) return 0.0;
     // Nearest-rank percentile.
@@ -132,10 +141,11 @@ int main(int argc, char** argv) {
     }
     if (tf) std::fclose(tf);
   }
-  double peak = 0.0, lo = 1e9, hi = -1e9;
+  double peak = 0.0, lo = 1e9, hi = -1e9, last_above = 0.0;
   const size_t last_s = std::min<size_t>(alpha_trace.size(), 1000);
   for (size_t i = 0; i < alpha_trace.size(); ++i) {
     peak = std::max(peak, std::fabs(alpha_trace[i]));
+    if (std::fabs(alpha_trace[i]) > model::deg2rad(0.5)) last_above = (i + 1) * dt;
     if (i + last_s >= alpha_trace.size()) {
       lo = std::min(lo, alpha_trace[i]);
       hi = std::max(hi, alpha_trace[i]);
@@ -143,27 +153,40 @@ int main(int argc, char** argv) {
   }
   std::cerr << "closed loop: Q_u " << tuned.ocp.Q_u << ", hessian " << nmpc::to_string(tuned.hessian)
             << ", peak |alpha| " << model::rad2deg(peak) << " deg, last 1 s alpha amplitude "
-            << model::rad2deg(0.5 * (hi - lo)) << " deg, loop failures " << loop.failures << "\n";
+            << model::rad2deg(0.5 * (hi - lo)) << " deg, |alpha| last above 0.5 deg at "
+            << last_above << " s, loop failures " << loop.failures << "\n";
 
   // 2. Tuned solver over the recorded states, warm-started in sequence.
   Stats best;
   {
     nmpc::Solver solver(params, tuned);
-    for (const State& x : states) best.add(solver.solve(x, wbar));
+    for (const State& x : states) {
+      const double c0 = thread_cpu_ms();
+      const nmpc::Plan& p = solver.solve(x, wbar);
+      best.add(p, thread_cpu_ms() - c0);
+    }
   }
   // 3. Baseline.
   Stats bl;
   if (!no_baseline) {
     nmpc::Solver solver(params, base);
-    for (const State& x : states) bl.add(solver.solve(x, wbar));
+    for (const State& x : states) {
+      const double c0 = thread_cpu_ms();
+      const nmpc::Plan& p = solver.solve(x, wbar);
+      bl.add(p, thread_cpu_ms() - c0);
+    }
   }
   auto dump = [](const char* name, const Stats& s) {
     std::cerr << name << ":";
     for (const auto& [k, v] : s.statuses) std::cerr << " " << k << "=" << v;
-    int mx = 0;
-    for (int i : s.iters) mx = std::max(mx, i);
-    std::cerr << ", iterations mean " << s.mean_iters() << " max " << mx << ", ms median "
-              << s.pct(0.5) << " p99 " << s.pct(0.99) << " max " << s.pct(1.0) << "\n";
+    std::vector<int> it = s.iters;
+    std::sort(it.begin(), it.end());
+    const int mx = it.empty() ? 0 : it.back();
+    const int p99 = it.empty() ? 0 : it[std::min(it.size() - 1, (99 * it.size() + 99) / 100 - 1)];
+    std::cerr << ", iterations mean " << s.mean_iters() << " p99 " << p99 << " max " << mx << ", ms median "
+              << s.pct(0.5) << " p99 " << s.pct(0.99) << " max " << s.pct(1.0) << "; thread CPU ms median "
+              << s.pct(0.5, true) << " p99 " << s.pct(0.99, true) << " max " << s.pct(1.0, true)
+              << "\n";
   };
   dump("tuned", best);
   if (!no_baseline) dump("baseline", bl);

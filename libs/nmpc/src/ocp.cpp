@@ -11,9 +11,9 @@ using Stage = Eigen::Matrix<double, kNx, 1 + kNx>;
 
 namespace {
 constexpr double kInf = 1.0e20;  // beyond Ipopt's nlp_upper_bound_inf (1e19): no bound
-// Central-difference step for the exact Hessian [scaled units]: the truncation error is
-// O(h^2 F''') ~ 1e-10 and the cancellation error O(eps / h) ~ 1e-11 relative.
-constexpr double kFdStep = 1.0e-5;
+// Forward-difference step for the exact Hessian [scaled units; the variables are O(0.01..1)]:
+// truncation O(h F''') and cancellation O(eps / h) errors are both ~1e-8 relative.
+constexpr double kFdStep = 1.0e-8;
 }  // namespace
 
 const char* to_string(HessianMode m) {
@@ -275,21 +275,27 @@ void Ocp::hessian(HessianMode mode, const double* z, double sigma, const double*
       continue;
     }
     // Exact: the Hessian of lambda_i' F~_i is the derivative of the analytic gradient J' lambda,
-    // by central differences in each of the stage's six scaled variables.
+    // by forward differences in each of the stage's six scaled variables from the Jacobian at z
+    // (cached by the Jacobian evaluation Ipopt makes at the same point).
     Eigen::Map<const State> lam(lambda + kNx * i);
     Eigen::Matrix<double, kStage, kStage> H;
     double zs[kStage];
     std::copy(z + ix(i), z + ix(i) + kStage, zs);
+    State c;
+    Stage J0;
+    if (cached_ && std::equal(z, z + n_, zc_.begin())) {
+      J0 = J_[i];
+    } else {
+      stage(zs, &c, &J0);
+    }
+    const Eigen::Matrix<double, kStage, 1> g0 = J0.transpose() * lam;
     for (int d = 0; d < kStage; ++d) {
-      State c;
-      Stage Jp, Jm;
+      Stage Jp;
       const double z0 = zs[d];
       zs[d] = z0 + kFdStep;
       stage(zs, &c, &Jp);
-      zs[d] = z0 - kFdStep;
-      stage(zs, &c, &Jm);
       zs[d] = z0;
-      H.col(d) = (Jp - Jm).transpose() * lam / (2.0 * kFdStep);
+      H.col(d) = (Jp.transpose() * lam - g0) / kFdStep;
     }
     for (int a = 0; a < kStage; ++a) {
       for (int b = 0; b <= a; ++b) {

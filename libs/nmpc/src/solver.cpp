@@ -292,7 +292,9 @@ Solver::Solver(const model::Params& p, const SolverOptions& o)
          << "acceptable_tol 1e-4\n"
          << "acceptable_iter 5\n"
          // MUMPS reserves 1000 % extra workspace by default, allocated and freed every solve.
-         << "mumps_mem_percent 10\n";
+         << "mumps_mem_percent 10\n"
+         // No residual checks after MUMPS' backsolve (the KKT system is small and well scaled).
+         << "fast_step_computation yes\n";
     s.warm_text =
         "warm_start_init_point yes\n"
         "mu_init 1e-4\n"

@@ -20,7 +20,7 @@ namespace gustguard::nmpc {
 
 struct SolverOptions {
   OcpConfig ocp;
-  HessianMode hessian = HessianMode::kGaussNewton;
+  HessianMode hessian = HessianMode::kExact;
   int max_iterations = 50;   // Ipopt max_iter
   double tolerance = 1.0e-6; // Ipopt tol
   bool warm_start = true;    // false: every solve starts cold

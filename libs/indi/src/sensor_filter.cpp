@@ -12,8 +12,7 @@ using model::State;
 
 SensorFilter::SensorFilter(const FilterConfig& c) : c_(c) {
   if (c.order != 1 && c.order != 2) {
-    throw std::invalid_argument("indi filter order must be 1 or 2, got " +
-                                std::to_string(c.order));
+    throw std::invalid_argument("indi filter order must be 1 or 2, got " + std::to_string(c.order));
   }
   if (!(c.dt_s > 0.0) || !std::isfinite(c.dt_s)) {
     throw std::invalid_argument("indi filter sample period must be positive");
@@ -99,7 +98,8 @@ double SensorFilter::settling_time_s(double band) const {
   // Step response error e(t) = 1 - y(t) of the continuous prototype:
   //   order 1: e = exp(-wn t)                         -> e <= band after ln(1/band) / wn.
   //   order 2, zeta < 1: e = exp(-zeta wn t) sin(wd t + phi) / sqrt(1 - zeta^2), so
-  //     |e| <= exp(-zeta wn t) / sqrt(1 - zeta^2)     -> ln(1 / (band sqrt(1 - zeta^2))) / (zeta wn).
+  //     |e| <= exp(-zeta wn t) / sqrt(1 - zeta^2)     -> ln(1 / (band sqrt(1 - zeta^2))) / (zeta
+  //     wn).
   //   zeta > 1: poles p1 < p2, e = (p2 exp(-p1 t) - p1 exp(-p2 t)) / (p2 - p1)
   //     <= p2 / (p2 - p1) exp(-p1 t)                  -> ln(p2 / ((p2 - p1) band)) / p1.
   //   zeta = 1: e = (1 + wn t) exp(-wn t), monotone: solved by bisection.

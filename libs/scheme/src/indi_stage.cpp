@@ -25,8 +25,8 @@ class IndiStageImpl final : public IndiStage {
         limit_(s.params.beta_max),
         period_ms_(1e3 * s.controller.control_period_s),
         max_age_ms_(s.realtime.plan_max_age_ms),
-        settle_samples_(static_cast<long>(
-            std::ceil(filter_.settling_time_s(kSettleBand) / s.dt_s))) {}
+        settle_samples_(
+            static_cast<long>(std::ceil(filter_.settling_time_s(kSettleBand) / s.dt_s))) {}
 
   void on_sample(long /*seq*/, double /*t*/, const model::State& measured) override {
     filter_.update(measured);
@@ -42,15 +42,14 @@ class IndiStageImpl final : public IndiStage {
 
     // The plan as it stands j ticks after its solve; without one, the documented fallback: a zero
     // plan (u0 = 0, beta_ref = 0), i.e. INDI alone where INDI is on, zero deflection where off.
-    const bool usable = plan != nullptr && plan->usable() && plan->horizon >= 1 &&
-                        plan_age >= 0 && plan_age * period_ms_ <= max_age_ms_ + 1e-9;
+    const bool usable = plan != nullptr && plan->usable() && plan->horizon >= 1 && plan_age >= 0 &&
+                        plan_age * period_ms_ <= max_age_ms_ + 1e-9;
     c.fallback = !usable;
     c.u0 = usable ? plan->u_at(plan_age) : 0.0;
     c.beta_ref = usable ? plan->beta_at(plan_age) : 0.0;
 
-    const Eigen::Vector2d w = filter_.started()
-                                  ? estimator_.estimate(filter_.x(), filter_.xdot())
-                                  : Eigen::Vector2d::Zero();  // [m/s^2, rad/s^2]
+    const Eigen::Vector2d w = filter_.started() ? estimator_.estimate(filter_.x(), filter_.xdot())
+                                                : Eigen::Vector2d::Zero();  // [m/s^2, rad/s^2]
     indi::Command cmd;
     if (compensate_) {
       c.beta_d = indi::desired_deflection(estimator_.g(), c.beta_ref, w);
@@ -74,8 +73,8 @@ class IndiStageImpl final : public IndiStage {
       // Valid once the filter has run for its settling time from its first sample and the
       // numbers are finite; in every scheme this stage runs (the residue of a compensation-off
       // scheme is its total disturbance against the plan, reported beside INDI's).
-      residue->valid = filter_.started() && filter_.samples() >= settle_samples_ &&
-                       r.allFinite() && w.allFinite();
+      residue->valid = filter_.started() && filter_.samples() >= settle_samples_ && r.allFinite() &&
+                       w.allFinite();
     }
     return c;
   }
@@ -84,10 +83,10 @@ class IndiStageImpl final : public IndiStage {
   indi::SensorFilter filter_;
   indi::DisturbanceEstimator estimator_;
   bool compensate_;
-  double k_u_;        // [-]
-  double limit_;      // [rad]
-  double period_ms_;  // [ms] control period
-  double max_age_ms_; // [ms] oldest plan still used
+  double k_u_;         // [-]
+  double limit_;       // [rad]
+  double period_ms_;   // [ms] control period
+  double max_age_ms_;  // [ms] oldest plan still used
   long settle_samples_;
 };
 

@@ -37,12 +37,19 @@ TEST(bound, window_supremum_equals_brute_force_over_random_sequences) {
         // Step 1 (every tick), sometimes more (ticks without a residue), sometimes the same
         // index twice.
         const double r = u(rng);
-        k += (pattern == 0) ? 1 : (r < 0.1 ? 0 : (r < 0.8 ? 1 : 1 + static_cast<long>(u(rng) * 20)));
+        k +=
+            (pattern == 0) ? 1 : (r < 0.1 ? 0 : (r < 0.8 ? 1 : 1 + static_cast<long>(u(rng) * 20)));
         double v;
         switch (pattern) {
-          case 1: v = 1000.0 - n + u(rng); break;  // falling: every value stays in the deque
-          case 2: v = n + u(rng); break;           // rising: the deque holds one value
-          default: v = std::exp(8.0 * u(rng)); break;
+          case 1:
+            v = 1000.0 - n + u(rng);
+            break;  // falling: every value stays in the deque
+          case 2:
+            v = n + u(rng);
+            break;  // rising: the deque holds one value
+          default:
+            v = std::exp(8.0 * u(rng));
+            break;
         }
         if (pattern == 3 && u(rng) < 0.05) v = std::numeric_limits<double>::quiet_NaN();
         s.push(k, v);
@@ -73,7 +80,7 @@ TEST(bound, window_forgets_after_its_length_and_ignores_nonfinite_and_old_values
   for (long k = 1; k < 15; ++k) EXPECT_TRUE(s.push(k, 1.0));
   EXPECT_EQ(s.max(), 220.0);  // index 0 is still inside (14 - 15, 14]
   s.push(15, 1.0);
-  EXPECT_EQ(s.max(), 1.0);    // and now it is not
+  EXPECT_EQ(s.max(), 1.0);  // and now it is not
   EXPECT_FALSE(s.push(16, std::numeric_limits<double>::infinity()));
   EXPECT_FALSE(s.push(3, 500.0));  // older than the last index
   EXPECT_EQ(s.max(), 1.0);

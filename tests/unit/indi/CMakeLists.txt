@@ -1,5 +1,6 @@
 gg_add_test(test_indi unit
   SOURCES test_sensor_filter.cpp test_estimator.cpp test_command_law.cpp test_indi_loop.cpp
+          test_indi_stage.cpp
   LIBS gg_indi gg_scheme gg_scenario)
 
 # The measurements behind docs/indi.md (filter default, sensor noise): prints tables, asserts

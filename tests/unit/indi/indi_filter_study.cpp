@@ -49,11 +49,10 @@ struct Candidate {
 };
 
 // The scenario default (2, 50 Hz, zeta 1) among others.
-const Candidate kCandidates[] = {{2, 10.0, 0.7071}, {2, 20.0, 0.7071}, {2, 30.0, 0.7071},
-                                 {2, 50.0, 0.7071}, {2, 70.0, 0.7071}, {2, 20.0, 1.0},
-                                 {2, 30.0, 1.0},    {2, 40.0, 1.0},    {2, 50.0, 1.0},
-                                 {2, 40.0, 1.2},    {2, 20.0, 2.0},    {1, 20.0, 0.0},
-                                 {1, 50.0, 0.0}};
+const Candidate kCandidates[] = {
+    {2, 10.0, 0.7071}, {2, 20.0, 0.7071}, {2, 30.0, 0.7071}, {2, 50.0, 0.7071}, {2, 70.0, 0.7071},
+    {2, 20.0, 1.0},    {2, 30.0, 1.0},    {2, 40.0, 1.0},    {2, 50.0, 1.0},    {2, 40.0, 1.2},
+    {2, 20.0, 2.0},    {1, 20.0, 0.0},    {1, 50.0, 0.0}};
 
 // Spectral radius of the inner loop's tick map for gain k_u: state [beta, y_f, v_f] at a tick
 // (after the filter took that tick's sample), command u = -k_u y_f (deviation from beta_d; eq. 23
@@ -179,7 +178,6 @@ LoopFigures indi_alone(const Candidate& c, double gust_mps, double noise_scale, 
   return r;
 }
 
-
 struct ClosedFigures {
   double peak_deg = 0, lco_deg = 0, above_s = 0, res_sup = 0, w_sup = 0, wbar_mean = 0;
   double wbar_max = 0, sat_share = 0, wbar_identified = 0, worst_tau = 0;
@@ -272,18 +270,21 @@ ClosedFigures closed_loop(const std::string& scheme, int period, double wbar, bo
 }
 
 void print_closed(const char* label, const ClosedFigures& r) {
-  std::printf("%-36s | %7.2f %7.3f %7.3f | %8.1f %8.1f | %8.1f %8.1f %8.1f | %5.3f | %8.1f %5.0f "
-              "| %4ld %3ld %3ld\n",
-              label, r.peak_deg, r.lco_deg, r.above_s, r.w_sup, r.res_sup, r.wbar_used,
-              r.wbar_mean, r.wbar_max, r.sat_share, r.wbar_identified, 1e3 * r.worst_tau,
-              r.solves, r.unusable, r.fallbacks);
+  std::printf(
+      "%-36s | %7.2f %7.3f %7.3f | %8.1f %8.1f | %8.1f %8.1f %8.1f | %5.3f | %8.1f %5.0f "
+      "| %4ld %3ld %3ld\n",
+      label, r.peak_deg, r.lco_deg, r.above_s, r.w_sup, r.res_sup, r.wbar_used, r.wbar_mean,
+      r.wbar_max, r.sat_share, r.wbar_identified, 1e3 * r.worst_tau, r.solves, r.unusable,
+      r.fallbacks);
   std::fflush(stdout);
 }
 
 void part_d(double duration, const std::array<double, model::kNx>& noise_ref) {
-  std::printf("\nD. Closed loop with the NMPC stage, G = 4 m/s, %.1f s, no noise unless said. "
-              "wbar_id: offline identification (eq. 21) from this run, tau of its worst "
-              "deviation\n", duration);
+  std::printf(
+      "\nD. Closed loop with the NMPC stage, G = 4 m/s, %.1f s, no noise unless said. "
+      "wbar_id: offline identification (eq. 21) from this run, tau of its worst "
+      "deviation\n",
+      duration);
   std::printf("%-36s | %7s %7s %7s | %8s %8s | %8s %8s %8s | %5s | %8s %5s | %4s %3s %3s\n",
               "scheme", "peak_dg", "lco_dg", "t>20_s", "w_a_sup", "wres_sup", "wbar_use",
               "bnd_mean", "bnd_max", "sat", "wbar_id", "taums", "solv", "bad", "fb");
@@ -294,30 +295,32 @@ void part_d(double duration, const std::array<double, model::kNx>& noise_ref) {
   const ClosedFigures r1 =
       closed_loop("robust_nmpc", 1, n1.wbar_identified, false, 4.0, duration, 0.0, noise_ref);
   print_closed("robust_nmpc, wbar = nmpc's wbar_id", r1);
-  const ClosedFigures i1 = closed_loop("indi_robust_nmpc", 1, n1.wbar_identified, false, 4.0,
-                                       duration, 0.0, noise_ref);
+  const ClosedFigures i1 =
+      closed_loop("indi_robust_nmpc", 1, n1.wbar_identified, false, 4.0, duration, 0.0, noise_ref);
   print_closed("indi_robust_nmpc, wbar = nmpc's", i1);
-  const ClosedFigures i2 = closed_loop("indi_robust_nmpc", 1, i1.wbar_identified, false, 4.0,
-                                       duration, 0.0, noise_ref);
+  const ClosedFigures i2 =
+      closed_loop("indi_robust_nmpc", 1, i1.wbar_identified, false, 4.0, duration, 0.0, noise_ref);
   print_closed("indi_robust_nmpc, wbar = its own", i2);
-  const ClosedFigures io = closed_loop("indi_robust_nmpc", 1, 0.0, true, 4.0, duration, 0.0,
-                                       noise_ref);
+  const ClosedFigures io =
+      closed_loop("indi_robust_nmpc", 1, 0.0, true, 4.0, duration, 0.0, noise_ref);
   print_closed("indi_robust_nmpc, online", io);
-  std::printf("\n   wbar_id per gust amplitude (paper 5.1: the largest over the gusts) [rad/s^2]\n");
+  std::printf(
+      "\n   wbar_id per gust amplitude (paper 5.1: the largest over the gusts) [rad/s^2]\n");
   for (double G : {1.0, 2.0, 3.0, 4.0}) {
     const ClosedFigures a = closed_loop("nmpc", 15, 0.0, false, G, duration, 0.0, noise_ref);
     const ClosedFigures b = closed_loop("nmpc", 1, 0.0, false, G, duration, 0.0, noise_ref);
-    const ClosedFigures c = closed_loop("indi_robust_nmpc", 1, 0.0, true, G, duration, 0.0,
-                                        noise_ref);
-    std::printf("   G = %.0f m/s: nmpc 15 ticks %7.1f (peak %5.2f deg) | nmpc 100 Hz %7.1f (peak %5.2f) "
-                "| indi_robust_nmpc online %7.1f (peak %5.2f, w_res_sup %7.1f)\n",
-                G, a.wbar_identified, a.peak_deg, b.wbar_identified, b.peak_deg,
-                c.wbar_identified, c.peak_deg, c.res_sup);
+    const ClosedFigures c =
+        closed_loop("indi_robust_nmpc", 1, 0.0, true, G, duration, 0.0, noise_ref);
+    std::printf(
+        "   G = %.0f m/s: nmpc 15 ticks %7.1f (peak %5.2f deg) | nmpc 100 Hz %7.1f (peak %5.2f) "
+        "| indi_robust_nmpc online %7.1f (peak %5.2f, w_res_sup %7.1f)\n",
+        G, a.wbar_identified, a.peak_deg, b.wbar_identified, b.peak_deg, c.wbar_identified,
+        c.peak_deg, c.res_sup);
   }
   std::printf("\n");
   for (double scale : {1.0, 3.0, 10.0}) {
-    const ClosedFigures x = closed_loop("indi_robust_nmpc", 1, 0.0, true, 4.0, duration, scale,
-                                        noise_ref);
+    const ClosedFigures x =
+        closed_loop("indi_robust_nmpc", 1, 0.0, true, 4.0, duration, scale, noise_ref);
     const std::string label = "indi_robust_nmpc, online, noise x" + std::to_string(int(scale));
     print_closed(label.c_str(), x);
   }
@@ -336,9 +339,10 @@ int main(int argc, char** argv) {
     return 0;
   }
 
-  std::printf("A. Filter candidates (1 kHz, Tustin). k_u max: largest stable eq. 23 gain; gain/lag "
-              "at 2 Hz; t_s: 2 %% settling bound;\n   sigma(w_alpha) [rad/s^2] at 100 Hz per "
-              "reference noise on h, alpha, hdot, alphadot, beta, and all together\n");
+  std::printf(
+      "A. Filter candidates (1 kHz, Tustin). k_u max: largest stable eq. 23 gain; gain/lag "
+      "at 2 Hz; t_s: 2 %% settling bound;\n   sigma(w_alpha) [rad/s^2] at 100 Hz per "
+      "reference noise on h, alpha, hdot, alphadot, beta, and all together\n");
   std::printf("%5s %6s %6s | %6s | %6s %7s | %6s | %8s %8s %8s %8s %8s %8s\n", "order", "fc_Hz",
               "zeta", "k_umax", "|H|2Hz", "lag_ms", "t_s_ms", "h", "alpha", "hdot", "alphadot",
               "beta", "all");
@@ -351,17 +355,19 @@ int main(int argc, char** argv) {
       per[i] = noise_gain(c, p, i, noise_ref[i]);
       all2 += per[i] * per[i];
     }
-    std::printf("%5d %6.1f %6.3f | %6.2f | %6.4f %7.2f | %6.1f | %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f\n",
-                c.order, c.cutoff_hz, c.order == 2 ? c.damping : 0.0,
-                max_stable_gain(f, p.w_c), std::abs(H), -1e3 * std::arg(H) / (4.0 * kPi),
-                1e3 * f.settling_time_s(0.02), per[0], per[1], per[2], per[3], per[4],
-                std::sqrt(all2));
+    std::printf(
+        "%5d %6.1f %6.3f | %6.2f | %6.4f %7.2f | %6.1f | %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f\n",
+        c.order, c.cutoff_hz, c.order == 2 ? c.damping : 0.0, max_stable_gain(f, p.w_c),
+        std::abs(H), -1e3 * std::arg(H) / (4.0 * kPi), 1e3 * f.settling_time_s(0.02), per[0],
+        per[1], per[2], per[3], per[4], std::sqrt(all2));
   }
 
-  std::printf("\nB. INDI alone (plan held at zero), G = 4 m/s, %.1f s, k_u = 4; noise = scale x "
-              "reference. sup: over valid residues [rad/s^2]\n", duration);
-  std::printf("%5s %6s %6s %5s | %7s %7s %7s | %9s %9s | %9s %9s | %6s\n", "order", "fc_Hz",
-              "zeta", "noise", "peak_dg", "lco_dg", "t>20_s", "w_a_sup", "w_res_sup", "wbar_mean",
+  std::printf(
+      "\nB. INDI alone (plan held at zero), G = 4 m/s, %.1f s, k_u = 4; noise = scale x "
+      "reference. sup: over valid residues [rad/s^2]\n",
+      duration);
+  std::printf("%5s %6s %6s %5s | %7s %7s %7s | %9s %9s | %9s %9s | %6s\n", "order", "fc_Hz", "zeta",
+              "noise", "peak_dg", "lco_dg", "t>20_s", "w_a_sup", "w_res_sup", "wbar_mean",
               "wbar_max", "sat");
   for (const Candidate& c : kCandidates) {
     for (double scale : {0.0, 1.0, 3.0, 10.0}) {
@@ -373,16 +379,17 @@ int main(int argc, char** argv) {
     }
   }
 
-  std::printf("\nC. INDI alone, no gust, wing at rest: what noise alone does to the online bound; "
-              "beta_rms [deg]: the flap over the last second\n");
+  std::printf(
+      "\nC. INDI alone, no gust, wing at rest: what noise alone does to the online bound; "
+      "beta_rms [deg]: the flap over the last second\n");
   std::printf("%5s %6s %6s %5s | %9s %9s %9s | %6s %8s\n", "order", "fc_Hz", "zeta", "noise",
               "w_res_sup", "wbar_mean", "wbar_max", "sat", "beta_rms");
   for (const Candidate& c : kCandidates) {
     for (double scale : {0.1, 1.0, 3.0, 10.0}) {
       const LoopFigures r = indi_alone(c, 0.0, scale, duration, noise_ref);
-      std::printf("%5d %6.1f %6.3f %5.1f | %9.3f %9.3f %9.3f | %6.3f %8.3f\n", c.order,
-                  c.cutoff_hz, c.order == 2 ? c.damping : 0.0, scale, r.res_sup, r.wbar_mean,
-                  r.wbar_max, r.sat_share, r.beta_rms_deg);
+      std::printf("%5d %6.1f %6.3f %5.1f | %9.3f %9.3f %9.3f | %6.3f %8.3f\n", c.order, c.cutoff_hz,
+                  c.order == 2 ? c.damping : 0.0, scale, r.res_sup, r.wbar_mean, r.wbar_max,
+                  r.sat_share, r.beta_rms_deg);
     }
   }
   return 0;

@@ -21,19 +21,33 @@ const double kNan = std::numeric_limits<double>::quiet_NaN();
 
 TEST(indi, command_stays_inside_the_limits_for_every_input) {
   std::mt19937_64 rng(20240611);
-  const double specials[] = {0.0,       -0.0,     kLimit,   -kLimit,  1e-310,
-                             -1e-310,   1e300,    -1e300,   std::numeric_limits<double>::max(),
-                             -std::numeric_limits<double>::max(),   kInf, -kInf, kNan};
+  const double specials[] = {0.0,
+                             -0.0,
+                             kLimit,
+                             -kLimit,
+                             1e-310,
+                             -1e-310,
+                             1e300,
+                             -1e300,
+                             std::numeric_limits<double>::max(),
+                             -std::numeric_limits<double>::max(),
+                             kInf,
+                             -kInf,
+                             kNan};
   std::uniform_int_distribution<int> pick(0, 3);
   std::uniform_int_distribution<size_t> special(0, std::size(specials) - 1);
   std::uniform_real_distribution<double> small(-2.0 * kLimit, 2.0 * kLimit);
   std::uniform_real_distribution<double> expo(-300.0, 300.0);
   auto draw = [&]() {
     switch (pick(rng)) {
-      case 0: return specials[special(rng)];
-      case 1: return small(rng);
-      case 2: return std::copysign(std::pow(10.0, expo(rng)), small(rng));
-      default: return 0.5 * small(rng);
+      case 0:
+        return specials[special(rng)];
+      case 1:
+        return small(rng);
+      case 2:
+        return std::copysign(std::pow(10.0, expo(rng)), small(rng));
+      default:
+        return 0.5 * small(rng);
     }
   };
   long n_nonfinite = 0, n_saturated = 0;
@@ -90,11 +104,10 @@ TEST(indi, desired_deflection_is_the_pseudo_inverse_solution) {
   EXPECT_NEAR(desired_deflection(g, beta_ref, orth), beta_ref, 1e-15);
   // General w: pinv(g) = g' / (g' g).
   const Eigen::Vector2d w(0.3, -7.0);
-  EXPECT_NEAR(desired_deflection(g, beta_ref, w),
-              beta_ref - g.dot(w) / g.squaredNorm(), 1e-15);
+  EXPECT_NEAR(desired_deflection(g, beta_ref, w), beta_ref - g.dot(w) / g.squaredNorm(), 1e-15);
   // Weighting only the pitch row: beta_d cancels w_alpha alone.
-  EXPECT_NEAR(desired_deflection(g, beta_ref, w, Eigen::Vector2d(0.0, 1.0)),
-              beta_ref - w[1] / g[1], 1e-15);
+  EXPECT_NEAR(desired_deflection(g, beta_ref, w, Eigen::Vector2d(0.0, 1.0)), beta_ref - w[1] / g[1],
+              1e-15);
   // No authority: stay on the plan.
   EXPECT_EQ(desired_deflection(Eigen::Vector2d::Zero(), beta_ref, w), beta_ref);
 }

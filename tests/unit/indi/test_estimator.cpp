@@ -82,12 +82,12 @@ TEST(indi, constant_disturbance_estimate_settles_within_2_percent_in_the_filters
   // [rad/s^2]: moves pitch by 1 deg in the transient. Much larger (about 5) kicks the wing into
   // its limit cycle, where f's nonlinearity makes the filtered f(x) and f(filtered x) differ.
   const double d = 1.0;
-  const double t0 = 0.2; // [s]
+  const double t0 = 0.2;  // [s]
   for (const indi::FilterConfig& fc : kFilters) {
     const indi::SensorFilter f(fc);
     const double ts = f.settling_time_s(0.02);
-    const Record r =
-        run(fc, [&](double t) { return Eigen::Vector2d(0.0, t >= t0 ? d : 0.0); }, 3.0);
+    const Record r = run(
+        fc, [&](double t) { return Eigen::Vector2d(0.0, t >= t0 ? d : 0.0); }, 3.0);
     double worst_after = 0.0, worst_h = 0.0, peak_alpha = 0.0;
     for (size_t i = 0; i < r.t.size(); ++i) {
       if (r.t[i] >= t0 + ts) worst_after = std::max(worst_after, std::fabs(r.w_alpha[i] - d));
@@ -111,13 +111,13 @@ TEST(indi, constant_disturbance_estimate_settles_within_2_percent_in_the_filters
 // INDI then returns is the disturbance through the filter's own discrete frequency response
 // H(2 Hz): amplitude |H| A and lag -arg(H) / w.
 TEST(indi, sine_disturbance_estimate_matches_the_filters_frequency_response) {
-  const double A = 0.1;               // [rad/s^2]
-  const double w = 2.0 * kPi * 2.0;   // [rad/s]
+  const double A = 0.1;              // [rad/s^2]
+  const double w = 2.0 * kPi * 2.0;  // [rad/s]
   for (const indi::FilterConfig& fc : kFilters) {
     const indi::SensorFilter f(fc);
     const std::complex<double> H = f.response(2.0);
-    const Record r = run(fc, [&](double t) { return Eigen::Vector2d(0.0, A * std::sin(w * t)); },
-                         3.0);
+    const Record r = run(
+        fc, [&](double t) { return Eigen::Vector2d(0.0, A * std::sin(w * t)); }, 3.0);
     const std::complex<double> got = fit_sine(r, r.w_alpha, w, 1.0, 3.0);
     const double amp_expected = A * std::abs(H), amp = std::abs(got);
     const double lag_expected = -std::arg(H) / w, lag = -std::arg(got) / w;  // [s]

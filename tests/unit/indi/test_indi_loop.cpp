@@ -83,9 +83,9 @@ TEST(indi, residue_of_a_cancellable_disturbance_tends_to_zero_with_indi_alone) {
   const Eigen::Vector2d g = m.g_accel();
   const double t0 = 0.2;  // [s]
   const nmpc::Plan plan = zero_plan();
-  const auto ticks =
-      run_loop(s, [&](double t) { return t >= t0 ? Eigen::Vector2d(c * g) : Eigen::Vector2d(0, 0); },
-               3.0, &plan);
+  const auto ticks = run_loop(
+      s, [&](double t) { return t >= t0 ? Eigen::Vector2d(c * g) : Eigen::Vector2d(0, 0); }, 3.0,
+      &plan);
   const double d_alpha = std::fabs(c * g[1]);  // [rad/s^2]
   // The flap should settle where the law's fixed point for beta_d = -c is; the residue left is
   // g (c + beta*), the tanh's compression, not an estimation error.

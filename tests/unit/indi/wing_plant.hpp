@@ -2,9 +2,8 @@
 // The wing integrated as the plant does (classic RK4 at 1 ms, flap command held over the step),
 // with an extra, known term added to the accelerations: the disturbance the tests inject and INDI
 // must find. Written here rather than taken from libs/sim so that the injected term is exact.
-#include <functional>
-
 #include <Eigen/Dense>
+#include <functional>
 
 #include "gustguard/model/params.hpp"
 #include "gustguard/model/wing_model.hpp"

@@ -23,16 +23,16 @@ inline double deviation_bound(double wbar, double l, double tau) {
 // One observation: the pitch the plan predicted `step` steps (tau_s) after its solve, against the
 // real pitch at that time.
 struct PitchDeviation {
-  long tick = -1;         // tick the plan was solved at
-  int step = 0;           // i >= 1
-  double tau_s = 0.0;     // [s] i T / N
-  double deviation = 0.0; // [rad] real - predicted
+  long tick = -1;          // tick the plan was solved at
+  int step = 0;            // i >= 1
+  double tau_s = 0.0;      // [s] i T / N
+  double deviation = 0.0;  // [rad] real - predicted
 };
 
 struct Identification {
-  double wbar = 0.0;          // [rad/s^2] the smallest bound for every deviation (0 if none)
-  long used = 0;              // deviations that entered (finite, tau > 0)
-  PitchDeviation worst;       // the deviation that sets wbar
+  double wbar = 0.0;     // [rad/s^2] the smallest bound for every deviation (0 if none)
+  long used = 0;         // deviations that entered (finite, tau > 0)
+  PitchDeviation worst;  // the deviation that sets wbar
 };
 
 // The smallest wbar with |deviation| <= B_a(tau; wbar) for every deviation given.

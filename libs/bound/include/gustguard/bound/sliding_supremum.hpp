@@ -40,9 +40,9 @@ class SlidingSupremum {
   long window_;
   std::vector<Entry> ring_;  // monotonic deque, capacity = window
   std::size_t head_ = 0, size_ = 0;
-  std::vector<long> seen_;   // ring of the indices pushed, for fill()
+  std::vector<long> seen_;  // ring of the indices pushed, for fill()
   std::size_t seen_head_ = 0, seen_size_ = 0;
-  long last_k_ = 0;          // last index pushed, if has_last_
+  long last_k_ = 0;  // last index pushed, if has_last_
   bool has_last_ = false;
 };
 

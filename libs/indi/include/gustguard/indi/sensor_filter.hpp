@@ -41,11 +41,11 @@ class SensorFilter {
   bool update(const model::State& measured);
 
   bool started() const { return started_; }
-  const model::State& x() const { return y_; }      // x_f [SI, rad]
-  const model::State& xdot() const { return v_; }   // x_f' [SI/s, rad/s]
-  double beta_f() const { return y_[model::kBeta]; } // u_f [rad]
-  long samples() const { return samples_; }          // since the start (or reset), all counted
-  long rejected() const { return rejected_; }        // non-finite samples, ever
+  const model::State& x() const { return y_; }        // x_f [SI, rad]
+  const model::State& xdot() const { return v_; }     // x_f' [SI/s, rad/s]
+  double beta_f() const { return y_[model::kBeta]; }  // u_f [rad]
+  long samples() const { return samples_; }           // since the start (or reset), all counted
+  long rejected() const { return rejected_; }         // non-finite samples, ever
 
   // The trapezoidal map per channel, for analysis: z_{n+1} = P z_n + Q (u_n + u_{n+1}) with
   // z = [y, y'] (order 2); order 1 uses P(0,0), Q(0) on y alone (y' = wn (u - y)).

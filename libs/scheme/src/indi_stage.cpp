@@ -42,7 +42,9 @@ class IndiStageImpl final : public IndiStage {
 
     // The plan as it stands j ticks after its solve; without one, the documented fallback: a zero
     // plan (u0 = 0, beta_ref = 0), i.e. INDI alone where INDI is on, zero deflection where off.
-    const bool usable = plan != nullptr && plan->usable() && plan->horizon >= 1 && plan_age >= 0 &&
+    // A horizon outside 1..kMaxHorizon (a corrupt sample) would index outside the plan's arrays.
+    const bool usable = plan != nullptr && plan->usable() && plan->horizon >= 1 &&
+                        plan->horizon <= nmpc::kMaxHorizon && plan_age >= 0 &&
                         plan_age * period_ms_ <= max_age_ms_ + 1e-9;
     c.fallback = !usable;
     c.u0 = usable ? plan->u_at(plan_age) : 0.0;

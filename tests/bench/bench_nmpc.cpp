@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
   int substeps = 0;
   std::string hessian = "default", trace;
   std::vector<std::string> opts;
-  bool no_baseline = false, rollout = false;
+  bool no_baseline = false, rollout = false, cold = false;
   cli.add_option("--duration", duration, "simulated time [s]");
   cli.add_option("--gust", gust, "gust amplitude G [m/s]");
   cli.add_option("--q-u", q_u, "input weight Q_u (default: the configuration's)");
@@ -88,7 +88,8 @@ int main(int argc, char** argv) {
   cli.add_option("--hessian", hessian, "exact | gauss_newton | quasi_newton");
   cli.add_option("--opt", opts, "extra Ipopt option 'name value' for the tuned solver");
   cli.add_option("--trace", trace, "write the closed loop's t, alpha, beta_c, solve_ms as CSV");
-  cli.add_flag("--rollout", rollout, "warm start re-simulates the shifted states");
+  cli.add_flag("--no-rollout", rollout, "warm start keeps the shifted states as they are");
+  cli.add_flag("--cold", cold, "the tuned solver starts every solve cold");
   cli.add_flag("--no-baseline", no_baseline, "skip the baseline");
   CLI11_PARSE(cli, argc, argv);
 
@@ -100,7 +101,8 @@ int main(int argc, char** argv) {
   if (substeps > 0) tuned.ocp.rk4_substeps = substeps;
   if (hessian != "default") tuned.hessian = parse_hessian(hessian);
   tuned.ipopt_options = opts;
-  if (rollout) tuned.warm_rollout = true;
+  if (rollout) tuned.warm_rollout = false;
+  if (cold) tuned.warm_start = false;
   nmpc::SolverOptions base = tuned;
   base.hessian = nmpc::HessianMode::kQuasiNewton;
   base.warm_start = false;
@@ -122,16 +124,22 @@ int main(int argc, char** argv) {
     nmpc::Solver solver(params, tuned);
     State x = State::Zero();
     FILE* tf = trace.empty() ? nullptr : std::fopen(trace.c_str(), "w");
-    if (tf) std::fprintf(tf, "t,alpha_deg,h_mm,beta_c_deg,status,iterations,solve_ms\n");
+    if (tf) std::fprintf(tf, "t,alpha_deg,h_mm,beta_c_deg,status,iterations,solve_ms,mismatch\n");
+    State predicted = State::Zero();  // the previous plan's x*_1
     for (int k = 0; k < ticks; ++k) {
       states.push_back(x);
+      double mismatch = 0.0;  // [scaled] how far the plant went from the last prediction
+      for (int j = 0; j < model::kNx; ++j) {
+        mismatch = std::max(mismatch, std::fabs(x[j] - predicted[j]) / nmpc::Ocp::kWx[j]);
+      }
       const nmpc::Plan& p = solver.solve(x, wbar);
+      predicted = p.x[1];
       loop.add(p);
       const double u = p.usable() ? p.u[0] : 0.0;
       if (tf) {
-        std::fprintf(tf, "%.3f,%.6f,%.6f,%.6f,%s,%d,%.4f\n", k * per_tick * dt,
+        std::fprintf(tf, "%.3f,%.6f,%.6f,%.6f,%s,%d,%.4f,%.3g\n", k * per_tick * dt,
                      model::rad2deg(x[model::kAlpha]), 1e3 * x[model::kH], model::rad2deg(u),
-                     nmpc::to_string(p.status), p.iterations, p.solve_ms);
+                     nmpc::to_string(p.status), p.iterations, p.solve_ms, mismatch);
       }
       for (int j = 0; j < per_tick; ++j) {
         const double t = (k * per_tick + j) * dt;

@@ -3,8 +3,10 @@
 # (loopback and shared memory only), on a domain no other run is using.
 #
 #   deploy/launch.sh --scenario FILE --out DIR [--clock lockstep|realtime] [--domain N]
-#                    [--bin DIR] [--services plant,logger,...] [--log-level LEVEL]
+#                    [--bin DIR] [--services plant,logger,...] [--log-level LEVEL] [--no-rt]
 #
+# Realtime runs put plant, indi and bound on SCHED_FIFO (80, 70, 60; --no-rt: normal priority);
+# the NMPC worker and the logger stay at normal priority, so a slow solve cannot starve the host.
 # Waits for the plant to finish, lets the others finish (they exit on the end of the run) and
 # stops what is left, then writes DIR/manifest.json (the logger's, plus each service's host,
 # command line, exit code and log). DIR holds log.db, trajectory.csv, summary.json and logs/.
@@ -14,10 +16,10 @@ set -u
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/.." && pwd)
 
-scenario="" out="" clock=lockstep domain="" log_level=info
+scenario="" out="" clock=lockstep domain="" log_level=info rt=1
 bin="${GUSTGUARD_BIN:-$root/build/bin}"
 services="logger,bound,nmpc,indi,plant"
-usage() { sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --scenario) scenario=$2; shift 2 ;;
@@ -27,6 +29,7 @@ while [ $# -gt 0 ]; do
     --bin) bin=$2; shift 2 ;;
     --services) services=$2; shift 2 ;;
     --log-level) log_level=$2; shift 2 ;;
+    --no-rt) rt=0; shift ;;
     -h|--help) usage ;;
     *) echo "launch.sh: unknown argument '$1'" >&2; usage ;;
   esac
@@ -101,6 +104,9 @@ echo "launch.sh: $(basename "$scenario") on domain $domain, $clock clock, servic
 for s in "${svc_list[@]}"; do
   args=("$bin/gustguard-$s" --scenario "$scenario" --domain "$domain" --clock "$clock" --log-level "$log_level")
   [ "$s" = logger ] && args+=(--out "$out")
+  if [ "$clock" = realtime ] && [ $rt = 1 ]; then
+    case "$s" in plant) args+=(--rt-priority 80) ;; indi) args+=(--rt-priority 70) ;; bound) args+=(--rt-priority 60) ;; esac
+  fi
   "${args[@]}" > "$out/logs/$s.log" 2>&1 &
   pid[$s]=$!
   cmd[$s]="${args[*]}"

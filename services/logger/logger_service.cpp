@@ -267,7 +267,11 @@ void LoggerService::drain() {
   board_->poll([&](const std::string& svc, const msg::ServiceHealth&,
                    const std::function<void(const dds::StatusBoard::FieldSink&)>& visit) {
     std::vector<Value> values;
-    visit([&](const std::string&, const dds::StatusBoard::FieldValue& v) { values.push_back(v); });
+    nlohmann::json& last = last_status_[svc];
+    visit([&](const std::string& name, const dds::StatusBoard::FieldValue& v) {
+      values.push_back(v);
+      std::visit([&](const auto& x) { last[name] = x; }, v);
+    });
     tables_["status_" + svc]->insert_values(values, dds::wall_ns());
   });
   db_->commit();
@@ -376,7 +380,8 @@ void LoggerService::write_outputs(const std::string& start_iso) {
                        {"samples_out", h->samples_out()},
                        {"rejected", h->rejected()},
                        {"deadline_misses", h->deadline_misses()},
-                       {"fallbacks", h->fallbacks()}};
+                       {"fallbacks", h->fallbacks()},
+                       {"status", last_status_[svc]}};
     }
   }
   dist["services"] = services;

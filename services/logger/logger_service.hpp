@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "gustguard/dds/node.hpp"
 #include "gustguard/dds/service_main.hpp"
 #include "gustguard/dds/status_board.hpp"
@@ -59,6 +61,7 @@ class LoggerService {
   std::map<long, msg::Command> commands_;
   std::map<long, msg::Residue> residues_;
   std::map<long, msg::Bound> bounds_;
+  std::map<std::string, nlohmann::json> last_status_;  // every field of each service's newest status
   long state_max_seq_ = -1;
   bool end_seen_ = false;
 };

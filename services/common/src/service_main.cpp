@@ -1,7 +1,11 @@
 #include "gustguard/dds/service_main.hpp"
 
 #include <pthread.h>
+#include <sched.h>
 #include <signal.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <atomic>
 #include <cstdio>
@@ -51,6 +55,9 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app,
   app.add_option("--clock", opt.clock_name, "lockstep | realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--log-level", opt.log_level, "trace, debug, info, warn, error, off");
+  app.add_option("--rt-priority", opt.rt_priority,
+                 "SCHED_FIFO priority 1..99 for every thread (realtime runs on a loaded host; 0: off)")
+      ->check(CLI::Range(0, 99));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -66,6 +73,18 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app,
     } catch (const config::ConfigError& e) {
       std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
       return 2;
+    }
+  }
+
+  if (opt.rt_priority > 0) {
+    // Before any thread exists: Fast DDS's threads inherit the policy of this one.
+    sched_param sp{};
+    sp.sched_priority = opt.rt_priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+      spdlog::warn("SCHED_FIFO {} refused ({}): running at normal priority", opt.rt_priority,
+                   std::strerror(errno));
+    } else {
+      spdlog::info("SCHED_FIFO priority {}", opt.rt_priority);
     }
   }
 

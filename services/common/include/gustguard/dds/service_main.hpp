@@ -18,6 +18,7 @@ struct ServiceOptions {
   int domain = 0;
   std::string clock_name = "lockstep";
   std::string log_level = "info";
+  int rt_priority = 0;  // SCHED_FIFO priority of every thread of the service (0: normal)
   Clock clock = Clock::kLockstep;
   scenario::Scenario scenario;
 };

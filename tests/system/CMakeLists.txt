@@ -1,0 +1,20 @@
+# System tests: the distributed services over loopback DDS, against the in-process runner. Each
+# test case takes a domain of its own (system_helpers.hpp) and stops what it starts. The
+# executables they run must be built: they depend on them.
+find_package(SQLite3 REQUIRED)
+set(gg_system_targets gustguard-sim gustguard-plant gustguard-logger)
+foreach(t gustguard-indi gustguard-nmpc gustguard-bound gustguard-top)
+  if(TARGET ${t})
+    list(APPEND gg_system_targets ${t})
+  endif()
+endforeach()
+
+gg_add_test(test_distributed system SOURCES test_distributed.cpp system_helpers.cpp
+            LIBS nlohmann_json::nlohmann_json SQLite::SQLite3 TIMEOUT 600)
+gg_add_test(test_realtime system SOURCES test_realtime.cpp system_helpers.cpp
+            LIBS nlohmann_json::nlohmann_json SERIAL TIMEOUT 600)
+gg_add_test(test_samples system SOURCES test_samples.cpp system_helpers.cpp
+            LIBS gg_dds nlohmann_json::nlohmann_json TIMEOUT 300)
+add_dependencies(test_distributed ${gg_system_targets})
+add_dependencies(test_realtime ${gg_system_targets})
+add_dependencies(test_samples ${gg_system_targets})

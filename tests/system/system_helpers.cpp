@@ -1,0 +1,202 @@
+#include "system_helpers.hpp"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace gg_system {
+
+std::string bin(const std::string& exe) { return std::string(GUSTGUARD_BINARY_DIR) + "/bin/" + exe; }
+std::string source_path(const std::string& rel) { return std::string(GUSTGUARD_SOURCE_DIR) + "/" + rel; }
+bool have(const std::string& exe) { return access(bin(exe).c_str(), X_OK) == 0; }
+
+namespace {
+bool ports_in_use(int domain) {
+  // RTPS ports of a domain: 7400 + 250 d + 0..249.
+  const int lo = 7400 + 250 * domain, hi = lo + 249;
+  std::string out;
+  run("ss -Huan 2>/dev/null", &out);
+  std::istringstream in(out);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string f, local;
+    for (int i = 0; i < 4 && ls >> f; ++i) local = f;
+    const auto c = local.rfind(':');
+    if (c == std::string::npos) continue;
+    const int port = std::atoi(local.c_str() + c + 1);
+    if (port >= lo && port <= hi) return true;
+  }
+  return false;
+}
+}  // namespace
+
+int test_domain(int slot) {
+  setenv("FASTRTPS_DEFAULT_PROFILES_FILE", source_path("deploy/qos/loopback.xml").c_str(), 1);
+  const size_t h = std::hash<std::string>{}(GUSTGUARD_BINARY_DIR);
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    const int d = 20 + 20 * static_cast<int>((h + attempt) % 4) + slot;
+    if (!ports_in_use(d)) return d;
+  }
+  throw std::runtime_error("no free domain for slot " + std::to_string(slot));
+}
+
+TempDir::TempDir(const std::string& tag) {
+  std::string t = (fs::temp_directory_path() / ("gg-system-" + tag + "-XXXXXX")).string();
+  if (mkdtemp(t.data()) == nullptr) throw std::runtime_error("mkdtemp");
+  path_ = t;
+}
+TempDir::~TempDir() {
+  if (std::getenv("GG_KEEP_TEST_DIRS") == nullptr) {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+}
+
+int run(const std::string& cmd, std::string* out) {
+  std::FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (p == nullptr) return -1;
+  std::array<char, 4096> buf{};
+  std::string s;
+  size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) s.append(buf.data(), n);
+  const int st = pclose(p);
+  if (out != nullptr) *out = s;
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+Child::Child(const std::vector<std::string>& argv, const fs::path& log) {
+  pid_ = fork();
+  if (pid_ == 0) {
+    std::FILE* f = std::fopen(log.c_str(), "w");
+    if (f != nullptr) {
+      dup2(fileno(f), 1);
+      dup2(fileno(f), 2);
+    }
+    std::vector<char*> a;
+    for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
+    a.push_back(nullptr);
+    execv(a[0], a.data());
+    _exit(127);
+  }
+}
+
+Child::~Child() {
+  if (pid_ > 0 && status_ < 0) {
+    ::kill(pid_, SIGTERM);
+    if (wait(5.0) < 0) {
+      ::kill(pid_, SIGKILL);
+      wait(5.0);
+    }
+  }
+}
+
+int Child::wait(double timeout_s) {
+  if (status_ >= 0) return status_;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  for (;;) {
+    int st = 0;
+    const pid_t r = waitpid(pid_, &st, WNOHANG);
+    if (r == pid_) {
+      status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+      return status_;
+    }
+    if (std::chrono::steady_clock::now() > end) return -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+void Child::signal(int sig) {
+  if (pid_ > 0 && status_ < 0) ::kill(pid_, sig);
+}
+
+fs::path write_scenario(const fs::path& dir, const std::string& name, const std::string& scheme,
+                        double duration_s, const std::string& extra_controller_yaml) {
+  const fs::path p = dir / (name + ".yaml");
+  std::ofstream o(p);
+  o << "description: system test " << name << "\n"
+    << "duration_s: " << duration_s << "\n"
+    << "gust:\n  amplitude_mps: 4\n  frequency_hz: 2.0\n  start_s: 0.0\n"
+    << "parameters: paper\n"
+    << "controller:\n  scheme: " << scheme << "\n"
+    << extra_controller_yaml;
+  return p;
+}
+
+std::vector<double> Csv::column(const std::string& name) const {
+  const auto it = std::find(columns.begin(), columns.end(), name);
+  if (it == columns.end()) throw std::out_of_range("no column " + name);
+  const size_t c = static_cast<size_t>(it - columns.begin());
+  std::vector<double> v;
+  for (const auto& r : rows) v.push_back(r.at(c));
+  return v;
+}
+
+Csv read_csv(const fs::path& p) {
+  Csv c;
+  std::ifstream in(p);
+  std::string line;
+  if (!std::getline(in, line)) return c;
+  std::istringstream h(line);
+  std::string f;
+  while (std::getline(h, f, ',')) c.columns.push_back(f);
+  while (std::getline(in, line)) {
+    std::vector<double> r;
+    std::istringstream ls(line);
+    while (std::getline(ls, f, ',')) r.push_back(std::strtod(f.c_str(), nullptr));
+    c.rows.push_back(std::move(r));
+  }
+  return c;
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) return nullptr;
+  return nlohmann::json::parse(in);
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> shm_files() {
+  std::vector<std::string> v;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/dev/shm", ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("fastrtps_", 0) == 0 || n.rfind("fast_datasharing_", 0) == 0 ||
+        n.rfind("sem.fastrtps_", 0) == 0) {
+      v.push_back(n);
+    }
+  }
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+std::vector<std::string> orphan_shm_files(const std::vector<std::string>& before) {
+  std::string maps;
+  run("cat /proc/[0-9]*/maps 2>/dev/null | grep /dev/shm/", &maps);
+  std::vector<std::string> v;
+  for (const auto& n : shm_files()) {
+    if (std::binary_search(before.begin(), before.end(), n)) continue;
+    if (maps.find("/dev/shm/" + n) == std::string::npos) v.push_back(n);
+  }
+  return v;
+}
+
+}  // namespace gg_system

@@ -1,0 +1,73 @@
+#pragma once
+// Helpers for the system tests: a DDS domain of the test's own, child processes that are always
+// stopped, scenario files written for the test, trajectories read back.
+#include <sys/types.h>
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace gg_system {
+
+namespace fs = std::filesystem;
+
+std::string bin(const std::string& exe);         // build/bin/<exe>
+std::string source_path(const std::string& rel);  // inside the source tree
+bool have(const std::string& exe);
+
+// The domain of one test: `slot` (0..19) is fixed per test case, so two tests of one build
+// never share a domain; the block (of four, 20..99) comes from the build directory, so two build
+// trees running their tests at once do not either, and a block whose port range is in use is
+// skipped. Sets FASTRTPS_DEFAULT_PROFILES_FILE to deploy/qos/loopback.xml (loopback only).
+int test_domain(int slot);
+
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag);
+  ~TempDir();
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+// Runs a shell command to the end; returns its exit code, output in *out.
+int run(const std::string& cmd, std::string* out = nullptr);
+
+// A child process (argv, output to a file) killed (SIGTERM, then SIGKILL) if still alive when
+// the object dies.
+class Child {
+ public:
+  Child(const std::vector<std::string>& argv, const fs::path& log);
+  ~Child();
+  pid_t pid() const { return pid_; }
+  // Waits up to timeout_s; returns the exit code (128+signal if killed), or -1 if still running.
+  int wait(double timeout_s);
+  void signal(int sig);
+
+ private:
+  pid_t pid_ = -1;
+  int status_ = -1;
+};
+
+// A scenario file: the base scenario with `controller` overrides and a duration.
+fs::path write_scenario(const fs::path& dir, const std::string& name, const std::string& scheme,
+                        double duration_s, const std::string& extra_controller_yaml = "");
+
+struct Csv {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  std::vector<double> column(const std::string& name) const;
+};
+Csv read_csv(const fs::path& p);
+nlohmann::json read_json(const fs::path& p);
+std::string read_file(const fs::path& p);
+
+// /dev/shm entries of Fast DDS that no live process maps (what a test must not leave behind).
+std::vector<std::string> orphan_shm_files(const std::vector<std::string>& before);
+std::vector<std::string> shm_files();
+
+}  // namespace gg_system

@@ -1,0 +1,241 @@
+// The distributed lockstep run over loopback DDS against the in-process runner, the logger's
+// completeness, launch.sh's failure reporting and clean shutdown.
+#include <signal.h>
+#include <sqlite3.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "system_helpers.hpp"
+
+using namespace gg_system;
+
+namespace {
+
+constexpr double kAlphaTolerance = 1e-9;  // [rad]
+
+std::string launch_cmd(const fs::path& scenario, const fs::path& out, int domain,
+                       const std::string& services = "", const std::string& clock = "lockstep") {
+  std::string c = source_path("deploy/launch.sh") + " --scenario " + scenario.string() + " --out " +
+                  out.string() + " --domain " + std::to_string(domain) + " --clock " + clock +
+                  " --bin " + std::string(GUSTGUARD_BINARY_DIR) + "/bin";
+  if (!services.empty()) c += " --services " + services;
+  return c;
+}
+
+long long query_int(sqlite3* db, const std::string& sql) {
+  sqlite3_stmt* st = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr), SQLITE_OK) << sql;
+  long long v = -1;
+  if (sqlite3_step(st) == SQLITE_ROW) v = sqlite3_column_int64(st, 0);
+  sqlite3_finalize(st);
+  return v;
+}
+
+struct Scheme {
+  std::string name;        // test name
+  std::string scheme;      // controller.scheme
+  std::string controller;  // extra controller YAML
+  int slot;                // domain slot (system_helpers.hpp)
+};
+
+void PrintTo(const Scheme& s, std::ostream* os) { *os << s.name; }
+
+class LockstepEqualsInProcess : public ::testing::TestWithParam<Scheme> {};
+
+}  // namespace
+
+// Every scheme: the distributed lockstep run's pitch equals gustguard-sim's sample by sample.
+TEST_P(LockstepEqualsInProcess, PitchMatchesEverySample) {
+  const Scheme& c = GetParam();
+  const bool closed = c.scheme != "open_loop";
+  if (closed) {
+    for (const char* exe : {"gustguard-indi", "gustguard-nmpc", "gustguard-bound"}) {
+      if (!have(exe)) GTEST_SKIP() << exe << " is not built yet";
+    }
+  }
+  TempDir tmp("lockstep-" + c.name);
+  const fs::path scenario = write_scenario(tmp.path(), c.name, c.scheme, 3.0, c.controller);
+  std::string out;
+  const int sim_rc = run(bin("gustguard-sim") + " --log-level warn --scenario " + scenario.string() +
+                             " --out " + (tmp.path() / "sim").string(),
+                         &out);
+  if (sim_rc != 0 && out.find("not built into this version") != std::string::npos) {
+    GTEST_SKIP() << "gustguard-sim does not run " << c.scheme << " yet: " << out;
+  }
+  ASSERT_EQ(sim_rc, 0) << out;
+
+  const int domain = test_domain(c.slot);
+  const int rc = run(launch_cmd(scenario, tmp.path() / "dds", domain, closed ? "" : "logger,plant"), &out);
+  ASSERT_EQ(rc, 0) << out;
+
+  const Csv ref = read_csv(tmp.path() / "sim" / "trajectory.csv");
+  const Csv dds = read_csv(tmp.path() / "dds" / "trajectory.csv");
+  ASSERT_EQ(dds.rows.size(), ref.rows.size());
+  const auto a_ref = ref.column("alpha"), a_dds = dds.column("alpha");
+  const auto t_ref = ref.column("t"), t_dds = dds.column("t");
+  double worst = 0.0;
+  size_t at = 0;
+  for (size_t i = 0; i < a_ref.size(); ++i) {
+    ASSERT_EQ(t_dds[i], t_ref[i]) << "row " << i;
+    const double d = std::fabs(a_dds[i] - a_ref[i]);
+    if (!(d <= worst)) {
+      worst = d;
+      at = i;
+    }
+  }
+  EXPECT_LE(worst, kAlphaTolerance) << "max |dalpha| " << worst << " rad at t = " << t_ref[at];
+  std::printf("[ %s ] max |dalpha| = %.3g rad over %zu samples\n", c.name.c_str(), worst, a_ref.size());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Schemes, LockstepEqualsInProcess,
+    ::testing::Values(Scheme{"open_loop", "open_loop", "", 0},
+                      Scheme{"nmpc", "nmpc", "", 1},
+                      Scheme{"robust_nmpc", "robust_nmpc", "  wbar: 40.0\n", 2},
+                      Scheme{"indi_robust_nmpc_online", "indi_robust_nmpc", "  wbar: online\n", 3},
+                      Scheme{"indi_robust_nmpc_online_6hz", "indi_robust_nmpc",
+                             "  wbar: online\n  nmpc_period_ticks: 15\n", 4}),
+    [](const auto& info) { return info.param.name; });
+
+// The logger loses nothing: every state seq from the first to the last, every plan of the
+// worker's ticks and every command; --export turns the database into CSV files.
+TEST(Logger, HoldsEverySeqPlanAndCommand) {
+  for (const char* exe : {"gustguard-indi", "gustguard-nmpc", "gustguard-bound"}) {
+    if (!have(exe)) GTEST_SKIP() << exe << " is not built yet";
+  }
+  TempDir tmp("logger");
+  const double duration = 2.0;
+  const fs::path scenario = write_scenario(tmp.path(), "logger", "indi_robust_nmpc", duration,
+                                           "  wbar: online\n  nmpc_period_ticks: 15\n");
+  std::string out;
+  ASSERT_EQ(run(launch_cmd(scenario, tmp.path() / "dds", test_domain(5)), &out), 0) << out;
+
+  const long n = std::lround(duration / 0.001);  // last sample
+  const long ticks = n / 10 + 1;
+  const long plans = (ticks + 14) / 15;          // ticks 0, 15, 30, ...
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open_v2((tmp.path() / "dds" / "log.db").c_str(), &db, SQLITE_OPEN_READONLY, nullptr),
+            SQLITE_OK);
+  EXPECT_EQ(query_int(db, "SELECT count(DISTINCT seq) FROM state"), n + 1);
+  EXPECT_EQ(query_int(db, "SELECT min(seq) FROM state"), 0);
+  EXPECT_EQ(query_int(db, "SELECT max(seq) FROM state"), n);
+  EXPECT_EQ(query_int(db, "SELECT count(*) FROM state"), n + 1) << "duplicates";
+  EXPECT_EQ(query_int(db, "SELECT count(DISTINCT seq) FROM truth"), n + 1);
+  EXPECT_EQ(query_int(db, "SELECT count(DISTINCT tick) FROM command"), ticks);
+  EXPECT_EQ(query_int(db, "SELECT max(tick) FROM command"), ticks - 1);
+  EXPECT_EQ(query_int(db, "SELECT count(DISTINCT tick) FROM plan"), plans);
+  EXPECT_EQ(query_int(db, "SELECT count(*) FROM plan WHERE tick % 15 != 0"), 0);
+  EXPECT_EQ(query_int(db, "SELECT count(DISTINCT tick) FROM residue"), ticks);
+  EXPECT_EQ(query_int(db, "SELECT count(DISTINCT tick) FROM bound"), ticks);
+  EXPECT_EQ(query_int(db, "SELECT count(*) FROM state WHERE sample_rejected != 0"), 0);
+  EXPECT_GT(query_int(db, "SELECT count(*) FROM status_plant"), 0);
+  {
+    sqlite3_stmt* st = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(db, "PRAGMA journal_mode", -1, &st, nullptr), SQLITE_OK);
+    ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+    EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)), "wal");
+    sqlite3_finalize(st);
+  }
+  sqlite3_close(db);
+
+  const auto summary = read_json(tmp.path() / "dds" / "summary.json");
+  for (const char* hop : {"state_to_plan", "state_to_command", "plan_to_command"}) {
+    for (const char* q : {"median", "p99", "max"}) {
+      EXPECT_TRUE(summary["latency_ms"][hop].contains(q)) << hop << "." << q;
+    }
+  }
+  const auto manifest = read_json(tmp.path() / "dds" / "manifest.json");
+  for (const char* s : {"plant", "indi", "nmpc", "bound", "logger"}) {
+    EXPECT_TRUE(manifest["services"][s].contains("command_line")) << s;
+    EXPECT_TRUE(manifest["services"][s].contains("host")) << s;
+  }
+
+  ASSERT_EQ(run(bin("gustguard-logger") + " --export " + (tmp.path() / "csv").string() + " --db " +
+                    (tmp.path() / "dds" / "log.db").string(),
+                &out),
+            0)
+      << out;
+  const Csv states = read_csv(tmp.path() / "csv" / "state.csv");
+  EXPECT_EQ(static_cast<long>(states.rows.size()), n + 1);
+  EXPECT_NO_THROW(states.column("seq"));
+  EXPECT_NO_THROW(states.column("receipt_ns"));
+  EXPECT_TRUE(fs::exists(tmp.path() / "csv" / "plan.csv"));
+}
+
+// A service that dies makes launch.sh fail and name it, and nothing is left behind.
+TEST(Launch, DeadServiceFailsAndIsNamed) {
+  if (!have("gustguard-indi")) GTEST_SKIP() << "gustguard-indi is not built yet";
+  TempDir tmp("launch-dead");
+  // Open loop: indi only idles until the plant is done, so it is alive whenever we kill it.
+  const fs::path scenario = write_scenario(tmp.path(), "dead", "open_loop", 120.0);
+  const auto shm_before = shm_files();
+  const int domain = test_domain(6);
+  Child launch({"/bin/bash", source_path("deploy/launch.sh"), "--scenario", scenario.string(), "--out",
+                (tmp.path() / "dds").string(), "--domain", std::to_string(domain), "--bin",
+                std::string(GUSTGUARD_BINARY_DIR) + "/bin", "--services", "logger,indi,plant"},
+               tmp.path() / "launch.log");
+  // launch.sh lists the services it started ("name pid command...").
+  pid_t indi = -1;
+  std::vector<pid_t> pids;
+  for (int i = 0; i < 500 && pids.size() < 3; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::istringstream in(read_file(tmp.path() / "dds" / "services.txt"));
+    std::string name;
+    pid_t p;
+    std::string rest;
+    pids.clear();
+    while (in >> name >> p && std::getline(in, rest)) {
+      pids.push_back(p);
+      if (name == "indi") indi = p;
+    }
+  }
+  ASSERT_GT(indi, 0) << read_file(tmp.path() / "launch.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(kill(indi, SIGKILL), 0);
+  const int rc = launch.wait(120.0);
+  const std::string log = read_file(tmp.path() / "launch.log");
+  EXPECT_NE(rc, 0) << log;
+  EXPECT_NE(log.find("FAILED: indi"), std::string::npos) << log;
+  for (pid_t p : pids) EXPECT_NE(kill(p, 0), 0) << "process " << p << " left running";
+  EXPECT_TRUE(orphan_shm_files(shm_before).empty());
+}
+
+// SIGTERM: a service stops cleanly (exit 0), deleting its participant, and leaves no shared
+// memory file behind.
+TEST(Services, StopCleanlyOnSigterm) {
+  TempDir tmp("sigterm");
+  const auto shm_before = shm_files();
+  const int domain = test_domain(7);
+  const fs::path scenario = source_path("deploy/scenarios/openloop_g4.yaml");
+  std::vector<std::unique_ptr<Child>> kids;
+  std::vector<std::string> names = {"logger", "plant"};
+  for (const char* s : {"gustguard-indi", "gustguard-nmpc", "gustguard-bound"}) {
+    if (have(s)) names.push_back(std::string(s).substr(10));
+  }
+  for (const auto& s : names) {
+    std::vector<std::string> argv = {bin("gustguard-" + s), "--scenario", scenario.string(), "--domain",
+                                     std::to_string(domain)};
+    if (s == "logger") argv.insert(argv.end(), {"--out", (tmp.path() / "run").string()});
+    // The plant waits at its start barrier for a service that is not there: still alive.
+    if (s == "plant") argv.insert(argv.end(), {"--expect", "logger,indi"});
+    kids.push_back(std::make_unique<Child>(argv, tmp.path() / (s + ".log")));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  for (size_t i = 0; i < kids.size(); ++i) {
+    ASSERT_EQ(kids[i]->wait(0.0), -1) << names[i] << " exited early: "
+                                      << read_file(tmp.path() / (names[i] + ".log"));
+  }
+  for (auto& k : kids) k->signal(SIGTERM);
+  for (size_t i = 0; i < kids.size(); ++i) {
+    const int rc = kids[i]->wait(30.0);
+    // The plant reports a run cut short (3); every other service exits 0.
+    EXPECT_EQ(rc, names[i] == "plant" ? 3 : 0) << names[i] << ": "
+                                               << read_file(tmp.path() / (names[i] + ".log"));
+  }
+  EXPECT_TRUE(orphan_shm_files(shm_before).empty());
+}

@@ -74,7 +74,7 @@ nmpc::HessianMode parse_hessian(const std::string& s) {
 int main(int argc, char** argv) {
   CLI::App cli{"NMPC solve-time benchmark along a closed-loop G = 4 m/s run"};
   double duration = 5.0, gust = 4.0, q_u = -1.0, wbar = 0.0, l1 = -1.0, l2 = -1.0;
-  int substeps = 0;
+  int substeps = 0, full_warm = -100;
   std::string hessian = "default", trace;
   std::vector<std::string> opts;
   bool no_baseline = false, rollout = false, cold = false;
@@ -89,6 +89,8 @@ int main(int argc, char** argv) {
   cli.add_option("--opt", opts, "extra Ipopt option 'name value' for the tuned solver");
   cli.add_option("--trace", trace, "write the closed loop's t, alpha, beta_c, solve_ms as CSV");
   cli.add_flag("--no-rollout", rollout, "warm start keeps the shifted states as they are");
+  cli.add_option("--full-warm-iterations", full_warm,
+                 "full warm start only after a solve of at most this many iterations");
   cli.add_flag("--cold", cold, "the tuned solver starts every solve cold");
   cli.add_flag("--no-baseline", no_baseline, "skip the baseline");
   CLI11_PARSE(cli, argc, argv);
@@ -103,6 +105,7 @@ int main(int argc, char** argv) {
   tuned.ipopt_options = opts;
   if (rollout) tuned.warm_rollout = false;
   if (cold) tuned.warm_start = false;
+  if (full_warm != -100) tuned.full_warm_iterations = full_warm;
   nmpc::SolverOptions base = tuned;
   base.hessian = nmpc::HessianMode::kQuasiNewton;
   base.warm_start = false;

@@ -254,9 +254,10 @@ struct Solver::Impl {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   Ipopt::SmartPtr<NmpcTnlp> tnlp;
   bool warm_next = false;    // the next solve may warm-start
-  bool warm_options = false; // the options currently set are the warm-start ones
+  int mode = -1;             // start mode whose options are set: 0 cold, 1 primal, 2 full
+  int last_iterations = 0;   // of the previous solve
   bool solved_once = false;  // OptimizeTNLP has run (ReOptimizeTNLP needs it)
-  std::string warm_text, cold_text;  // options of the two start modes
+  std::string warm_text, primal_text, cold_text;  // options of the three start modes
   std::string extra_text;            // SolverOptions::ipopt_options, applied after either
 
   void set(const std::string& text) {
@@ -301,6 +302,10 @@ Solver::Solver(const model::Params& p, const SolverOptions& o)
         "warm_start_bound_push 1e-6\n"
         "warm_start_slack_bound_push 1e-6\n"
         "warm_start_mult_bound_push 1e-6\n";
+    // Primal-only warm start: the shifted point, Ipopt's own multiplier initialisation.
+    s.primal_text =
+        "warm_start_init_point no\n"
+        "mu_init 1e-4\n";
     s.cold_text =
         "warm_start_init_point no\n"
         "mu_init 0.1\n";
@@ -310,7 +315,8 @@ Solver::Solver(const model::Params& p, const SolverOptions& o)
   for (const std::string& opt : o.ipopt_options) s.extra_text += opt + "\n";
   s.set(base.str());
   // Both start modes are set once here, so that a bad option fails at construction.
-  s.set(s.warm_text + s.cold_text + s.extra_text);
+  s.set(s.warm_text + s.primal_text + s.cold_text + s.extra_text);
+  s.mode = 0;
   plan_.horizon = s.tnlp->ocp().horizon();
   plan_.step_s = o.ocp.step_s;
 }
@@ -344,13 +350,16 @@ const Plan& Solver::solve(const model::State& x0, double wbar) {
     } else {
       nlp.prepare_cold();
     }
-    if (options_.tuned && warm != s.warm_options) {
+    // Full warm start (multipliers too) while the previous solve was easy; primal only while
+    // the active set is moving (docs/nmpc.md: the shifted multipliers then cost iterations).
+    const int mode = !warm ? 0 : (s.last_iterations <= options_.full_warm_iterations ? 2 : 1);
+    if (options_.tuned && mode != s.mode) {
       try {
-        s.set((warm ? s.warm_text : s.cold_text) + s.extra_text);
+        s.set((mode == 2 ? s.warm_text : mode == 1 ? s.primal_text : s.cold_text) + s.extra_text);
       } catch (const std::exception&) {
         // Checked at construction; cannot fail here.
       }
-      s.warm_options = warm;
+      s.mode = mode;
     }
     try {
       rs = s.solved_once ? s.app->ReOptimizeTNLP(s.tnlp) : s.app->OptimizeTNLP(s.tnlp);
@@ -381,6 +390,7 @@ const Plan& Solver::solve(const model::State& x0, double wbar) {
   }
   // A failed solve leaves nothing to shift from: the next one starts cold.
   s.warm_next = P.usable();
+  s.last_iterations = P.iterations;
   P.solve_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return P;

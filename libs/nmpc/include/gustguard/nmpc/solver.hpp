@@ -27,6 +27,9 @@ struct SolverOptions {
   // Warm start: re-simulate the shifted states from the new measurement under the shifted
   // inputs (true), or keep the shifted states as they are (false).
   bool warm_rollout = true;
+  // Warm start with the shifted multipliers as well only if the previous solve took at most this
+  // many iterations; otherwise the shifted primal point alone (docs/nmpc.md).
+  int full_warm_iterations = 5;
   // false: Ipopt's defaults except for silence and the option file (the benchmark's baseline).
   bool tuned = true;
   // Extra Ipopt options "name value", applied last (experiments; empty in production).

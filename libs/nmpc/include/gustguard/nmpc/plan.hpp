@@ -20,6 +20,10 @@ enum class SolveStatus : int {
 const char* to_string(SolveStatus s);
 
 struct Plan {
+  // Eigen vectors are not zeroed by value-initialising the array that holds them.
+  Plan() {
+    for (auto& xi : x) xi.setZero();
+  }
   long seq = -1;        // plant sample the plan was solved from
   long tick = -1;       // control tick k of that sample
   double t = 0.0;       // [s] simulated time of that sample

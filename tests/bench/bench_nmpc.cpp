@@ -6,17 +6,16 @@
 // 3. The baseline (cold start, quasi-Newton Hessian, Ipopt's default options) solves the same
 //    states, in the same process.
 // Prints one JSON line on stdout; diagnostics go to stderr.
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include "gustguard/model/wing_model.hpp"
 #include "gustguard/nmpc/from_scenario.hpp"
@@ -162,10 +161,11 @@ int main(int argc, char** argv) {
       hi = std::max(hi, alpha_trace[i]);
     }
   }
-  std::cerr << "closed loop: Q_u " << tuned.ocp.Q_u << ", hessian " << nmpc::to_string(tuned.hessian)
-            << ", peak |alpha| " << model::rad2deg(peak) << " deg, last 1 s alpha amplitude "
-            << model::rad2deg(0.5 * (hi - lo)) << " deg, |alpha| last above 0.5 deg at "
-            << last_above << " s, loop failures " << loop.failures << "\n";
+  std::cerr << "closed loop: Q_u " << tuned.ocp.Q_u << ", hessian "
+            << nmpc::to_string(tuned.hessian) << ", peak |alpha| " << model::rad2deg(peak)
+            << " deg, last 1 s alpha amplitude " << model::rad2deg(0.5 * (hi - lo))
+            << " deg, |alpha| last above 0.5 deg at " << last_above << " s, loop failures "
+            << loop.failures << "\n";
 
   // 2. Tuned solver over the recorded states, warm-started in sequence.
   Stats best;
@@ -194,20 +194,17 @@ int main(int argc, char** argv) {
     std::sort(it.begin(), it.end());
     const int mx = it.empty() ? 0 : it.back();
     const int p99 = it.empty() ? 0 : it[std::min(it.size() - 1, (99 * it.size() + 99) / 100 - 1)];
-    std::cerr << ", iterations mean " << s.mean_iters() << " p99 " << p99 << " max " << mx << ", ms median "
-              << s.pct(0.5) << " p99 " << s.pct(0.99) << " max " << s.pct(1.0) << "; thread CPU ms median "
-              << s.pct(0.5, true) << " p99 " << s.pct(0.99, true) << " max " << s.pct(1.0, true)
-              << "\n";
+    std::cerr << ", iterations mean " << s.mean_iters() << " p99 " << p99 << " max " << mx
+              << ", ms median " << s.pct(0.5) << " p99 " << s.pct(0.99) << " max " << s.pct(1.0)
+              << "; thread CPU ms median " << s.pct(0.5, true) << " p99 " << s.pct(0.99, true)
+              << " max " << s.pct(1.0, true) << "\n";
   };
   dump("tuned", best);
   if (!no_baseline) dump("baseline", bl);
 
-  nlohmann::json j = {{"solves", best.ms.size()},
-                      {"median_ms", best.pct(0.5)},
-                      {"p90_ms", best.pct(0.9)},
-                      {"p99_ms", best.pct(0.99)},
-                      {"max_ms", best.pct(1.0)},
-                      {"mean_iterations", best.mean_iters()},
+  nlohmann::json j = {{"solves", best.ms.size()}, {"median_ms", best.pct(0.5)},
+                      {"p90_ms", best.pct(0.9)},  {"p99_ms", best.pct(0.99)},
+                      {"max_ms", best.pct(1.0)},  {"mean_iterations", best.mean_iters()},
                       {"failures", best.failures}};
   if (!no_baseline) {
     j["baseline_median_ms"] = bl.pct(0.5);

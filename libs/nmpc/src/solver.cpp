@@ -3,7 +3,6 @@
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -145,8 +144,8 @@ class NmpcTnlp final : public Ipopt::TNLP {
     ocp_.jacobian(x, values);
     return std::all_of(values, values + nele, [](double v) { return std::isfinite(v); });
   }
-  bool eval_h(Index, const Number* x, bool, Number sigma, Index, const Number* lambda, bool,
-              Index, Index* irow, Index* jcol, Number* values) override {
+  bool eval_h(Index, const Number* x, bool, Number sigma, Index, const Number* lambda, bool, Index,
+              Index* irow, Index* jcol, Number* values) override {
     if (values == nullptr) {
       ocp_.hessian_structure(mode_, irow, jcol);
       return true;
@@ -161,9 +160,8 @@ class NmpcTnlp final : public Ipopt::TNLP {
     return true;
   }
   void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number* zl,
-                         const Number* zu, Index m, const Number*, const Number* lambda,
-                         Number obj, const Ipopt::IpoptData*,
-                         Ipopt::IpoptCalculatedQuantities*) override {
+                         const Number* zu, Index m, const Number*, const Number* lambda, Number obj,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     status_ = status;
     objective_ = obj;
     std::copy(x, x + n, z_.begin());
@@ -258,7 +256,7 @@ struct Solver::Impl {
   int last_iterations = 0;   // of the previous solve
   bool solved_once = false;  // OptimizeTNLP has run (ReOptimizeTNLP needs it)
   std::string warm_text, primal_text, cold_text;  // options of the three start modes
-  std::string extra_text;            // SolverOptions::ipopt_options, applied after either
+  std::string extra_text;  // SolverOptions::ipopt_options, applied after either
 
   void set(const std::string& text) {
     std::string bad;
@@ -316,6 +314,10 @@ Solver::Solver(const model::Params& p, const SolverOptions& o)
   s.set(base.str());
   // Both start modes are set once here, so that a bad option fails at construction.
   s.set(s.warm_text + s.primal_text + s.cold_text + s.extra_text);
+  // The experiments' options go last in every mode.
+  s.warm_text += s.extra_text;
+  s.primal_text += s.extra_text;
+  s.cold_text += s.extra_text;
   s.mode = 0;
   plan_.horizon = s.tnlp->ocp().horizon();
   plan_.step_s = o.ocp.step_s;
@@ -355,7 +357,9 @@ const Plan& Solver::solve(const model::State& x0, double wbar) {
     const int mode = !warm ? 0 : (s.last_iterations <= options_.full_warm_iterations ? 2 : 1);
     if (options_.tuned && mode != s.mode) {
       try {
-        s.set((mode == 2 ? s.warm_text : mode == 1 ? s.primal_text : s.cold_text) + s.extra_text);
+        // Ipopt's option list copies the strings: a mode switch allocates, a solve in the same
+        // mode does not.
+        s.set(mode == 2 ? s.warm_text : mode == 1 ? s.primal_text : s.cold_text);
       } catch (const std::exception&) {
         // Checked at construction; cannot fail here.
       }
@@ -439,8 +443,8 @@ DerivativeCheck Solver::check_derivatives(const model::State& x0, double wbar, b
   j->SetOutputStream(&out);
   app->Jnlst()->AddJournal(Ipopt::GetRawPtr(j));
   std::ostringstream opts;
-  opts << "sb yes\nprint_level 0\n" << hessian_options(options_.hessian)
-       << "derivative_test "
+  opts << "sb yes\nprint_level 0\n"
+       << hessian_options(options_.hessian) << "derivative_test "
        << (second_order && options_.hessian != HessianMode::kQuasiNewton ? "second-order"
                                                                          : "first-order")
        << "\nderivative_test_print_all yes\npoint_perturbation_radius 0\n"

@@ -90,7 +90,8 @@ TEST_P(nmpc_modes, converges_along_the_open_loop_lco_warm_and_cold) {
     check_plan(pc, x, oc, "cold");
     if (was_warm) ++warm_solves;
     if (pw.usable() && pc.usable()) {
-      for (int i = 0; i < pw.horizon; ++i) worst_du = std::max(worst_du, std::fabs(pw.u[i] - pc.u[i]));
+      for (int i = 0; i < pw.horizon; ++i)
+        worst_du = std::max(worst_du, std::fabs(pw.u[i] - pc.u[i]));
       EXPECT_NEAR(pw.cost, pc.cost, 1e-5 * std::max(1.0, std::fabs(pc.cost)));
     }
   }

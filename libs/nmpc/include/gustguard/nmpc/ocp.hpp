@@ -28,11 +28,11 @@ enum class HessianMode {
 const char* to_string(HessianMode m);
 
 struct OcpConfig {
-  int horizon = 15;       // N
-  double step_s = 0.01;   // [s] T / N
-  int rk4_substeps = 5;   // RK4 steps per shooting interval (docs/nmpc.md: 1 is off by degrees
-                          // at the gust peak)
-  double Q_u = 0.01;      // weight of u~^2
+  int horizon = 15;         // N
+  double step_s = 0.01;     // [s] T / N
+  int rk4_substeps = 5;     // RK4 steps per shooting interval (docs/nmpc.md: 1 is off by degrees
+                            // at the gust peak)
+  double Q_u = 0.01;        // weight of u~^2
   double slack_l1 = 1.0e3;  // [1/rad] exact-penalty weight, linear
   double slack_l2 = 1.0e4;  // [1/rad^2] quadratic penalty weight
   TighteningParams tightening;
@@ -58,8 +58,8 @@ class Ocp {
   int nnz_hessian(HessianMode mode) const;
 
   // Variable indices.
-  int ix(int i) const { return kStage * i; }            // x~_i, i = 0..N
-  int iu(int i) const { return kStage * i + model::kNx; }  // u~_i, i = 0..N-1
+  int ix(int i) const { return kStage * i; }                        // x~_i, i = 0..N
+  int iu(int i) const { return kStage * i + model::kNx; }           // u~_i, i = 0..N-1
   int is(int i) const { return kStage * N_ + model::kNx + i - 1; }  // s_i, i = 1..N
 
   // The measured state and the residue bound of this solve. False if either is not finite.
@@ -113,7 +113,7 @@ class Ocp {
   bool cached_ = false;
   std::vector<model::State> F_;  // scaled F(x_i, u_i) ./ W_x, per stage
   std::vector<Eigen::Matrix<double, model::kNx, kStage>> J_;  // its Jacobian in scaled variables
-  std::vector<double> zc_;       // the point F_ and J_ were computed at
+  std::vector<double> zc_;  // the point F_ and J_ were computed at
 };
 
 }  // namespace gustguard::nmpc

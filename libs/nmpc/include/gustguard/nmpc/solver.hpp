@@ -2,10 +2,12 @@
 // The NMPC solver: the NLP of ocp.hpp on Ipopt, built once, solved every control period.
 //
 // Everything is sized at construction (the Ipopt application, the TNLP and every buffer); a
-// solve copies into those buffers and allocates nothing in this code (Ipopt 3.11 itself still
-// allocates internally per solve). Successive solves warm-start from the previous solution
-// shifted one step, primal and multipliers; the first solve and the one after a failure start
-// cold. solve() never throws: failures are a status in the plan.
+// solve copies into those buffers and allocates nothing in this code except on a switch of start
+// mode (Ipopt's option list copies strings; Ipopt 3.11 itself allocates internally per solve).
+// Successive solves warm-start from the previous solution shifted one step, states re-simulated
+// from the new measurement, with the shifted multipliers after an easy solve and Ipopt's own
+// otherwise; the first solve and the one after a failure start cold. solve() never throws:
+// failures are a status in the plan.
 #include <memory>
 #include <string>
 #include <utility>
@@ -21,9 +23,9 @@ namespace gustguard::nmpc {
 struct SolverOptions {
   OcpConfig ocp;
   HessianMode hessian = HessianMode::kExact;
-  int max_iterations = 50;   // Ipopt max_iter
-  double tolerance = 1.0e-6; // Ipopt tol
-  bool warm_start = true;    // false: every solve starts cold
+  int max_iterations = 50;    // Ipopt max_iter
+  double tolerance = 1.0e-6;  // Ipopt tol
+  bool warm_start = true;     // false: every solve starts cold
   // Warm start: re-simulate the shifted states from the new measurement under the shifted
   // inputs (true), or keep the shifted states as they are (false).
   bool warm_rollout = true;

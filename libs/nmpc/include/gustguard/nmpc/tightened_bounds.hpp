@@ -9,9 +9,9 @@
 namespace gustguard::nmpc {
 
 struct TighteningParams {
-  double lipschitz = 15.0;                // l [1/s]
-  double limit_rad = 0.3490658503988659;  // [rad] nominal |alpha| limit (20 deg)
-  double margin_rad = 0.0872664625997165; // [rad] tightest allowed half-width (5 deg)
+  double lipschitz = 15.0;                 // l [1/s]
+  double limit_rad = 0.3490658503988659;   // [rad] nominal |alpha| limit (20 deg)
+  double margin_rad = 0.0872664625997165;  // [rad] tightest allowed half-width (5 deg)
 };
 
 class TightenedBounds {

@@ -72,9 +72,18 @@ void IndiService::take_inputs() {
     plan_seen_tick_ = std::max<long>(plan_seen_tick_, pm.hdr().tick());
     if (!rejections_.accept(dds::topic::kPlan, pm.hdr().seq(), dds::check(pm))) continue;
     if (plan_ && pm.hdr().tick() <= plan_->tick) continue;
-    plan_ = dds::to_plan(pm);
+    nmpc::Plan p = dds::to_plan(pm);
+    // A failed solve is treated as stale: the last usable plan goes on being shifted (as the
+    // in-process StagedScheme does).
+    if (!p.usable()) {
+      if (unusable_++ % 20 == 0) {
+        spdlog::warn("plan {}: solve {}: keeping plan {} ({} unusable so far)", p.tick,
+                     nmpc::to_string(p.status), plan_ ? plan_->tick : -1, unusable_);
+      }
+      continue;
+    }
+    plan_ = p;
     plan_publish_ns_ = pm.hdr().publish_ns();
-    if (!plan_->usable()) ++unusable_;
   }
   const std::uint64_t misses = plan_r_.deadline_misses();
   if (misses != last_deadline_misses_) {

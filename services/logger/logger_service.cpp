@@ -8,12 +8,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 #include <variant>
 
 #include <spdlog/spdlog.h>
 
 #include "gustguard/dds/convert.hpp"
 #include "gustguard/dds/fields.hpp"
+#include "gustguard/model/types.hpp"
+#include "gustguard/nmpc/plan.hpp"
 #include "gustguard/sim/run.hpp"
 
 namespace gustguard {
@@ -293,6 +296,9 @@ int LoggerService::run() {
   bool running = false;
   while (node_.wait(std::chrono::milliseconds(100))) {
     drain();
+    // Batches: the readers keep everything (keep-all), so the logger need not wake for every
+    // sample; waking 50 times a second leaves the CPU to the control loop.
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
     if (!running && board_->at_least("plant", ServiceState::kRunning)) {
       running = true;
       node_.set_state(ServiceState::kRunning);
@@ -338,18 +344,122 @@ double ms_between(std::uint64_t from_ns, std::uint64_t to_ns) {
 }
 }  // namespace
 
+// The in-process StagedScheme's extra trajectory columns (scheme::StagedScheme::columns()),
+// rebuilt from the logged plan, command, residue and bound of each tick.
+const std::vector<std::string> LoggerService::kStagedColumns = {
+    "alpha_pred_1", "solve_ms", "w_alpha",    "w_res_alpha", "wbar_used", "wbar_online", "u0",
+    "beta_d",       "alpha_lo_1", "alpha_hi_1", "slack_1",   "plan_age",  "nmpc_status", "fallback"};
+
+std::vector<double> LoggerService::tick_values(long k) const {
+  std::vector<double> v(kStagedColumns.size(), 0.0);
+  const auto c = commands_.find(k);
+  const auto r = residues_.find(k);
+  const auto b = bounds_.find(k);
+  const auto solved = plans_.find(k);
+  double status = static_cast<double>(static_cast<int>(nmpc::SolveStatus::kNotSolved));
+  if (solved != plans_.end()) {
+    v[1] = solved->second.solve_ms();
+    status = solved->second.status();
+  }
+  if (r != residues_.end()) {
+    v[2] = r->second.w_alpha();
+    v[3] = r->second.w_res_alpha();
+  }
+  if (b != bounds_.end()) v[5] = b->second.wbar();
+  if (c != commands_.end()) {
+    v[6] = c->second.u0();
+    v[7] = c->second.beta_d();
+    v[13] = c->second.fallback() ? 1.0 : 0.0;
+    const auto used = plans_.find(c->second.plan_tick());
+    if (c->second.plan_tick() >= 0 && used != plans_.end()) {
+      const msg::Plan& p = used->second;
+      const int age = static_cast<int>(c->second.plan_age());
+      const int i = std::clamp(age, 0, std::max(0, p.horizon() - 1));
+      v[0] = p.x()[i + 1][model::kAlpha];
+      v[4] = p.wbar();
+      v[8] = p.alpha_lo()[i];
+      v[9] = p.alpha_hi()[i];
+      v[10] = p.slack()[i];
+      v[11] = age;
+    }
+  }
+  v[12] = status;
+  return v;
+}
+
+// The in-process StagedScheme::summarize() figures, from the logged samples.
+void LoggerService::summarize_scheme(nlohmann::json* summary) const {
+  std::vector<double> solve_ms;
+  long failures = 0, fallbacks = 0, saturated = 0, iterations = 0;
+  for (const auto& [k, p] : plans_) {
+    solve_ms.push_back(p.solve_ms());
+    iterations += p.iterations();
+    const auto st = static_cast<nmpc::SolveStatus>(p.status());
+    if (!(st == nmpc::SolveStatus::kSuccess || st == nmpc::SolveStatus::kAcceptable)) ++failures;
+  }
+  double max_slack = 0.0;
+  for (const auto& [k, c] : commands_) {
+    fallbacks += c.fallback() ? 1 : 0;
+    saturated += c.saturated() ? 1 : 0;
+    const auto used = plans_.find(c.plan_tick());
+    if (c.plan_tick() >= 0 && used != plans_.end()) {
+      for (int j = 0; j < used->second.horizon(); ++j) max_slack = std::max(max_slack, used->second.slack()[j]);
+    }
+  }
+  double residue_sup = 0.0;
+  for (const auto& [k, r] : residues_) {
+    if (r.valid()) residue_sup = std::max(residue_sup, std::fabs(r.w_res_alpha()));
+  }
+  const bool online = s_.controller.wbar_online;
+  double online_sum = 0.0, online_max = 0.0;
+  for (const auto& [k, b] : bounds_) {
+    online_sum += b.wbar();
+    online_max = std::max(online_max, b.wbar());
+  }
+  auto pct = [](std::vector<double> v, double q) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    const double pos = q * (v.size() - 1);
+    const size_t lo = static_cast<size_t>(std::floor(pos));
+    const size_t hi = std::min(lo + 1, v.size() - 1);
+    return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+  };
+  nlohmann::json& s = *summary;
+  s["nmpc"] = {{"solves", solve_ms.size()},
+               {"failures", failures},
+               {"mean_iterations", solve_ms.empty() ? 0.0 : double(iterations) / solve_ms.size()},
+               {"solve_ms_median", pct(solve_ms, 0.5)},
+               {"solve_ms_p99", pct(solve_ms, 0.99)},
+               {"solve_ms_max", solve_ms.empty() ? 0.0 : *std::max_element(solve_ms.begin(), solve_ms.end())}};
+  s["residue_alpha_sup"] = residue_sup;
+  s["wbar_offline"] = online ? nlohmann::json(nullptr) : nlohmann::json(s_.controller.wbar);
+  s["wbar_online_mean"] = online && !bounds_.empty() ? online_sum / bounds_.size() : 0.0;
+  s["wbar_online_max"] = online ? online_max : 0.0;
+  s["command_saturation_share"] = commands_.empty() ? 0.0 : double(saturated) / commands_.size();
+  s["fallback_ticks"] = fallbacks;
+  s["max_slack_deg"] = model::rad2deg(max_slack);
+}
+
 void LoggerService::write_outputs(const std::string& start_iso) {
   const std::string dir = lo_.out_dir;
   // The trajectory exactly as the in-process runner writes it: one row per truth sample.
   sim::Trajectory tr;
   tr.columns = {"t", "h", "alpha", "hdot", "alphadot", "beta", "beta_c", "gust"};
+  const bool staged = s_.closed_loop();
+  if (staged) tr.columns.insert(tr.columns.end(), kStagedColumns.begin(), kStagedColumns.end());
   for (const auto& [seq, m] : truth_) {
     const auto& x = m.x();
-    tr.rows.push_back({m.hdr().sim_time_s(), x[0], x[1], x[2], x[3], x[4], m.beta_c(), m.gust_mps()});
+    std::vector<double> row = {m.hdr().sim_time_s(), x[0], x[1], x[2], x[3], x[4], m.beta_c(), m.gust_mps()};
+    if (staged) {
+      const std::vector<double> extra = tick_values(seq / ticks_per_period_);
+      row.insert(row.end(), extra.begin(), extra.end());
+    }
+    tr.rows.push_back(std::move(row));
   }
   sim::write_trajectory_csv(tr, dir + "/trajectory.csv");
 
   nlohmann::json summary = sim::summary_json(s_, tr);
+  if (staged) summarize_scheme(&summary);
   // Completeness: what the logger holds against what a full run has.
   const long ticks = n_ / ticks_per_period_ + 1;
   long missing_states = 0;

@@ -35,6 +35,9 @@ class LoggerService {
   bool run_complete() const;
   void write_outputs(const std::string& start_iso);
   void publish_status();
+  std::vector<double> tick_values(long tick) const;
+  void summarize_scheme(nlohmann::json* summary) const;
+  static const std::vector<std::string> kStagedColumns;
 
   const dds::ServiceOptions& opt_;
   const scenario::Scenario& s_;

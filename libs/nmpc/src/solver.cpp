@@ -408,6 +408,7 @@ void parse_check(const std::string& log, DerivativeCheck* r) {
   std::istringstream is(log);
   std::string line;
   r->max_rel_error = 0.0;
+  r->max_rel_error_hessian = 0.0;
   while (std::getline(is, line)) {
     int count = 0;
     if (std::sscanf(line.c_str(), "Derivative checker detected %d error", &count) == 1) {
@@ -420,6 +421,9 @@ void parse_check(const std::string& log, DerivativeCheck* r) {
     double rel = 0.0;
     if (std::sscanf(line.c_str() + lb + 1, "%lf", &rel) == 1) {
       r->max_rel_error = std::max(r->max_rel_error, rel);
+      if (line.find("hess") != std::string::npos) {
+        r->max_rel_error_hessian = std::max(r->max_rel_error_hessian, rel);
+      }
       ++r->entries;
     }
   }

@@ -68,11 +68,9 @@ double check_plan(const Plan& p, const State& x0, const SolverOptions& o, const 
   return defect;
 }
 
-class nmpc_modes : public ::testing::TestWithParam<HessianMode> {};
-
-TEST_P(nmpc_modes, converges_along_the_open_loop_lco_warm_and_cold) {
+void converges_along_the_open_loop_lco_warm_and_cold(HessianMode mode) {
   SolverOptions o;
-  o.hessian = GetParam();
+  o.hessian = mode;
   o.tolerance = 1e-9;  // so that "the same solution" can be checked tightly
   Solver warm(paper(), o);
   SolverOptions oc = o;
@@ -100,13 +98,15 @@ TEST_P(nmpc_modes, converges_along_the_open_loop_lco_warm_and_cold) {
   // (the flap has little authority and Q_u is small), so even at tol 1e-9 it differs ~1e-4.
   EXPECT_LE(worst_du, 2e-4);
   std::printf("max defect %.3g, max |u_warm - u_cold| %.3g rad\n", worst_defect, worst_du);
-  RecordProperty("max_defect", std::to_string(worst_defect));
-  RecordProperty("max_du_warm_cold", std::to_string(worst_du));
 }
 
-INSTANTIATE_TEST_SUITE_P(nmpc, nmpc_modes,
-                         ::testing::Values(HessianMode::kExact, HessianMode::kGaussNewton),
-                         [](const auto& info) { return std::string(to_string(info.param)); });
+TEST(nmpc, converges_along_the_open_loop_lco_warm_and_cold_exact_hessian) {
+  converges_along_the_open_loop_lco_warm_and_cold(HessianMode::kExact);
+}
+
+TEST(nmpc, converges_along_the_open_loop_lco_warm_and_cold_gauss_newton) {
+  converges_along_the_open_loop_lco_warm_and_cold(HessianMode::kGaussNewton);
+}
 
 TEST(nmpc, tightened_bounds_are_in_the_plan_and_respected_up_to_slack) {
   SolverOptions o;
@@ -179,6 +179,7 @@ TEST(nmpc, derivative_checker_first_order) {
   ASSERT_TRUE(r.ran);
   EXPECT_EQ(r.errors, 0) << r.log;
   EXPECT_GT(r.entries, 500);  // every gradient and Jacobian entry was printed and parsed
+  std::printf("first order: %d entries, max relative error %.3g\n", r.entries, r.max_rel_error);
   EXPECT_LT(r.max_rel_error, 1e-4) << r.log;
 }
 
@@ -187,6 +188,9 @@ TEST(nmpc, derivative_checker_second_order_exact_hessian) {
   ASSERT_TRUE(r.ran);
   EXPECT_EQ(r.errors, 0) << r.log;
   EXPECT_GT(r.entries, 800);
+  EXPECT_LT(r.max_rel_error_hessian, 1e-4) << r.log;
+  std::printf("second order: %d entries, max relative error %.3g, Hessian entries %.3g\n",
+              r.entries, r.max_rel_error, r.max_rel_error_hessian);
   EXPECT_LT(r.max_rel_error, 1e-4) << r.log;
 }
 

@@ -41,10 +41,11 @@ struct SolverOptions {
 // What Ipopt's derivative checker reported.
 struct DerivativeCheck {
   bool ran = false;
-  int errors = -1;            // entries beyond derivative_test_tol, as Ipopt counts them
-  int entries = 0;            // entries printed and parsed
-  double max_rel_error = -1;  // largest relative error Ipopt printed
-  std::string log;            // the checker's output
+  int errors = -1;                    // entries beyond derivative_test_tol, as Ipopt counts them
+  int entries = 0;                    // entries printed and parsed
+  double max_rel_error = -1;          // largest relative error Ipopt printed
+  double max_rel_error_hessian = -1;  // the same over the second-derivative entries only
+  std::string log;                    // the checker's output
 };
 
 class Solver {

@@ -1,0 +1,51 @@
+// The NMPC stage as the runner and the service drive it: the scenario's period, the plan's
+// bookkeeping, a failure as a status.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "gustguard/scenario/scenario.hpp"
+#include "gustguard/scheme/stages.hpp"
+
+namespace gustguard::scheme {
+namespace {
+
+scenario::Scenario load(const std::string& name) {
+  return scenario::load_scenario(std::string(GUSTGUARD_SOURCE_DIR) + "/deploy/scenarios/" + name);
+}
+
+TEST(nmpc, stage_solves_on_its_period_and_stamps_the_plan) {
+  const scenario::Scenario s = load("nmpc_6p67hz_g4.yaml");
+  ASSERT_EQ(s.controller.nmpc_period_ticks, 15);
+  auto stage = make_nmpc_stage(s);
+  EXPECT_TRUE(stage->solves_at(0));
+  EXPECT_FALSE(stage->solves_at(1));
+  EXPECT_FALSE(stage->solves_at(14));
+  EXPECT_TRUE(stage->solves_at(15));
+  EXPECT_TRUE(stage->solves_at(30));
+  model::State x = model::State::Zero();
+  x[model::kAlpha] = model::deg2rad(10.0);
+  const nmpc::Plan& p = stage->solve(15, 150, 0.15, x, 0.0);
+  EXPECT_TRUE(p.usable()) << nmpc::to_string(p.status);
+  EXPECT_EQ(p.tick, 15);
+  EXPECT_EQ(p.seq, 150);
+  EXPECT_DOUBLE_EQ(p.t, 0.15);
+  EXPECT_EQ(p.horizon, s.controller.nmpc.horizon_steps);
+  EXPECT_EQ(p.x[0][model::kAlpha], x[model::kAlpha]);
+  EXPECT_GT(p.iterations, 0);
+  EXPECT_GT(p.solve_ms, 0.0);
+}
+
+TEST(nmpc, stage_reports_a_non_finite_state_as_a_failed_plan) {
+  auto stage = make_nmpc_stage(load("robust_nmpc_g4.yaml"));
+  model::State x = model::State::Zero();
+  x[model::kAlphadot] = INFINITY;
+  EXPECT_EQ(stage->solve(0, 0, 0.0, x, 1200.0).status, nmpc::SolveStatus::kFailed);
+  const nmpc::Plan& p = stage->solve(1, 10, 0.01, model::State::Zero(), 1200.0);
+  EXPECT_TRUE(p.usable());
+  EXPECT_NEAR(p.alpha_hi[1], model::deg2rad(5.0), 1e-12);  // wbar 1200: the margin at step 2
+}
+
+}  // namespace
+}  // namespace gustguard::scheme

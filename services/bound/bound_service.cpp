@@ -58,8 +58,14 @@ void BoundService::take_inputs() {
 }
 
 int BoundService::run() {
+  // After a stop request the exit must stay within a second: no long waits for acknowledgments.
+  auto ack_wait = [this] {
+    return node_.stop_requested() ? std::chrono::milliseconds(150) : std::chrono::milliseconds(3000);
+  };
   node_.publish_status();
   bool ready = false;
+  std::uint64_t last_taken = 0;
+  auto last_input = std::chrono::steady_clock::now();
   while (node_.wait(std::chrono::milliseconds(100))) {
     take_inputs();
     board_.poll();
@@ -85,12 +91,20 @@ int BoundService::run() {
       break;
     }
     if (!closed_loop_ && board_.at_least("plant", ServiceState::kFinished)) break;
+    if (residue_r_.taken() != last_taken) {
+      last_taken = residue_r_.taken();
+      last_input = std::chrono::steady_clock::now();
+    } else if (board_.at_least("plant", ServiceState::kFinished) &&
+               std::chrono::steady_clock::now() - last_input > std::chrono::seconds(3)) {
+      spdlog::warn("the plant finished and indi sent nothing more for 3 s: stopping");
+      break;
+    }
   }
-  bound_w_.wait_acked(std::chrono::milliseconds(3000));
+  bound_w_.wait_acked(ack_wait());
   spdlog::info("done: {} residues, {} invalid, {} bounds, last wbar {:.4g} rad/s^2",
                residue_r_.taken(), invalid_, bound_w_.written(), wbar_);
   node_.set_state(ServiceState::kFinished);
-  status_w_.wait_acked(std::chrono::milliseconds(500));
+  status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100) : std::chrono::milliseconds(500));
   return 0;
 }
 

@@ -99,7 +99,12 @@ bool IndiService::command_tick(long k, long seq, double /*t*/) {
   const bool solving_tick = k % plan_period_ == 0;
   if (clock_ == Clock::kLockstep && solving_tick && plan_seen_tick_ < k) return false;
   const nmpc::Plan* p = plan_ ? &*plan_ : nullptr;
-  const int age = p ? static_cast<int>(k - p->tick) : 0;
+  int age = p ? static_cast<int>(k - p->tick) : 0;
+  if (age < 0) {
+    // Realtime, indi behind the worker: the plan was solved from a later state than this tick's.
+    ++behind_;
+    age = 0;
+  }
   scheme::ResidueSample r;
   const scheme::CommandSample c = stage_->command(k, seq, p, age, &r);
   if (p && age > k % plan_period_) ++shifted_;
@@ -137,6 +142,13 @@ bool IndiService::step() {
       if (closed_loop_) stage_->on_sample(seq, st.hdr().sim_time_s(), dds::to_state(st));
       if (closed_loop_ && seq % ticks_per_period_ == 0) pending_tick_ = seq / ticks_per_period_;
     }
+    if (pending_tick_ >= 0 && clock_ == Clock::kRealtime &&
+        states_.back().hdr().seq() / ticks_per_period_ > pending_tick_) {
+      // Realtime and behind: a later tick's sample is already here; its command is the one the
+      // plant needs (every sample is still filtered).
+      ++skipped_ticks_;
+      pending_tick_ = -1;
+    }
     if (pending_tick_ >= 0) {
       if (!command_tick(pending_tick_, seq, st.hdr().sim_time_s())) return false;
       pending_tick_ = -1;
@@ -148,8 +160,14 @@ bool IndiService::step() {
 }
 
 int IndiService::run() {
+  // After a stop request the exit must stay within a second: no long waits for acknowledgments.
+  auto ack_wait = [this] {
+    return node_.stop_requested() ? std::chrono::milliseconds(150) : std::chrono::milliseconds(3000);
+  };
   node_.publish_status();
   bool ready = false;
+  std::uint64_t last_taken = 0;
+  auto last_input = std::chrono::steady_clock::now();
   while (node_.wait(std::chrono::milliseconds(100))) {
     take_inputs();
     board_.poll();
@@ -169,15 +187,26 @@ int IndiService::run() {
       break;
     }
     if (!closed_loop_ && board_.at_least("plant", ServiceState::kFinished)) break;
+    if (!states_.empty() || state_r_.taken() != last_taken) {
+      last_taken = state_r_.taken();
+      last_input = std::chrono::steady_clock::now();
+    } else if (board_.at_least("plant", ServiceState::kFinished) &&
+               std::chrono::steady_clock::now() - last_input > std::chrono::seconds(2)) {
+      // The plant is done and its last sample never came (its acknowledgment wait timed out).
+      spdlog::warn("the plant finished but the end-of-run sample never arrived: stopping");
+      end_ = true;
+      break;
+    }
   }
   // Everything written must reach the plant, bound monitor and logger before we go.
-  cmd_w_.wait_acked(std::chrono::milliseconds(3000));
-  residue_w_.wait_acked(std::chrono::milliseconds(3000));
+  cmd_w_.wait_acked(ack_wait());
+  residue_w_.wait_acked(ack_wait());
   spdlog::info("done: {} commands, {} with a shifted plan, {} fallback, {} unusable plans, {} plan "
-               "deadline misses, {} state gaps",
-               cmd_w_.written(), shifted_, fallback_, unusable_, plan_r_.deadline_misses(), gaps_);
+               "deadline misses, {} state gaps, {} ticks skipped and {} behind the worker (realtime)",
+               cmd_w_.written(), shifted_, fallback_, unusable_, plan_r_.deadline_misses(), gaps_,
+               skipped_ticks_, behind_);
   node_.set_state(end_ || !closed_loop_ ? ServiceState::kFinished : ServiceState::kFailed);
-  status_w_.wait_acked(std::chrono::milliseconds(500));
+  status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100) : std::chrono::milliseconds(500));
   return 0;
 }
 

@@ -48,7 +48,7 @@ class IndiService {
   bool end_ = false;
   msg::Command cmd_msg_;
   msg::Residue residue_msg_;
-  std::uint64_t shifted_ = 0, fallback_ = 0, unusable_ = 0, gaps_ = 0;
+  std::uint64_t shifted_ = 0, fallback_ = 0, unusable_ = 0, gaps_ = 0, skipped_ticks_ = 0, behind_ = 0;
   std::uint64_t last_deadline_misses_ = 0;
 };
 

@@ -323,7 +323,7 @@ int LoggerService::run() {
   drain();
   write_outputs(start);
   node_.set_state(ServiceState::kFinished);
-  status_w_.wait_acked(std::chrono::milliseconds(500));
+  status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100) : std::chrono::milliseconds(500));
   return 0;
 }
 

@@ -112,8 +112,14 @@ bool NmpcService::step() {
 }
 
 int NmpcService::run() {
+  // After a stop request the exit must stay within a second: no long waits for acknowledgments.
+  auto ack_wait = [this] {
+    return node_.stop_requested() ? std::chrono::milliseconds(150) : std::chrono::milliseconds(3000);
+  };
   node_.publish_status();
   bool ready = false;
+  std::uint64_t last_taken = 0;
+  auto last_input = std::chrono::steady_clock::now();
   while (node_.wait(std::chrono::milliseconds(100))) {
     take_inputs();
     board_.poll();
@@ -135,13 +141,22 @@ int NmpcService::run() {
       break;
     }
     if (!closed_loop_ && board_.at_least("plant", ServiceState::kFinished)) break;
+    if (!states_.empty() || state_r_.taken() != last_taken) {
+      last_taken = state_r_.taken();
+      last_input = std::chrono::steady_clock::now();
+    } else if (board_.at_least("plant", ServiceState::kFinished) &&
+               std::chrono::steady_clock::now() - last_input > std::chrono::seconds(2)) {
+      spdlog::warn("the plant finished but the end-of-run sample never arrived: stopping");
+      end_ = true;
+      break;
+    }
   }
-  plan_w_.wait_acked(std::chrono::milliseconds(3000));
+  plan_w_.wait_acked(ack_wait());
   spdlog::info("done: {} solves, {} failed, {} ticks skipped, solve max {:.2f} ms, {} plan deadline "
                "misses offered",
                solves_, failures_, skipped_, solve_ms_max_, plan_w_.deadline_misses());
   node_.set_state(end_ || !closed_loop_ ? ServiceState::kFinished : ServiceState::kFailed);
-  status_w_.wait_acked(std::chrono::milliseconds(500));
+  status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100) : std::chrono::milliseconds(500));
   return 0;
 }
 

@@ -266,7 +266,7 @@ int PlantService::run() {
   } else {
     node_.set_state(ServiceState::kFailed);
   }
-  status_w_.wait_acked(std::chrono::milliseconds(500));
+  status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100) : std::chrono::milliseconds(500));
   if (rc != 0 && node_.stop_requested()) {
     spdlog::warn("stopped by a signal before the end of the run");
     return 3;

@@ -211,7 +211,8 @@ TEST(Services, StopCleanlyOnSigterm) {
   TempDir tmp("sigterm");
   const auto shm_before = shm_files();
   const int domain = test_domain(7);
-  const fs::path scenario = source_path("deploy/scenarios/openloop_g4.yaml");
+  // Long enough that every service is mid-run when the signal comes.
+  const fs::path scenario = write_scenario(tmp.path(), "sigterm", "open_loop", 600.0);
   std::vector<std::unique_ptr<Child>> kids;
   std::vector<std::string> names = {"logger", "plant"};
   for (const char* s : {"gustguard-indi", "gustguard-nmpc", "gustguard-bound"}) {
@@ -221,8 +222,6 @@ TEST(Services, StopCleanlyOnSigterm) {
     std::vector<std::string> argv = {bin("gustguard-" + s), "--scenario", scenario.string(), "--domain",
                                      std::to_string(domain)};
     if (s == "logger") argv.insert(argv.end(), {"--out", (tmp.path() / "run").string()});
-    // The plant waits at its start barrier for a service that is not there: still alive.
-    if (s == "plant") argv.insert(argv.end(), {"--expect", "logger,indi"});
     kids.push_back(std::make_unique<Child>(argv, tmp.path() / (s + ".log")));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));

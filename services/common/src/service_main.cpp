@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <sched.h>
 #include <signal.h>
+#include <sys/mman.h>
 
 #include <cerrno>
 #include <cstring>
@@ -96,6 +97,10 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app,
                    std::strerror(errno));
     } else {
       spdlog::info("SCHED_FIFO priority {}", opt.rt_priority);
+    }
+    // And no page faults in the loop: the host reclaims cold pages of idle-looking processes.
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+      spdlog::warn("mlockall refused ({}): pages may be faulted in mid-run", std::strerror(errno));
     }
   }
 

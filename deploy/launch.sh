@@ -107,7 +107,13 @@ for s in "${svc_list[@]}"; do
   if [ "$clock" = realtime ] && [ $rt = 1 ]; then
     case "$s" in plant) args+=(--rt-priority 80) ;; indi) args+=(--rt-priority 70) ;; bound) args+=(--rt-priority 60) ;; esac
   fi
-  "${args[@]}" > "$out/logs/$s.log" 2>&1 &
+  profiles=$FASTRTPS_DEFAULT_PROFILES_FILE
+  # Realtime with SCHED_FIFO: the normal-priority services talk over UDP, not shared memory
+  # (deploy/qos/loopback-udp.xml says why).
+  if [ "$clock" = realtime ] && [ $rt = 1 ] && [ "$profiles" = "$root/deploy/qos/loopback.xml" ]; then
+    case "$s" in nmpc|logger) profiles=$root/deploy/qos/loopback-udp.xml ;; esac
+  fi
+  FASTRTPS_DEFAULT_PROFILES_FILE=$profiles "${args[@]}" > "$out/logs/$s.log" 2>&1 &
   pid[$s]=$!
   cmd[$s]="${args[*]}"
   echo "$s ${pid[$s]} ${cmd[$s]}" >> "$out/services.txt"

@@ -74,9 +74,9 @@ int main(int argc, char** argv) {
   CLI::App cli{"NMPC solve-time benchmark along a closed-loop G = 4 m/s run"};
   double duration = 5.0, gust = 4.0, q_u = -1.0, wbar = 0.0, l1 = -1.0, l2 = -1.0;
   int substeps = 0, full_warm = -100;
-  std::string hessian = "default", trace;
+  std::string hessian = "default", trace, formulation = "default";
   std::vector<std::string> opts;
-  bool no_baseline = false, rollout = false, cold = false;
+  bool no_baseline = false, rollout = false, cold = false, malloc_tuning = false;
   cli.add_option("--duration", duration, "simulated time [s]");
   cli.add_option("--gust", gust, "gust amplitude G [m/s]");
   cli.add_option("--q-u", q_u, "input weight Q_u (default: the configuration's)");
@@ -85,6 +85,8 @@ int main(int argc, char** argv) {
   cli.add_option("--wbar", wbar, "residue bound for the tightening [rad/s^2]");
   cli.add_option("--substeps", substeps, "RK4 substeps per interval (default: configuration)");
   cli.add_option("--hessian", hessian, "exact | gauss_newton | quasi_newton");
+  cli.add_option("--formulation", formulation, "multiple_shooting | single_shooting");
+  cli.add_flag("--malloc-tuning", malloc_tuning, "mallopt trim/mmap thresholds at construction");
   cli.add_option("--opt", opts, "extra Ipopt option 'name value' for the tuned solver");
   cli.add_option("--trace", trace, "write the closed loop's t, alpha, beta_c, solve_ms as CSV");
   cli.add_flag("--no-rollout", rollout, "warm start keeps the shifted states as they are");
@@ -101,6 +103,11 @@ int main(int argc, char** argv) {
   if (l2 >= 0.0) tuned.ocp.slack_l2 = l2;
   if (substeps > 0) tuned.ocp.rk4_substeps = substeps;
   if (hessian != "default") tuned.hessian = parse_hessian(hessian);
+  if (formulation != "default") {
+    tuned.ocp.formulation = formulation == "single_shooting" ? nmpc::Formulation::kSingleShooting
+                                                             : nmpc::Formulation::kMultipleShooting;
+  }
+  if (malloc_tuning) tuned.malloc_tuning = true;
   tuned.ipopt_options = opts;
   if (rollout) tuned.warm_rollout = false;
   if (cold) tuned.warm_start = false;
@@ -109,6 +116,8 @@ int main(int argc, char** argv) {
   base.hessian = nmpc::HessianMode::kQuasiNewton;
   base.warm_start = false;
   base.tuned = false;
+  base.ocp.formulation = nmpc::Formulation::kMultipleShooting;  // a first implementation's NLP
+  base.malloc_tuning = false;
   base.ipopt_options.clear();
 
   const model::Params params = model::load_params("paper");
@@ -161,8 +170,8 @@ int main(int argc, char** argv) {
       hi = std::max(hi, alpha_trace[i]);
     }
   }
-  std::cerr << "closed loop: Q_u " << tuned.ocp.Q_u << ", hessian "
-            << nmpc::to_string(tuned.hessian) << ", peak |alpha| " << model::rad2deg(peak)
+  std::cerr << "closed loop: " << nmpc::to_string(tuned.ocp.formulation) << ", Q_u "
+            << tuned.ocp.Q_u << ", hessian " << nmpc::to_string(tuned.hessian) << ", peak |alpha| " << model::rad2deg(peak)
             << " deg, last 1 s alpha amplitude " << model::rad2deg(0.5 * (hi - lo))
             << " deg, |alpha| last above 0.5 deg at " << last_above << " s, loop failures "
             << loop.failures << "\n";

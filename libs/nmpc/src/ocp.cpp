@@ -28,6 +28,10 @@ const char* to_string(HessianMode m) {
   return "unknown";
 }
 
+const char* to_string(Formulation f) {
+  return f == Formulation::kSingleShooting ? "single_shooting" : "multiple_shooting";
+}
+
 Ocp::Ocp(const model::Params& p, const OcpConfig& c)
     : model_(p),
       c_(c),
@@ -274,37 +278,45 @@ void Ocp::hessian(HessianMode mode, const double* z, double sigma, const double*
       for (int a = 0; a < kStage; ++a) v[k++] = sigma * cost[a];
       continue;
     }
-    // Exact: the Hessian of lambda_i' F~_i is the derivative of the analytic gradient J' lambda,
-    // by forward differences in each of the stage's six scaled variables from the Jacobian at z
-    // (cached by the Jacobian evaluation Ipopt makes at the same point).
-    Eigen::Map<const State> lam(lambda + kNx * i);
-    Eigen::Matrix<double, kStage, kStage> H;
-    double zs[kStage];
-    std::copy(z + ix(i), z + ix(i) + kStage, zs);
-    State c;
-    Stage J0;
+    // Exact: the Hessian of lambda_i' F~_i from the Jacobian at z (cached by the Jacobian
+    // evaluation Ipopt makes at the same point).
+    StageJacobian J0;
     if (cached_ && std::equal(z, z + n_, zc_.begin())) {
       J0 = J_[i];
     } else {
-      stage(zs, &c, &J0);
+      State c;
+      stage(z + ix(i), &c, &J0);
     }
-    const Eigen::Matrix<double, kStage, 1> g0 = J0.transpose() * lam;
-    for (int d = 0; d < kStage; ++d) {
-      Stage Jp;
-      const double z0 = zs[d];
-      zs[d] = z0 + kFdStep;
-      stage(zs, &c, &Jp);
-      zs[d] = z0;
-      H.col(d) = (Jp.transpose() * lam - g0) / kFdStep;
-    }
+    StageHessian H;
+    stage_curvature(z + ix(i), J0, lambda + kNx * i, &H);
     for (int a = 0; a < kStage; ++a) {
       for (int b = 0; b <= a; ++b) {
-        v[k++] = 0.5 * (H(a, b) + H(b, a)) + (a == b ? sigma * cost[a] : 0.0);
+        v[k++] = H(a, b) + (a == b ? sigma * cost[a] : 0.0);
       }
     }
   }
   for (int j = 0; j < kNx; ++j) v[k++] = sigma * 2.0 * kQN[j];
   for (int i = 1; i <= N_; ++i) v[k++] = sigma * 2.0 * c_.slack_l2;
+}
+
+void Ocp::stage_curvature(const double* z, const StageJacobian& J0, const double* lambda,
+                          StageHessian* H) const {
+  // The derivative of the analytic gradient J' lambda by forward differences in each of the
+  // stage's six scaled variables.
+  Eigen::Map<const State> lam(lambda);
+  double zs[kStage];
+  std::copy(z, z + kStage, zs);
+  const Eigen::Matrix<double, kStage, 1> g0 = J0.transpose() * lam;
+  State c;
+  for (int d = 0; d < kStage; ++d) {
+    StageJacobian Jp;
+    const double z0 = zs[d];
+    zs[d] = z0 + kFdStep;
+    stage(zs, &c, &Jp);
+    zs[d] = z0;
+    H->col(d) = (Jp.transpose() * lam - g0) / kFdStep;
+  }
+  *H = 0.5 * (*H + H->transpose()).eval();
 }
 
 State Ocp::state(const double* z, int i) const {

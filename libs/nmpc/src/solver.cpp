@@ -1,8 +1,11 @@
 #include "gustguard/nmpc/solver.hpp"
 
+#include "gustguard/nmpc/condensed_ocp.hpp"
+
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
+#include <malloc.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,9 +21,43 @@ using model::kNx;
 
 namespace {
 
-// The TNLP adapter: forwards to the Ocp, provides the starting point (cold guess or shifted
-// previous solution) and keeps the solution and its multipliers for the next warm start.
-class NmpcTnlp final : public Ipopt::TNLP {
+// What the solver needs of either formulation's TNLP adapter: the starting point (cold guess or
+// shifted previous solution), the result, and the plan filled from the solution.
+class TnlpBase : public Ipopt::TNLP {
+ public:
+  virtual Ocp& ocp() = 0;
+  virtual void prepare_cold() = 0;
+  virtual void prepare_warm() = 0;
+  // u*, x*_1..N and the slacks of the last solution (x*_0 is set by the caller).
+  virtual void fill(Plan* P) = 0;
+  // Largest |shooting defect| of the last solution in scaled units.
+  virtual double max_defect() = 0;
+
+  Ipopt::SolverReturn status() const { return status_; }
+  int iterations() const { return iterations_; }
+  double objective() const { return objective_; }
+  bool finalized() const { return finalized_; }
+  void clear_result() {
+    finalized_ = false;
+    iterations_ = 0;
+  }
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number,
+                             Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    iterations_ = iter;
+    return true;
+  }
+
+ protected:
+  Ipopt::SolverReturn status_ = Ipopt::UNASSIGNED;
+  int iterations_ = 0;
+  double objective_ = 0.0;
+  bool finalized_ = false;
+};
+
+// Multiple shooting: forwards to the Ocp and keeps the solution and its multipliers for the next
+// warm start.
+class NmpcTnlp final : public TnlpBase {
  public:
   NmpcTnlp(const model::Params& p, const SolverOptions& o)
       : ocp_(p, o.ocp),
@@ -35,17 +72,16 @@ class NmpcTnlp final : public Ipopt::TNLP {
         zu_(ocp_.n()),
         lam_(ocp_.m()) {}
 
-  Ocp& ocp() { return ocp_; }
-  const Ocp& ocp() const { return ocp_; }
+  Ocp& ocp() override { return ocp_; }
 
   // Starting point for the next solve.
-  void prepare_cold() {
+  void prepare_cold() override {
     ocp_.initial_guess(z0_.data());
     have_multipliers_ = false;
   }
   // The previous solution shifted one step: stage i takes stage i+1's values; the last stage
   // repeats the last input and simulates the terminal state. Multipliers shift the same way.
-  void prepare_warm() {
+  void prepare_warm() override {
     const int N = ocp_.horizon(), S = Ocp::kStage;
     std::copy(z_.begin() + S, z_.begin() + S * N, z0_.begin());
     std::copy(z_.begin() + S * N, z_.begin() + S * N + kNx, z0_.begin() + S * (N - 1));
@@ -82,15 +118,13 @@ class NmpcTnlp final : public Ipopt::TNLP {
     have_multipliers_ = true;
   }
 
-  const std::vector<double>& solution() const { return z_; }
-  Ipopt::SolverReturn status() const { return status_; }
-  int iterations() const { return iterations_; }
-  double objective() const { return objective_; }
-  bool finalized() const { return finalized_; }
-  void clear_result() {
-    finalized_ = false;
-    iterations_ = 0;
+  void fill(Plan* P) override {
+    const int N = ocp_.horizon();
+    for (int i = 1; i <= N; ++i) P->x[i] = ocp_.state(z_.data(), i);
+    for (int i = 0; i < N; ++i) P->u[i] = ocp_.input(z_.data(), i);
+    for (int i = 1; i <= N; ++i) P->slack[i - 1] = z_[ocp_.is(i)];
   }
+  double max_defect() override { return ocp_.max_defect(z_.data()); }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -153,12 +187,6 @@ class NmpcTnlp final : public Ipopt::TNLP {
     ocp_.hessian(mode_, x, sigma, lambda, values);
     return true;
   }
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number,
-                             Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
-                             Ipopt::IpoptCalculatedQuantities*) override {
-    iterations_ = iter;
-    return true;
-  }
   void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number* zl,
                          const Number* zu, Index m, const Number*, const Number* lambda, Number obj,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
@@ -184,10 +212,136 @@ class NmpcTnlp final : public Ipopt::TNLP {
   std::vector<double> z0_, zl0_, zu0_, lam0_;  // starting point of the next solve
   std::vector<double> z_, zl_, zu_, lam_;      // last solution
   bool have_multipliers_ = false;
-  Ipopt::SolverReturn status_ = Ipopt::UNASSIGNED;
-  int iterations_ = 0;
-  double objective_ = 0.0;
-  bool finalized_ = false;
+};
+
+// Single shooting (CondensedOcp): inputs and slacks only. The warm start shifts them (and their
+// multipliers) one step; the states follow from the new measurement by simulation.
+class CondensedTnlp final : public TnlpBase {
+ public:
+  CondensedTnlp(const model::Params& p, const SolverOptions& o)
+      : ocp_(p, o.ocp),
+        mode_(o.hessian),
+        w0_(ocp_.n()),
+        wl0_(ocp_.n()),
+        wu0_(ocp_.n()),
+        lam0_(ocp_.m()),
+        w_(ocp_.n()),
+        wl_(ocp_.n()),
+        wu_(ocp_.n()),
+        lam_(ocp_.m()) {}
+
+  Ocp& ocp() override { return ocp_.ms(); }
+
+  void prepare_cold() override {
+    ocp_.initial_guess(w0_.data());
+    have_multipliers_ = false;
+  }
+  void prepare_warm() override {
+    const int N = ocp_.horizon();
+    for (auto [src, dst] : {std::pair{&w_, &w0_}, std::pair{&wl_, &wl0_}, std::pair{&wu_, &wu0_}}) {
+      shift(*src, dst);
+    }
+    ocp_.slacks_from_violation(w0_.data());
+    std::copy(lam_.begin() + 2, lam_.end(), lam0_.begin());
+    std::copy(lam_.end() - 2, lam_.end(), lam0_.begin() + 2 * (N - 1));
+    have_multipliers_ = true;
+  }
+  void fill(Plan* P) override {
+    const int N = ocp_.horizon();
+    for (int i = 1; i <= N; ++i) P->x[i] = ocp_.state(w_.data(), i);
+    for (int i = 0; i < N; ++i) P->u[i] = ocp_.input(w_.data(), i);
+    for (int i = 1; i <= N; ++i) P->slack[i - 1] = w_[ocp_.is(i)];
+  }
+  // The states are the simulation: the same shooting map gives them, so no defect.
+  double max_defect() override { return 0.0; }
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
+                    IndexStyleEnum& style) override {
+    n = ocp_.n();
+    m = ocp_.m();
+    nnz_jac = ocp_.nnz_jacobian();
+    nnz_h = ocp_.nnz_hessian(mode_);
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index, Number* xl, Number* xu, Index, Number* gl, Number* gu) override {
+    ocp_.variable_bounds(xl, xu);
+    ocp_.constraint_bounds(gl, gu);
+    return true;
+  }
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* zl, Number* zu,
+                          Index m, bool init_lambda, Number* lambda) override {
+    if (init_x) std::copy(w0_.begin(), w0_.end(), x);
+    if ((init_z || init_lambda) && !have_multipliers_) return false;
+    if (init_z) {
+      std::copy(wl0_.begin(), wl0_.begin() + n, zl);
+      std::copy(wu0_.begin(), wu0_.begin() + n, zu);
+    }
+    if (init_lambda) std::copy(lam0_.begin(), lam0_.begin() + m, lambda);
+    return true;
+  }
+  bool eval_f(Index, const Number* x, bool new_x, Number& f) override {
+    if (new_x) ocp_.invalidate();
+    f = ocp_.objective(x);
+    return std::isfinite(f);
+  }
+  bool eval_grad_f(Index n, const Number* x, bool new_x, Number* g) override {
+    if (new_x) ocp_.invalidate();
+    ocp_.objective_gradient(x, g);
+    return std::all_of(g, g + n, [](double v) { return std::isfinite(v); });
+  }
+  bool eval_g(Index, const Number* x, bool new_x, Index m, Number* g) override {
+    if (new_x) ocp_.invalidate();
+    ocp_.constraints(x, g);
+    return std::all_of(g, g + m, [](double v) { return std::isfinite(v); });
+  }
+  bool eval_jac_g(Index, const Number* x, bool new_x, Index, Index nele, Index* irow, Index* jcol,
+                  Number* values) override {
+    if (values == nullptr) {
+      ocp_.jacobian_structure(irow, jcol);
+      return true;
+    }
+    if (new_x) ocp_.invalidate();
+    ocp_.jacobian(x, values);
+    return std::all_of(values, values + nele, [](double v) { return std::isfinite(v); });
+  }
+  bool eval_h(Index, const Number* x, bool new_x, Number sigma, Index, const Number* lambda, bool,
+              Index, Index* irow, Index* jcol, Number* values) override {
+    if (values == nullptr) {
+      ocp_.hessian_structure(mode_, irow, jcol);
+      return true;
+    }
+    if (new_x) ocp_.invalidate();
+    ocp_.hessian(mode_, x, sigma, lambda, values);
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number* zl,
+                         const Number* zu, Index m, const Number*, const Number* lambda, Number obj,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    status_ = status;
+    objective_ = obj;
+    std::copy(x, x + n, w_.begin());
+    std::copy(zl, zl + n, wl_.begin());
+    std::copy(zu, zu + n, wu_.begin());
+    std::copy(lambda, lambda + m, lam_.begin());
+    finalized_ = true;
+  }
+
+ private:
+  // Inputs and slacks one step ahead, the last repeated.
+  void shift(const std::vector<double>& src, std::vector<double>* dst) const {
+    const int N = ocp_.horizon();
+    for (int i = 0; i < N - 1; ++i) (*dst)[ocp_.iu(i)] = src[ocp_.iu(i + 1)];
+    (*dst)[ocp_.iu(N - 1)] = src[ocp_.iu(N - 1)];
+    for (int i = 1; i < N; ++i) (*dst)[ocp_.is(i)] = src[ocp_.is(i + 1)];
+    (*dst)[ocp_.is(N)] = src[ocp_.is(N)];
+  }
+
+  CondensedOcp ocp_;
+  HessianMode mode_;
+  std::vector<double> w0_, wl0_, wu0_, lam0_;  // starting point of the next solve
+  std::vector<double> w_, wl_, wu_, lam_;      // last solution
+  bool have_multipliers_ = false;
 };
 
 SolveStatus to_status(Ipopt::ApplicationReturnStatus s) {
@@ -206,12 +360,14 @@ SolveStatus to_status(Ipopt::ApplicationReturnStatus s) {
   }
 }
 
-std::string hessian_options(HessianMode h) {
+std::string hessian_options(HessianMode h, Formulation f) {
   switch (h) {
     case HessianMode::kExact:
       return "hessian_approximation exact\n";
     case HessianMode::kGaussNewton:
-      // The cost Hessian does not depend on the iterate: Ipopt evaluates it once per solve.
+      // Multiple shooting: the cost Hessian does not depend on the iterate, Ipopt evaluates it
+      // once per solve. Single shooting: S' Q S changes with the inputs.
+      if (f == Formulation::kSingleShooting) return "hessian_approximation exact\n";
       return "hessian_approximation exact\nhessian_constant yes\n";
     case HessianMode::kQuasiNewton:
       return "hessian_approximation limited-memory\n";
@@ -250,7 +406,7 @@ std::string set_options(Ipopt::IpoptApplication* app, const std::string& text) {
 
 struct Solver::Impl {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
-  Ipopt::SmartPtr<NmpcTnlp> tnlp;
+  Ipopt::SmartPtr<TnlpBase> tnlp;
   bool warm_next = false;    // the next solve may warm-start
   int mode = -1;             // start mode whose options are set: 0 cold, 1 primal, 2 full
   int last_iterations = 0;   // of the previous solve
@@ -272,18 +428,30 @@ struct Solver::Impl {
 Solver::Solver(const model::Params& p, const SolverOptions& o)
     : options_(o), impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
-  s.tnlp = new NmpcTnlp(p, o);
+  if (o.malloc_tuning) {
+    // Process-wide: keep freed heap memory instead of trimming it back to the system after every
+    // solve, and serve large blocks from the heap instead of fresh mmaps (docs/nmpc.md).
+    mallopt(M_TRIM_THRESHOLD, 64 << 20);
+    mallopt(M_TOP_PAD, 1 << 20);
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  }
+  const bool single = o.ocp.formulation == Formulation::kSingleShooting;
+  if (single) {
+    s.tnlp = new CondensedTnlp(p, o);
+  } else {
+    s.tnlp = new NmpcTnlp(p, o);
+  }
   s.app = IpoptApplicationFactory();
   // Never read ./ipopt.opt: every option is set here.
   s.app->Initialize("");
   std::ostringstream base;
-  base << "sb yes\nprint_level 0\n" << hessian_options(o.hessian);
+  base << "sb yes\nprint_level 0\n" << hessian_options(o.hessian, o.ocp.formulation);
   base << "tol " << o.tolerance << "\n";
   if (o.tuned) {
     base << "max_iter " << o.max_iterations << "\n";
-    // The pitch rows are linear; the variables are already scaled by W_x, W_u (model.md), so
-    // Ipopt's gradient-based scaling only costs an evaluation.
-    base << "jac_d_constant yes\n"
+    // Multiple shooting: the pitch rows are linear. The variables are already scaled by W_x,
+    // W_u (model.md), so Ipopt's gradient-based scaling only costs an evaluation.
+    base << "jac_d_constant " << (single ? "no" : "yes") << "\n"
          << "nlp_scaling_method none\n"
          // The plan must satisfy the dynamics to 1e-8 (scaled) whenever it is used.
          << "constr_viol_tol 1e-8\n"
@@ -330,14 +498,12 @@ const Ocp& Solver::ocp() const { return impl_->tnlp->ocp(); }
 void Solver::reset() { impl_->warm_next = false; }
 bool Solver::next_is_warm() const { return impl_->warm_next; }
 
-double Solver::last_defect() const {
-  return impl_->tnlp->ocp().max_defect(impl_->tnlp->solution().data());
-}
+double Solver::last_defect() const { return impl_->tnlp->max_defect(); }
 
 const Plan& Solver::solve(const model::State& x0, double wbar) {
   const auto t0 = std::chrono::steady_clock::now();
   Impl& s = *impl_;
-  NmpcTnlp& nlp = *s.tnlp;
+  TnlpBase& nlp = *s.tnlp;
   Ocp& ocp = nlp.ocp();
   Plan& P = plan_;
   P.wbar = wbar;
@@ -375,13 +541,9 @@ const Plan& Solver::solve(const model::State& x0, double wbar) {
   }
   P.status = ran ? to_status(rs) : SolveStatus::kFailed;
   if (ran && nlp.finalized()) {
-    const double* z = nlp.solution().data();
-    const int N = ocp.horizon();
     // x*_0 is the measurement itself (unscaling x0 ./ W_x would round it).
     P.x[0] = x0;
-    for (int i = 1; i <= N; ++i) P.x[i] = ocp.state(z, i);
-    for (int i = 0; i < N; ++i) P.u[i] = ocp.input(z, i);
-    for (int i = 1; i <= N; ++i) P.slack[i - 1] = z[ocp.is(i)];
+    nlp.fill(&P);
     P.cost = nlp.objective();
     P.iterations = nlp.iterations();
   } else {
@@ -437,7 +599,7 @@ void parse_check(const std::string& log, DerivativeCheck* r) {
 DerivativeCheck Solver::check_derivatives(const model::State& x0, double wbar, bool second_order,
                                           double tolerance) {
   DerivativeCheck r;
-  NmpcTnlp& nlp = *impl_->tnlp;
+  TnlpBase& nlp = *impl_->tnlp;
   if (!nlp.ocp().set_problem(x0, wbar)) return r;
   nlp.prepare_cold();
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
@@ -448,7 +610,7 @@ DerivativeCheck Solver::check_derivatives(const model::State& x0, double wbar, b
   app->Jnlst()->AddJournal(Ipopt::GetRawPtr(j));
   std::ostringstream opts;
   opts << "sb yes\nprint_level 0\n"
-       << hessian_options(options_.hessian) << "derivative_test "
+       << hessian_options(options_.hessian, options_.ocp.formulation) << "derivative_test "
        << (second_order && options_.hessian != HessianMode::kQuasiNewton ? "second-order"
                                                                          : "first-order")
        << "\nderivative_test_print_all yes\npoint_perturbation_radius 0\n"

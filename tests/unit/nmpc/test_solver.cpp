@@ -166,9 +166,11 @@ TEST(nmpc, non_finite_input_is_a_failed_plan_and_the_next_solve_is_cold) {
 }
 
 // Ipopt's derivative checker at a state on the LCO (non-zero multipliers and curvature).
-DerivativeCheck check_at_lco(HessianMode mode, bool second_order) {
+DerivativeCheck check_at_lco(HessianMode mode, bool second_order,
+                             Formulation f = Formulation::kMultipleShooting) {
   SolverOptions o;
   o.hessian = mode;
+  o.ocp.formulation = f;
   Solver s(paper(), o);
   const std::vector<State> xs = open_loop_states(0.3, 300);  // t = 0.3 s: pitch ~22 deg
   return s.check_derivatives(xs.back(), 1200.0, second_order);
@@ -192,6 +194,27 @@ TEST(nmpc, derivative_checker_second_order_exact_hessian) {
   std::printf("second order: %d entries, max relative error %.3g, Hessian entries %.3g\n",
               r.entries, r.max_rel_error, r.max_rel_error_hessian);
   EXPECT_LT(r.max_rel_error, 1e-4) << r.log;
+}
+
+TEST(nmpc, derivative_checker_single_shooting_first_order) {
+  const DerivativeCheck r =
+      check_at_lco(HessianMode::kGaussNewton, false, Formulation::kSingleShooting);
+  ASSERT_TRUE(r.ran);
+  EXPECT_EQ(r.errors, 0) << r.log;
+  EXPECT_GT(r.entries, 250);  // 30 gradient and 270 Jacobian entries
+  std::printf("single shooting, first order: %d entries, max relative error %.3g\n", r.entries,
+              r.max_rel_error);
+  EXPECT_LT(r.max_rel_error, 1e-4) << r.log;
+}
+
+TEST(nmpc, derivative_checker_single_shooting_second_order_exact_hessian) {
+  const DerivativeCheck r = check_at_lco(HessianMode::kExact, true, Formulation::kSingleShooting);
+  ASSERT_TRUE(r.ran);
+  EXPECT_EQ(r.errors, 0) << r.log;
+  EXPECT_GT(r.entries, 300);
+  std::printf("single shooting, second order: %d entries, max relative error %.3g, Hessian %.3g\n",
+              r.entries, r.max_rel_error, r.max_rel_error_hessian);
+  EXPECT_LT(r.max_rel_error_hessian, 1e-4) << r.log;
 }
 
 }  // namespace

@@ -27,6 +27,13 @@ enum class HessianMode {
 };
 const char* to_string(HessianMode m);
 
+// How the NLP is posed (docs/nmpc.md "Formulations").
+enum class Formulation {
+  kMultipleShooting,  // states and inputs are variables, the dynamics are equality constraints
+  kSingleShooting     // inputs and slacks only; the states by forward simulation (CondensedOcp)
+};
+const char* to_string(Formulation f);
+
 struct OcpConfig {
   int horizon = 15;         // N
   double step_s = 0.01;     // [s] T / N
@@ -36,11 +43,14 @@ struct OcpConfig {
   double slack_l1 = 1.0e3;  // [1/rad] exact-penalty weight, linear
   double slack_l2 = 1.0e4;  // [1/rad^2] quadratic penalty weight
   TighteningParams tightening;
+  Formulation formulation = Formulation::kMultipleShooting;
 };
 
 class Ocp {
  public:
   static constexpr int kStage = model::kNx + 1;  // x~_i and u~_i
+  using StageJacobian = Eigen::Matrix<double, model::kNx, kStage>;
+  using StageHessian = Eigen::Matrix<double, kStage, kStage>;
   // Scaling of model.md: W_x [m, rad, m/s, rad/s, rad] and W_u [rad].
   static constexpr std::array<double, model::kNx> kWx = {0.0279, 0.4894, 0.4952, 6.8143, 0.3491};
   static constexpr double kWu = 0.3491;
@@ -94,13 +104,19 @@ class Ocp {
   // Largest |shooting defect| of z in scaled units.
   double max_defect(const double* z) const;
 
+  // Scaled shooting map at zs = (x~, u~): c = F(x, u) ./ W_x and its scaled 5x6 Jacobian (J may
+  // be null).
+  void stage(const double* zs, model::State* c, StageJacobian* J) const;
+  // Hessian of lam' F~ at zs in (x~, u~), symmetrised: forward differences of the analytic
+  // gradient J' lam, J0 the Jacobian at zs.
+  void stage_curvature(const double* zs, const StageJacobian& J0, const double* lam,
+                       StageHessian* H) const;
+
   // Unscaling helpers.
   model::State state(const double* z, int i) const;
   double input(const double* z, int i) const { return kWu * z[iu(i)]; }
 
  private:
-  // Scaled shooting map of stage i at (x~, u~) and its scaled 5x6 Jacobian.
-  void stage(const double* zs, model::State* c, Eigen::Matrix<double, model::kNx, kStage>* J) const;
   void ensure(const double* z);
 
   model::WingModel model_;

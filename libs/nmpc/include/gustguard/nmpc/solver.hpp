@@ -32,6 +32,8 @@ struct SolverOptions {
   // Warm start with the shifted multipliers as well only if the previous solve took at most this
   // many iterations; otherwise the shifted primal point alone (docs/nmpc.md).
   int full_warm_iterations = 5;
+  // Set glibc's trim and mmap thresholds at construction (process-wide; docs/nmpc.md).
+  bool malloc_tuning = false;
   // false: Ipopt's defaults except for silence and the option file (the benchmark's baseline).
   bool tuned = true;
   // Extra Ipopt options "name value", applied last (experiments; empty in production).

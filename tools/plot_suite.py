@@ -236,7 +236,7 @@ def gustmap(d):
     A, F, S = s["amplitudes_mps"], s["frequencies_hz"], s["schemes"]
     for key, name, label in (("peak_pitch_deg", "gustmap_peak_pitch.png", "peak pitch [deg]"),
                              ("time_above_20deg_s", "gustmap_violation.png", "time above 20 deg [s]")):
-        fig, axes = plt.subplots(1, len(S), figsize=(3.2 * len(S), 3.4), squeeze=False)
+        fig, axes = plt.subplots(1, len(S), figsize=(3.6 * len(S), 3.8), squeeze=False)
         vmax = max(c[key] for c in s["cells"])
         for ax, sc in zip(axes[0], S):
             m = np.zeros((len(F), len(A)))
@@ -251,7 +251,8 @@ def gustmap(d):
             ax.set_yticks(range(len(F)))
             ax.set_yticklabels(["%g" % f for f in F], fontsize=7)
             ax.set_xlabel("amplitude [m/s]")
-            ax.set_ylabel("frequency [Hz]")
+            if sc == S[0]:
+                ax.set_ylabel("frequency [Hz]")
             ax.set_title(sc, fontsize=8)
         fig.colorbar(im, ax=axes[0].tolist(), label=label)
         fig.suptitle(label + " over the gust map")

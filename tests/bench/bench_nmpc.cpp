@@ -6,16 +6,16 @@
 // 3. The baseline (cold start, quasi-Newton Hessian, Ipopt's default options) solves the same
 //    states, in the same process.
 // Prints one JSON line on stdout; diagnostics go to stderr.
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include "gustguard/model/wing_model.hpp"
 #include "gustguard/nmpc/from_scenario.hpp"
@@ -28,19 +28,27 @@ using gustguard::model::State;
 namespace nmpc = gustguard::nmpc;
 namespace model = gustguard::model;
 
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * ts.tv_sec + 1e-6 * ts.tv_nsec;
+}
+
 struct Stats {
   std::vector<double> ms;
+  std::vector<double> cpu;  // [ms] thread CPU time per solve (the machine is shared)
   std::vector<int> iters;
   std::map<std::string, int> statuses;
   int failures = 0;
-  void add(const nmpc::Plan& p) {
+  void add(const nmpc::Plan& p, double cpu_ms = 0.0) {
     ms.push_back(p.solve_ms);
+    cpu.push_back(cpu_ms);
     iters.push_back(p.iterations);
     ++statuses[nmpc::to_string(p.status)];
     if (!p.usable()) ++failures;
   }
-  double pct(double q) const {
-    std::vector<double> v = ms;
+  double pct(double q, bool use_cpu = false) const {
+    std::vector<double> v = use_cpu ? cpu : ms;
     std::sort(v.begin(), v.end());
     if (v.empty()) return 0.0;
     // Nearest-rank percentile.
@@ -65,10 +73,10 @@ nmpc::HessianMode parse_hessian(const std::string& s) {
 int main(int argc, char** argv) {
   CLI::App cli{"NMPC solve-time benchmark along a closed-loop G = 4 m/s run"};
   double duration = 5.0, gust = 4.0, q_u = -1.0, wbar = 0.0, l1 = -1.0, l2 = -1.0;
-  int substeps = 0;
+  int substeps = 0, full_warm = -100;
   std::string hessian = "default", trace;
   std::vector<std::string> opts;
-  bool no_baseline = false, rollout = false;
+  bool no_baseline = false, rollout = false, cold = false;
   cli.add_option("--duration", duration, "simulated time [s]");
   cli.add_option("--gust", gust, "gust amplitude G [m/s]");
   cli.add_option("--q-u", q_u, "input weight Q_u (default: the configuration's)");
@@ -79,7 +87,10 @@ int main(int argc, char** argv) {
   cli.add_option("--hessian", hessian, "exact | gauss_newton | quasi_newton");
   cli.add_option("--opt", opts, "extra Ipopt option 'name value' for the tuned solver");
   cli.add_option("--trace", trace, "write the closed loop's t, alpha, beta_c, solve_ms as CSV");
-  cli.add_flag("--rollout", rollout, "warm start re-simulates the shifted states");
+  cli.add_flag("--no-rollout", rollout, "warm start keeps the shifted states as they are");
+  cli.add_option("--full-warm-iterations", full_warm,
+                 "full warm start only after a solve of at most this many iterations");
+  cli.add_flag("--cold", cold, "the tuned solver starts every solve cold");
   cli.add_flag("--no-baseline", no_baseline, "skip the baseline");
   CLI11_PARSE(cli, argc, argv);
 
@@ -91,7 +102,9 @@ int main(int argc, char** argv) {
   if (substeps > 0) tuned.ocp.rk4_substeps = substeps;
   if (hessian != "default") tuned.hessian = parse_hessian(hessian);
   tuned.ipopt_options = opts;
-  if (rollout) tuned.warm_rollout = true;
+  if (rollout) tuned.warm_rollout = false;
+  if (cold) tuned.warm_start = false;
+  if (full_warm != -100) tuned.full_warm_iterations = full_warm;
   nmpc::SolverOptions base = tuned;
   base.hessian = nmpc::HessianMode::kQuasiNewton;
   base.warm_start = false;
@@ -113,16 +126,22 @@ int main(int argc, char** argv) {
     nmpc::Solver solver(params, tuned);
     State x = State::Zero();
     FILE* tf = trace.empty() ? nullptr : std::fopen(trace.c_str(), "w");
-    if (tf) std::fprintf(tf, "t,alpha_deg,h_mm,beta_c_deg,status,iterations,solve_ms\n");
+    if (tf) std::fprintf(tf, "t,alpha_deg,h_mm,beta_c_deg,status,iterations,solve_ms,mismatch\n");
+    State predicted = State::Zero();  // the previous plan's x*_1
     for (int k = 0; k < ticks; ++k) {
       states.push_back(x);
+      double mismatch = 0.0;  // [scaled] how far the plant went from the last prediction
+      for (int j = 0; j < model::kNx; ++j) {
+        mismatch = std::max(mismatch, std::fabs(x[j] - predicted[j]) / nmpc::Ocp::kWx[j]);
+      }
       const nmpc::Plan& p = solver.solve(x, wbar);
+      predicted = p.x[1];
       loop.add(p);
       const double u = p.usable() ? p.u[0] : 0.0;
       if (tf) {
-        std::fprintf(tf, "%.3f,%.6f,%.6f,%.6f,%s,%d,%.4f\n", k * per_tick * dt,
+        std::fprintf(tf, "%.3f,%.6f,%.6f,%.6f,%s,%d,%.4f,%.3g\n", k * per_tick * dt,
                      model::rad2deg(x[model::kAlpha]), 1e3 * x[model::kH], model::rad2deg(u),
-                     nmpc::to_string(p.status), p.iterations, p.solve_ms);
+                     nmpc::to_string(p.status), p.iterations, p.solve_ms, mismatch);
       }
       for (int j = 0; j < per_tick; ++j) {
         const double t = (k * per_tick + j) * dt;
@@ -132,48 +151,60 @@ int main(int argc, char** argv) {
     }
     if (tf) std::fclose(tf);
   }
-  double peak = 0.0, lo = 1e9, hi = -1e9;
+  double peak = 0.0, lo = 1e9, hi = -1e9, last_above = 0.0;
   const size_t last_s = std::min<size_t>(alpha_trace.size(), 1000);
   for (size_t i = 0; i < alpha_trace.size(); ++i) {
     peak = std::max(peak, std::fabs(alpha_trace[i]));
+    if (std::fabs(alpha_trace[i]) > model::deg2rad(0.5)) last_above = (i + 1) * dt;
     if (i + last_s >= alpha_trace.size()) {
       lo = std::min(lo, alpha_trace[i]);
       hi = std::max(hi, alpha_trace[i]);
     }
   }
-  std::cerr << "closed loop: Q_u " << tuned.ocp.Q_u << ", hessian " << nmpc::to_string(tuned.hessian)
-            << ", peak |alpha| " << model::rad2deg(peak) << " deg, last 1 s alpha amplitude "
-            << model::rad2deg(0.5 * (hi - lo)) << " deg, loop failures " << loop.failures << "\n";
+  std::cerr << "closed loop: Q_u " << tuned.ocp.Q_u << ", hessian "
+            << nmpc::to_string(tuned.hessian) << ", peak |alpha| " << model::rad2deg(peak)
+            << " deg, last 1 s alpha amplitude " << model::rad2deg(0.5 * (hi - lo))
+            << " deg, |alpha| last above 0.5 deg at " << last_above << " s, loop failures "
+            << loop.failures << "\n";
 
   // 2. Tuned solver over the recorded states, warm-started in sequence.
   Stats best;
   {
     nmpc::Solver solver(params, tuned);
-    for (const State& x : states) best.add(solver.solve(x, wbar));
+    for (const State& x : states) {
+      const double c0 = thread_cpu_ms();
+      const nmpc::Plan& p = solver.solve(x, wbar);
+      best.add(p, thread_cpu_ms() - c0);
+    }
   }
   // 3. Baseline.
   Stats bl;
   if (!no_baseline) {
     nmpc::Solver solver(params, base);
-    for (const State& x : states) bl.add(solver.solve(x, wbar));
+    for (const State& x : states) {
+      const double c0 = thread_cpu_ms();
+      const nmpc::Plan& p = solver.solve(x, wbar);
+      bl.add(p, thread_cpu_ms() - c0);
+    }
   }
   auto dump = [](const char* name, const Stats& s) {
     std::cerr << name << ":";
     for (const auto& [k, v] : s.statuses) std::cerr << " " << k << "=" << v;
-    int mx = 0;
-    for (int i : s.iters) mx = std::max(mx, i);
-    std::cerr << ", iterations mean " << s.mean_iters() << " max " << mx << ", ms median "
-              << s.pct(0.5) << " p99 " << s.pct(0.99) << " max " << s.pct(1.0) << "\n";
+    std::vector<int> it = s.iters;
+    std::sort(it.begin(), it.end());
+    const int mx = it.empty() ? 0 : it.back();
+    const int p99 = it.empty() ? 0 : it[std::min(it.size() - 1, (99 * it.size() + 99) / 100 - 1)];
+    std::cerr << ", iterations mean " << s.mean_iters() << " p99 " << p99 << " max " << mx
+              << ", ms median " << s.pct(0.5) << " p99 " << s.pct(0.99) << " max " << s.pct(1.0)
+              << "; thread CPU ms median " << s.pct(0.5, true) << " p99 " << s.pct(0.99, true)
+              << " max " << s.pct(1.0, true) << "\n";
   };
   dump("tuned", best);
   if (!no_baseline) dump("baseline", bl);
 
-  nlohmann::json j = {{"solves", best.ms.size()},
-                      {"median_ms", best.pct(0.5)},
-                      {"p90_ms", best.pct(0.9)},
-                      {"p99_ms", best.pct(0.99)},
-                      {"max_ms", best.pct(1.0)},
-                      {"mean_iterations", best.mean_iters()},
+  nlohmann::json j = {{"solves", best.ms.size()}, {"median_ms", best.pct(0.5)},
+                      {"p90_ms", best.pct(0.9)},  {"p99_ms", best.pct(0.99)},
+                      {"max_ms", best.pct(1.0)},  {"mean_iterations", best.mean_iters()},
                       {"failures", best.failures}};
   if (!no_baseline) {
     j["baseline_median_ms"] = bl.pct(0.5);

@@ -3,7 +3,6 @@
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -145,8 +144,8 @@ class NmpcTnlp final : public Ipopt::TNLP {
     ocp_.jacobian(x, values);
     return std::all_of(values, values + nele, [](double v) { return std::isfinite(v); });
   }
-  bool eval_h(Index, const Number* x, bool, Number sigma, Index, const Number* lambda, bool,
-              Index, Index* irow, Index* jcol, Number* values) override {
+  bool eval_h(Index, const Number* x, bool, Number sigma, Index, const Number* lambda, bool, Index,
+              Index* irow, Index* jcol, Number* values) override {
     if (values == nullptr) {
       ocp_.hessian_structure(mode_, irow, jcol);
       return true;
@@ -161,9 +160,8 @@ class NmpcTnlp final : public Ipopt::TNLP {
     return true;
   }
   void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number* zl,
-                         const Number* zu, Index m, const Number*, const Number* lambda,
-                         Number obj, const Ipopt::IpoptData*,
-                         Ipopt::IpoptCalculatedQuantities*) override {
+                         const Number* zu, Index m, const Number*, const Number* lambda, Number obj,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     status_ = status;
     objective_ = obj;
     std::copy(x, x + n, z_.begin());
@@ -254,10 +252,11 @@ struct Solver::Impl {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   Ipopt::SmartPtr<NmpcTnlp> tnlp;
   bool warm_next = false;    // the next solve may warm-start
-  bool warm_options = false; // the options currently set are the warm-start ones
+  int mode = -1;             // start mode whose options are set: 0 cold, 1 primal, 2 full
+  int last_iterations = 0;   // of the previous solve
   bool solved_once = false;  // OptimizeTNLP has run (ReOptimizeTNLP needs it)
-  std::string warm_text, cold_text;  // options of the two start modes
-  std::string extra_text;            // SolverOptions::ipopt_options, applied after either
+  std::string warm_text, primal_text, cold_text;  // options of the three start modes
+  std::string extra_text;  // SolverOptions::ipopt_options, applied after either
 
   void set(const std::string& text) {
     std::string bad;
@@ -292,13 +291,19 @@ Solver::Solver(const model::Params& p, const SolverOptions& o)
          << "acceptable_tol 1e-4\n"
          << "acceptable_iter 5\n"
          // MUMPS reserves 1000 % extra workspace by default, allocated and freed every solve.
-         << "mumps_mem_percent 10\n";
+         << "mumps_mem_percent 10\n"
+         // No residual checks after MUMPS' backsolve (the KKT system is small and well scaled).
+         << "fast_step_computation yes\n";
     s.warm_text =
         "warm_start_init_point yes\n"
         "mu_init 1e-4\n"
         "warm_start_bound_push 1e-6\n"
         "warm_start_slack_bound_push 1e-6\n"
         "warm_start_mult_bound_push 1e-6\n";
+    // Primal-only warm start: the shifted point, Ipopt's own multiplier initialisation.
+    s.primal_text =
+        "warm_start_init_point no\n"
+        "mu_init 1e-4\n";
     s.cold_text =
         "warm_start_init_point no\n"
         "mu_init 0.1\n";
@@ -308,7 +313,12 @@ Solver::Solver(const model::Params& p, const SolverOptions& o)
   for (const std::string& opt : o.ipopt_options) s.extra_text += opt + "\n";
   s.set(base.str());
   // Both start modes are set once here, so that a bad option fails at construction.
-  s.set(s.warm_text + s.cold_text + s.extra_text);
+  s.set(s.warm_text + s.primal_text + s.cold_text + s.extra_text);
+  // The experiments' options go last in every mode.
+  s.warm_text += s.extra_text;
+  s.primal_text += s.extra_text;
+  s.cold_text += s.extra_text;
+  s.mode = 0;
   plan_.horizon = s.tnlp->ocp().horizon();
   plan_.step_s = o.ocp.step_s;
 }
@@ -342,13 +352,18 @@ const Plan& Solver::solve(const model::State& x0, double wbar) {
     } else {
       nlp.prepare_cold();
     }
-    if (options_.tuned && warm != s.warm_options) {
+    // Full warm start (multipliers too) while the previous solve was easy; primal only while
+    // the active set is moving (docs/nmpc.md: the shifted multipliers then cost iterations).
+    const int mode = !warm ? 0 : (s.last_iterations <= options_.full_warm_iterations ? 2 : 1);
+    if (options_.tuned && mode != s.mode) {
       try {
-        s.set((warm ? s.warm_text : s.cold_text) + s.extra_text);
+        // Ipopt's option list copies the strings: a mode switch allocates, a solve in the same
+        // mode does not.
+        s.set(mode == 2 ? s.warm_text : mode == 1 ? s.primal_text : s.cold_text);
       } catch (const std::exception&) {
         // Checked at construction; cannot fail here.
       }
-      s.warm_options = warm;
+      s.mode = mode;
     }
     try {
       rs = s.solved_once ? s.app->ReOptimizeTNLP(s.tnlp) : s.app->OptimizeTNLP(s.tnlp);
@@ -379,6 +394,7 @@ const Plan& Solver::solve(const model::State& x0, double wbar) {
   }
   // A failed solve leaves nothing to shift from: the next one starts cold.
   s.warm_next = P.usable();
+  s.last_iterations = P.iterations;
   P.solve_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return P;
@@ -392,6 +408,7 @@ void parse_check(const std::string& log, DerivativeCheck* r) {
   std::istringstream is(log);
   std::string line;
   r->max_rel_error = 0.0;
+  r->max_rel_error_hessian = 0.0;
   while (std::getline(is, line)) {
     int count = 0;
     if (std::sscanf(line.c_str(), "Derivative checker detected %d error", &count) == 1) {
@@ -404,6 +421,9 @@ void parse_check(const std::string& log, DerivativeCheck* r) {
     double rel = 0.0;
     if (std::sscanf(line.c_str() + lb + 1, "%lf", &rel) == 1) {
       r->max_rel_error = std::max(r->max_rel_error, rel);
+      if (line.find("hess") != std::string::npos) {
+        r->max_rel_error_hessian = std::max(r->max_rel_error_hessian, rel);
+      }
       ++r->entries;
     }
   }
@@ -427,8 +447,8 @@ DerivativeCheck Solver::check_derivatives(const model::State& x0, double wbar, b
   j->SetOutputStream(&out);
   app->Jnlst()->AddJournal(Ipopt::GetRawPtr(j));
   std::ostringstream opts;
-  opts << "sb yes\nprint_level 0\n" << hessian_options(options_.hessian)
-       << "derivative_test "
+  opts << "sb yes\nprint_level 0\n"
+       << hessian_options(options_.hessian) << "derivative_test "
        << (second_order && options_.hessian != HessianMode::kQuasiNewton ? "second-order"
                                                                          : "first-order")
        << "\nderivative_test_print_all yes\npoint_perturbation_radius 0\n"

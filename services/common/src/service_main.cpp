@@ -1,7 +1,11 @@
 #include "gustguard/dds/service_main.hpp"
 
 #include <pthread.h>
+#include <sched.h>
 #include <signal.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <atomic>
 #include <cstdio>
@@ -51,6 +55,9 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app,
   app.add_option("--clock", opt.clock_name, "lockstep | realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--log-level", opt.log_level, "trace, debug, info, warn, error, off");
+  app.add_option("--rt-priority", opt.rt_priority,
+                 "SCHED_FIFO priority 1..99 for every thread (realtime runs on a loaded host; 0: off)")
+      ->check(CLI::Range(0, 99));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -63,9 +70,32 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app,
   if (!opt.scenario_path.empty()) {
     try {
       opt.scenario = scenario::load_scenario(opt.scenario_path);
+      // The services host the three stages of a StagedScheme; other schemes (e.g. pitch_damper)
+      // exist only in-process.
+      static const char* kDistributable[] = {"open_loop", "nmpc", "robust_nmpc", "indi_robust_nmpc"};
+      bool ok = false;
+      for (const char* d : kDistributable) ok = ok || opt.scenario.controller.scheme == d;
+      if (!ok) {
+        std::fprintf(stderr, "%s: %s: scheme '%s' runs in-process only (gustguard-sim); the services "
+                     "run open_loop, nmpc, robust_nmpc and indi_robust_nmpc\n",
+                     name.c_str(), opt.scenario_path.c_str(), opt.scenario.controller.scheme.c_str());
+        return 2;
+      }
     } catch (const config::ConfigError& e) {
       std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
       return 2;
+    }
+  }
+
+  if (opt.rt_priority > 0) {
+    // Before any thread exists: Fast DDS's threads inherit the policy of this one.
+    sched_param sp{};
+    sp.sched_priority = opt.rt_priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+      spdlog::warn("SCHED_FIFO {} refused ({}): running at normal priority", opt.rt_priority,
+                   std::strerror(errno));
+    } else {
+      spdlog::info("SCHED_FIFO priority {}", opt.rt_priority);
     }
   }
 

@@ -2,10 +2,12 @@
 // The NMPC solver: the NLP of ocp.hpp on Ipopt, built once, solved every control period.
 //
 // Everything is sized at construction (the Ipopt application, the TNLP and every buffer); a
-// solve copies into those buffers and allocates nothing in this code (Ipopt 3.11 itself still
-// allocates internally per solve). Successive solves warm-start from the previous solution
-// shifted one step, primal and multipliers; the first solve and the one after a failure start
-// cold. solve() never throws: failures are a status in the plan.
+// solve copies into those buffers and allocates nothing in this code except on a switch of start
+// mode (Ipopt's option list copies strings; Ipopt 3.11 itself allocates internally per solve).
+// Successive solves warm-start from the previous solution shifted one step, states re-simulated
+// from the new measurement, with the shifted multipliers after an easy solve and Ipopt's own
+// otherwise; the first solve and the one after a failure start cold. solve() never throws:
+// failures are a status in the plan.
 #include <memory>
 #include <string>
 #include <utility>
@@ -20,13 +22,16 @@ namespace gustguard::nmpc {
 
 struct SolverOptions {
   OcpConfig ocp;
-  HessianMode hessian = HessianMode::kGaussNewton;
-  int max_iterations = 50;   // Ipopt max_iter
-  double tolerance = 1.0e-6; // Ipopt tol
-  bool warm_start = true;    // false: every solve starts cold
+  HessianMode hessian = HessianMode::kExact;
+  int max_iterations = 50;    // Ipopt max_iter
+  double tolerance = 1.0e-6;  // Ipopt tol
+  bool warm_start = true;     // false: every solve starts cold
   // Warm start: re-simulate the shifted states from the new measurement under the shifted
   // inputs (true), or keep the shifted states as they are (false).
   bool warm_rollout = true;
+  // Warm start with the shifted multipliers as well only if the previous solve took at most this
+  // many iterations; otherwise the shifted primal point alone (docs/nmpc.md).
+  int full_warm_iterations = 5;
   // false: Ipopt's defaults except for silence and the option file (the benchmark's baseline).
   bool tuned = true;
   // Extra Ipopt options "name value", applied last (experiments; empty in production).
@@ -36,10 +41,11 @@ struct SolverOptions {
 // What Ipopt's derivative checker reported.
 struct DerivativeCheck {
   bool ran = false;
-  int errors = -1;            // entries beyond derivative_test_tol, as Ipopt counts them
-  int entries = 0;            // entries printed and parsed
-  double max_rel_error = -1;  // largest relative error Ipopt printed
-  std::string log;            // the checker's output
+  int errors = -1;                    // entries beyond derivative_test_tol, as Ipopt counts them
+  int entries = 0;                    // entries printed and parsed
+  double max_rel_error = -1;          // largest relative error Ipopt printed
+  double max_rel_error_hessian = -1;  // the same over the second-derivative entries only
+  std::string log;                    // the checker's output
 };
 
 class Solver {

@@ -1,4 +1,4 @@
-set(sources src/registry.cpp)
+set(sources src/registry.cpp src/run_summary.cpp)
 foreach(f staged_scheme nmpc_stage indi_stage bound_stage)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${f}.cpp)
     list(APPEND sources src/${f}.cpp)

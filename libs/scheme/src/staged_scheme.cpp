@@ -1,5 +1,7 @@
 #include "gustguard/scheme/staged_scheme.hpp"
 
+#include "gustguard/scheme/run_summary.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -97,54 +99,16 @@ void StagedScheme::values(std::vector<double>* out) const {
           r.command.fallback ? 1.0 : 0.0};
 }
 
-namespace {
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(pos));
-  const size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
-}
-}  // namespace
-
 void StagedScheme::summarize(nlohmann::json* summary) const {
-  std::vector<double> solve_ms;
-  long failures = 0, fallbacks = 0, saturated = 0, iterations = 0;
-  double residue_sup = 0.0, online_sum = 0.0, online_max = 0.0, max_slack = 0.0;
-  long online_n = 0;
+  RunSummary sum;
   for (const TickRecord& r : ticks_) {
-    if (r.solved) {
-      solve_ms.push_back(r.solve_ms);
-      iterations += r.iterations;
-      if (!(r.status == nmpc::SolveStatus::kSuccess || r.status == nmpc::SolveStatus::kAcceptable)) {
-        ++failures;
-      }
-    }
-    fallbacks += r.command.fallback ? 1 : 0;
-    saturated += r.command.saturated ? 1 : 0;
-    if (r.residue.valid) residue_sup = std::max(residue_sup, std::fabs(r.residue.w_res_alpha));
-    if (online_) {
-      online_sum += r.bound_out;
-      online_max = std::max(online_max, r.bound_out);
-      ++online_n;
-    }
-    max_slack = std::max(max_slack, r.max_slack);
+    if (r.solved) sum.add_solve(r.status, r.iterations, r.solve_ms);
+    sum.add_command(r.command.saturated, r.command.fallback);
+    sum.add_residue(r.residue.valid, r.residue.w_res_alpha);
+    if (online_) sum.add_bound(r.bound_out);
+    sum.add_slack(r.max_slack);
   }
-  nlohmann::json& s = *summary;
-  s["nmpc"] = {{"solves", solve_ms.size()},
-               {"failures", failures},
-               {"mean_iterations", solve_ms.empty() ? 0.0 : double(iterations) / solve_ms.size()},
-               {"solve_ms_median", percentile(solve_ms, 0.5)},
-               {"solve_ms_p99", percentile(solve_ms, 0.99)},
-               {"solve_ms_max", solve_ms.empty() ? 0.0 : *std::max_element(solve_ms.begin(), solve_ms.end())}};
-  s["residue_alpha_sup"] = residue_sup;
-  s["wbar_offline"] = online_ ? nlohmann::json(nullptr) : nlohmann::json(wbar_offline_);
-  s["wbar_online_mean"] = online_n ? online_sum / online_n : 0.0;
-  s["wbar_online_max"] = online_max;
-  s["command_saturation_share"] = ticks_.empty() ? 0.0 : double(saturated) / ticks_.size();
-  s["fallback_ticks"] = fallbacks;
-  s["max_slack_deg"] = model::rad2deg(max_slack);
+  sum.write(summary, online_, wbar_offline_);
 }
 
 }  // namespace gustguard::scheme

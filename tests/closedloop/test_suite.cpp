@@ -1,7 +1,10 @@
 // The short version of the study suites (gustguard-sim --suite ... --quick): they run end to end
 // and their results keep the invariants the study rests on.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -25,27 +28,50 @@ int run(const std::string& args, std::string* output) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+namespace fs = std::filesystem;
+
+// The newest of the simulator and the scenarios it reads: a suite result older than this is
+// stale.
+fs::file_time_type inputs_time() {
+  auto t = fs::last_write_time(std::string(GUSTGUARD_BINARY_DIR) + "/bin/gustguard-sim");
+  for (const auto& e : fs::directory_iterator(source_path("deploy/scenarios"))) {
+    t = std::max(t, fs::last_write_time(e.path()));
+  }
+  for (const auto& e : fs::directory_iterator(source_path("deploy/params"))) {
+    t = std::max(t, fs::last_write_time(e.path()));
+  }
+  return t;
+}
+
+// CTest runs every case of this file in a process of its own: the quick paper suite is run once
+// into the build tree (under a lock, for parallel cases) and reused while its inputs are older.
 class PaperSuite : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    tmp_ = new TempDir("suite_paper");
-    rc_ = run("--suite paper --quick --no-figures --workers 2 --log-level warn --out '" +
-                  (tmp_->path() / "paper").string() + "'",
-              &out_);
-    if (rc_ == 0) summary_ = json::parse(gg_test::read_file(tmp_->path() / "paper/summary.json"));
-  }
-  static void TearDownTestSuite() {
-    delete tmp_;
-    tmp_ = nullptr;
+    dir_ = fs::path(GUSTGUARD_BINARY_DIR) / "tests" / "suite_cache" / "paper_quick";
+    fs::create_directories(dir_.parent_path());
+    const int lock = ::open((dir_.string() + ".lock").c_str(), O_CREAT | O_RDWR, 0644);
+    if (lock >= 0) ::flock(lock, LOCK_EX);
+    const fs::path summary = dir_ / "summary.json";
+    if (fs::exists(summary) && fs::last_write_time(summary) > inputs_time()) {
+      rc_ = 0;
+    } else {
+      fs::remove_all(dir_);
+      rc_ = run("--suite paper --quick --no-figures --workers 2 --log-level warn --out '" +
+                    dir_.string() + "'",
+                &out_);
+    }
+    if (rc_ == 0) summary_ = json::parse(gg_test::read_file(summary));
+    if (lock >= 0) ::close(lock);  // releases the lock
   }
   void SetUp() override { ASSERT_EQ(rc_, 0) << out_; }
 
-  static TempDir* tmp_;
+  static fs::path dir_;
   static int rc_;
   static std::string out_;
   static json summary_;
 };
-TempDir* PaperSuite::tmp_ = nullptr;
+fs::path PaperSuite::dir_;
 int PaperSuite::rc_ = -1;
 std::string PaperSuite::out_;
 json PaperSuite::summary_;
@@ -64,10 +90,10 @@ TEST_F(PaperSuite, ReportsEverySchemeAndBound) {
   }
   EXPECT_TRUE(summary_["prescient"].contains("peak_pitch_deg"));
   EXPECT_TRUE(summary_["prescient"].contains("pitch_reduction_pct"));
-  const std::string report = gg_test::read_file(tmp_->path() / "paper/report.md");
+  const std::string report = gg_test::read_file(dir_ / "report.md");
   EXPECT_NE(report.find("33.70"), std::string::npos);  // the paper's figures stand beside ours
   EXPECT_NE(report.find("3500"), std::string::npos);
-  EXPECT_TRUE(std::filesystem::exists(tmp_->path() / "paper/manifest.json"));
+  EXPECT_TRUE(fs::exists(dir_ / "manifest.json"));
 }
 
 TEST_F(PaperSuite, EveryClosedLoopSchemeRemovesTheLco) {

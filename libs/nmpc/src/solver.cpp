@@ -248,9 +248,16 @@ class CondensedTnlp final : public TnlpBase {
   }
   void fill(Plan* P) override {
     const int N = ocp_.horizon();
-    for (int i = 1; i <= N; ++i) P->x[i] = ocp_.state(w_.data(), i);
+    const TightenedBounds& b = ocp_.ms().bounds();
+    for (int i = 1; i <= N; ++i) {
+      P->x[i] = ocp_.state(w_.data(), i);
+      // The pitch rows are nonlinear here, so Ipopt meets them to constr_viol_tol (plus its
+      // bound relaxation), about 1e-8 rad, not exactly as the linear rows of multiple shooting:
+      // the plan reports the slack its own pitch needs (at most ~2e-8 rad more than Ipopt's).
+      const double a = P->x[i][model::kAlpha];
+      P->slack[i - 1] = std::max({w_[ocp_.is(i)], a - b.hi(i), b.lo(i) - a});
+    }
     for (int i = 0; i < N; ++i) P->u[i] = ocp_.input(w_.data(), i);
-    for (int i = 1; i <= N; ++i) P->slack[i - 1] = w_[ocp_.is(i)];
   }
   // The states are the simulation: the same shooting map gives them, so no defect.
   double max_defect() override { return 0.0; }

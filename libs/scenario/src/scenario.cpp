@@ -103,6 +103,8 @@ Scenario load_scenario(const std::string& path) {
   n.tolerance = r.number("controller.tolerance", n.tolerance, {0.0, 1.0, true, false});
   n.hessian_exact =
       r.string("controller.hessian", std::string("exact"), {"exact", "quasi_newton"}) == "exact";
+  n.single_shooting = r.string("controller.formulation", std::string("single_shooting"),
+                               {"multiple_shooting", "single_shooting"}) == "single_shooting";
   TighteningConfig& t = c.tightening;
   t.lipschitz = r.number("controller.lipschitz", t.lipschitz, Range::positive());
   t.limit_deg = r.number("controller.limit_deg", t.limit_deg, {0.0, 90.0, true, false});
@@ -194,6 +196,7 @@ nlohmann::json to_json(const Scenario& s) {
       {"max_iterations", c.nmpc.max_iterations},
       {"tolerance", c.nmpc.tolerance},
       {"hessian", c.nmpc.hessian_exact ? "exact" : "quasi_newton"},
+      {"formulation", c.nmpc.single_shooting ? "single_shooting" : "multiple_shooting"},
       {"lipschitz", c.tightening.lipschitz},
       {"limit_deg", c.tightening.limit_deg},
       {"margin_deg", c.tightening.margin_deg}};

@@ -68,10 +68,13 @@ double check_plan(const Plan& p, const State& x0, const SolverOptions& o, const 
   return defect;
 }
 
-void converges_along_the_open_loop_lco_warm_and_cold(HessianMode mode) {
+void converges_along_the_open_loop_lco_warm_and_cold(HessianMode mode, Formulation f) {
   SolverOptions o;
   o.hessian = mode;
+  o.ocp.formulation = f;
   o.tolerance = 1e-9;  // so that "the same solution" can be checked tightly
+  // Tol 1e-9 is not always reached; an exit at the acceptable level must still mean 1e-8.
+  o.ipopt_options = {"acceptable_tol 1e-8"};
   Solver warm(paper(), o);
   SolverOptions oc = o;
   oc.warm_start = false;
@@ -95,17 +98,72 @@ void converges_along_the_open_loop_lco_warm_and_cold(HessianMode mode) {
   }
   EXPECT_GE(warm_solves, static_cast<int>(xs.size()) - 1);
   // Warm and cold reach the same solution: 2e-4 rad = 0.01 deg. The input is weakly determined
-  // (the flap has little authority and Q_u is small), so even at tol 1e-9 it differs ~1e-4.
+  // (the flap has little authority and Q_u is small); exits at the default acceptable level
+  // (1e-4) differed by up to 5e-4 rad, at 1e-8 they differ by ~1e-5 rad or less.
   EXPECT_LE(worst_du, 2e-4);
   std::printf("max defect %.3g, max |u_warm - u_cold| %.3g rad\n", worst_defect, worst_du);
 }
 
 TEST(nmpc, converges_along_the_open_loop_lco_warm_and_cold_exact_hessian) {
-  converges_along_the_open_loop_lco_warm_and_cold(HessianMode::kExact);
+  converges_along_the_open_loop_lco_warm_and_cold(HessianMode::kExact,
+                                                  Formulation::kMultipleShooting);
 }
 
 TEST(nmpc, converges_along_the_open_loop_lco_warm_and_cold_gauss_newton) {
-  converges_along_the_open_loop_lco_warm_and_cold(HessianMode::kGaussNewton);
+  converges_along_the_open_loop_lco_warm_and_cold(HessianMode::kGaussNewton,
+                                                  Formulation::kMultipleShooting);
+}
+
+TEST(nmpc, converges_along_the_open_loop_lco_warm_and_cold_single_shooting_exact_hessian) {
+  converges_along_the_open_loop_lco_warm_and_cold(HessianMode::kExact,
+                                                  Formulation::kSingleShooting);
+}
+
+TEST(nmpc, converges_along_the_open_loop_lco_warm_and_cold_single_shooting_gauss_newton) {
+  converges_along_the_open_loop_lco_warm_and_cold(HessianMode::kGaussNewton,
+                                                  Formulation::kSingleShooting);
+}
+
+// The two formulations pose the same problem: from the same states (gust, LCO, an infeasible
+// start, tightened bounds) they give the same plan to solver tolerance.
+TEST(nmpc, single_and_multiple_shooting_give_the_same_plan) {
+  SolverOptions ms;
+  ms.ocp.formulation = Formulation::kMultipleShooting;
+  ms.tolerance = 1e-9;
+  // No exits at the acceptable level (1e-4): both must reach 1e-8 at least.
+  ms.ipopt_options = {"acceptable_tol 1e-8"};
+  SolverOptions ss = ms;
+  ss.ocp.formulation = Formulation::kSingleShooting;
+  Solver a(paper(), ms), b(paper(), ss);
+  std::vector<State> xs = open_loop_states(1.5, 20);
+  State far = State::Zero();
+  far[model::kAlpha] = deg2rad(35.0);
+  xs.push_back(far);
+  double worst_du = 0.0, worst_dx = 0.0, worst_ds = 0.0;
+  for (double wbar : {0.0, 1200.0}) {
+    for (const State& x : xs) {
+      const Plan pa = a.solve(x, wbar);
+      const Plan pb = b.solve(x, wbar);
+      check_plan(pa, x, ms, "multiple shooting");
+      check_plan(pb, x, ss, "single shooting");
+      if (!pa.usable() || !pb.usable()) continue;
+      EXPECT_NEAR(pa.cost, pb.cost, 1e-5 * std::max(1.0, std::fabs(pa.cost)));
+      for (int i = 0; i < pa.horizon; ++i) {
+        worst_du = std::max(worst_du, std::fabs(pa.u[i] - pb.u[i]));
+        worst_ds = std::max(worst_ds, std::fabs(pa.slack[i] - pb.slack[i]));
+        EXPECT_EQ(pa.alpha_hi[i], pb.alpha_hi[i]);
+        for (int j = 0; j < model::kNx; ++j) {
+          worst_dx = std::max(worst_dx, std::fabs(pa.x[i + 1][j] - pb.x[i + 1][j]) / Ocp::kWx[j]);
+        }
+      }
+    }
+  }
+  // Same bound as warm against cold above (measured: 3e-6 rad, 4e-6 scaled, 1e-8 rad).
+  EXPECT_LE(worst_du, 2e-4);
+  EXPECT_LE(worst_dx, 1e-4);
+  EXPECT_LE(worst_ds, 1e-5);
+  std::printf("max |u_ms - u_ss| %.3g rad, |x~_ms - x~_ss| %.3g, |s_ms - s_ss| %.3g rad\n",
+              worst_du, worst_dx, worst_ds);
 }
 
 TEST(nmpc, tightened_bounds_are_in_the_plan_and_respected_up_to_slack) {

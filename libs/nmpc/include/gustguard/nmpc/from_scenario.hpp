@@ -19,6 +19,8 @@ inline SolverOptions solver_options(const scenario::ControllerConfig& c) {
   o.ocp.tightening.lipschitz = c.tightening.lipschitz;
   o.ocp.tightening.limit_rad = model::deg2rad(c.tightening.limit_deg);
   o.ocp.tightening.margin_rad = model::deg2rad(c.tightening.margin_deg);
+  o.ocp.formulation =
+      n.single_shooting ? Formulation::kSingleShooting : Formulation::kMultipleShooting;
   o.hessian = n.hessian_exact ? HessianMode::kExact : HessianMode::kQuasiNewton;
   o.max_iterations = n.max_iterations;
   o.tolerance = n.tolerance;

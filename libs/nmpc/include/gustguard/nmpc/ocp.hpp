@@ -43,7 +43,7 @@ struct OcpConfig {
   double slack_l1 = 1.0e3;  // [1/rad] exact-penalty weight, linear
   double slack_l2 = 1.0e4;  // [1/rad^2] quadratic penalty weight
   TighteningParams tightening;
-  Formulation formulation = Formulation::kMultipleShooting;
+  Formulation formulation = Formulation::kSingleShooting;  // the benchmark's choice
 };
 
 class Ocp {

@@ -24,6 +24,8 @@ struct NmpcConfig {
   int max_iterations = 50;      // Ipopt max_iter
   double tolerance = 1.0e-6;    // Ipopt tol
   bool hessian_exact = true;    // false: limited-memory quasi-Newton
+  bool single_shooting = true;  // controller.formulation: single_shooting (condensed, inputs
+                                // only) or multiple_shooting (docs/nmpc.md "Formulations")
 };
 
 struct TighteningConfig {

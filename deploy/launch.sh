@@ -69,7 +69,15 @@ declare -A pid cmd rc
 cleanup_shm() {
   # Files Fast DDS made during this run that no live process maps any more (a service that
   # was killed leaves its segments behind).
-  local f
+  # Port files of this run's domain (fastrtps_port<port>, ports 7400 + 250 d + 0..249) are ours
+  # whenever they appeared.
+  local f p lo=$((7400 + 250 * domain)) hi=$((7400 + 250 * domain + 249))
+  for f in $(ls -1 /dev/shm 2>/dev/null | grep -E '^(sem\.)?fastrtps_port[0-9]+'); do
+    p=$(echo "$f" | sed -E 's/^(sem\.)?fastrtps_port([0-9]+).*/\2/')
+    if [ "$p" -ge $lo ] && [ "$p" -le $hi ] && ! grep -qsF "/dev/shm/$f" /proc/[0-9]*/maps 2>/dev/null; then
+      rm -f "/dev/shm/$f"
+    fi
+  done
   for f in $(ls -1 /dev/shm 2>/dev/null | grep -E '^(fastrtps_|fast_datasharing_|sem\.fastrtps_)' | grep -vxF -f "$shm_before"); do
     if ! grep -qsF "/dev/shm/$f" /proc/[0-9]*/maps 2>/dev/null; then rm -f "/dev/shm/$f"; fi
   done

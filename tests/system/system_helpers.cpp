@@ -188,15 +188,33 @@ std::vector<std::string> shm_files() {
   return v;
 }
 
-std::vector<std::string> orphan_shm_files(const std::vector<std::string>& before) {
+namespace {
+int port_of(const std::string& name) {
+  std::smatch m;
+  static const std::regex re("^(sem\\.)?fastrtps_port([0-9]+)");
+  return std::regex_search(name, m, re) ? std::atoi(m[2].str().c_str()) : -1;
+}
+}  // namespace
+
+std::vector<std::string> orphan_shm_files(int domain, const std::vector<std::string>* before) {
   std::string maps;
   run("cat /proc/[0-9]*/maps 2>/dev/null | grep /dev/shm/", &maps);
+  const int lo = 7400 + 250 * domain, hi = lo + 249;
   std::vector<std::string> v;
   for (const auto& n : shm_files()) {
-    if (std::binary_search(before.begin(), before.end(), n)) continue;
-    if (maps.find("/dev/shm/" + n) == std::string::npos) v.push_back(n);
+    const int port = port_of(n);
+    const bool ours = port >= lo && port <= hi;
+    const bool is_new = before != nullptr && port < 0 && !std::binary_search(before->begin(), before->end(), n);
+    if ((ours || is_new) && maps.find("/dev/shm/" + n) == std::string::npos) v.push_back(n);
   }
   return v;
+}
+
+void remove_orphan_port_files(int domain) {
+  for (const auto& n : orphan_shm_files(domain)) {
+    std::error_code ec;
+    fs::remove(fs::path("/dev/shm") / n, ec);
+  }
 }
 
 }  // namespace gg_system

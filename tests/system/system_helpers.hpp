@@ -66,8 +66,13 @@ Csv read_csv(const fs::path& p);
 nlohmann::json read_json(const fs::path& p);
 std::string read_file(const fs::path& p);
 
-// /dev/shm entries of Fast DDS that no live process maps (what a test must not leave behind).
-std::vector<std::string> orphan_shm_files(const std::vector<std::string>& before);
+// Fast DDS files in /dev/shm that no live process maps: the port files of `domain`
+// (fastrtps_port<7400 + 250 d + 0..249>, attributable to this test whatever ran beside it) and,
+// if `before` is given, any other new one (participant segments; only meaningful when no other
+// test kills processes at the same time).
+std::vector<std::string> orphan_shm_files(int domain, const std::vector<std::string>* before = nullptr);
+// Removes the orphaned port files of `domain` (a test cleans what its processes left).
+void remove_orphan_port_files(int domain);
 std::vector<std::string> shm_files();
 
 }  // namespace gg_system

@@ -202,14 +202,16 @@ TEST(Launch, DeadServiceFailsAndIsNamed) {
   EXPECT_NE(rc, 0) << log;
   EXPECT_NE(log.find("FAILED: indi"), std::string::npos) << log;
   for (pid_t p : pids) EXPECT_NE(kill(p, 0), 0) << "process " << p << " left running";
-  EXPECT_TRUE(orphan_shm_files(shm_before).empty());
+  // launch.sh removed what the killed service left.
+  const auto left = orphan_shm_files(domain, &shm_before);
+  EXPECT_TRUE(left.empty()) << left.size() << " files, first " << (left.empty() ? "" : left[0]);
+  remove_orphan_port_files(domain);
 }
 
 // SIGTERM: a service stops cleanly (exit 0), deleting its participant, and leaves no shared
 // memory file behind.
 TEST(Services, StopCleanlyOnSigterm) {
   TempDir tmp("sigterm");
-  const auto shm_before = shm_files();
   const int domain = test_domain(7);
   // Long enough that every service is mid-run when the signal comes.
   const fs::path scenario = write_scenario(tmp.path(), "sigterm", "open_loop", 600.0);
@@ -236,5 +238,7 @@ TEST(Services, StopCleanlyOnSigterm) {
     EXPECT_EQ(rc, names[i] == "plant" ? 3 : 0) << names[i] << ": "
                                                << read_file(tmp.path() / (names[i] + ".log"));
   }
-  EXPECT_TRUE(orphan_shm_files(shm_before).empty());
+  const auto left = orphan_shm_files(domain);
+  EXPECT_TRUE(left.empty()) << left.size() << " files, first " << (left.empty() ? "" : left[0]);
+  remove_orphan_port_files(domain);
 }

@@ -73,7 +73,7 @@ nmpc::HessianMode parse_hessian(const std::string& s) {
 int main(int argc, char** argv) {
   CLI::App cli{"NMPC solve-time benchmark along a closed-loop G = 4 m/s run"};
   double duration = 5.0, gust = 4.0, q_u = -1.0, wbar = 0.0, l1 = -1.0, l2 = -1.0;
-  int substeps = 0, full_warm = -100;
+  int substeps = 0, full_warm = -100, hess_sub = 0;
   std::string hessian = "default", trace, formulation = "default";
   std::vector<std::string> opts;
   bool no_baseline = false, rollout = false, cold = false, malloc_tuning = false;
@@ -85,6 +85,7 @@ int main(int argc, char** argv) {
   cli.add_option("--wbar", wbar, "residue bound for the tightening [rad/s^2]");
   cli.add_option("--substeps", substeps, "RK4 substeps per interval (default: configuration)");
   cli.add_option("--hessian", hessian, "exact | gauss_newton | quasi_newton");
+  cli.add_option("--hessian-substeps", hess_sub, "RK4 substeps of the exact Hessian's curvature");
   cli.add_option("--formulation", formulation, "multiple_shooting | single_shooting");
   cli.add_flag("--malloc-tuning", malloc_tuning, "mallopt trim/mmap thresholds at construction");
   cli.add_option("--opt", opts, "extra Ipopt option 'name value' for the tuned solver");
@@ -108,6 +109,7 @@ int main(int argc, char** argv) {
                                                              : nmpc::Formulation::kMultipleShooting;
   }
   if (malloc_tuning) tuned.malloc_tuning = true;
+  if (hess_sub > 0) tuned.ocp.hessian_substeps = hess_sub;
   tuned.ipopt_options = opts;
   if (rollout) tuned.warm_rollout = false;
   if (cold) tuned.warm_start = false;
@@ -206,7 +208,22 @@ int main(int argc, char** argv) {
     std::cerr << ", iterations mean " << s.mean_iters() << " p99 " << p99 << " max " << mx
               << ", ms median " << s.pct(0.5) << " p99 " << s.pct(0.99) << " max " << s.pct(1.0)
               << "; thread CPU ms median " << s.pct(0.5, true) << " p99 " << s.pct(0.99, true)
-              << " max " << s.pct(1.0, true) << "\n";
+              << " max " << s.pct(1.0, true);
+    // Least-squares fit of thread CPU time against iterations: fixed cost + cost per iteration.
+    double n = 0, si = 0, sc = 0, sii = 0, sic = 0;
+    for (size_t k = 0; k < s.iters.size(); ++k) {
+      n += 1;
+      si += s.iters[k];
+      sc += s.cpu[k];
+      sii += 1.0 * s.iters[k] * s.iters[k];
+      sic += s.iters[k] * s.cpu[k];
+    }
+    const double den = n * sii - si * si;
+    if (den > 0) {
+      const double b = (n * sic - si * sc) / den;
+      std::cerr << "; CPU fit " << (sc - b * si) / n << " ms + " << b << " ms/iteration";
+    }
+    std::cerr << "\n";
   };
   dump("tuned", best);
   if (!no_baseline) dump("baseline", bl);

@@ -46,6 +46,10 @@ Ocp::Ocp(const model::Params& p, const OcpConfig& c)
       zc_(n_) {
   c_.horizon = N_;
   c_.rk4_substeps = std::max(1, c.rk4_substeps);
+  if (c_.hessian_substeps <= 0) {
+    const bool single = c_.formulation == Formulation::kSingleShooting;
+    c_.hessian_substeps = single ? std::min(2, c_.rk4_substeps) : c_.rk4_substeps;
+  }
 }
 
 int Ocp::nnz_hessian(HessianMode mode) const {
@@ -98,9 +102,8 @@ void Ocp::constraint_bounds(double* gl, double* gu) const {
   }
 }
 
-void Ocp::shoot(const State& x, double u, State* xn, model::StateJacobian* A,
-                model::InputJacobian* B) const {
-  const int ns = c_.rk4_substeps;
+void Ocp::shoot_n(int ns, const State& x, double u, State* xn, model::StateJacobian* A,
+                  model::InputJacobian* B) const {
   const double h = c_.step_s / ns;
   State xs = x;
   model::StateJacobian Phi = model::StateJacobian::Identity();
@@ -142,17 +145,18 @@ void Ocp::shoot(const State& x, double u, State* xn, model::StateJacobian* A,
   if (B != nullptr) *B = Gam;
 }
 
-void Ocp::stage(const double* zs, State* c, Stage* J) const {
+void Ocp::stage(const double* zs, State* c, Stage* J, int substeps) const {
+  const int ns = substeps > 0 ? substeps : c_.rk4_substeps;
   State x;
   for (int j = 0; j < kNx; ++j) x[j] = kWx[j] * zs[j];
   const double u = kWu * zs[kNx];
   State xn;
   if (J == nullptr) {
-    shoot(x, u, &xn, nullptr, nullptr);
+    shoot_n(ns, x, u, &xn, nullptr, nullptr);
   } else {
     model::StateJacobian A;
     model::InputJacobian B;
-    shoot(x, u, &xn, &A, &B);
+    shoot_n(ns, x, u, &xn, &A, &B);
     for (int r = 0; r < kNx; ++r) {
       for (int j = 0; j < kNx; ++j) (*J)(r, j) = A(r, j) * kWx[j] / kWx[r];
       (*J)(r, kNx) = B[r] * kWu / kWx[r];
@@ -303,16 +307,21 @@ void Ocp::stage_curvature(const double* z, const StageJacobian& J0, const double
                           StageHessian* H) const {
   // The derivative of the analytic gradient J' lambda by forward differences in each of the
   // stage's six scaled variables.
+  // With hessian_substeps the base Jacobian is recomputed with the same (fewer) substeps.
   Eigen::Map<const State> lam(lambda);
   double zs[kStage];
   std::copy(z, z + kStage, zs);
-  const Eigen::Matrix<double, kStage, 1> g0 = J0.transpose() * lam;
+  const int hs = c_.hessian_substeps;
   State c;
+  StageJacobian Jh;
+  if (hs != c_.rk4_substeps) stage(zs, &c, &Jh, hs);
+  const StageJacobian& Jb = hs != c_.rk4_substeps ? Jh : J0;
+  const Eigen::Matrix<double, kStage, 1> g0 = Jb.transpose() * lam;
   for (int d = 0; d < kStage; ++d) {
     StageJacobian Jp;
     const double z0 = zs[d];
     zs[d] = z0 + kFdStep;
-    stage(zs, &c, &Jp);
+    stage(zs, &c, &Jp, hs);
     zs[d] = z0;
     H->col(d) = (Jp.transpose() * lam - g0) / kFdStep;
   }

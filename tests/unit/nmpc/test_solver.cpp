@@ -229,6 +229,9 @@ DerivativeCheck check_at_lco(HessianMode mode, bool second_order,
   SolverOptions o;
   o.hessian = mode;
   o.ocp.formulation = f;
+  // The exact construction: curvature of the full shooting map (single shooting defaults to
+  // a one-substep map for its curvature, an approximation the checker would flag).
+  o.ocp.hessian_substeps = o.ocp.rk4_substeps;
   Solver s(paper(), o);
   const std::vector<State> xs = open_loop_states(0.3, 300);  // t = 0.3 s: pitch ~22 deg
   return s.check_derivatives(xs.back(), 1200.0, second_order);

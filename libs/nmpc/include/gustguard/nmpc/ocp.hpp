@@ -43,6 +43,11 @@ struct OcpConfig {
   double slack_l1 = 1.0e3;  // [1/rad] exact-penalty weight, linear
   double slack_l2 = 1.0e4;  // [1/rad^2] quadratic penalty weight
   TighteningParams tightening;
+  // RK4 substeps of the shooting map whose curvature the exact Hessian uses; 0: automatic, 2
+  // for single shooting, rk4_substeps for multiple shooting (docs/nmpc.md, measured). Fewer
+  // make the Hessian cheaper and approximate; first derivatives and constraints keep
+  // rk4_substeps.
+  int hessian_substeps = 0;
   Formulation formulation = Formulation::kSingleShooting;  // the benchmark's choice
 };
 
@@ -96,7 +101,11 @@ class Ocp {
 
   // The shooting map in SI units and its Jacobians (A = dF/dx, B = dF/du; may be null).
   void shoot(const model::State& x, double u, model::State* xn, model::StateJacobian* A,
-             model::InputJacobian* B) const;
+             model::InputJacobian* B) const {
+    shoot_n(c_.rk4_substeps, x, u, xn, A, B);
+  }
+  void shoot_n(int substeps, const model::State& x, double u, model::State* xn,
+               model::StateJacobian* A, model::InputJacobian* B) const;
 
   // Cold initial guess: u = 0 and the states simulated from x0, slack = the violation.
   void initial_guess(double* z) const;
@@ -106,7 +115,7 @@ class Ocp {
 
   // Scaled shooting map at zs = (x~, u~): c = F(x, u) ./ W_x and its scaled 5x6 Jacobian (J may
   // be null).
-  void stage(const double* zs, model::State* c, StageJacobian* J) const;
+  void stage(const double* zs, model::State* c, StageJacobian* J, int substeps = 0) const;
   // Hessian of lam' F~ at zs in (x~, u~), symmetrised: forward differences of the analytic
   // gradient J' lam, J0 the Jacobian at zs.
   void stage_curvature(const double* zs, const StageJacobian& J0, const double* lam,

@@ -17,6 +17,7 @@
 #include "gustguard/dds/fields.hpp"
 #include "gustguard/model/types.hpp"
 #include "gustguard/nmpc/plan.hpp"
+#include "gustguard/scheme/run_summary.hpp"
 #include "gustguard/sim/run.hpp"
 
 namespace gustguard {
@@ -387,57 +388,26 @@ std::vector<double> LoggerService::tick_values(long k) const {
   return v;
 }
 
-// The in-process StagedScheme::summarize() figures, from the logged samples.
+// The in-process StagedScheme::summarize() figures, from the logged samples, through the same
+// accumulator.
 void LoggerService::summarize_scheme(nlohmann::json* summary) const {
-  std::vector<double> solve_ms;
-  long failures = 0, fallbacks = 0, saturated = 0, iterations = 0;
+  scheme::RunSummary sum;
   for (const auto& [k, p] : plans_) {
-    solve_ms.push_back(p.solve_ms());
-    iterations += p.iterations();
-    const auto st = static_cast<nmpc::SolveStatus>(p.status());
-    if (!(st == nmpc::SolveStatus::kSuccess || st == nmpc::SolveStatus::kAcceptable)) ++failures;
+    sum.add_solve(static_cast<nmpc::SolveStatus>(p.status()), p.iterations(), p.solve_ms());
   }
-  double max_slack = 0.0;
   for (const auto& [k, c] : commands_) {
-    fallbacks += c.fallback() ? 1 : 0;
-    saturated += c.saturated() ? 1 : 0;
+    sum.add_command(c.saturated(), c.fallback());
     const auto used = plans_.find(c.plan_tick());
     if (c.plan_tick() >= 0 && used != plans_.end()) {
-      for (int j = 0; j < used->second.horizon(); ++j) max_slack = std::max(max_slack, used->second.slack()[j]);
+      for (int j = 0; j < used->second.horizon(); ++j) sum.add_slack(used->second.slack()[j]);
     }
   }
-  double residue_sup = 0.0;
-  for (const auto& [k, r] : residues_) {
-    if (r.valid()) residue_sup = std::max(residue_sup, std::fabs(r.w_res_alpha()));
-  }
+  for (const auto& [k, r] : residues_) sum.add_residue(r.valid(), r.w_res_alpha());
   const bool online = s_.controller.wbar_online;
-  double online_sum = 0.0, online_max = 0.0;
-  for (const auto& [k, b] : bounds_) {
-    online_sum += b.wbar();
-    online_max = std::max(online_max, b.wbar());
+  if (online) {
+    for (const auto& [k, b] : bounds_) sum.add_bound(b.wbar());
   }
-  auto pct = [](std::vector<double> v, double q) {
-    if (v.empty()) return 0.0;
-    std::sort(v.begin(), v.end());
-    const double pos = q * (v.size() - 1);
-    const size_t lo = static_cast<size_t>(std::floor(pos));
-    const size_t hi = std::min(lo + 1, v.size() - 1);
-    return v[lo] + (pos - lo) * (v[hi] - v[lo]);
-  };
-  nlohmann::json& s = *summary;
-  s["nmpc"] = {{"solves", solve_ms.size()},
-               {"failures", failures},
-               {"mean_iterations", solve_ms.empty() ? 0.0 : double(iterations) / solve_ms.size()},
-               {"solve_ms_median", pct(solve_ms, 0.5)},
-               {"solve_ms_p99", pct(solve_ms, 0.99)},
-               {"solve_ms_max", solve_ms.empty() ? 0.0 : *std::max_element(solve_ms.begin(), solve_ms.end())}};
-  s["residue_alpha_sup"] = residue_sup;
-  s["wbar_offline"] = online ? nlohmann::json(nullptr) : nlohmann::json(s_.controller.wbar);
-  s["wbar_online_mean"] = online && !bounds_.empty() ? online_sum / bounds_.size() : 0.0;
-  s["wbar_online_max"] = online ? online_max : 0.0;
-  s["command_saturation_share"] = commands_.empty() ? 0.0 : double(saturated) / commands_.size();
-  s["fallback_ticks"] = fallbacks;
-  s["max_slack_deg"] = model::rad2deg(max_slack);
+  sum.write(summary, online, s_.controller.wbar);
 }
 
 void LoggerService::write_outputs(const std::string& start_iso) {

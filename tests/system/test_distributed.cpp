@@ -64,9 +64,6 @@ TEST_P(LockstepEqualsInProcess, PitchMatchesEverySample) {
   const int sim_rc = run(bin("gustguard-sim") + " --log-level warn --scenario " + scenario.string() +
                              " --out " + (tmp.path() / "sim").string(),
                          &out);
-  if (sim_rc != 0 && out.find("not built into this version") != std::string::npos) {
-    GTEST_SKIP() << "gustguard-sim does not run " << c.scheme << " yet: " << out;
-  }
   ASSERT_EQ(sim_rc, 0) << out;
 
   const int domain = test_domain(c.slot);
@@ -89,6 +86,15 @@ TEST_P(LockstepEqualsInProcess, PitchMatchesEverySample) {
     }
   }
   EXPECT_LE(worst, kAlphaTolerance) << "max |dalpha| " << worst << " rad at t = " << t_ref[at];
+  // Every other column too (the scheme's own: plan predictions, residues, bounds...), except the
+  // solve's wall time.
+  ASSERT_EQ(dds.columns, ref.columns);
+  for (size_t c2 = 0; c2 < ref.columns.size(); ++c2) {
+    if (ref.columns[c2] == "solve_ms") continue;
+    for (size_t i = 0; i < ref.rows.size(); ++i) {
+      ASSERT_EQ(dds.rows[i][c2], ref.rows[i][c2]) << ref.columns[c2] << ", row " << i;
+    }
+  }
   std::printf("[ %s ] max |dalpha| = %.3g rad over %zu samples\n", c.name.c_str(), worst, a_ref.size());
 }
 

@@ -51,7 +51,8 @@ void BoundService::take_inputs() {
     wbar_ = b.wbar;
     fill_ = b.window_fill;
     dds::from_bound(b, &bound_msg_);
-    dds::stamp(bound_msg_.hdr(), m.hdr().seq(), m.hdr().tick(), m.hdr().sim_time_s(), m.hdr().flags());
+    dds::stamp(bound_msg_.hdr(), m.hdr().seq(), m.hdr().tick(), m.hdr().sim_time_s(),
+               m.hdr().flags());
     if (!bound_w_.write(bound_msg_)) spdlog::warn("bound {}: write failed", b.tick);
     node_.health().last_seq = m.hdr().seq();
   }
@@ -60,7 +61,8 @@ void BoundService::take_inputs() {
 int BoundService::run() {
   // After a stop request the exit must stay within a second: no long waits for acknowledgments.
   auto ack_wait = [this] {
-    return node_.stop_requested() ? std::chrono::milliseconds(150) : std::chrono::milliseconds(3000);
+    return node_.stop_requested() ? std::chrono::milliseconds(150)
+                                  : std::chrono::milliseconds(3000);
   };
   node_.publish_status();
   bool ready = false;
@@ -104,7 +106,8 @@ int BoundService::run() {
   spdlog::info("done: {} residues, {} invalid, {} bounds, last wbar {:.4g} rad/s^2",
                residue_r_.taken(), invalid_, bound_w_.written(), wbar_);
   node_.set_state(ServiceState::kFinished);
-  status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100) : std::chrono::milliseconds(500));
+  status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100)
+                                              : std::chrono::milliseconds(500));
   return 0;
 }
 

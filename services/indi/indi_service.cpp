@@ -1,8 +1,8 @@
 #include "indi_service.hpp"
 
-#include <cmath>
-
 #include <spdlog/spdlog.h>
+
+#include <cmath>
 
 namespace gustguard {
 
@@ -88,8 +88,9 @@ void IndiService::take_inputs() {
   const std::uint64_t misses = plan_r_.deadline_misses();
   if (misses != last_deadline_misses_) {
     if (last_deadline_misses_ < 10 || misses / 100 != last_deadline_misses_ / 100) {
-      spdlog::warn("plan deadline missed ({} so far): shifting the last plan, then the fallback law",
-                   misses);
+      spdlog::warn(
+          "plan deadline missed ({} so far): shifting the last plan, then the fallback law",
+          misses);
     }
     last_deadline_misses_ = misses;
   }
@@ -162,7 +163,8 @@ bool IndiService::step() {
 int IndiService::run() {
   // After a stop request the exit must stay within a second: no long waits for acknowledgments.
   auto ack_wait = [this] {
-    return node_.stop_requested() ? std::chrono::milliseconds(150) : std::chrono::milliseconds(3000);
+    return node_.stop_requested() ? std::chrono::milliseconds(150)
+                                  : std::chrono::milliseconds(3000);
   };
   node_.publish_status();
   bool ready = false;
@@ -201,12 +203,14 @@ int IndiService::run() {
   // Everything written must reach the plant, bound monitor and logger before we go.
   cmd_w_.wait_acked(ack_wait());
   residue_w_.wait_acked(ack_wait());
-  spdlog::info("done: {} commands, {} with a shifted plan, {} fallback, {} unusable plans, {} plan "
-               "deadline misses, {} state gaps, {} ticks skipped and {} behind the worker (realtime)",
-               cmd_w_.written(), shifted_, fallback_, unusable_, plan_r_.deadline_misses(), gaps_,
-               skipped_ticks_, behind_);
+  spdlog::info(
+      "done: {} commands, {} with a shifted plan, {} fallback, {} unusable plans, {} plan "
+      "deadline misses, {} state gaps, {} ticks skipped and {} behind the worker (realtime)",
+      cmd_w_.written(), shifted_, fallback_, unusable_, plan_r_.deadline_misses(), gaps_,
+      skipped_ticks_, behind_);
   node_.set_state(end_ || !closed_loop_ ? ServiceState::kFinished : ServiceState::kFailed);
-  status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100) : std::chrono::milliseconds(500));
+  status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100)
+                                              : std::chrono::milliseconds(500));
   return 0;
 }
 

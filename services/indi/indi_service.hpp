@@ -40,15 +40,16 @@ class IndiService {
   dds::Rejections rejections_{"indi"};
 
   std::deque<msg::State> states_;
-  std::optional<nmpc::Plan> plan_;       // newest accepted plan
+  std::optional<nmpc::Plan> plan_;  // newest accepted plan
   std::uint64_t plan_publish_ns_ = 0;
-  long plan_seen_tick_ = -1;              // newest plan tick received, even if rejected
+  long plan_seen_tick_ = -1;  // newest plan tick received, even if rejected
   long expected_seq_ = 0;
-  long pending_tick_ = -1;                // on_sample(10k) done, command k not yet
+  long pending_tick_ = -1;  // on_sample(10k) done, command k not yet
   bool end_ = false;
   msg::Command cmd_msg_;
   msg::Residue residue_msg_;
-  std::uint64_t shifted_ = 0, fallback_ = 0, unusable_ = 0, gaps_ = 0, skipped_ticks_ = 0, behind_ = 0;
+  std::uint64_t shifted_ = 0, fallback_ = 0, unusable_ = 0, gaps_ = 0, skipped_ticks_ = 0,
+                behind_ = 0;
   std::uint64_t last_deadline_misses_ = 0;
 };
 

@@ -1,5 +1,6 @@
 #include "logger_service.hpp"
 
+#include <spdlog/spdlog.h>
 #include <sqlite3.h>
 
 #include <algorithm>
@@ -10,8 +11,6 @@
 #include <fstream>
 #include <thread>
 #include <variant>
-
-#include <spdlog/spdlog.h>
 
 #include "gustguard/dds/convert.hpp"
 #include "gustguard/dds/fields.hpp"
@@ -77,7 +76,9 @@ class Table {
     int n = 0;
     dds::fields::visit(proto, [&](const std::string& c, auto v) {
       using T = decltype(v);
-      const char* type = std::is_same_v<T, double> ? "REAL" : std::is_same_v<T, std::string> ? "TEXT" : "INTEGER";
+      const char* type = std::is_same_v<T, double>        ? "REAL"
+                         : std::is_same_v<T, std::string> ? "TEXT"
+                                                          : "INTEGER";
       cols += "\"" + c + "\" " + type + ", ";
       marks += "?,";
       ++n;
@@ -120,8 +121,10 @@ class Table {
  private:
   void bind(int i, std::int64_t v) { sqlite3_bind_int64(insert_, i, v); }
   void bind(int i, double v) {
-    if (std::isfinite(v)) sqlite3_bind_double(insert_, i, v);
-    else sqlite3_bind_null(insert_, i);  // SQLite has no NaN; NULL says "not a number"
+    if (std::isfinite(v))
+      sqlite3_bind_double(insert_, i, v);
+    else
+      sqlite3_bind_null(insert_, i);  // SQLite has no NaN; NULL says "not a number"
   }
   void bind(int i, const std::string& v) {
     sqlite3_bind_text(insert_, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
@@ -163,8 +166,8 @@ LoggerService::LoggerService(const dds::ServiceOptions& opt, const Options& lo)
     lo_.expect = {"plant"};
     if (s_.closed_loop()) lo_.expect.insert(lo_.expect.end(), {"indi", "nmpc", "bound"});
   }
-  board_ = std::make_unique<dds::StatusBoard>(node_.participant(),
-                                              std::vector<std::string>{"plant", "indi", "nmpc", "bound"});
+  board_ = std::make_unique<dds::StatusBoard>(
+      node_.participant(), std::vector<std::string>{"plant", "indi", "nmpc", "bound"});
   tables_["state"] = std::make_unique<Table>(*db_, "state", msg::State{});
   tables_["truth"] = std::make_unique<Table>(*db_, "truth", msg::Truth{});
   tables_["plan"] = std::make_unique<Table>(*db_, "plan", msg::Plan{});
@@ -323,7 +326,8 @@ int LoggerService::run() {
   drain();
   write_outputs(start);
   node_.set_state(ServiceState::kFinished);
-  status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100) : std::chrono::milliseconds(500));
+  status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100)
+                                              : std::chrono::milliseconds(500));
   return 0;
 }
 
@@ -347,8 +351,9 @@ double ms_between(std::uint64_t from_ns, std::uint64_t to_ns) {
 // The in-process StagedScheme's extra trajectory columns (scheme::StagedScheme::columns()),
 // rebuilt from the logged plan, command, residue and bound of each tick.
 const std::vector<std::string> LoggerService::kStagedColumns = {
-    "alpha_pred_1", "solve_ms", "w_alpha",    "w_res_alpha", "wbar_used", "wbar_online", "u0",
-    "beta_d",       "alpha_lo_1", "alpha_hi_1", "slack_1",   "plan_age",  "nmpc_status", "fallback"};
+    "alpha_pred_1", "solve_ms", "w_alpha",     "w_res_alpha", "wbar_used",
+    "wbar_online",  "u0",       "beta_d",      "alpha_lo_1",  "alpha_hi_1",
+    "slack_1",      "plan_age", "nmpc_status", "fallback"};
 
 std::vector<double> LoggerService::tick_values(long k) const {
   std::vector<double> v(kStagedColumns.size(), 0.0);
@@ -403,7 +408,8 @@ void LoggerService::summarize_scheme(nlohmann::json* summary) const {
     saturated += c.saturated() ? 1 : 0;
     const auto used = plans_.find(c.plan_tick());
     if (c.plan_tick() >= 0 && used != plans_.end()) {
-      for (int j = 0; j < used->second.horizon(); ++j) max_slack = std::max(max_slack, used->second.slack()[j]);
+      for (int j = 0; j < used->second.horizon(); ++j)
+        max_slack = std::max(max_slack, used->second.slack()[j]);
     }
   }
   double residue_sup = 0.0;
@@ -430,7 +436,8 @@ void LoggerService::summarize_scheme(nlohmann::json* summary) const {
                {"mean_iterations", solve_ms.empty() ? 0.0 : double(iterations) / solve_ms.size()},
                {"solve_ms_median", pct(solve_ms, 0.5)},
                {"solve_ms_p99", pct(solve_ms, 0.99)},
-               {"solve_ms_max", solve_ms.empty() ? 0.0 : *std::max_element(solve_ms.begin(), solve_ms.end())}};
+               {"solve_ms_max",
+                solve_ms.empty() ? 0.0 : *std::max_element(solve_ms.begin(), solve_ms.end())}};
   s["residue_alpha_sup"] = residue_sup;
   s["wbar_offline"] = online ? nlohmann::json(nullptr) : nlohmann::json(s_.controller.wbar);
   s["wbar_online_mean"] = online && !bounds_.empty() ? online_sum / bounds_.size() : 0.0;
@@ -449,7 +456,8 @@ void LoggerService::write_outputs(const std::string& start_iso) {
   if (staged) tr.columns.insert(tr.columns.end(), kStagedColumns.begin(), kStagedColumns.end());
   for (const auto& [seq, m] : truth_) {
     const auto& x = m.x();
-    std::vector<double> row = {m.hdr().sim_time_s(), x[0], x[1], x[2], x[3], x[4], m.beta_c(), m.gust_mps()};
+    std::vector<double> row = {m.hdr().sim_time_s(), x[0],        x[1], x[2], x[3], x[4],
+                               m.beta_c(),           m.gust_mps()};
     if (staged) {
       const std::vector<double> extra = tick_values(seq / ticks_per_period_);
       row.insert(row.end(), extra.begin(), extra.end());
@@ -463,19 +471,24 @@ void LoggerService::write_outputs(const std::string& start_iso) {
   // Completeness: what the logger holds against what a full run has.
   const long ticks = n_ / ticks_per_period_ + 1;
   long missing_states = 0;
-  for (long i = 0; i <= std::max(state_max_seq_, n_); ++i) missing_states += state_pub_ns_.count(i) ? 0 : 1;
-  nlohmann::json dist = {
-      {"clock", dds::to_string(opt_.clock)},
-      {"samples",
-       {{"state", state_pub_ns_.size()}, {"truth", truth_.size()}, {"plan", plans_.size()},
-        {"command", commands_.size()}, {"residue", residues_.size()}, {"bound", bounds_.size()}}},
-      {"expected_samples", n_ + 1},
-      {"expected_ticks", ticks},
-      {"missing_state_seqs", missing_states},
-      {"rejected", rejected_},
-      {"end_of_run_seen", end_seen_}};
+  for (long i = 0; i <= std::max(state_max_seq_, n_); ++i)
+    missing_states += state_pub_ns_.count(i) ? 0 : 1;
+  nlohmann::json dist = {{"clock", dds::to_string(opt_.clock)},
+                         {"samples",
+                          {{"state", state_pub_ns_.size()},
+                           {"truth", truth_.size()},
+                           {"plan", plans_.size()},
+                           {"command", commands_.size()},
+                           {"residue", residues_.size()},
+                           {"bound", bounds_.size()}}},
+                         {"expected_samples", n_ + 1},
+                         {"expected_ticks", ticks},
+                         {"missing_state_seqs", missing_states},
+                         {"rejected", rejected_},
+                         {"end_of_run_seen", end_seen_}};
   if (state_pub_ns_.size() >= 2) {
-    dist["run_wall_s"] = ms_between(state_pub_ns_.begin()->second, state_pub_ns_.rbegin()->second) * 1e-3;
+    dist["run_wall_s"] =
+        ms_between(state_pub_ns_.begin()->second, state_pub_ns_.rbegin()->second) * 1e-3;
   }
   // Counters from each service's last status.
   nlohmann::json services = nlohmann::json::object();
@@ -501,12 +514,15 @@ void LoggerService::write_outputs(const std::string& start_iso) {
   std::vector<double> state_plan, state_cmd, plan_cmd;
   for (const auto& [tick, p] : plans_) {
     const auto it = state_pub_ns_.find(p.hdr().seq());
-    if (it != state_pub_ns_.end()) state_plan.push_back(ms_between(it->second, p.hdr().publish_ns()));
+    if (it != state_pub_ns_.end())
+      state_plan.push_back(ms_between(it->second, p.hdr().publish_ns()));
   }
   for (const auto& [tick, c] : commands_) {
     const auto it = state_pub_ns_.find(c.hdr().seq());
-    if (it != state_pub_ns_.end()) state_cmd.push_back(ms_between(it->second, c.hdr().publish_ns()));
-    if (c.plan_publish_ns() != 0) plan_cmd.push_back(ms_between(c.plan_publish_ns(), c.hdr().publish_ns()));
+    if (it != state_pub_ns_.end())
+      state_cmd.push_back(ms_between(it->second, c.hdr().publish_ns()));
+    if (c.plan_publish_ns() != 0)
+      plan_cmd.push_back(ms_between(c.plan_publish_ns(), c.hdr().publish_ns()));
   }
   summary["latency_ms"] = {{"state_to_plan", stats_ms(state_plan)},
                            {"state_to_command", stats_ms(state_cmd)},
@@ -518,9 +534,10 @@ void LoggerService::write_outputs(const std::string& start_iso) {
   manifest["domain"] = opt_.domain;
   manifest["services"] = services;
   sim::write_json(manifest, dir + "/manifest.json");
-  spdlog::info("wrote {}: {} states ({} missing), {} plans, {} commands; trajectory.csv, summary.json, "
-               "manifest.json",
-               dir, state_pub_ns_.size(), missing_states, plans_.size(), commands_.size());
+  spdlog::info(
+      "wrote {}: {} states ({} missing), {} plans, {} commands; trajectory.csv, summary.json, "
+      "manifest.json",
+      dir, state_pub_ns_.size(), missing_states, plans_.size(), commands_.size());
 }
 
 int LoggerService::export_csv(const std::string& db_path, const std::string& dir) {
@@ -555,9 +572,15 @@ int LoggerService::export_csv(const std::string& db_path, const std::string& dir
       for (int c = 0; c < nc; ++c) {
         if (c) std::fputc(',', f);
         switch (sqlite3_column_type(st, c)) {
-          case SQLITE_INTEGER: std::fprintf(f, "%lld", static_cast<long long>(sqlite3_column_int64(st, c))); break;
-          case SQLITE_FLOAT: std::fprintf(f, "%.17g", sqlite3_column_double(st, c)); break;
-          case SQLITE_NULL: std::fputs("nan", f); break;
+          case SQLITE_INTEGER:
+            std::fprintf(f, "%lld", static_cast<long long>(sqlite3_column_int64(st, c)));
+            break;
+          case SQLITE_FLOAT:
+            std::fprintf(f, "%.17g", sqlite3_column_double(st, c));
+            break;
+          case SQLITE_NULL:
+            std::fputs("nan", f);
+            break;
           default: {
             std::string s(reinterpret_cast<const char*>(sqlite3_column_text(st, c)));
             std::fprintf(f, "\"%s\"", s.c_str());

@@ -1,10 +1,9 @@
 #pragma once
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "gustguard/dds/node.hpp"
 #include "gustguard/dds/service_main.hpp"
@@ -60,11 +59,12 @@ class LoggerService {
   // What the outputs need, by plant sample / tick.
   std::map<long, msg::Truth> truth_;
   std::map<long, std::uint64_t> state_pub_ns_;
-  std::map<long, msg::Plan> plans_;     // by tick (only the header and scalar fields are used)
+  std::map<long, msg::Plan> plans_;  // by tick (only the header and scalar fields are used)
   std::map<long, msg::Command> commands_;
   std::map<long, msg::Residue> residues_;
   std::map<long, msg::Bound> bounds_;
-  std::map<std::string, nlohmann::json> last_status_;  // every field of each service's newest status
+  std::map<std::string, nlohmann::json>
+      last_status_;  // every field of each service's newest status
   long state_max_seq_ = -1;
   bool end_seen_ = false;
 };

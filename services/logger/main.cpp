@@ -9,19 +9,26 @@ int main(int argc, char** argv) {
   gustguard::dds::ServiceOptions opt;
   gustguard::LoggerService::Options lo;
   std::string export_dir;
-  app.add_option("--out", lo.out_dir, "run directory: log.db, trajectory.csv, summary.json, manifest.json");
+  app.add_option("--out", lo.out_dir,
+                 "run directory: log.db, trajectory.csv, summary.json, manifest.json");
   app.add_option("--db", lo.db_path, "database file (default: OUT/log.db)");
-  app.add_option("--export", export_dir, "write every table of --db (or DIR/log.db) as DIR/<table>.csv and exit");
-  app.add_option("--end-grace", lo.end_grace_s,
-                 "[s] after the plant finished, wait this long for the other services' last samples");
-  app.add_option("--expect", lo.expect, "producers whose finished status ends the run")->delimiter(',');
+  app.add_option("--export", export_dir,
+                 "write every table of --db (or DIR/log.db) as DIR/<table>.csv and exit");
+  app.add_option(
+      "--end-grace", lo.end_grace_s,
+      "[s] after the plant finished, wait this long for the other services' last samples");
+  app.add_option("--expect", lo.expect, "producers whose finished status ends the run")
+      ->delimiter(',');
   // --export needs no scenario and no DDS.
   for (int i = 1; i < argc; ++i) {
     if (std::string(argv[i]) == "--export" || std::string(argv[i]).rfind("--export=", 0) == 0) {
-      return gustguard::dds::service_main("logger", argc, argv, app, opt, [&](auto&) {
-        return gustguard::LoggerService::export_csv(lo.db_path.empty() ? export_dir + "/log.db" : lo.db_path,
-                                                    export_dir);
-      }, false);
+      return gustguard::dds::service_main(
+          "logger", argc, argv, app, opt,
+          [&](auto&) {
+            return gustguard::LoggerService::export_csv(
+                lo.db_path.empty() ? export_dir + "/log.db" : lo.db_path, export_dir);
+          },
+          false);
     }
   }
   return gustguard::dds::service_main("logger", argc, argv, app, opt, [&](auto& o) {

@@ -1,8 +1,8 @@
 #include "nmpc_service.hpp"
 
-#include <cmath>
-
 #include <spdlog/spdlog.h>
+
+#include <cmath>
 
 namespace gustguard {
 
@@ -34,10 +34,11 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt)
   board_.attach(node_);
   node_.set_status_publisher([this] { publish_status(); });
   dds::set_stop_handler([this] { node_.request_stop(); });
-  spdlog::info("scenario {}: {} scheme, solves every {} ticks, wbar {}, {} clock", s_.name,
-               s_.controller.scheme, s_.controller.nmpc_period_ticks,
-               s_.controller.wbar_online ? std::string("online") : std::to_string(s_.controller.wbar),
-               dds::to_string(clock_));
+  spdlog::info(
+      "scenario {}: {} scheme, solves every {} ticks, wbar {}, {} clock", s_.name,
+      s_.controller.scheme, s_.controller.nmpc_period_ticks,
+      s_.controller.wbar_online ? std::string("online") : std::to_string(s_.controller.wbar),
+      dds::to_string(clock_));
 }
 
 void NmpcService::publish_status() {
@@ -99,7 +100,8 @@ bool NmpcService::step() {
     solve_ms_max_ = std::max(solve_ms_max_, p.solve_ms);
     if (!p.usable()) {
       if (failures_++ % 20 == 0) {
-        spdlog::warn("tick {}: solve {} ({} failures so far)", k, nmpc::to_string(p.status), failures_);
+        spdlog::warn("tick {}: solve {} ({} failures so far)", k, nmpc::to_string(p.status),
+                     failures_);
       }
     }
     dds::from_plan(p, &plan_msg_);
@@ -114,7 +116,8 @@ bool NmpcService::step() {
 int NmpcService::run() {
   // After a stop request the exit must stay within a second: no long waits for acknowledgments.
   auto ack_wait = [this] {
-    return node_.stop_requested() ? std::chrono::milliseconds(150) : std::chrono::milliseconds(3000);
+    return node_.stop_requested() ? std::chrono::milliseconds(150)
+                                  : std::chrono::milliseconds(3000);
   };
   node_.publish_status();
   bool ready = false;
@@ -152,11 +155,13 @@ int NmpcService::run() {
     }
   }
   plan_w_.wait_acked(ack_wait());
-  spdlog::info("done: {} solves, {} failed, {} ticks skipped, solve max {:.2f} ms, {} plan deadline "
-               "misses offered",
-               solves_, failures_, skipped_, solve_ms_max_, plan_w_.deadline_misses());
+  spdlog::info(
+      "done: {} solves, {} failed, {} ticks skipped, solve max {:.2f} ms, {} plan deadline "
+      "misses offered",
+      solves_, failures_, skipped_, solve_ms_max_, plan_w_.deadline_misses());
   node_.set_state(end_ || !closed_loop_ ? ServiceState::kFinished : ServiceState::kFailed);
-  status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100) : std::chrono::milliseconds(500));
+  status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100)
+                                              : std::chrono::milliseconds(500));
   return 0;
 }
 

@@ -35,8 +35,8 @@ class NmpcService {
   dds::Rejections rejections_{"nmpc"};
 
   std::deque<msg::State> states_;
-  long bound_tick_ = -1;      // newest bound received (even if rejected)
-  double wbar_ = 0.0;         // [rad/s^2] newest accepted bound
+  long bound_tick_ = -1;  // newest bound received (even if rejected)
+  double wbar_ = 0.0;     // [rad/s^2] newest accepted bound
   bool end_ = false;
   msg::Plan plan_msg_;
   std::uint64_t solves_ = 0, failures_ = 0, skipped_ = 0;

@@ -1,12 +1,11 @@
 #include "plant_service.hpp"
 
+#include <spdlog/spdlog.h>
 #include <time.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-
-#include <spdlog/spdlog.h>
 
 namespace gustguard {
 
@@ -37,7 +36,8 @@ PlantService::PlantService(const dds::ServiceOptions& opt, const Options& po)
                  ? 1.5 * opt.scenario.controller.control_period_s
                  : 0.0),
       status_w_(dds::make_status_writer<msg::PlantStatus, msg::PlantStatusPubSubType>(node_)) {
-  if (po_.expect.size() == 1 && po_.expect[0] == "none") po_.expect.clear();
+  if (po_.expect.size() == 1 && po_.expect[0] == "none")
+    po_.expect.clear();
   else if (po_.expect.empty()) {
     po_.expect = {"logger"};
     if (closed_loop_) po_.expect.insert(po_.expect.end(), {"indi", "nmpc", "bound"});
@@ -53,8 +53,9 @@ PlantService::PlantService(const dds::ServiceOptions& opt, const Options& po)
   board_->attach(node_);
   node_.set_status_publisher([this] { publish_status(); });
   dds::set_stop_handler([this] { node_.request_stop(); });
-  spdlog::info("scenario {}: {} scheme, {} samples, {} clock; start barrier waits for [{}]", s_.name,
-               s_.controller.scheme, n_ + 1, dds::to_string(clock_), fmt::join(po_.expect, ", "));
+  spdlog::info("scenario {}: {} scheme, {} samples, {} clock; start barrier waits for [{}]",
+               s_.name, s_.controller.scheme, n_ + 1, dds::to_string(clock_),
+               fmt::join(po_.expect, ", "));
 }
 
 void PlantService::publish_status() {
@@ -77,7 +78,8 @@ bool PlantService::start_barrier() {
   // Samples sent before a reader matched are lost: publish nothing until every expected reader
   // of state and truth has matched, indi's command writer has matched us, and every expected
   // service says it is ready (its own writers have matched their readers).
-  const int want_state = has(po_.expect, "indi") + has(po_.expect, "nmpc") + has(po_.expect, "logger");
+  const int want_state =
+      has(po_.expect, "indi") + has(po_.expect, "nmpc") + has(po_.expect, "logger");
   const int want_truth = has(po_.expect, "logger");
   const int want_cmd = closed_loop_ && has(po_.expect, "indi") ? 1 : 0;
   const auto t0 = steady_clock::now();
@@ -92,26 +94,29 @@ bool PlantService::start_barrier() {
     const bool ok = missing.empty() && state_w_.matched() >= want_state &&
                     truth_w_.matched() >= want_truth && cmd_r_.matched() >= want_cmd;
     if (ok) {
-      spdlog::info("start barrier passed after {:.3f} s (state readers {}, truth readers {}, "
-                   "command writers {})",
-                   std::chrono::duration<double>(steady_clock::now() - t0).count(),
-                   state_w_.matched(), truth_w_.matched(), cmd_r_.matched());
+      spdlog::info(
+          "start barrier passed after {:.3f} s (state readers {}, truth readers {}, "
+          "command writers {})",
+          std::chrono::duration<double>(steady_clock::now() - t0).count(), state_w_.matched(),
+          truth_w_.matched(), cmd_r_.matched());
       return true;
     }
     const auto now = steady_clock::now();
     if (now - t0 > std::chrono::duration<double>(po_.start_timeout_s)) {
-      spdlog::error("start barrier: gave up after {} s; not ready: [{}]; state readers {}/{}, "
-                    "truth readers {}/{}, command writers {}/{}",
-                    po_.start_timeout_s, fmt::join(missing, ", "), state_w_.matched(), want_state,
-                    truth_w_.matched(), want_truth, cmd_r_.matched(), want_cmd);
+      spdlog::error(
+          "start barrier: gave up after {} s; not ready: [{}]; state readers {}/{}, "
+          "truth readers {}/{}, command writers {}/{}",
+          po_.start_timeout_s, fmt::join(missing, ", "), state_w_.matched(), want_state,
+          truth_w_.matched(), want_truth, cmd_r_.matched(), want_cmd);
       return false;
     }
     if (now - last_log > std::chrono::seconds(2)) {
       last_log = now;
-      spdlog::info("start barrier: waiting for [{}]; state readers {}/{}, truth readers {}/{}, "
-                   "command writers {}/{}",
-                   fmt::join(missing, ", "), state_w_.matched(), want_state, truth_w_.matched(),
-                   want_truth, cmd_r_.matched(), want_cmd);
+      spdlog::info(
+          "start barrier: waiting for [{}]; state readers {}/{}, truth readers {}/{}, "
+          "command writers {}/{}",
+          fmt::join(missing, ", "), state_w_.matched(), want_state, truth_w_.matched(), want_truth,
+          cmd_r_.matched(), want_cmd);
     }
   }
   return false;
@@ -169,7 +174,8 @@ int PlantService::run_lockstep() {
           return 1;
         }
       }
-      if (cmd_tick_ != k) spdlog::warn("lockstep: command of tick {} while waiting for {}", cmd_tick_, k);
+      if (cmd_tick_ != k)
+        spdlog::warn("lockstep: command of tick {} while waiting for {}", cmd_tick_, k);
       beta_c = cmd_beta_;
     }
     publish_truth(i, beta_c, 0.0, closed_loop_ ? 1 : 0, flags);
@@ -195,8 +201,10 @@ int PlantService::run_realtime() {
     timespec now{};
     clock_gettime(CLOCK_MONOTONIC, &now);
     const long late_ns = (now.tv_sec - next.tv_sec) * 1000000000L + (now.tv_nsec - next.tv_nsec);
-    if (late_ns > period_ns) ++overruns_;
-    else if (late_ns < 0) clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    if (late_ns > period_ns)
+      ++overruns_;
+    else if (late_ns < 0)
+      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
     next.tv_nsec += period_ns;
     while (next.tv_nsec >= 1000000000L) {
       next.tv_nsec -= 1000000000L;
@@ -225,8 +233,9 @@ int PlantService::run_realtime() {
         beta_c = 0.0;
         source = 3;
         if (zeroed_++ % 1000 == 0) {
-          spdlog::warn("command {:.1f} ms old (hold {} ms): flap commanded to zero ({} samples so far)",
-                       age_ms, s_.realtime.command_hold_ms, zeroed_);
+          spdlog::warn(
+              "command {:.1f} ms old (hold {} ms): flap commanded to zero ({} samples so far)",
+              age_ms, s_.realtime.command_hold_ms, zeroed_);
         }
       }
     }
@@ -236,9 +245,10 @@ int PlantService::run_realtime() {
     if (i % 100 == 0) node_.wait(std::chrono::nanoseconds(0));  // status when due
   }
   run_wall_s_ = std::chrono::duration<double>(steady_clock::now() - t0).count();
-  spdlog::info("realtime: {} overruns, {} samples with a held command, {} zeroed, {} command "
-               "deadline misses",
-               overruns_, held_, zeroed_, cmd_r_.deadline_misses());
+  spdlog::info(
+      "realtime: {} overruns, {} samples with a held command, {} zeroed, {} command "
+      "deadline misses",
+      overruns_, held_, zeroed_, cmd_r_.deadline_misses());
   return 0;
 }
 
@@ -266,7 +276,8 @@ int PlantService::run() {
   } else {
     node_.set_state(ServiceState::kFailed);
   }
-  status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100) : std::chrono::milliseconds(500));
+  status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100)
+                                              : std::chrono::milliseconds(500));
   if (rc != 0 && node_.stop_requested()) {
     spdlog::warn("stopped by a signal before the end of the run");
     return 3;

@@ -10,8 +10,11 @@ int main(int argc, char** argv) {
   gustguard::TopMonitor::Options to;
   app.add_option("--interval", to.interval_s, "[s] between two tables");
   app.add_option("--count", to.count, "tables to print, then exit (0: until SIGINT)");
-  return gustguard::dds::service_main("top", argc, argv, app, opt, [&](auto& o) {
-    gustguard::TopMonitor top(o, to);
-    return top.run();
-  }, /*need_scenario=*/false);
+  return gustguard::dds::service_main(
+      "top", argc, argv, app, opt,
+      [&](auto& o) {
+        gustguard::TopMonitor top(o, to);
+        return top.run();
+      },
+      /*need_scenario=*/false);
 }

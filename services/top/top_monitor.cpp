@@ -1,8 +1,8 @@
 #include "top_monitor.hpp"
 
-#include <cstdio>
-
 #include <spdlog/spdlog.h>
+
+#include <cstdio>
 
 namespace gustguard {
 
@@ -43,12 +43,17 @@ TopMonitor::TopMonitor(const dds::ServiceOptions& opt, const Options& to)
       node_("top", opt.domain, opt.clock),
       board_(node_.participant(), dds::service_names()) {
   auto& p = node_.participant();
-  taps_.push_back(std::make_unique<TypedTap<msg::State, msg::StatePubSubType>>(p, dds::topic::kState));
-  taps_.push_back(std::make_unique<TypedTap<msg::Truth, msg::TruthPubSubType>>(p, dds::topic::kTruth));
+  taps_.push_back(
+      std::make_unique<TypedTap<msg::State, msg::StatePubSubType>>(p, dds::topic::kState));
+  taps_.push_back(
+      std::make_unique<TypedTap<msg::Truth, msg::TruthPubSubType>>(p, dds::topic::kTruth));
   taps_.push_back(std::make_unique<TypedTap<msg::Plan, msg::PlanPubSubType>>(p, dds::topic::kPlan));
-  taps_.push_back(std::make_unique<TypedTap<msg::Command, msg::CommandPubSubType>>(p, dds::topic::kCommand));
-  taps_.push_back(std::make_unique<TypedTap<msg::Residue, msg::ResiduePubSubType>>(p, dds::topic::kResidue));
-  taps_.push_back(std::make_unique<TypedTap<msg::Bound, msg::BoundPubSubType>>(p, dds::topic::kBound));
+  taps_.push_back(
+      std::make_unique<TypedTap<msg::Command, msg::CommandPubSubType>>(p, dds::topic::kCommand));
+  taps_.push_back(
+      std::make_unique<TypedTap<msg::Residue, msg::ResiduePubSubType>>(p, dds::topic::kResidue));
+  taps_.push_back(
+      std::make_unique<TypedTap<msg::Bound, msg::BoundPubSubType>>(p, dds::topic::kBound));
   for (auto& t : taps_) node_.attach(t->condition());
   board_.attach(node_);
   dds::set_stop_handler([this] { node_.request_stop(); });
@@ -62,7 +67,8 @@ void TopMonitor::print(double window_s) {
               "last age[ms]", "last seq");
   for (auto& t : taps_) {
     const auto& s = t->st;
-    const double age = s.last_publish_ns ? (static_cast<double>(now) - s.last_publish_ns) * 1e-6 : -1.0;
+    const double age =
+        s.last_publish_ns ? (static_cast<double>(now) - s.last_publish_ns) * 1e-6 : -1.0;
     std::printf("%-20s %7d %10.1f %10llu %12.1f %8lld\n", s.name.c_str(), t->matched(),
                 s.window / window_s, static_cast<unsigned long long>(s.total), age, s.last_seq);
     t->st.window = 0;

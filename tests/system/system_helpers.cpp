@@ -18,8 +18,12 @@
 
 namespace gg_system {
 
-std::string bin(const std::string& exe) { return std::string(GUSTGUARD_BINARY_DIR) + "/bin/" + exe; }
-std::string source_path(const std::string& rel) { return std::string(GUSTGUARD_SOURCE_DIR) + "/" + rel; }
+std::string bin(const std::string& exe) {
+  return std::string(GUSTGUARD_BINARY_DIR) + "/bin/" + exe;
+}
+std::string source_path(const std::string& rel) {
+  return std::string(GUSTGUARD_SOURCE_DIR) + "/" + rel;
+}
 bool have(const std::string& exe) { return access(bin(exe).c_str(), X_OK) == 0; }
 
 namespace {
@@ -204,7 +208,8 @@ std::vector<std::string> orphan_shm_files(int domain, const std::vector<std::str
   for (const auto& n : shm_files()) {
     const int port = port_of(n);
     const bool ours = port >= lo && port <= hi;
-    const bool is_new = before != nullptr && port < 0 && !std::binary_search(before->begin(), before->end(), n);
+    const bool is_new =
+        before != nullptr && port < 0 && !std::binary_search(before->begin(), before->end(), n);
     if ((ours || is_new) && maps.find("/dev/shm/" + n) == std::string::npos) v.push_back(n);
   }
   return v;

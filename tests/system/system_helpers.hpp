@@ -5,16 +5,15 @@
 
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace gg_system {
 
 namespace fs = std::filesystem;
 
-std::string bin(const std::string& exe);         // build/bin/<exe>
+std::string bin(const std::string& exe);          // build/bin/<exe>
 std::string source_path(const std::string& rel);  // inside the source tree
 bool have(const std::string& exe);
 
@@ -70,7 +69,8 @@ std::string read_file(const fs::path& p);
 // (fastrtps_port<7400 + 250 d + 0..249>, attributable to this test whatever ran beside it) and,
 // if `before` is given, any other new one (participant segments; only meaningful when no other
 // test kills processes at the same time).
-std::vector<std::string> orphan_shm_files(int domain, const std::vector<std::string>* before = nullptr);
+std::vector<std::string> orphan_shm_files(int domain,
+                                          const std::vector<std::string>* before = nullptr);
 // Removes the orphaned port files of `domain` (a test cleans what its processes left).
 void remove_orphan_port_files(int domain);
 std::vector<std::string> shm_files();

@@ -1,8 +1,8 @@
 // Realtime on loopback: a 5 s run completes, the LCO is gone, and the deadline and fallback
 // counters are reported (their values are benchmark figures, not assertions). RUN_SERIAL.
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "system_helpers.hpp"
 
@@ -16,10 +16,11 @@ TEST(Realtime, FiveSecondRunRemovesLcoAndReportsCounters) {
   const fs::path scenario =
       write_scenario(tmp.path(), "realtime", "indi_robust_nmpc", 5.0, "  wbar: online\n");
   std::string out;
-  const int rc = run(source_path("deploy/launch.sh") + " --clock realtime --scenario " +
-                         scenario.string() + " --out " + (tmp.path() / "dds").string() + " --domain " +
-                         std::to_string(test_domain(10)) + " --bin " + GUSTGUARD_BINARY_DIR + "/bin",
-                     &out);
+  const int rc =
+      run(source_path("deploy/launch.sh") + " --clock realtime --scenario " + scenario.string() +
+              " --out " + (tmp.path() / "dds").string() + " --domain " +
+              std::to_string(test_domain(10)) + " --bin " + GUSTGUARD_BINARY_DIR + "/bin",
+          &out);
   ASSERT_EQ(rc, 0) << out;
   const auto s = read_json(tmp.path() / "dds" / "summary.json");
   ASSERT_FALSE(s.is_null());
@@ -32,10 +33,40 @@ TEST(Realtime, FiveSecondRunRemovesLcoAndReportsCounters) {
     EXPECT_TRUE(svc[name].contains("fallbacks")) << name;
   }
   EXPECT_EQ(s["distributed"]["samples"]["state"].get<long>(), 5001);
-  std::printf("realtime 5 s: LCO %.4f deg; indi deadline misses %lld, fallbacks %lld; plant "
-              "deadline misses %lld, fallbacks %lld; indi hop (state->command) p99 %.3f ms\n",
-              s["lco_pitch_amplitude_deg"].get<double>(),
-              svc["indi"]["deadline_misses"].get<long long>(), svc["indi"]["fallbacks"].get<long long>(),
-              svc["plant"]["deadline_misses"].get<long long>(), svc["plant"]["fallbacks"].get<long long>(),
-              s["latency_ms"]["state_to_command"]["p99"].get<double>());
+  std::printf(
+      "realtime 5 s: LCO %.4f deg; indi deadline misses %lld, fallbacks %lld; plant "
+      "deadline misses %lld, fallbacks %lld; indi hop (state->command) p99 %.3f ms\n",
+      s["lco_pitch_amplitude_deg"].get<double>(), svc["indi"]["deadline_misses"].get<long long>(),
+      svc["indi"]["fallbacks"].get<long long>(), svc["plant"]["deadline_misses"].get<long long>(),
+      svc["plant"]["fallbacks"].get<long long>(),
+      s["latency_ms"]["state_to_command"]["p99"].get<double>());
+}
+
+// A stale command at the plant (realtime, no indi at all): the plant holds the last command
+// for realtime.command_hold_ms, then commands zero deflection, and counts both.
+TEST(Realtime, StaleCommandIsHeldThenZeroedAndCounted) {
+  TempDir tmp("stale-command");
+  const int domain = test_domain(11);
+  const fs::path scenario =
+      write_scenario(tmp.path(), "stale", "indi_robust_nmpc", 1.0, "  wbar: online\n");
+  Child logger(
+      {bin("gustguard-logger"), "--scenario", scenario.string(), "--domain", std::to_string(domain),
+       "--clock", "realtime", "--out", (tmp.path() / "run").string(), "--expect", "plant"},
+      tmp.path() / "logger.log");
+  Child plant({bin("gustguard-plant"), "--scenario", scenario.string(), "--domain",
+               std::to_string(domain), "--clock", "realtime", "--expect", "logger"},
+              tmp.path() / "plant.log");
+  EXPECT_EQ(plant.wait(120.0), 0) << read_file(tmp.path() / "plant.log");
+  EXPECT_EQ(logger.wait(120.0), 0) << read_file(tmp.path() / "logger.log");
+  const auto s = read_json(tmp.path() / "run" / "summary.json");
+  ASSERT_FALSE(s.is_null()) << read_file(tmp.path() / "logger.log");
+  const auto& st = s["distributed"]["services"]["plant"]["status"];
+  EXPECT_GT(st["command_zeroed"].get<long long>(), 0) << st.dump(2);
+  EXPECT_EQ(s["distributed"]["services"]["plant"]["fallbacks"].get<long long>(),
+            st["command_zeroed"].get<long long>() + st["command_held"].get<long long>());
+  const std::string log = read_file(tmp.path() / "plant.log");
+  EXPECT_NE(log.find("flap commanded to zero"), std::string::npos) << log;
+  const auto left = orphan_shm_files(domain);
+  EXPECT_TRUE(left.empty()) << left.size() << " files, first " << (left.empty() ? "" : left[0]);
+  remove_orphan_port_files(domain);
 }

@@ -1,11 +1,11 @@
 // A malformed sample (non-finite, out of range, another IDL version) is rejected, counted in the
 // status and logged; the service goes on.
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <thread>
-
-#include <gtest/gtest.h>
 
 #include "gustguard/dds/node.hpp"
 #include "gustguard/dds/status_board.hpp"
@@ -19,25 +19,40 @@ TEST(Samples, MalformedStatesAreRejectedAndCounted) {
   if (!have("gustguard-indi")) GTEST_SKIP() << "gustguard-indi is not built yet";
   TempDir tmp("samples");
   const int domain = test_domain(8);
-  const fs::path scenario = write_scenario(tmp.path(), "samples", "indi_robust_nmpc", 5.0, "  wbar: online\n");
-  Child indi({bin("gustguard-indi"), "--scenario", scenario.string(), "--domain", std::to_string(domain),
-              "--clock", "realtime"},
+  const fs::path scenario =
+      write_scenario(tmp.path(), "samples", "indi_robust_nmpc", 5.0, "  wbar: online\n");
+  Child indi({bin("gustguard-indi"), "--scenario", scenario.string(), "--domain",
+              std::to_string(domain), "--clock", "realtime"},
              tmp.path() / "indi.log");
   {
     ggdds::Participant p(domain, "system-test-samples");
     // indi requests a 1.5 ms deadline on state in realtime: a writer must offer at least that.
-    ggdds::StateWriter w(p, ggdds::topic::kState, ggdds::data_profile(ggdds::Clock::kRealtime), 0.0015);
+    ggdds::StateWriter w(p, ggdds::topic::kState, ggdds::data_profile(ggdds::Clock::kRealtime),
+                         0.0015);
     ggdds::StatusBoard board(p, {"indi"});
-    for (int i = 0; i < 500 && w.matched() < 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (int i = 0; i < 500 && w.matched() < 1; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     ASSERT_GE(w.matched(), 1) << read_file(tmp.path() / "indi.log");
     int bad = 0;
     for (long seq = 0; seq < 30; ++seq) {
       msg::State m;
       ggdds::stamp(m.hdr(), seq, seq / 10, seq * 0.001);
-      if (seq == 5) { m.x()[1] = std::numeric_limits<double>::quiet_NaN(); ++bad; }
-      if (seq == 7) { m.x()[1] = 1.0e6; ++bad; }
-      if (seq == 9) { m.x()[0] = std::numeric_limits<double>::infinity(); ++bad; }
-      if (seq == 11) { m.hdr().version(static_cast<uint16_t>(msg::kIdlVersion + 1)); ++bad; }
+      if (seq == 5) {
+        m.x()[1] = std::numeric_limits<double>::quiet_NaN();
+        ++bad;
+      }
+      if (seq == 7) {
+        m.x()[1] = 1.0e6;
+        ++bad;
+      }
+      if (seq == 9) {
+        m.x()[0] = std::numeric_limits<double>::infinity();
+        ++bad;
+      }
+      if (seq == 11) {
+        m.hdr().version(static_cast<uint16_t>(msg::kIdlVersion + 1));
+        ++bad;
+      }
       ASSERT_TRUE(w.write(m));
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }

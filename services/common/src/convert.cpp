@@ -1,9 +1,9 @@
 #include "gustguard/dds/convert.hpp"
 
-#include <cmath>
-
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+
+#include <cmath>
 
 namespace gustguard::dds {
 
@@ -11,8 +11,8 @@ namespace {
 // Physical envelopes far outside anything the wing can do: a value beyond them is a corrupt
 // sample, not a state. [m, rad, m/s, rad/s, rad]
 constexpr double kStateLimit[model::kNx] = {100.0, 10.0, 1.0e3, 1.0e4, 10.0};
-constexpr double kAngleLimit = 10.0;     // [rad] commands, plan inputs
-constexpr double kAccelLimit = 1.0e7;    // [m/s^2 or rad/s^2] disturbance estimates and bounds
+constexpr double kAngleLimit = 10.0;   // [rad] commands, plan inputs
+constexpr double kAccelLimit = 1.0e7;  // [m/s^2 or rad/s^2] disturbance estimates and bounds
 
 bool finite(double v) { return std::isfinite(v); }
 
@@ -31,9 +31,9 @@ std::string check_value(double v, double limit, const char* what) {
   if (std::fabs(v) > limit) return fmt::format("{} = {} outside +-{}", what, v, limit);
   return {};
 }
-#define GG_CHECK(expr)          \
-  do {                          \
-    std::string why_ = (expr);  \
+#define GG_CHECK(expr)              \
+  do {                              \
+    std::string why_ = (expr);      \
     if (!why_.empty()) return why_; \
   } while (0)
 }  // namespace

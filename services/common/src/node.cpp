@@ -1,14 +1,14 @@
 #include "gustguard/dds/node.hpp"
 
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <cstring>
-#include <filesystem>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <fastdds/dds/core/condition/WaitSet.hpp>
-#include <spdlog/spdlog.h>
+#include <filesystem>
 
 namespace gustguard::dds {
 
@@ -23,11 +23,16 @@ const char* to_string(Clock c) { return c == Clock::kLockstep ? "lockstep" : "re
 
 const char* to_string(ServiceState s) {
   switch (s) {
-    case ServiceState::kStarting: return "starting";
-    case ServiceState::kReady: return "ready";
-    case ServiceState::kRunning: return "running";
-    case ServiceState::kFinished: return "finished";
-    case ServiceState::kFailed: return "failed";
+    case ServiceState::kStarting:
+      return "starting";
+    case ServiceState::kReady:
+      return "ready";
+    case ServiceState::kRunning:
+      return "running";
+    case ServiceState::kFinished:
+      return "finished";
+    case ServiceState::kFailed:
+      return "failed";
   }
   return "?";
 }
@@ -38,7 +43,8 @@ std::string data_profile(Clock c) { return c == Clock::kLockstep ? "gg.lockstep"
 std::uint64_t wall_ns() {
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull +
+         static_cast<std::uint64_t>(ts.tv_nsec);
 }
 
 Duration to_duration(double seconds) {
@@ -66,7 +72,8 @@ std::string profiles_file() {
     }
     return env;
   }
-  if (std::filesystem::exists("DEFAULT_FASTRTPS_PROFILES.xml")) return "./DEFAULT_FASTRTPS_PROFILES.xml";
+  if (std::filesystem::exists("DEFAULT_FASTRTPS_PROFILES.xml"))
+    return "./DEFAULT_FASTRTPS_PROFILES.xml";
   throw std::runtime_error(
       "no QoS profile: set FASTRTPS_DEFAULT_PROFILES_FILE (deploy/qos/loopback.xml keeps all "
       "traffic on this machine); the built-in transports would use every interface");
@@ -162,7 +169,7 @@ bool Node::wait(std::chrono::nanoseconds max) {
   if (timeout.count() < 0) timeout = std::chrono::nanoseconds(0);
   fdds::ConditionSeq active;
   waitset_.wait(active, Duration(static_cast<int32_t>(timeout.count() / 1000000000),
-                                         static_cast<uint32_t>(timeout.count() % 1000000000)));
+                                 static_cast<uint32_t>(timeout.count() % 1000000000)));
   if (std::chrono::steady_clock::now() >= status_due) publish_status();
   return !stop_.load();
 }

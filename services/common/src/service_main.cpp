@@ -3,17 +3,15 @@
 #include <pthread.h>
 #include <sched.h>
 #include <signal.h>
+#include <spdlog/spdlog.h>
 #include <sys/mman.h>
 
-#include <cerrno>
-#include <cstring>
-
 #include <atomic>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <mutex>
 #include <thread>
-
-#include <spdlog/spdlog.h>
 
 #include "gustguard/config/reader.hpp"
 
@@ -47,17 +45,17 @@ void set_stop_handler(std::function<void()> f) {
 
 bool stop_signalled() { return g_signalled.load(); }
 
-int service_main(const std::string& name, int argc, char** argv, CLI::App& app,
-                 ServiceOptions& opt, const std::function<int(ServiceOptions&)>& run,
-                 bool need_scenario) {
+int service_main(const std::string& name, int argc, char** argv, CLI::App& app, ServiceOptions& opt,
+                 const std::function<int(ServiceOptions&)>& run, bool need_scenario) {
   auto* sc = app.add_option("--scenario", opt.scenario_path, "scenario YAML file");
   if (need_scenario) sc->required();
   app.add_option("--domain", opt.domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--clock", opt.clock_name, "lockstep | realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--log-level", opt.log_level, "trace, debug, info, warn, error, off");
-  app.add_option("--rt-priority", opt.rt_priority,
-                 "SCHED_FIFO priority 1..99 for every thread (realtime runs on a loaded host; 0: off)")
+  app.add_option(
+         "--rt-priority", opt.rt_priority,
+         "SCHED_FIFO priority 1..99 for every thread (realtime runs on a loaded host; 0: off)")
       ->check(CLI::Range(0, 99));
   try {
     app.parse(argc, argv);
@@ -73,13 +71,16 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app,
       opt.scenario = scenario::load_scenario(opt.scenario_path);
       // The services host the three stages of a StagedScheme; other schemes (e.g. pitch_damper)
       // exist only in-process.
-      static const char* kDistributable[] = {"open_loop", "nmpc", "robust_nmpc", "indi_robust_nmpc"};
+      static const char* kDistributable[] = {"open_loop", "nmpc", "robust_nmpc",
+                                             "indi_robust_nmpc"};
       bool ok = false;
       for (const char* d : kDistributable) ok = ok || opt.scenario.controller.scheme == d;
       if (!ok) {
-        std::fprintf(stderr, "%s: %s: scheme '%s' runs in-process only (gustguard-sim); the services "
+        std::fprintf(stderr,
+                     "%s: %s: scheme '%s' runs in-process only (gustguard-sim); the services "
                      "run open_loop, nmpc, robust_nmpc and indi_robust_nmpc\n",
-                     name.c_str(), opt.scenario_path.c_str(), opt.scenario.controller.scheme.c_str());
+                     name.c_str(), opt.scenario_path.c_str(),
+                     opt.scenario.controller.scheme.c_str());
         return 2;
       }
     } catch (const config::ConfigError& e) {

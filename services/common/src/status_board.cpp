@@ -23,11 +23,13 @@ struct TypedEntry final : StatusBoard::Entry {
     service = svc;
   }
   fdds::Condition& condition() override { return reader.condition(); }
-  bool take(msg::ServiceHealth* h, std::function<void(const StatusBoard::FieldSink&)>* visit) override {
+  bool take(msg::ServiceHealth* h,
+            std::function<void(const StatusBoard::FieldSink&)>* visit) override {
     if (!reader.take(last)) return false;
     *h = last.health();
     *visit = [this](const StatusBoard::FieldSink& sink) {
-      fields::visit(last, [&](const std::string& n, auto v) { sink(n, StatusBoard::FieldValue(v)); });
+      fields::visit(last,
+                    [&](const std::string& n, auto v) { sink(n, StatusBoard::FieldValue(v)); });
     };
     return true;
   }
@@ -38,21 +40,34 @@ struct TypedEntry final : StatusBoard::Entry {
 
 std::unique_ptr<StatusBoard::Entry> make_entry(Participant& p, const std::string& s,
                                                const std::string& profile) {
-  if (s == "plant") return std::make_unique<TypedEntry<msg::PlantStatus, msg::PlantStatusPubSubType>>(p, s, profile);
-  if (s == "indi") return std::make_unique<TypedEntry<msg::IndiStatus, msg::IndiStatusPubSubType>>(p, s, profile);
-  if (s == "nmpc") return std::make_unique<TypedEntry<msg::NmpcStatus, msg::NmpcStatusPubSubType>>(p, s, profile);
-  if (s == "bound") return std::make_unique<TypedEntry<msg::BoundStatus, msg::BoundStatusPubSubType>>(p, s, profile);
-  if (s == "logger") return std::make_unique<TypedEntry<msg::LoggerStatus, msg::LoggerStatusPubSubType>>(p, s, profile);
+  if (s == "plant")
+    return std::make_unique<TypedEntry<msg::PlantStatus, msg::PlantStatusPubSubType>>(p, s,
+                                                                                      profile);
+  if (s == "indi")
+    return std::make_unique<TypedEntry<msg::IndiStatus, msg::IndiStatusPubSubType>>(p, s, profile);
+  if (s == "nmpc")
+    return std::make_unique<TypedEntry<msg::NmpcStatus, msg::NmpcStatusPubSubType>>(p, s, profile);
+  if (s == "bound")
+    return std::make_unique<TypedEntry<msg::BoundStatus, msg::BoundStatusPubSubType>>(p, s,
+                                                                                      profile);
+  if (s == "logger")
+    return std::make_unique<TypedEntry<msg::LoggerStatus, msg::LoggerStatusPubSubType>>(p, s,
+                                                                                        profile);
   throw std::invalid_argument("no service '" + s + "'");
 }
 
 int rank(ServiceState s) {
   switch (s) {
-    case ServiceState::kStarting: return 0;
-    case ServiceState::kReady: return 1;
-    case ServiceState::kRunning: return 2;
-    case ServiceState::kFinished: return 3;
-    case ServiceState::kFailed: return -1;
+    case ServiceState::kStarting:
+      return 0;
+    case ServiceState::kReady:
+      return 1;
+    case ServiceState::kRunning:
+      return 2;
+    case ServiceState::kFinished:
+      return 3;
+    case ServiceState::kFailed:
+      return -1;
   }
   return -1;
 }

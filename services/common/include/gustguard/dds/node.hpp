@@ -8,12 +8,6 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
-#include <functional>
-#include <memory>
-#include <stdexcept>
-#include <string>
-#include <vector>
-
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
@@ -27,6 +21,11 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "gustguard_topics.h"
 #include "gustguard_topicsPubSubTypes.h"
@@ -65,7 +64,13 @@ inline constexpr const char* kMonitorProfile = "gg.monitor";
 std::uint64_t wall_ns();  // CLOCK_REALTIME [ns]: publish stamps, comparable across hosts
 
 // Service states published in ServiceHealth.service_state.
-enum class ServiceState : std::uint16_t { kStarting = 0, kReady = 1, kRunning = 2, kFinished = 3, kFailed = 4 };
+enum class ServiceState : std::uint16_t {
+  kStarting = 0,
+  kReady = 1,
+  kRunning = 2,
+  kFinished = 3,
+  kFailed = 4
+};
 const char* to_string(ServiceState s);
 
 class Participant {
@@ -123,8 +128,9 @@ class Writer {
   // Until every matched reader acknowledged every sample (reliable), at most `timeout`.
   bool wait_acked(std::chrono::milliseconds timeout) {
     const Duration d(static_cast<int32_t>(timeout.count() / 1000),
-                             static_cast<uint32_t>((timeout.count() % 1000) * 1000000));
-    return writer_->wait_for_acknowledgments(d) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+                     static_cast<uint32_t>((timeout.count() % 1000) * 1000000));
+    return writer_->wait_for_acknowledgments(d) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
   std::uint64_t deadline_misses() const {
     fdds::OfferedDeadlineMissedStatus s;
@@ -161,7 +167,8 @@ class Reader {
   // wake-up: the data-available status is reset by a take, not by the last one.
   bool take(Msg& out, std::uint64_t* receipt_ns = nullptr) {
     fdds::SampleInfo info;
-    while (reader_->take_next_sample(&out, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    while (reader_->take_next_sample(&out, &info) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       ++taken_;
       if (receipt_ns != nullptr) *receipt_ns = wall_ns();
@@ -258,6 +265,7 @@ StatusWriter<Msg, PubSub> make_status_writer(Node& n) {
 }
 
 // Fills a Header (version, seq, tick, simulated time; publish_ns now).
-void stamp(msg::Header& h, long long seq, long long tick, double sim_time_s, std::uint32_t flags = 0);
+void stamp(msg::Header& h, long long seq, long long tick, double sim_time_s,
+           std::uint32_t flags = 0);
 
 }  // namespace gustguard::dds

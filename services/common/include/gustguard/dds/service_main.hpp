@@ -3,10 +3,9 @@
 // --log-level), the scenario loaded and validated before any DDS entity exists, SIGINT/SIGTERM
 // turned into a stop request on a thread of their own, and exit codes (0 done or stopped, 1
 // runtime failure, 2 configuration error).
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "gustguard/dds/node.hpp"
 #include "gustguard/scenario/scenario.hpp"
@@ -30,8 +29,7 @@ bool stop_signalled();
 // Adds the common options to `app` (the caller may add its own first), parses argv, loads the
 // scenario, sets up logging and signals, then calls run(opt), which builds the service's adapter
 // and runs it to the end. `need_scenario` false makes --scenario optional (tools).
-int service_main(const std::string& name, int argc, char** argv, CLI::App& app,
-                 ServiceOptions& opt, const std::function<int(ServiceOptions&)>& run,
-                 bool need_scenario = true);
+int service_main(const std::string& name, int argc, char** argv, CLI::App& app, ServiceOptions& opt,
+                 const std::function<int(ServiceOptions&)>& run, bool need_scenario = true);
 
 }  // namespace gustguard::dds

@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <string>
 
+#include "gustguard/nmpc/from_scenario.hpp"
 #include "gustguard/scenario/scenario.hpp"
 #include "gustguard/scheme/stages.hpp"
 
@@ -45,6 +48,27 @@ TEST(nmpc, stage_reports_a_non_finite_state_as_a_failed_plan) {
   const nmpc::Plan& p = stage->solve(1, 10, 0.01, model::State::Zero(), 1200.0);
   EXPECT_TRUE(p.usable());
   EXPECT_NEAR(p.alpha_hi[1], model::deg2rad(5.0), 1e-12);  // wbar 1200: the margin at step 2
+}
+
+// controller.formulation selects the NLP; single shooting by default; other values are refused.
+TEST(nmpc, scenario_selects_the_formulation) {
+  const scenario::Scenario d = load("nmpc_100hz_g4.yaml");
+  EXPECT_EQ(nmpc::solver_options(d.controller).ocp.formulation,
+            nmpc::Formulation::kSingleShooting);
+  const std::string path = ::testing::TempDir() + "gustguard_formulation.yaml";
+  auto with = [&](const std::string& value) {
+    std::ofstream f(path);
+    f << "duration_s: 1.0\nparameters: paper\ncontroller:\n  scheme: nmpc\n  formulation: " << value
+      << "\n";
+  };
+  with("multiple_shooting");
+  const scenario::Scenario m = scenario::load_scenario(path);
+  EXPECT_EQ(nmpc::solver_options(m.controller).ocp.formulation,
+            nmpc::Formulation::kMultipleShooting);
+  EXPECT_TRUE(make_nmpc_stage(m)->solve(0, 0, 0.0, model::State::Zero(), 0.0).usable());
+  with("direct_collocation");
+  EXPECT_ANY_THROW(scenario::load_scenario(path));
+  std::remove(path.c_str());
 }
 
 }  // namespace

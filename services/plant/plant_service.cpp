@@ -144,6 +144,12 @@ void PlantService::publish_state(long i, std::uint32_t flags) {
 
 void PlantService::publish_truth(long i, double beta_c, double age_ms, int source,
                                  std::uint32_t flags) {
+  fill_truth(i, beta_c, age_ms, source, flags);
+  if (!truth_w_.write(truth_msg_)) spdlog::warn("truth {}: write failed", i);
+}
+
+void PlantService::fill_truth(long i, double beta_c, double age_ms, int source,
+                              std::uint32_t flags) {
   dds::stamp(truth_msg_.hdr(), i, i / ticks_per_period_, plant_.time(), flags);
   const model::State& x = plant_.truth();
   for (int j = 0; j < model::kNx; ++j) truth_msg_.x()[j] = x[j];
@@ -151,7 +157,6 @@ void PlantService::publish_truth(long i, double beta_c, double age_ms, int sourc
   truth_msg_.beta_c(beta_c);
   truth_msg_.command_age_ms(age_ms);
   truth_msg_.command_source(static_cast<uint16_t>(source));
-  if (!truth_w_.write(truth_msg_)) spdlog::warn("truth {}: write failed", i);
 }
 
 int PlantService::run_lockstep() {
@@ -161,6 +166,9 @@ int PlantService::run_lockstep() {
     const std::uint32_t flags = i == n_ ? msg::kFlagEndOfRun : 0;
     publish_state(i, flags);
     if (closed_loop_ && i % ticks_per_period_ == 0) {
+      // The truth of the last tick goes out now, while the controllers work on state 10k: off the
+      // critical path of the tick (only the logger reads it).
+      flush_truth();
       // The plant waits for the command of the tick (architecture.md, step 5).
       const long k = i / ticks_per_period_;
       const auto w0 = steady_clock::now();
@@ -178,13 +186,26 @@ int PlantService::run_lockstep() {
         spdlog::warn("lockstep: command of tick {} while waiting for {}", cmd_tick_, k);
       beta_c = cmd_beta_;
     }
-    publish_truth(i, beta_c, 0.0, closed_loop_ ? 1 : 0, flags);
+    fill_truth(i, beta_c, 0.0, closed_loop_ ? 1 : 0, flags);
+    pending_truth_.push_back(truth_msg_);
+    if (!closed_loop_ && pending_truth_.size() >= static_cast<size_t>(ticks_per_period_)) {
+      flush_truth();
+    }
     if (i < n_) plant_.step(beta_c);
     if (node_.stop_requested()) return 1;
     if (i % 1000 == 0) node_.wait(std::chrono::nanoseconds(0));  // status when due
   }
+  flush_truth();
   run_wall_s_ = std::chrono::duration<double>(steady_clock::now() - t0).count();
   return 0;
+}
+
+void PlantService::flush_truth() {
+  for (auto& m : pending_truth_) {
+    m.hdr().publish_ns(dds::wall_ns());
+    if (!truth_w_.write(m)) spdlog::warn("truth {}: write failed", m.hdr().seq());
+  }
+  pending_truth_.clear();
 }
 
 int PlantService::run_realtime() {

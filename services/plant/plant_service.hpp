@@ -27,6 +27,8 @@ class PlantService {
   int run_realtime();
   void publish_state(long i, std::uint32_t flags);
   void publish_truth(long i, double beta_c, double age_ms, int source, std::uint32_t flags);
+  void fill_truth(long i, double beta_c, double age_ms, int source, std::uint32_t flags);
+  void flush_truth();
   void take_commands();
   void publish_status();
   void finish();
@@ -48,6 +50,7 @@ class PlantService {
 
   msg::State state_msg_;
   msg::Truth truth_msg_;
+  std::vector<msg::Truth> pending_truth_;  // lockstep: the last tick's, written at the next tick
   msg::Command cmd_msg_;
   // Newest accepted command: tick, value, wall-clock receipt.
   long cmd_tick_ = -1;

@@ -89,6 +89,8 @@ int main(int argc, char** argv) {
   cli.add_option("--formulation", formulation, "multiple_shooting | single_shooting");
   cli.add_flag("--malloc-tuning", malloc_tuning, "mallopt trim/mmap thresholds at construction");
   cli.add_option("--opt", opts, "extra Ipopt option 'name value' for the tuned solver");
+  std::vector<std::string> primal_opts;
+  cli.add_option("--primal-opt", primal_opts, "extra Ipopt option for primal warm starts only");
   cli.add_option("--trace", trace, "write the closed loop's t, alpha, beta_c, solve_ms as CSV");
   cli.add_flag("--no-rollout", rollout, "warm start keeps the shifted states as they are");
   cli.add_option("--full-warm-iterations", full_warm,
@@ -111,6 +113,7 @@ int main(int argc, char** argv) {
   if (malloc_tuning) tuned.malloc_tuning = true;
   if (hess_sub > 0) tuned.ocp.hessian_substeps = hess_sub;
   tuned.ipopt_options = opts;
+  tuned.primal_options = primal_opts;
   if (rollout) tuned.warm_rollout = false;
   if (cold) tuned.warm_start = false;
   if (full_warm != -100) tuned.full_warm_iterations = full_warm;
@@ -121,6 +124,7 @@ int main(int argc, char** argv) {
   base.ocp.formulation = nmpc::Formulation::kMultipleShooting;  // a first implementation's NLP
   base.malloc_tuning = false;
   base.ipopt_options.clear();
+  base.primal_options.clear();
 
   const model::Params params = model::load_params("paper");
   const model::WingModel plant(params);

@@ -493,6 +493,29 @@ Solver::Solver(const model::Params& p, const SolverOptions& o)
   s.warm_text += s.extra_text;
   s.primal_text += s.extra_text;
   s.cold_text += s.extra_text;
+  // Primal-only options (experiments): the other modes set them back to Ipopt's default.
+  for (const std::string& opt : o.primal_options) {
+    s.primal_text += opt + "\n";
+    const std::string name = opt.substr(0, opt.find(' '));
+    Ipopt::SmartPtr<const Ipopt::RegisteredOption> r = s.app->RegOptions()->GetOption(name);
+    if (!Ipopt::IsValid(r)) throw std::invalid_argument("nmpc: bad Ipopt option '" + opt + "'");
+    std::ostringstream d;
+    d.precision(17);
+    d << name << " ";
+    if (r->Type() == Ipopt::OT_Number) {
+      d << r->DefaultNumber();
+    } else if (r->Type() == Ipopt::OT_Integer) {
+      d << r->DefaultInteger();
+    } else {
+      d << r->DefaultString();
+    }
+    s.warm_text += d.str() + "\n";
+    s.cold_text += d.str() + "\n";
+  }
+  if (!o.primal_options.empty()) {
+    s.set(s.primal_text);  // fails here on a bad value
+    s.set(s.cold_text);    // the first solve is cold
+  }
   s.mode = 0;
   plan_.horizon = s.tnlp->ocp().horizon();
   plan_.step_s = o.ocp.step_s;

@@ -38,6 +38,8 @@ struct SolverOptions {
   bool tuned = true;
   // Extra Ipopt options "name value", applied last (experiments; empty in production).
   std::vector<std::string> ipopt_options;
+  // Extra Ipopt options for the primal-only warm start alone, applied after ipopt_options.
+  std::vector<std::string> primal_options;
 };
 
 // What Ipopt's derivative checker reported.

@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -204,7 +205,15 @@ TEST(Launch, DeadServiceFailsAndIsNamed) {
   EXPECT_NE(log.find("FAILED: indi"), std::string::npos) << log;
   for (pid_t p : pids) EXPECT_NE(kill(p, 0), 0) << "process " << p << " left running";
   // launch.sh removed what the killed service left.
-  const auto left = orphan_shm_files(domain, &shm_before);
+  // Other tests running beside this one create and remove participant segments all the time;
+  // only a file still orphaned a second later is a leftover.
+  const auto first = orphan_shm_files(domain, &shm_before);
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const auto second = orphan_shm_files(domain, &shm_before);
+  std::vector<std::string> left;
+  for (const auto& f : second) {
+    if (std::find(first.begin(), first.end(), f) != first.end()) left.push_back(f);
+  }
   EXPECT_TRUE(left.empty()) << left.size() << " files, first " << (left.empty() ? "" : left[0]);
   remove_orphan_port_files(domain);
 }
@@ -244,7 +253,8 @@ TEST(Services, StopCleanlyOnSigterm) {
   // is not always the one that removes it). Not a failure of the services: the test removes them,
   // as launch.sh does.
   const auto left = orphan_shm_files(domain);
-  if (!left.empty()) std::printf("removing %zu port files Fast DDS left in /dev/shm\n", left.size());
+  if (!left.empty())
+    std::printf("removing %zu port files Fast DDS left in /dev/shm\n", left.size());
   remove_orphan_port_files(domain);
   EXPECT_TRUE(orphan_shm_files(domain).empty());
 }

@@ -333,7 +333,8 @@ int LoggerService::run() {
 
 namespace {
 nlohmann::json stats_ms(std::vector<double> v) {
-  if (v.empty()) return {{"n", 0}};
+  // No samples on this hop (open loop): zeros with n = 0, so readers find every key.
+  if (v.empty()) return {{"median", 0.0}, {"p99", 0.0}, {"max", 0.0}, {"n", 0}};
   std::sort(v.begin(), v.end());
   auto q = [&](double p) {
     const double idx = p * static_cast<double>(v.size() - 1);

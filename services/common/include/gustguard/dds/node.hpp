@@ -160,6 +160,7 @@ class Reader {
     fdds::StatusMask m = fdds::StatusMask::data_available();
     if (deadline_s > 0.0) m << fdds::StatusMask::requested_deadline_missed();
     reader_->get_statuscondition().set_enabled_statuses(m);
+    deadline_enabled_ = deadline_s > 0.0;
   }
   const std::string& topic_name() const { return topic_name_; }
   fdds::Condition& condition() { return reader_->get_statuscondition(); }
@@ -174,6 +175,10 @@ class Reader {
       if (receipt_ns != nullptr) *receipt_ns = wall_ns();
       return true;
     }
+    // A missed deadline keeps the status condition triggered until the status is read: read it
+    // here, at the end of every wake-up's draining, or the waitset returns at once and the
+    // service spins (it did, at SCHED_FIFO, taking a whole core from the NMPC worker).
+    if (deadline_enabled_) deadline_misses();
     return false;
   }
   int matched() const {
@@ -193,6 +198,7 @@ class Reader {
   std::string topic_name_;
   fdds::DataReader* reader_ = nullptr;
   std::uint64_t taken_ = 0;
+  bool deadline_enabled_ = false;
 };
 
 using StateWriter = Writer<msg::State, msg::StatePubSubType>;

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "gustguard/dds/consumer_loop.hpp"
+
 namespace gustguard {
 
 using dds::Clock;
@@ -59,50 +61,24 @@ void BoundService::take_inputs() {
 }
 
 int BoundService::run() {
-  // After a stop request the exit must stay within a second: no long waits for acknowledgments.
-  auto ack_wait = [this] {
-    return node_.stop_requested() ? std::chrono::milliseconds(150)
-                                  : std::chrono::milliseconds(3000);
-  };
-  node_.publish_status();
-  bool ready = false;
-  std::uint64_t last_taken = 0;
-  auto last_input = std::chrono::steady_clock::now();
-  while (node_.wait(std::chrono::milliseconds(100))) {
-    take_inputs();
-    board_.poll();
-    // bound: the NMPC worker (online) and the logger.
-    const int want = s_.controller.wbar_online ? 2 : 1;
-    if (!ready && (!closed_loop_ || bound_w_.matched() >= want)) {
-      ready = true;
-      node_.set_state(ServiceState::kReady);
-    }
-    if (ready && node_.health().state == ServiceState::kReady &&
-        board_.at_least("plant", ServiceState::kRunning)) {
-      node_.set_state(ServiceState::kRunning);
-    }
-    if (end_) break;
+  dds::ConsumerLoop loop;
+  loop.take_inputs = [this] { take_inputs(); };
+  // bound: the NMPC worker (online) and the logger.
+  loop.outputs_matched = [this] { return bound_w_.matched() >= (s_.controller.wbar_online ? 2 : 1); };
+  loop.step = [this] {
+    if (end_) return true;
     // indi says "finished" only after we acknowledged its last residue.
     if (board_.at_least("indi", ServiceState::kFinished)) {
       take_inputs();
-      break;
+      return true;
     }
-    const auto plant = board_.latest("plant");
-    if (plant && plant->service_state() == static_cast<uint16_t>(ServiceState::kFailed)) {
-      spdlog::warn("the plant failed: stopping");
-      break;
-    }
-    if (!closed_loop_ && board_.at_least("plant", ServiceState::kFinished)) break;
-    if (residue_r_.taken() != last_taken) {
-      last_taken = residue_r_.taken();
-      last_input = std::chrono::steady_clock::now();
-    } else if (board_.at_least("plant", ServiceState::kFinished) &&
-               std::chrono::steady_clock::now() - last_input > std::chrono::seconds(3)) {
-      spdlog::warn("the plant finished and indi sent nothing more for 3 s: stopping");
-      break;
-    }
-  }
-  bound_w_.wait_acked(ack_wait());
+    return false;
+  };
+  loop.inputs_taken = [this] { return residue_r_.taken(); };
+  loop.end_grace = std::chrono::seconds(3);
+  loop.end_missing_message = "the plant finished and indi sent nothing more for 3 s";
+  dds::run_consumer(node_, board_, closed_loop_, loop);
+  bound_w_.wait_acked(dds::ack_wait(node_));
   spdlog::info("done: {} residues, {} invalid, {} bounds, last wbar {:.4g} rad/s^2",
                residue_r_.taken(), invalid_, bound_w_.written(), wbar_);
   node_.set_state(ServiceState::kFinished);

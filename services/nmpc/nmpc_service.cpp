@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "gustguard/dds/consumer_loop.hpp"
+
 #include <cmath>
 
 namespace gustguard {
@@ -114,47 +116,21 @@ bool NmpcService::step() {
 }
 
 int NmpcService::run() {
-  // After a stop request the exit must stay within a second: no long waits for acknowledgments.
-  auto ack_wait = [this] {
-    return node_.stop_requested() ? std::chrono::milliseconds(150)
-                                  : std::chrono::milliseconds(3000);
+  dds::ConsumerLoop loop;
+  loop.take_inputs = [this] { take_inputs(); };
+  // plan: indi and logger; bound: the monitor's writer, when the bound is online.
+  loop.outputs_matched = [this] {
+    return plan_w_.matched() >= 2 && (!s_.controller.wbar_online || bound_r_.matched() >= 1);
   };
-  node_.publish_status();
-  bool ready = false;
-  std::uint64_t last_taken = 0;
-  auto last_input = std::chrono::steady_clock::now();
-  while (node_.wait(std::chrono::milliseconds(100))) {
-    take_inputs();
-    board_.poll();
-    // plan: indi and logger; bound: the monitor's writer, when the bound is online.
-    if (!ready && (!closed_loop_ || (plan_w_.matched() >= 2 &&
-                                     (!s_.controller.wbar_online || bound_r_.matched() >= 1)))) {
-      ready = true;
-      node_.set_state(ServiceState::kReady);
-    }
-    if (ready && node_.health().state == ServiceState::kReady &&
-        board_.at_least("plant", ServiceState::kRunning)) {
-      node_.set_state(ServiceState::kRunning);
-    }
+  loop.step = [this] {
     const bool idle = step();
-    if (end_ && idle) break;
-    const auto plant = board_.latest("plant");
-    if (plant && plant->service_state() == static_cast<uint16_t>(ServiceState::kFailed)) {
-      spdlog::warn("the plant failed: stopping");
-      break;
-    }
-    if (!closed_loop_ && board_.at_least("plant", ServiceState::kFinished)) break;
-    if (!states_.empty() || state_r_.taken() != last_taken) {
-      last_taken = state_r_.taken();
-      last_input = std::chrono::steady_clock::now();
-    } else if (board_.at_least("plant", ServiceState::kFinished) &&
-               std::chrono::steady_clock::now() - last_input > std::chrono::seconds(2)) {
-      spdlog::warn("the plant finished but the end-of-run sample never arrived: stopping");
-      end_ = true;
-      break;
-    }
-  }
-  plan_w_.wait_acked(ack_wait());
+    return end_ && idle;
+  };
+  loop.inputs_taken = [this] { return state_r_.taken(); };
+  loop.pending = [this] { return !states_.empty(); };
+  loop.on_end_missing = [this] { end_ = true; };
+  dds::run_consumer(node_, board_, closed_loop_, loop);
+  plan_w_.wait_acked(dds::ack_wait(node_));
   spdlog::info(
       "done: {} solves, {} failed, {} ticks skipped, solve max {:.2f} ms, {} plan deadline "
       "misses offered",

@@ -1,0 +1,36 @@
+#pragma once
+// The lifecycle every consumer service (indi, nmpc worker, bound monitor) runs: wait on the
+// waitset, take inputs, announce "ready" once its outputs have matched, "running" once the plant
+// runs, step, and leave at the end of the run, when the plant failed, or when the plant finished
+// and no input came for a while (its end-of-run sample was lost).
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "gustguard/dds/node.hpp"
+#include "gustguard/dds/status_board.hpp"
+
+namespace gustguard::dds {
+
+struct ConsumerLoop {
+  std::function<void()> take_inputs;
+  std::function<bool()> outputs_matched;       // every reader of the service's outputs is there
+  std::function<bool()> step;                  // work on what was taken; true: the run is over
+  std::function<std::uint64_t()> inputs_taken; // grows while inputs arrive
+  std::function<bool()> pending;               // inputs taken but not yet used (optional)
+  std::function<void()> on_end_missing;        // the plant finished, the end never came (optional)
+  std::chrono::seconds end_grace{2};
+  std::string end_missing_message = "the plant finished but the end-of-run sample never arrived";
+};
+
+// Runs until the run is over or a stop is requested.
+void run_consumer(Node& node, StatusBoard& board, bool closed_loop, const ConsumerLoop& c);
+
+// How long to wait for the readers to acknowledge the last samples: after a stop request the
+// exit must stay within a second.
+inline std::chrono::milliseconds ack_wait(const Node& node) {
+  return node.stop_requested() ? std::chrono::milliseconds(150) : std::chrono::milliseconds(3000);
+}
+
+}  // namespace gustguard::dds

@@ -2,4 +2,4 @@
 add_library(gg_nmpc src/plan.cpp src/tightened_bounds.cpp src/ocp.cpp src/condensed_ocp.cpp
             src/solver.cpp)
 target_include_directories(gg_nmpc PUBLIC include)
-target_link_libraries(gg_nmpc PUBLIC Eigen3::Eigen gg_model PRIVATE PkgConfig::IPOPT)
+target_link_libraries(gg_nmpc PUBLIC Eigen3::Eigen gg_model PRIVATE gg_bound PkgConfig::IPOPT)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gustguard/bound/identification.hpp"
+
 namespace gustguard::nmpc {
 
 TightenedBounds::TightenedBounds(const TighteningParams& p, int horizon, double step_s)
@@ -10,10 +12,10 @@ TightenedBounds::TightenedBounds(const TighteningParams& p, int horizon, double 
   update(0.0);
 }
 
+// Eq. 21 lives in one place, libs/bound (the offline identification inverts it).
 double TightenedBounds::deviation(double wbar, double l, double tau) {
   if (!(wbar > 0.0)) return 0.0;
-  // expm1 keeps the small-tau difference accurate (l tau = 0.15 at one 10 ms step).
-  return wbar / (l * l) * std::expm1(l * tau) - wbar / l * tau;
+  return bound::deviation_bound(wbar, l, tau);
 }
 
 void TightenedBounds::update(double wbar) {

@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
   std::string hessian = "default", trace, formulation = "default";
   std::vector<std::string> opts;
   bool no_baseline = false, rollout = false, cold = false, malloc_tuning = false;
+  bool kernel_clock = false, no_clock_pass = false;
   cli.add_option("--duration", duration, "simulated time [s]");
   cli.add_option("--gust", gust, "gust amplitude G [m/s]");
   cli.add_option("--q-u", q_u, "input weight Q_u (default: the configuration's)");
@@ -97,6 +98,10 @@ int main(int argc, char** argv) {
                  "full warm start only after a solve of at most this many iterations");
   cli.add_flag("--cold", cold, "the tuned solver starts every solve cold");
   cli.add_flag("--no-baseline", no_baseline, "skip the baseline");
+  cli.add_flag("--kernel-clock", kernel_clock,
+               "the tuned solver lets Ipopt's getrusage calls reach the kernel");
+  cli.add_flag("--no-clock-pass", no_clock_pass,
+               "skip the second tuned pass with the other getrusage setting");
   CLI11_PARSE(cli, argc, argv);
 
   gustguard::scenario::ControllerConfig cc;  // the configuration's defaults
@@ -111,6 +116,7 @@ int main(int argc, char** argv) {
                                                              : nmpc::Formulation::kMultipleShooting;
   }
   if (malloc_tuning) tuned.malloc_tuning = true;
+  if (kernel_clock) tuned.quiet_ipopt_clock = false;
   if (hess_sub > 0) tuned.ocp.hessian_substeps = hess_sub;
   tuned.ipopt_options = opts;
   tuned.primal_options = primal_opts;
@@ -193,6 +199,18 @@ int main(int argc, char** argv) {
       best.add(p, thread_cpu_ms() - c0);
     }
   }
+  // 2b. The same with the other getrusage setting (ipopt_clock.cpp), same states, same process.
+  Stats other;
+  if (!no_clock_pass) {
+    nmpc::SolverOptions o = tuned;
+    o.quiet_ipopt_clock = !tuned.quiet_ipopt_clock;
+    nmpc::Solver solver(params, o);
+    for (const State& x : states) {
+      const double c0 = thread_cpu_ms();
+      const nmpc::Plan& p = solver.solve(x, wbar);
+      other.add(p, thread_cpu_ms() - c0);
+    }
+  }
   // 3. Baseline.
   Stats bl;
   if (!no_baseline) {
@@ -230,13 +248,21 @@ int main(int argc, char** argv) {
     }
     std::cerr << "\n";
   };
-  dump("tuned", best);
+  dump(tuned.quiet_ipopt_clock ? "tuned" : "tuned (kernel getrusage)", best);
+  if (!no_clock_pass) {
+    dump(tuned.quiet_ipopt_clock ? "tuned, kernel getrusage" : "tuned, quiet getrusage", other);
+  }
   if (!no_baseline) dump("baseline", bl);
 
   nlohmann::json j = {{"solves", best.ms.size()}, {"median_ms", best.pct(0.5)},
                       {"p90_ms", best.pct(0.9)},  {"p99_ms", best.pct(0.99)},
                       {"max_ms", best.pct(1.0)},  {"mean_iterations", best.mean_iters()},
                       {"failures", best.failures}};
+  if (!no_clock_pass) {
+    const char* tag = tuned.quiet_ipopt_clock ? "kernel_clock" : "quiet_clock";
+    j[std::string(tag) + "_median_ms"] = other.pct(0.5);
+    j[std::string(tag) + "_p99_ms"] = other.pct(0.99);
+  }
   if (!no_baseline) {
     j["baseline_median_ms"] = bl.pct(0.5);
     j["speedup_median"] = bl.pct(0.5) / best.pct(0.5);

@@ -1,6 +1,7 @@
 #include "gustguard/nmpc/solver.hpp"
 
 #include "gustguard/nmpc/condensed_ocp.hpp"
+#include "gustguard/nmpc/ipopt_clock.hpp"
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
@@ -476,12 +477,18 @@ Solver::Solver(const model::Params& p, const SolverOptions& o)
         "warm_start_slack_bound_push 1e-6\n"
         "warm_start_mult_bound_push 1e-6\n";
     // Primal-only warm start: the shifted point, Ipopt's own multiplier initialisation.
+    // Its start is pushed only 1e-4 (Ipopt: 1e-2) into the interior: the bang-bang inputs of
+    // the gust phase sit on their bounds (p99 13 -> 12 iterations, docs/nmpc.md).
     s.primal_text =
         "warm_start_init_point no\n"
-        "mu_init 1e-4\n";
+        "mu_init 1e-4\n"
+        "bound_push 1e-4\n"
+        "bound_frac 1e-4\n";
     s.cold_text =
         "warm_start_init_point no\n"
-        "mu_init 0.1\n";
+        "mu_init 0.1\n"
+        "bound_push 0.01\n"
+        "bound_frac 0.01\n";
   } else {
     base << "max_iter 3000\n";
   }
@@ -562,6 +569,7 @@ const Plan& Solver::solve(const model::State& x0, double wbar) {
       s.mode = mode;
     }
     try {
+      const detail::QuietIpoptClock quiet(options_.tuned && options_.quiet_ipopt_clock);
       rs = s.solved_once ? s.app->ReOptimizeTNLP(s.tnlp) : s.app->OptimizeTNLP(s.tnlp);
       s.solved_once = true;
       ran = true;

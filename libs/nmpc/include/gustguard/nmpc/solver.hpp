@@ -34,6 +34,9 @@ struct SolverOptions {
   int full_warm_iterations = 5;
   // Set glibc's trim and mmap thresholds at construction (process-wide; docs/nmpc.md).
   bool malloc_tuning = false;
+  // Answer Ipopt's getrusage timing calls from the monotonic clock during a solve instead of the
+  // kernel (ipopt_clock.cpp; docs/nmpc.md "Ipopt's clock"). Tuned solvers only.
+  bool quiet_ipopt_clock = true;
   // false: Ipopt's defaults except for silence and the option file (the benchmark's baseline).
   bool tuned = true;
   // Extra Ipopt options "name value", applied last (experiments; empty in production).

@@ -4,6 +4,7 @@
 
 #include "gustguard/dds/consumer_loop.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace gustguard {
@@ -20,7 +21,13 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt)
       stage_(closed_loop_ ? scheme::make_nmpc_stage(opt.scenario) : nullptr),
       bound_initial_(closed_loop_ ? scheme::make_bound_stage(opt.scenario) : nullptr),
       node_("nmpc", opt.domain, opt.clock),
-      state_r_(node_.participant(), dds::topic::kState, dds::data_profile(clock_)),
+      // Only the samples the worker solves from: sample 10k of every solving tick k (and the
+      // end-of-run marker), filtered on the plant's side (sample_filter.hpp).
+      state_r_(node_.participant(), dds::topic::kState, dds::data_profile(clock_), 0.0,
+               closed_loop_ ? std::lround(opt.scenario.controller.control_period_s /
+                                          opt.scenario.dt_s) *
+                                  std::max(1, opt.scenario.controller.nmpc_period_ticks)
+                            : 1),
       bound_r_(node_.participant(), dds::topic::kBound, dds::data_profile(clock_)),
       plan_w_(node_.participant(), dds::topic::kPlan, dds::data_profile(clock_),
               clock_ == Clock::kRealtime && closed_loop_

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <thread>
+#include <vector>
 
 #include "gustguard/dds/node.hpp"
 #include "gustguard/dds/status_board.hpp"
@@ -79,4 +80,42 @@ TEST(Samples, MalformedStatesAreRejectedAndCounted) {
   // participants stop together; remove them.
   remove_orphan_port_files(domain);
   EXPECT_TRUE(orphan_shm_files(domain).empty());
+}
+
+// A reader through the every-n-th filter (the NMPC worker's state reader) gets seq % n == 0 and
+// the end-of-run marker, nothing else, in order; an unfiltered reader of the same writer gets all.
+TEST(Samples, FilteredStateReaderGetsEveryNthAndTheEndOfRun) {
+  EXPECT_TRUE(ggdds::every_nth_passes(20, 0, 10));
+  EXPECT_FALSE(ggdds::every_nth_passes(21, 0, 10));
+  EXPECT_TRUE(ggdds::every_nth_passes(23, msg::kFlagEndOfRun, 10));
+  const int domain = test_domain(9);
+  std::vector<long long> filtered, all;
+  {
+    ggdds::Participant pw(domain, "system-test-filter-writer");
+    ggdds::Participant pr(domain, "system-test-filter-reader");
+    const std::string prof = ggdds::data_profile(ggdds::Clock::kLockstep);
+    ggdds::StateWriter w(pw, ggdds::topic::kState, prof);
+    ggdds::StateReader every10(pr, ggdds::topic::kState, prof, 0.0, 10);
+    ggdds::StateReader every1(pr, ggdds::topic::kState, prof);
+    for (int i = 0; i < 500 && (w.matched() < 2 || every10.matched() < 1 || every1.matched() < 1);
+         ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_EQ(w.matched(), 2);
+    for (long seq = 0; seq <= 23; ++seq) {
+      msg::State m;
+      ggdds::stamp(m.hdr(), seq, seq / 10, seq * 0.001, seq == 23 ? msg::kFlagEndOfRun : 0);
+      ASSERT_TRUE(w.write(m));
+    }
+    ASSERT_TRUE(w.wait_acked(std::chrono::milliseconds(3000)));
+    msg::State m;
+    for (int i = 0; i < 100 && all.size() < 24; ++i) {
+      while (every10.take(m)) filtered.push_back(m.hdr().seq());
+      while (every1.take(m)) all.push_back(m.hdr().seq());
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    while (every10.take(m)) filtered.push_back(m.hdr().seq());
+  }
+  EXPECT_EQ(filtered, (std::vector<long long>{0, 10, 20, 23}));
+  EXPECT_EQ(all.size(), 24u);
+  remove_orphan_port_files(domain);
 }

@@ -93,6 +93,8 @@ Participant::Participant(int domain, const std::string& name) {
     throw std::runtime_error("cannot create a participant on domain " + std::to_string(domain) +
                              " from " + file);
   }
+  // Writers filter for readers that subscribe through a filtered topic (sample_filter.hpp).
+  register_sample_filters(participant_);
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) {

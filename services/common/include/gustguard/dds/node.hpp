@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "gustguard/dds/sample_filter.hpp"
 #include "gustguard_topics.h"
 #include "gustguard_topicsPubSubTypes.h"
 
@@ -149,13 +150,17 @@ class Writer {
 template <class Msg, class PubSub>
 class Reader {
  public:
+  // every_nth > 1: only samples with seq % every_nth == 0 (and the end-of-run marker) reach this
+  // reader, filtered on the writer's side (sample_filter.hpp); for Header-first types.
   Reader(Participant& p, const std::string& topic_name, const std::string& profile,
-         double deadline_s = 0.0)
+         double deadline_s = 0.0, long every_nth = 1)
       : topic_name_(topic_name) {
     fdds::DataReaderQos q = p.reader_qos(profile);
     if (deadline_s > 0.0) q.deadline().period = to_duration(deadline_s);
     fdds::Topic* t = p.topic(topic_name, fdds::TypeSupport(new PubSub()));
-    reader_ = p.subscriber()->create_datareader(t, q);
+    fdds::TopicDescription* d = t;
+    if (every_nth > 1) d = every_nth_topic(p.get(), t, every_nth);
+    reader_ = p.subscriber()->create_datareader(d, q);
     if (reader_ == nullptr) throw std::runtime_error("cannot create reader on " + topic_name);
     fdds::StatusMask m = fdds::StatusMask::data_available();
     if (deadline_s > 0.0) m << fdds::StatusMask::requested_deadline_missed();

@@ -7,8 +7,12 @@
 int main(int argc, char** argv) {
   CLI::App app{"gustguard-nmpc: the NMPC worker"};
   gustguard::dds::ServiceOptions opt;
+  bool all_states = false;
+  app.add_flag("--all-states", all_states,
+               "subscribe to every state sample, not only those of the solving ticks (the "
+               "comparison in docs/benchmarks.md)");
   return gustguard::dds::service_main("nmpc", argc, argv, app, opt, [&](auto& o) {
-    gustguard::NmpcService svc(o);
+    gustguard::NmpcService svc(o, all_states);
     return svc.run();
   });
 }

@@ -12,7 +12,7 @@ namespace gustguard {
 using dds::Clock;
 using dds::ServiceState;
 
-NmpcService::NmpcService(const dds::ServiceOptions& opt)
+NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states)
     : s_(opt.scenario),
       clock_(opt.clock),
       closed_loop_(opt.scenario.closed_loop()),
@@ -24,10 +24,11 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt)
       // Only the samples the worker solves from: sample 10k of every solving tick k (and the
       // end-of-run marker), filtered on the plant's side (sample_filter.hpp).
       state_r_(node_.participant(), dds::topic::kState, dds::data_profile(clock_), 0.0,
-               closed_loop_ ? std::lround(opt.scenario.controller.control_period_s /
+               closed_loop_ && !all_states
+                   ? std::lround(opt.scenario.controller.control_period_s /
                                           opt.scenario.dt_s) *
-                                  std::max(1, opt.scenario.controller.nmpc_period_ticks)
-                            : 1),
+                         std::max(1, opt.scenario.controller.nmpc_period_ticks)
+                   : 1),
       bound_r_(node_.participant(), dds::topic::kBound, dds::data_profile(clock_)),
       plan_w_(node_.participant(), dds::topic::kPlan, dds::data_profile(clock_),
               clock_ == Clock::kRealtime && closed_loop_

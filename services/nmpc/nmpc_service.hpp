@@ -12,7 +12,8 @@ namespace gustguard {
 
 class NmpcService {
  public:
-  explicit NmpcService(const dds::ServiceOptions& opt);
+  // all_states: subscribe to every state sample (unfiltered), for comparison.
+  NmpcService(const dds::ServiceOptions& opt, bool all_states = false);
   int run();
 
  private:

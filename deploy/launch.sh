@@ -4,7 +4,11 @@
 #
 #   deploy/launch.sh --scenario FILE --out DIR [--clock lockstep|realtime] [--domain N]
 #                    [--bin DIR] [--services plant,logger,...] [--log-level LEVEL] [--no-rt]
+#                    [--qos-of svc=FILE[,svc=FILE]] [--netns-of svc=NS[,svc=NS]]
 #
+# --qos-of gives a service a profile of its own (default: FASTRTPS_DEFAULT_PROFILES_FILE, else
+# deploy/qos/loopback.xml); --netns-of starts it with `ip netns exec NS` (root; see
+# docs/architecture.md "Several hosts" and deploy/qos/make-multihost.sh).
 # Realtime runs put plant, indi and bound on SCHED_FIFO (80, 70, 60; --no-rt: normal priority);
 # the NMPC worker and the logger stay at normal priority, so a slow solve cannot starve the host.
 # Waits for the plant to finish, lets the others finish (they exit on the end of the run) and
@@ -19,7 +23,8 @@ root=$(cd "$here/.." && pwd)
 scenario="" out="" clock=lockstep domain="" log_level=info rt=1
 bin="${GUSTGUARD_BIN:-$root/build/bin}"
 services="logger,bound,nmpc,indi,plant"
-usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+qos_of="" netns_of=""
+usage() { sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --scenario) scenario=$2; shift 2 ;;
@@ -30,6 +35,8 @@ while [ $# -gt 0 ]; do
     --services) services=$2; shift 2 ;;
     --log-level) log_level=$2; shift 2 ;;
     --no-rt) rt=0; shift ;;
+    --qos-of) qos_of=$2; shift 2 ;;
+    --netns-of) netns_of=$2; shift 2 ;;
     -h|--help) usage ;;
     *) echo "launch.sh: unknown argument '$1'" >&2; usage ;;
   esac
@@ -43,6 +50,31 @@ for s in "${svc_list[@]}"; do
   [ -x "$bin/gustguard-$s" ] || { echo "launch.sh: no executable $bin/gustguard-$s (build first, or --bin DIR)" >&2; exit 2; }
 done
 export FASTRTPS_DEFAULT_PROFILES_FILE="${FASTRTPS_DEFAULT_PROFILES_FILE:-$root/deploy/qos/loopback.xml}"
+# Per-service profile and network namespace: "svc=VALUE,svc=VALUE".
+declare -A svc_qos svc_netns
+parse_map() {  # parse_map OPTION LIST ARRAY
+  local item k v items
+  local -n map=$3
+  IFS=, read -r -a items <<< "$2"
+  for item in "${items[@]}"; do
+    k=${item%%=*} v=${item#*=}
+    if [ "$k" = "$item" ] || [ -z "$k" ] || [ -z "$v" ]; then echo "launch.sh: $1 svc=VALUE[,svc=VALUE], not '$item'" >&2; exit 2; fi
+    [[ ",$services," == *",$k,"* ]] || { echo "launch.sh: $1 $k: not one of --services $services" >&2; exit 2; }
+    map[$k]=$v
+  done
+}
+[ -n "$qos_of" ] && parse_map --qos-of "$qos_of" svc_qos
+[ -n "$netns_of" ] && parse_map --netns-of "$netns_of" svc_netns
+for s in "${!svc_qos[@]}"; do
+  [ -f "${svc_qos[$s]}" ] || { echo "launch.sh: --qos-of $s: no file ${svc_qos[$s]}" >&2; exit 2; }
+  svc_qos[$s]=$(cd "$(dirname "${svc_qos[$s]}")" && pwd)/$(basename "${svc_qos[$s]}")
+done
+if [ ${#svc_netns[@]} -gt 0 ]; then
+  [ "$(id -u)" = 0 ] || { echo "launch.sh: --netns-of needs root (ip netns exec)" >&2; exit 2; }
+  for s in "${!svc_netns[@]}"; do
+    [ -e "/run/netns/${svc_netns[$s]}" ] || { echo "launch.sh: --netns-of $s: no network namespace ${svc_netns[$s]} (ip netns add)" >&2; exit 2; }
+  done
+fi
 
 # A fresh domain: one whose RTPS ports (7400 + 250 d + 0..249) nobody has bound.
 domain_in_use() {
@@ -65,7 +97,7 @@ rm -f "$out/log.db" "$out/log.db-wal" "$out/log.db-shm" "$out/summary.json" "$ou
 shm_before=$(mktemp)
 ls -1 /dev/shm > "$shm_before" 2>/dev/null
 
-declare -A pid cmd rc
+declare -A pid cmd rc svc_profiles
 cleanup_shm() {
   # Files Fast DDS made during this run that no live process maps any more (a service that
   # was killed leaves its segments behind).
@@ -121,6 +153,10 @@ for s in "${svc_list[@]}"; do
   if [ "$clock" = realtime ] && [ $rt = 1 ] && [ "$profiles" = "$root/deploy/qos/loopback.xml" ]; then
     case "$s" in nmpc|logger) profiles=$root/deploy/qos/loopback-udp.xml ;; esac
   fi
+  [ -n "${svc_qos[$s]:-}" ] && profiles=${svc_qos[$s]}
+  # ip netns exec execs the service (same pid): signals and exit codes are the service's.
+  [ -n "${svc_netns[$s]:-}" ] && args=(ip netns exec "${svc_netns[$s]}" "${args[@]}")
+  svc_profiles[$s]=$profiles
   FASTRTPS_DEFAULT_PROFILES_FILE=$profiles "${args[@]}" > "$out/logs/$s.log" 2>&1 &
   pid[$s]=$!
   cmd[$s]="${args[*]}"
@@ -170,17 +206,17 @@ end=$(date +%s.%N)
 manifest_in="$out/manifest.json"
 [ -f "$manifest_in" ] || echo '{}' > "$manifest_in"
 {
-  for s in "${svc_list[@]}"; do printf '%s\t%s\t%s\t%s\n' "$s" "${pid[$s]}" "${rc[$s]}" "${cmd[$s]}"; done
+  for s in "${svc_list[@]}"; do printf '%s\t%s\t%s\t%s\t%s\n' "$s" "${pid[$s]}" "${rc[$s]}" "${svc_profiles[$s]}" "${cmd[$s]}"; done
 } | python3 -c '
 import json, sys, socket
 path, domain, clock, wall, host = sys.argv[1], int(sys.argv[2]), sys.argv[3], float(sys.argv[4]), socket.gethostname()
 m = json.load(open(path))
 svcs = m.setdefault("services", {})
 for line in sys.stdin:
-    name, pid, rc, cmd = line.rstrip("\n").split("\t", 3)
+    name, pid, rc, qos, cmd = line.rstrip("\n").split("\t", 4)
     e = svcs.setdefault(name, {})
     e.update({"host": e.get("host", host), "pid": int(pid), "exit_code": int(rc),
-              "command_line": cmd, "log": "logs/%s.log" % name})
+              "command_line": cmd, "log": "logs/%s.log" % name, "qos_profiles": qos})
 m["launcher"] = {"script": "deploy/launch.sh", "domain": domain, "clock": clock,
                  "wall_time_s": wall, "qos_profiles": sys.argv[5]}
 json.dump(m, open(path + ".tmp", "w"), indent=2); open(path + ".tmp", "a").write("\n")

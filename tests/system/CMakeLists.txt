@@ -15,6 +15,10 @@ gg_add_test(test_realtime system SOURCES test_realtime.cpp system_helpers.cpp
             LIBS nlohmann_json::nlohmann_json SERIAL TIMEOUT 600)
 gg_add_test(test_samples system SOURCES test_samples.cpp system_helpers.cpp
             LIBS gg_dds nlohmann_json::nlohmann_json TIMEOUT 300)
+# Two network namespaces (root; skipped otherwise): the worker in one, the rest in the other.
+gg_add_test(test_multihost system SOURCES test_multihost.cpp system_helpers.cpp
+            LIBS nlohmann_json::nlohmann_json SERIAL TIMEOUT 600)
 add_dependencies(test_distributed ${gg_system_targets})
 add_dependencies(test_realtime ${gg_system_targets})
 add_dependencies(test_samples ${gg_system_targets})
+add_dependencies(test_multihost ${gg_system_targets})

@@ -1,0 +1,359 @@
+// Several hosts, emulated by two network namespaces joined by a veth pair (198.51.100.0/24; the
+// machine's own interface, 192.0.2.0/24, is in neither): the NMPC worker runs in one, the other
+// four services in the other, in lockstep, with the multi-host profiles that
+// deploy/qos/make-multihost.sh writes (UDP on the namespace's veth address only, no shared
+// memory, no multicast). The trajectory must equal gustguard-sim's, as over loopback.
+//   - lockstep_across_namespaces_equals_in_process: discovery by initial peers; one launch.sh
+//     in the first namespace starts the worker in the second (--netns-of, --qos-of);
+//   - lockstep_through_discovery_server_equals_in_process: a Fast DDS Discovery Server in the
+//     first namespace; one launch.sh per namespace, as on two real machines.
+// Needs root and `ip netns` (GTEST_SKIP otherwise). The namespaces are named after this process's
+// pid and removed, with every process left in them, whatever the outcome. RUN_SERIAL.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "system_helpers.hpp"
+
+using namespace gg_system;
+
+namespace {
+
+constexpr double kAlphaTolerance = 1e-9;  // [rad]
+constexpr const char* kAddrA = "198.51.100.1";
+constexpr const char* kAddrB = "198.51.100.2";
+constexpr const char* kNsPrefix = "gg-mh-";
+
+std::string which(const std::string& exe) {
+  std::string out;
+  if (run("command -v " + exe, &out) != 0) return "";
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  return out;
+}
+
+std::vector<std::string> netns_list() {
+  std::string out;
+  run("ip netns list", &out);
+  std::vector<std::string> v;
+  std::istringstream in(out);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string name;
+    if (ls >> name) v.push_back(name);
+  }
+  return v;
+}
+
+// Stops every process in namespace `ns` (SIGTERM, SIGKILL after 3 s) and deletes it.
+void remove_netns(const std::string& ns) {
+  for (int sig : {SIGTERM, SIGKILL}) {
+    for (int i = 0; i < 30; ++i) {
+      std::string pids;
+      run("ip netns pids " + ns, &pids);
+      std::istringstream in(pids);
+      bool any = false;
+      for (pid_t p; in >> p;) {
+        any = true;
+        if (i == 0 || sig == SIGKILL) ::kill(p, sig);
+      }
+      if (!any) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  }
+  run("ip netns del " + ns);
+}
+
+// Two namespaces "gg-mh-<pid>-<tag>-a|b", each with lo up and one end of a veth pair,
+// 198.51.100.1/24 in a and .2/24 in b. Removed (with any process in them) by the destructor;
+// the constructor also removes the namespaces of earlier test processes that no longer exist.
+class NetnsPair {
+ public:
+  explicit NetnsPair(const std::string& tag) {
+    const std::string pid = std::to_string(getpid());
+    a_ = kNsPrefix + pid + "-" + tag + "-a";
+    b_ = kNsPrefix + pid + "-" + tag + "-b";
+    const std::string va = "ggv" + pid + tag + "a", vb = "ggv" + pid + tag + "b";  // <= 15 chars
+    for (const auto& ns : netns_list()) {  // leftovers of a test process that was killed
+      static const std::regex re(std::string("^") + kNsPrefix + "([0-9]+)-");
+      std::smatch m;
+      if (std::regex_search(ns, m, re) && ::kill(std::atoi(m[1].str().c_str()), 0) != 0) {
+        remove_netns(ns);
+      }
+    }
+    std::string out;
+    if (run("ip netns add " + a_, &out) != 0) {
+      unavailable_ = "ip netns add failed: " + out;
+      return;
+    }
+    made_a_ = true;
+    if (run("ip netns add " + b_, &out) != 0) {
+      unavailable_ = "ip netns add failed: " + out;
+      return;
+    }
+    made_b_ = true;
+    if (run("ip link add " + va + " netns " + a_ + " type veth peer name " + vb + " netns " + b_,
+            &out) != 0) {
+      unavailable_ = "cannot create a veth pair: " + out;
+      return;
+    }
+    for (const auto& [ns, dev, addr] : {std::tuple{a_, va, kAddrA}, std::tuple{b_, vb, kAddrB}}) {
+      const std::string c = "ip -n " + ns + " link set lo up && ip -n " + ns + " addr add " + addr +
+                            "/24 dev " + dev + " && ip -n " + ns + " link set " + dev + " up";
+      if (run(c, &out) != 0) error_ += c + ": " + out;
+    }
+    veth_a_ = va;
+    // Fast DDS reads the interfaces once, at start, and skips one that is not running yet (the
+    // veth carrier comes up through the kernel's link watch, up to a second later): wait for it.
+    for (const auto& [ns, dev] : {std::pair{a_, va}, std::pair{b_, vb}}) {
+      bool up = false;
+      for (int i = 0; i < 100 && !up && error_.empty(); ++i) {
+        run("ip netns exec " + ns + " cat /sys/class/net/" + dev + "/operstate", &out);
+        up = out.rfind("up", 0) == 0;
+        if (!up) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+      if (!up && error_.empty()) error_ = dev + " in " + ns + " did not come up: " + out;
+    }
+  }
+  ~NetnsPair() {
+    if (made_b_) remove_netns(b_);
+    if (made_a_) remove_netns(a_);
+  }
+  NetnsPair(const NetnsPair&) = delete;
+  NetnsPair& operator=(const NetnsPair&) = delete;
+
+  const std::string& unavailable() const { return unavailable_; }  // non-empty: skip
+  const std::string& error() const { return error_; }              // non-empty: fail
+  const std::string& a() const { return a_; }
+  const std::string& b() const { return b_; }
+  // Bytes sent from a's end of the veth (everything that crossed "between the hosts").
+  long long tx_bytes_a() const {
+    std::string out;
+    run("ip netns exec " + a_ + " cat /sys/class/net/" + veth_a_ + "/statistics/tx_bytes", &out);
+    return std::atoll(out.c_str());
+  }
+  long long rx_bytes_a() const {
+    std::string out;
+    run("ip netns exec " + a_ + " cat /sys/class/net/" + veth_a_ + "/statistics/rx_bytes", &out);
+    return std::atoll(out.c_str());
+  }
+  // An IPv4 multicast group joined in namespace `ns` other than all-hosts (224.0.0.1).
+  static std::string multicast_groups(const std::string& ns) {
+    std::string out;
+    run("ip netns exec " + ns + " cat /proc/net/igmp", &out);
+    std::istringstream in(out);
+    std::string line, groups;
+    while (std::getline(in, line)) {
+      std::istringstream ls(line);
+      std::string g;
+      if (line.rfind('\t', 0) == 0 && ls >> g && g != "010000E0") groups += g + " ";
+    }
+    return groups;
+  }
+
+ private:
+  std::string a_, b_, veth_a_, unavailable_, error_;
+  bool made_a_ = false, made_b_ = false;
+};
+
+struct Fixture {
+  std::string skip;  // non-empty: GTEST_SKIP with this reason
+  std::string ip;
+};
+
+Fixture check_prerequisites() {
+  Fixture f;
+  for (const char* exe : {"gustguard-indi", "gustguard-nmpc", "gustguard-bound"}) {
+    if (!have(exe)) {
+      f.skip = std::string(exe) + " is not built yet";
+      return f;
+    }
+  }
+  if (geteuid() != 0) {
+    f.skip = "needs root (network namespaces, ip netns exec); not run as root";
+    return f;
+  }
+  f.ip = which("ip");
+  std::string out;
+  if (f.ip.empty() || run("ip netns list", &out) != 0) {
+    f.skip = "`ip netns` is not available: " + out;
+  }
+  return f;
+}
+
+std::string make_profile(const fs::path& file, const std::string& args) {
+  std::string out;
+  const int rc =
+      run(source_path("deploy/qos/make-multihost.sh") + " " + args + " > " + file.string(), &out);
+  return rc == 0 ? "" : "make-multihost.sh " + args + ": " + out;
+}
+
+// The reference run and the scenario: the headline scheme (INDI-coupled robust NMPC, online
+// bound), 3 s, as the loopback lockstep tests.
+fs::path reference(const TempDir& tmp, const std::string& name) {
+  const fs::path scenario =
+      write_scenario(tmp.path(), name, "indi_robust_nmpc", 3.0, "  wbar: online\n");
+  std::string out;
+  EXPECT_EQ(run(bin("gustguard-sim") + " --log-level warn --scenario " + scenario.string() +
+                    " --out " + (tmp.path() / "sim").string(),
+                &out),
+            0)
+      << out;
+  return scenario;
+}
+
+// The criterion of the loopback lockstep tests: same samples, max |dalpha| <= 1e-9 rad, every
+// other column equal except solve_ms (a wall time).
+void expect_same_trajectory(const fs::path& sim_dir, const fs::path& dds_dir,
+                            const std::string& what) {
+  const Csv ref = read_csv(sim_dir / "trajectory.csv");
+  const Csv dds = read_csv(dds_dir / "trajectory.csv");
+  ASSERT_GT(ref.rows.size(), 0u);
+  ASSERT_EQ(dds.rows.size(), ref.rows.size());
+  ASSERT_EQ(dds.columns, ref.columns);
+  const auto a_ref = ref.column("alpha"), a_dds = dds.column("alpha");
+  double worst = 0.0;
+  for (size_t i = 0; i < a_ref.size(); ++i) worst = std::max(worst, std::fabs(a_dds[i] - a_ref[i]));
+  EXPECT_LE(worst, kAlphaTolerance) << "max |dalpha| " << worst << " rad";
+  for (size_t c = 0; c < ref.columns.size(); ++c) {
+    if (ref.columns[c] == "solve_ms") continue;
+    for (size_t i = 0; i < ref.rows.size(); ++i) {
+      ASSERT_EQ(dds.rows[i][c], ref.rows[i][c]) << ref.columns[c] << ", row " << i;
+    }
+  }
+  std::printf("[ %s ] max |dalpha| = %.3g rad over %zu samples\n", what.c_str(), worst,
+              a_ref.size());
+}
+
+double barrier_s(const fs::path& plant_log) {
+  std::smatch m;
+  const std::string log = read_file(plant_log);
+  static const std::regex re("start barrier passed after ([0-9.]+) s");
+  return std::regex_search(log, m, re) ? std::atof(m[1].str().c_str()) : -1.0;
+}
+
+// Waits for `launch` while sampling the namespaces' multicast memberships; returns its exit code.
+int wait_watching_multicast(Child& launch, const NetnsPair& net, std::string* groups) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  int rc = -1;
+  while (rc < 0 && std::chrono::steady_clock::now() < end) {
+    for (const auto& ns : {net.a(), net.b()}) {
+      const std::string g = NetnsPair::multicast_groups(ns);
+      if (!g.empty() && groups->find(g) == std::string::npos) *groups += ns + ": " + g;
+    }
+    rc = launch.wait(0.5);
+  }
+  return rc;
+}
+
+void report(const std::string& what, const fs::path& dds, const NetnsPair& net) {
+  const auto summary = read_json(dds / "summary.json");
+  const double wall = summary.is_null() ? -1.0 : summary["distributed"]["run_wall_s"].get<double>();
+  std::printf("[ %s ] run_wall_s %.3f, start barrier %.3f s, veth a tx %lld / rx %lld bytes\n",
+              what.c_str(), wall, barrier_s(dds / "logs" / "plant.log"), net.tx_bytes_a(),
+              net.rx_bytes_a());
+}
+
+}  // namespace
+
+// Initial peers: one launcher in namespace a (plant, indi, bound, logger), the worker in b.
+TEST(MultiHost, lockstep_across_namespaces_equals_in_process) {
+  const Fixture f = check_prerequisites();
+  if (!f.skip.empty()) GTEST_SKIP() << f.skip;
+  TempDir tmp("multihost-peers");
+  const fs::path scenario = reference(tmp, "multihost");
+  const auto shm_before = shm_files();
+  NetnsPair net("p");
+  if (!net.unavailable().empty()) GTEST_SKIP() << net.unavailable();
+  ASSERT_TRUE(net.error().empty()) << net.error();
+  const fs::path xa = tmp.path() / "host-a.xml", xb = tmp.path() / "host-b.xml";
+  ASSERT_EQ(make_profile(xa, std::string("--self ") + kAddrA + " --peer " + kAddrB), "");
+  ASSERT_EQ(make_profile(xb, std::string("--self ") + kAddrB + " --peer " + kAddrA), "");
+  const int domain = test_domain(12);
+  setenv("FASTRTPS_DEFAULT_PROFILES_FILE", xa.c_str(), 1);
+  const fs::path dds = tmp.path() / "dds";
+  std::string groups;
+  int rc;
+  {
+    Child launch({f.ip, "netns", "exec", net.a(), "/bin/bash", source_path("deploy/launch.sh"),
+                  "--scenario", scenario.string(), "--out", dds.string(), "--domain",
+                  std::to_string(domain), "--bin", std::string(GUSTGUARD_BINARY_DIR) + "/bin",
+                  "--qos-of", "nmpc=" + xb.string(), "--netns-of", "nmpc=" + net.b()},
+                 tmp.path() / "launch.log");
+    rc = wait_watching_multicast(launch, net, &groups);
+  }
+  ASSERT_EQ(rc, 0) << read_file(tmp.path() / "launch.log");
+  EXPECT_TRUE(groups.empty()) << "multicast groups joined: " << groups;
+  const auto manifest = read_json(dds / "manifest.json");
+  const std::string nmpc_cmd = manifest["services"]["nmpc"]["command_line"].get<std::string>();
+  EXPECT_NE(nmpc_cmd.find("netns exec " + net.b()), std::string::npos) << nmpc_cmd;
+  EXPECT_EQ(manifest["services"]["nmpc"]["qos_profiles"].get<std::string>(), xb.string());
+  EXPECT_EQ(manifest["services"]["plant"]["qos_profiles"].get<std::string>(), xa.string());
+  EXPECT_GT(net.tx_bytes_a(), 0);
+  EXPECT_GT(net.rx_bytes_a(), 0);
+  expect_same_trajectory(tmp.path() / "sim", dds, "initial peers");
+  report("initial peers", dds, net);
+  EXPECT_TRUE(orphan_shm_files(domain, &shm_before).empty());
+  remove_orphan_port_files(domain);
+}
+
+// Discovery Server in namespace a; one launcher per namespace, as on two machines.
+TEST(MultiHost, lockstep_through_discovery_server_equals_in_process) {
+  const Fixture f = check_prerequisites();
+  if (!f.skip.empty()) GTEST_SKIP() << f.skip;
+  const std::string server_exe = which("fast-discovery-server");
+  if (server_exe.empty()) GTEST_SKIP() << "fast-discovery-server (Debian: fastdds-tools) missing";
+  TempDir tmp("multihost-ds");
+  const fs::path scenario = reference(tmp, "multihost-ds");
+  const auto shm_before = shm_files();
+  NetnsPair net("d");
+  if (!net.unavailable().empty()) GTEST_SKIP() << net.unavailable();
+  ASSERT_TRUE(net.error().empty()) << net.error();
+  const fs::path xs = tmp.path() / "server.xml", xa = tmp.path() / "host-a.xml",
+                 xb = tmp.path() / "host-b.xml";
+  const std::string server = std::string(kAddrA) + ":11811";
+  ASSERT_EQ(make_profile(xs, std::string("--self ") + kAddrA + " --as-server"), "");
+  ASSERT_EQ(make_profile(xa, std::string("--self ") + kAddrA + " --server " + server), "");
+  ASSERT_EQ(make_profile(xb, std::string("--self ") + kAddrB + " --server " + server), "");
+  const int domain = test_domain(13);
+  const fs::path dds = tmp.path() / "dds", dds_b = tmp.path() / "dds-b";
+  std::string groups;
+  int rc_a, rc_b, rc_server;
+  {
+    Child ds({f.ip, "netns", "exec", net.a(), server_exe, "-i", "0", "-l", kAddrA, "-p", "11811",
+              "-x", xs.string()},
+             tmp.path() / "server.log");
+    auto launcher = [&](const std::string& ns, const fs::path& xml, const fs::path& out,
+                        const std::string& services, const std::string& log) {
+      setenv("FASTRTPS_DEFAULT_PROFILES_FILE", xml.c_str(), 1);
+      return std::make_unique<Child>(
+          std::vector<std::string>{f.ip, "netns", "exec", ns, "/bin/bash",
+                                   source_path("deploy/launch.sh"), "--scenario", scenario.string(),
+                                   "--out", out.string(), "--domain", std::to_string(domain),
+                                   "--bin", std::string(GUSTGUARD_BINARY_DIR) + "/bin",
+                                   "--services", services},
+          tmp.path() / log);
+    };
+    auto b = launcher(net.b(), xb, dds_b, "nmpc", "launch-b.log");
+    auto a = launcher(net.a(), xa, dds, "logger,bound,indi,plant", "launch-a.log");
+    rc_a = wait_watching_multicast(*a, net, &groups);
+    rc_b = b->wait(30.0);
+    ds.signal(SIGINT);  // the server's clean stop (SIGTERM kills it: exit 143)
+    rc_server = ds.wait(5.0);
+  }
+  ASSERT_EQ(rc_a, 0) << read_file(tmp.path() / "launch-a.log");
+  ASSERT_EQ(rc_b, 0) << read_file(tmp.path() / "launch-b.log");
+  EXPECT_EQ(rc_server, 0) << read_file(tmp.path() / "server.log");
+  EXPECT_TRUE(groups.empty()) << "multicast groups joined: " << groups;
+  EXPECT_GT(net.tx_bytes_a(), 0);
+  expect_same_trajectory(tmp.path() / "sim", dds, "discovery server");
+  report("discovery server", dds, net);
+  EXPECT_TRUE(orphan_shm_files(domain, &shm_before).empty());
+  remove_orphan_port_files(domain);
+}

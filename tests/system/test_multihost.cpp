@@ -51,6 +51,13 @@ std::vector<std::string> netns_list() {
   return v;
 }
 
+// A live process (a zombie is not: a killed test process may wait a while to be reaped).
+bool alive(pid_t pid) {
+  const std::string stat = read_file("/proc/" + std::to_string(pid) + "/stat");
+  const auto paren = stat.rfind(')');
+  return paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] != 'Z';
+}
+
 // Stops every process in namespace `ns` (SIGTERM, SIGKILL after 3 s) and deletes it.
 void remove_netns(const std::string& ns) {
   for (int sig : {SIGTERM, SIGKILL}) {
@@ -83,7 +90,7 @@ class NetnsPair {
     for (const auto& ns : netns_list()) {  // leftovers of a test process that was killed
       static const std::regex re(std::string("^") + kNsPrefix + "([0-9]+)-");
       std::smatch m;
-      if (std::regex_search(ns, m, re) && ::kill(std::atoi(m[1].str().c_str()), 0) != 0) {
+      if (std::regex_search(ns, m, re) && !alive(std::atoi(m[1].str().c_str()))) {
         remove_netns(ns);
       }
     }

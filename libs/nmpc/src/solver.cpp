@@ -468,6 +468,9 @@ Solver::Solver(const model::Params& p, const SolverOptions& o)
          << "acceptable_iter 5\n"
          // MUMPS reserves 1000 % extra workspace by default, allocated and freed every solve.
          << "mumps_mem_percent 10\n"
+         // No MUMPS scaling (Ipopt's default 77, automatic): the NLP is scaled already; 0.31 ->
+         // 0.28 ms per iteration, p99 4.0 -> 3.7 ms, same iterations (docs/nmpc.md).
+         << "mumps_scaling 0\n"
          // No residual checks after MUMPS' backsolve (the KKT system is small and well scaled).
          << "fast_step_computation yes\n";
     s.warm_text =

@@ -143,7 +143,9 @@ echo "launch.sh: $(basename "$scenario") on domain $domain, $clock clock, servic
 : > "$out/services.txt"
 for s in "${svc_list[@]}"; do
   args=("$bin/gustguard-$s" --scenario "$scenario" --domain "$domain" --clock "$clock" --log-level "$log_level")
-  [ "$s" = logger ] && args+=(--out "$out")
+  # The logger is off the control path: at nice 19 it takes a core only when the controllers
+  # leave one (its backlog waits in the reliable keep-all histories; docs/benchmarks.md).
+  [ "$s" = logger ] && args+=(--out "$out" --nice 19)
   if [ "$clock" = realtime ] && [ $rt = 1 ]; then
     case "$s" in plant) args+=(--rt-priority 80) ;; indi) args+=(--rt-priority 70) ;; bound) args+=(--rt-priority 60) ;; esac
   fi

@@ -174,6 +174,9 @@ int PlantService::run_lockstep() {
       const auto w0 = steady_clock::now();
       for (;;) {
         take_commands();
+        // The status samples too: a status reader left with data keeps the waitset triggered,
+        // and the plant spun here at 100 % of a core, on two cores, for the whole run.
+        board_->poll();
         if (cmd_tick_ >= k) break;
         if (!node_.wait(std::chrono::milliseconds(100))) return 1;
         if (steady_clock::now() - w0 > std::chrono::duration<double>(po_.tick_timeout_s)) {

@@ -2,6 +2,7 @@
 
 #include <pthread.h>
 #include <sched.h>
+#include <sys/resource.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <sys/mman.h>
@@ -57,6 +58,10 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app, 
          "--rt-priority", opt.rt_priority,
          "SCHED_FIFO priority 1..99 for every thread (realtime runs on a loaded host; 0: off)")
       ->check(CLI::Range(0, 99));
+  app.add_option("--nice", opt.nice,
+                 "nice value -20..19 for every thread (19: a service off the control path "
+                 "yields its core to the others)")
+      ->check(CLI::Range(-20, 19));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -89,6 +94,14 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app, 
     }
   }
 
+  if (opt.nice != 0) {
+    // Before any thread exists: Linux keeps a nice value per thread, new threads inherit it.
+    if (setpriority(PRIO_PROCESS, 0, opt.nice) != 0) {
+      spdlog::warn("nice {} refused ({})", opt.nice, std::strerror(errno));
+    } else {
+      spdlog::info("nice {}", opt.nice);
+    }
+  }
   if (opt.rt_priority > 0) {
     // Before any thread exists: Fast DDS's threads inherit the policy of this one.
     sched_param sp{};

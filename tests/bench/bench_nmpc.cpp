@@ -78,6 +78,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> opts;
   bool no_baseline = false, rollout = false, cold = false, malloc_tuning = false;
   bool kernel_clock = false, no_clock_pass = false;
+  double time_limit_ms = 0.0;
+  cli.add_option("--time-limit-ms", time_limit_ms, "solve budget of the tuned solver (0: none)");
   cli.add_option("--duration", duration, "simulated time [s]");
   cli.add_option("--gust", gust, "gust amplitude G [m/s]");
   cli.add_option("--q-u", q_u, "input weight Q_u (default: the configuration's)");
@@ -117,6 +119,7 @@ int main(int argc, char** argv) {
   }
   if (malloc_tuning) tuned.malloc_tuning = true;
   if (kernel_clock) tuned.quiet_ipopt_clock = false;
+  tuned.time_limit_ms = time_limit_ms;
   if (hess_sub > 0) tuned.ocp.hessian_substeps = hess_sub;
   tuned.ipopt_options = opts;
   tuned.primal_options = primal_opts;
@@ -124,6 +127,7 @@ int main(int argc, char** argv) {
   if (cold) tuned.warm_start = false;
   if (full_warm != -100) tuned.full_warm_iterations = full_warm;
   nmpc::SolverOptions base = tuned;
+  base.time_limit_ms = 0.0;
   base.hessian = nmpc::HessianMode::kQuasiNewton;
   base.warm_start = false;
   base.tuned = false;

@@ -16,6 +16,8 @@ const char* to_string(SolveStatus s) {
       return "failed";
     case SolveStatus::kNotSolved:
       return "not_solved";
+    case SolveStatus::kTimeLimit:
+      return "time_limit";
   }
   return "unknown";
 }

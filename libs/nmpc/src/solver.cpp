@@ -41,11 +41,24 @@ class TnlpBase : public Ipopt::TNLP {
   void clear_result() {
     finalized_ = false;
     iterations_ = 0;
+    timed_out_ = false;
   }
+  // The solve budget (SolverOptions::time_limit_ms): Ipopt 3.11's max_cpu_time counts from the
+  // first OptimizeTNLP, not from each ReOptimizeTNLP, so the limit is checked here, once per
+  // iteration, against the wall clock; stopping returns User_Requested_Stop.
+  void set_deadline(std::chrono::steady_clock::time_point d, bool on) {
+    deadline_ = d;
+    deadline_on_ = on;
+  }
+  bool timed_out() const { return timed_out_; }
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number,
                              Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
+    if (deadline_on_ && std::chrono::steady_clock::now() >= deadline_) {
+      timed_out_ = true;
+      return false;
+    }
     return true;
   }
 
@@ -54,6 +67,8 @@ class TnlpBase : public Ipopt::TNLP {
   int iterations_ = 0;
   double objective_ = 0.0;
   bool finalized_ = false;
+  bool timed_out_ = false, deadline_on_ = false;
+  std::chrono::steady_clock::time_point deadline_{};
 };
 
 // Multiple shooting: forwards to the Ocp and keeps the solution and its multipliers for the next
@@ -359,6 +374,7 @@ SolveStatus to_status(Ipopt::ApplicationReturnStatus s) {
     case Ipopt::Solved_To_Acceptable_Level:
       return SolveStatus::kAcceptable;
     case Ipopt::Maximum_Iterations_Exceeded:
+      return SolveStatus::kMaxIterations;
     case Ipopt::Maximum_CpuTime_Exceeded:
       return SolveStatus::kMaxIterations;
     case Ipopt::Infeasible_Problem_Detected:
@@ -571,6 +587,9 @@ const Plan& Solver::solve(const model::State& x0, double wbar) {
       }
       s.mode = mode;
     }
+    nlp.set_deadline(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                              std::chrono::duration<double, std::milli>(options_.time_limit_ms)),
+                     options_.time_limit_ms > 0.0);
     try {
       const detail::QuietIpoptClock quiet(options_.tuned && options_.quiet_ipopt_clock);
       rs = s.solved_once ? s.app->ReOptimizeTNLP(s.tnlp) : s.app->OptimizeTNLP(s.tnlp);
@@ -581,6 +600,7 @@ const Plan& Solver::solve(const model::State& x0, double wbar) {
     }
   }
   P.status = ran ? to_status(rs) : SolveStatus::kFailed;
+  if (ran && rs == Ipopt::User_Requested_Stop && nlp.timed_out()) P.status = SolveStatus::kTimeLimit;
   if (ran && nlp.finalized()) {
     // x*_0 is the measurement itself (unscaling x0 ./ W_x would round it).
     P.x[0] = x0;
@@ -595,8 +615,10 @@ const Plan& Solver::solve(const model::State& x0, double wbar) {
     P.alpha_lo[i - 1] = b.lo(i);
     P.alpha_hi[i - 1] = b.hi(i);
   }
-  // A failed solve leaves nothing to shift from: the next one starts cold.
-  s.warm_next = P.usable();
+  // A failed solve leaves nothing to shift from: the next one starts cold. A solve stopped by the
+  // time limit ends on an iterate that meets the bounds and (single shooting) the dynamics: the
+  // next one warm-starts from it (primal only, it took many iterations).
+  s.warm_next = P.usable() || P.status == SolveStatus::kTimeLimit;
   s.last_iterations = P.iterations;
   P.solve_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

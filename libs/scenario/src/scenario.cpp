@@ -143,6 +143,10 @@ Scenario load_scenario(const std::string& path) {
                                       {1.0, 100.0, true, false});
   rt.command_hold_ms = r.number("realtime.command_hold_ms", rt.command_hold_ms, Range::positive());
   rt.plan_max_age_ms = r.number("realtime.plan_max_age_ms", rt.plan_max_age_ms, Range::positive());
+  rt.solve_budget_ms =
+      r.number("realtime.solve_budget_ms", rt.solve_budget_ms, Range::non_negative());
+  rt.plan_publish_phase_ms =
+      r.number("realtime.plan_publish_phase_ms", rt.plan_publish_phase_ms, Range::non_negative());
 
   r.finish();
 
@@ -232,7 +236,9 @@ nlohmann::json to_json(const Scenario& s) {
           {"realtime",
            {{"plan_deadline_periods", s.realtime.plan_deadline_periods},
             {"command_hold_ms", s.realtime.command_hold_ms},
-            {"plan_max_age_ms", s.realtime.plan_max_age_ms}}}};
+            {"plan_max_age_ms", s.realtime.plan_max_age_ms},
+            {"solve_budget_ms", s.realtime.solve_budget_ms},
+            {"plan_publish_phase_ms", s.realtime.plan_publish_phase_ms}}}};
 }
 
 }  // namespace gustguard::scenario

@@ -13,9 +13,15 @@ namespace {
 
 class NmpcStageImpl final : public NmpcStage {
  public:
-  explicit NmpcStageImpl(const scenario::Scenario& s)
+  NmpcStageImpl(const scenario::Scenario& s, double time_limit_ms)
       : period_(std::max(1, s.controller.nmpc_period_ticks)),
-        solver_(s.params, nmpc::solver_options(s.controller)) {}
+        solver_(s.params, options(s, time_limit_ms)) {}
+
+  static nmpc::SolverOptions options(const scenario::Scenario& s, double time_limit_ms) {
+    nmpc::SolverOptions o = nmpc::solver_options(s.controller);
+    o.time_limit_ms = time_limit_ms;
+    return o;
+  }
 
   bool solves_at(long tick) const override { return tick >= 0 && tick % period_ == 0; }
 
@@ -36,6 +42,14 @@ class NmpcStageImpl final : public NmpcStage {
     return plan_;
   }
 
+  void warm_up(const model::State& x, double wbar) override {
+    try {
+      solver_.solve(x, wbar);
+    } catch (...) {
+    }
+    solver_.reset();
+  }
+
  private:
   int period_;
   nmpc::Solver solver_;
@@ -44,8 +58,8 @@ class NmpcStageImpl final : public NmpcStage {
 
 }  // namespace
 
-std::unique_ptr<NmpcStage> make_nmpc_stage(const scenario::Scenario& s) {
-  return std::make_unique<NmpcStageImpl>(s);
+std::unique_ptr<NmpcStage> make_nmpc_stage(const scenario::Scenario& s, double time_limit_ms) {
+  return std::make_unique<NmpcStageImpl>(s, time_limit_ms);
 }
 
 }  // namespace gustguard::scheme

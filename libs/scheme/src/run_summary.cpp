@@ -21,6 +21,7 @@ void RunSummary::add_solve(nmpc::SolveStatus status, int iterations, double solv
   iterations_ += iterations;
   if (!(status == nmpc::SolveStatus::kSuccess || status == nmpc::SolveStatus::kAcceptable)) {
     ++failures_;
+    if (status == nmpc::SolveStatus::kTimeLimit) ++time_limited_;
   }
 }
 
@@ -47,6 +48,7 @@ void RunSummary::write(nlohmann::json* summary, bool online, double wbar_offline
   const double n = static_cast<double>(solve_ms_.size());
   s["nmpc"] = {{"solves", solve_ms_.size()},
                {"failures", failures_},
+               {"time_limited", time_limited_},
                {"mean_iterations", solve_ms_.empty() ? 0.0 : static_cast<double>(iterations_) / n},
                {"solve_ms_median", percentile(solve_ms_, 0.5)},
                {"solve_ms_p99", percentile(solve_ms_, 0.99)},

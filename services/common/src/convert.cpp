@@ -64,7 +64,7 @@ std::string check(const msg::Plan& m) {
   if (m.horizon() < 1 || m.horizon() > msg::kMaxHorizon) {
     return fmt::format("horizon {} outside 1..{}", m.horizon(), msg::kMaxHorizon);
   }
-  if (m.status() > static_cast<uint16_t>(nmpc::SolveStatus::kNotSolved)) {
+  if (m.status() > static_cast<uint16_t>(nmpc::kLastSolveStatus)) {
     return fmt::format("status {} unknown", m.status());
   }
   GG_CHECK(check_value(m.step_s(), 1.0, "step_s"));

@@ -354,3 +354,33 @@ TEST(nmpc, quiet_ipopt_clock_changes_no_plan_and_only_calls_inside_a_solve) {
 
 }  // namespace
 }  // namespace gustguard::nmpc
+
+namespace gustguard::nmpc {
+namespace {
+
+// The realtime worker's solve budget: a solve that cannot finish in time ends with status
+// time_limit (unusable, inputs within their bounds), and the next solve warm-starts from its
+// iterate. (How late after the budget it stops is a benchmark figure, not asserted here.)
+TEST(nmpc, time_limit_stops_a_solve_and_the_next_one_warm_starts) {
+  SolverOptions o;
+  o.time_limit_ms = 0.3;  // about one iteration: a cold gust-peak solve takes ten or more
+  Solver s(paper(), o);
+  const std::vector<State> xs = open_loop_states(0.3, 10);
+  const State& peak = xs[25];  // t = 0.25 s, in the gust
+  const Plan& p = s.solve(peak, 1200.0);
+  EXPECT_EQ(p.status, SolveStatus::kTimeLimit) << to_string(p.status);
+  EXPECT_FALSE(p.usable());
+  EXPECT_TRUE(s.next_is_warm());
+  // The inputs it stopped on are within their bounds.
+  for (int i = 0; i < p.horizon; ++i) EXPECT_LE(std::fabs(p.u[i]), deg2rad(10.0) + 1e-9);
+
+  SolverOptions free = o;
+  free.time_limit_ms = 0.0;
+  Solver f(paper(), free);
+  const Plan& q = f.solve(peak, 1200.0);
+  ASSERT_TRUE(q.usable());
+  EXPECT_NE(q.status, SolveStatus::kTimeLimit);
+}
+
+}  // namespace
+}  // namespace gustguard::nmpc

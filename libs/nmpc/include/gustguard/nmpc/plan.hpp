@@ -12,11 +12,13 @@ inline constexpr int kMaxHorizon = 32;  // N must not exceed this
 enum class SolveStatus : int {
   kSuccess = 0,        // Ipopt: Solve_Succeeded
   kAcceptable = 1,     // Ipopt: Solved_To_Acceptable_Level
-  kMaxIterations = 2,  // iteration or time limit reached: not usable
+  kMaxIterations = 2,  // iteration limit reached: not usable
   kInfeasible = 3,     // Ipopt says the problem is infeasible (should not happen: pitch is soft)
   kFailed = 4,         // any other Ipopt failure, or a non-finite input
-  kNotSolved = 5       // no solve yet
+  kNotSolved = 5,      // no solve yet
+  kTimeLimit = 6       // SolverOptions::time_limit_ms reached (realtime): not usable
 };
+inline constexpr SolveStatus kLastSolveStatus = SolveStatus::kTimeLimit;
 const char* to_string(SolveStatus s);
 
 struct Plan {

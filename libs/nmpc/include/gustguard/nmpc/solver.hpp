@@ -24,6 +24,9 @@ struct SolverOptions {
   OcpConfig ocp;
   HessianMode hessian = HessianMode::kExact;
   int max_iterations = 50;    // Ipopt max_iter
+  // [ms] stop a solve after this long (wall time, checked once per iteration), status
+  // kTimeLimit (0: no limit). The realtime worker sets it (realtime.solve_budget_ms).
+  double time_limit_ms = 0.0;
   double tolerance = 1.0e-6;  // Ipopt tol
   bool warm_start = true;     // false: every solve starts cold
   // Warm start: re-simulate the shifted states from the new measurement under the shifted

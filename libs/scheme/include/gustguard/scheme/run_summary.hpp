@@ -29,6 +29,7 @@ class RunSummary {
 
  private:
   std::vector<double> solve_ms_;
+  long time_limited_ = 0;  // of the failures: stopped by the solve budget (realtime)
   long failures_ = 0, iterations_ = 0, commands_ = 0, saturated_ = 0, fallbacks_ = 0;
   double residue_sup_ = 0.0, bound_sum_ = 0.0, bound_max_ = 0.0, max_slack_ = 0.0;
   long bounds_ = 0;

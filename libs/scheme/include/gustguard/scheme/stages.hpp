@@ -50,8 +50,12 @@ class NmpcStage {
   // value, or the online bound k-1). Never throws: failures are a status in the plan.
   virtual const nmpc::Plan& solve(long tick, long seq, double t, const model::State& x,
                                   double wbar) = 0;
+  // One solve whose plan is dropped, then the next solve starts cold as the first one would:
+  // touches every page and allocation of a solve before a realtime run starts.
+  virtual void warm_up(const model::State& x, double wbar) = 0;
 };
-std::unique_ptr<NmpcStage> make_nmpc_stage(const scenario::Scenario& s);
+// time_limit_ms > 0: each solve stops after that long (status time_limit; the realtime worker).
+std::unique_ptr<NmpcStage> make_nmpc_stage(const scenario::Scenario& s, double time_limit_ms = 0.0);
 
 // INDI, or for nominal and robust NMPC the same path with compensation off (command = u*_j).
 class IndiStage {

@@ -147,7 +147,7 @@ for s in "${svc_list[@]}"; do
   # leave one (its backlog waits in the reliable keep-all histories; docs/benchmarks.md).
   [ "$s" = logger ] && args+=(--out "$out" --nice 19)
   if [ "$clock" = realtime ] && [ $rt = 1 ]; then
-    case "$s" in plant) args+=(--rt-priority 80) ;; indi) args+=(--rt-priority 70) ;; bound) args+=(--rt-priority 60) ;; esac
+    case "$s" in plant) args+=(--rt-priority 80) ;; indi) args+=(--rt-priority 70) ;; bound) args+=(--rt-priority 60) ;; nmpc) args+=(--lock-memory) ;; esac
   fi
   profiles=$FASTRTPS_DEFAULT_PROFILES_FILE
   # Realtime with SCHED_FIFO: the normal-priority services talk over UDP, not shared memory

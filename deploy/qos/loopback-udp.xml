@@ -134,6 +134,30 @@
         </resourceLimitsQos>
       </topic>
     </data_reader>
+    <!-- Realtime readers of the control loop (state at indi and the worker, plan at indi,
+         command at the plant, bound at the worker): best effort. A sample a reader misses is
+         superseded within a period (the plant holds the command, indi shifts the plan, the
+         filter skips a gap), and a repair by the reliable protocol would come too late to
+         matter; without acknowledgements the state -> command hop is about 20 % shorter
+         (docs/benchmarks.md). The residue stays reliable (the bound monitor's supremum must see
+         every residue), and the logger's readers too. -->
+    <data_reader profile_name="gg.realtime.control">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>200</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>200</max_samples_per_instance>
+          <allocated_samples>50</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+    </data_reader>
+
 
     <!-- The logger loses nothing: reliable keep-all, deep enough for a minute at 1 kHz. -->
     <data_reader profile_name="gg.logger">

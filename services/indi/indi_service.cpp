@@ -19,10 +19,10 @@ IndiService::IndiService(const dds::ServiceOptions& opt)
       plan_period_(opt.scenario.controller.nmpc_period_ticks),
       stage_(closed_loop_ ? scheme::make_indi_stage(opt.scenario) : nullptr),
       node_("indi", opt.domain, opt.clock),
-      state_r_(node_.participant(), dds::topic::kState, dds::data_profile(clock_),
+      state_r_(node_.participant(), dds::topic::kState, dds::control_profile(clock_),
                clock_ == Clock::kRealtime ? 1.5 * opt.scenario.dt_s : 0.0),
       // The plan deadline: about 1.5 plan periods, from the scenario (realtime only).
-      plan_r_(node_.participant(), dds::topic::kPlan, dds::data_profile(clock_),
+      plan_r_(node_.participant(), dds::topic::kPlan, dds::control_profile(clock_),
               clock_ == Clock::kRealtime && closed_loop_
                   ? opt.scenario.realtime.plan_deadline_periods * plan_period_ *
                         opt.scenario.controller.control_period_s
@@ -47,10 +47,14 @@ void IndiService::publish_status() {
   h.samples_in = state_r_.taken() + plan_r_.taken();
   h.samples_out = cmd_w_.written() + residue_w_.written();
   h.rejected = rejections_.count();
-  h.deadline_misses = plan_r_.deadline_misses() + state_r_.deadline_misses();
+  // Counted up to the end of the run: after the last sample the flows stop and every deadline
+  // expires once more, which is not a miss of the run.
+  const std::uint64_t plan_misses = end_ ? plan_misses_at_end_ : plan_r_.deadline_misses();
+  const std::uint64_t state_misses = end_ ? state_misses_at_end_ : state_r_.deadline_misses();
+  h.deadline_misses = plan_misses + state_misses;
   h.fallbacks = fallback_;
   node_.fill(st.health());
-  st.plan_deadline_misses(plan_r_.deadline_misses());
+  st.plan_deadline_misses(plan_misses);
   st.shifted_plan_ticks(shifted_);
   st.fallback_ticks(fallback_);
   st.unusable_plans(unusable_);
@@ -156,7 +160,11 @@ bool IndiService::step() {
       if (!command_tick(pending_tick_, seq, st.hdr().sim_time_s())) return false;
       pending_tick_ = -1;
     }
-    if (st.hdr().flags() & msg::kFlagEndOfRun) end_ = true;
+    if ((st.hdr().flags() & msg::kFlagEndOfRun) && !end_) {
+      end_ = true;
+      plan_misses_at_end_ = plan_r_.deadline_misses();
+      state_misses_at_end_ = state_r_.deadline_misses();
+    }
     states_.pop_front();
   }
   return true;
@@ -180,7 +188,8 @@ int IndiService::run() {
   spdlog::info(
       "done: {} commands, {} with a shifted plan, {} fallback, {} unusable plans, {} plan "
       "deadline misses, {} state gaps, {} ticks skipped and {} behind the worker (realtime)",
-      cmd_w_.written(), shifted_, fallback_, unusable_, plan_r_.deadline_misses(), gaps_,
+      cmd_w_.written(), shifted_, fallback_, unusable_,
+      end_ ? plan_misses_at_end_ : plan_r_.deadline_misses(), gaps_,
       skipped_ticks_, behind_);
   node_.set_state(end_ || !closed_loop_ ? ServiceState::kFinished : ServiceState::kFailed);
   status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100)

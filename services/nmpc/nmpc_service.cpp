@@ -5,6 +5,8 @@
 #include "gustguard/dds/consumer_loop.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <thread>
 #include <cmath>
 
 namespace gustguard {
@@ -18,18 +20,25 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states)
       closed_loop_(opt.scenario.closed_loop()),
       ticks_per_period_(std::lround(opt.scenario.controller.control_period_s / opt.scenario.dt_s)),
       // Configure before any DDS entity: the solver allocates everything up front.
-      stage_(closed_loop_ ? scheme::make_nmpc_stage(opt.scenario) : nullptr),
+      // Realtime: a solve budget (realtime.solve_budget_ms per 10 ms of plan period), so that a
+      // long gust-phase solve is published on time as unusable instead of missing its deadline.
+      stage_(closed_loop_ ? scheme::make_nmpc_stage(
+                                opt.scenario, opt.clock == Clock::kRealtime
+                                                  ? opt.scenario.realtime.solve_budget_ms *
+                                                        opt.scenario.controller.nmpc_period_ticks
+                                                  : 0.0)
+                          : nullptr),
       bound_initial_(closed_loop_ ? scheme::make_bound_stage(opt.scenario) : nullptr),
       node_("nmpc", opt.domain, opt.clock),
       // Only the samples the worker solves from: sample 10k of every solving tick k (and the
       // end-of-run marker), filtered on the plant's side (sample_filter.hpp).
-      state_r_(node_.participant(), dds::topic::kState, dds::data_profile(clock_), 0.0,
+      state_r_(node_.participant(), dds::topic::kState, dds::control_profile(clock_), 0.0,
                closed_loop_ && !all_states
                    ? std::lround(opt.scenario.controller.control_period_s /
                                           opt.scenario.dt_s) *
                          std::max(1, opt.scenario.controller.nmpc_period_ticks)
                    : 1),
-      bound_r_(node_.participant(), dds::topic::kBound, dds::data_profile(clock_)),
+      bound_r_(node_.participant(), dds::topic::kBound, dds::control_profile(clock_)),
       plan_w_(node_.participant(), dds::topic::kPlan, dds::data_profile(clock_),
               clock_ == Clock::kRealtime && closed_loop_
                   ? opt.scenario.realtime.plan_deadline_periods *
@@ -39,6 +48,11 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states)
       status_w_(dds::make_status_writer<msg::NmpcStatus, msg::NmpcStatusPubSubType>(node_)),
       board_(node_.participant(), {"plant"}) {
   if (bound_initial_) wbar_ = bound_initial_->initial();
+  if (stage_ && clock_ == Clock::kRealtime) {
+    // The first solve of a process pays for first-touch page faults and allocations (about 10
+    // ms here): pay it before the run, from the state the run starts in.
+    stage_->warm_up(model::State::Zero(), wbar_);
+  }
   node_.attach(state_r_.condition());
   node_.attach(bound_r_.condition());
   board_.attach(node_);
@@ -57,7 +71,8 @@ void NmpcService::publish_status() {
   h.samples_in = state_r_.taken() + bound_r_.taken();
   h.samples_out = plan_w_.written();
   h.rejected = rejections_.count();
-  h.deadline_misses = plan_w_.deadline_misses();
+  // Up to the end of the run (after the last plan the deadline expires once more).
+  h.deadline_misses = end_published_ ? misses_at_end_ : plan_w_.deadline_misses();
   h.fallbacks = failures_;
   node_.fill(st.health());
   st.solves(solves_);
@@ -115,12 +130,31 @@ bool NmpcService::step() {
       }
     }
     dds::from_plan(p, &plan_msg_);
+    if (clock_ == Clock::kRealtime) hold_until_phase(st.hdr().publish_ns());
     dds::stamp(plan_msg_.hdr(), seq, k, st.hdr().sim_time_s(), 0);
     if (!plan_w_.write(plan_msg_)) spdlog::warn("plan {}: write failed", k);
     node_.health().last_seq = seq;
+    if (st.hdr().flags() & msg::kFlagEndOfRun) {
+      end_published_ = true;
+      misses_at_end_ = plan_w_.deadline_misses();
+    }
     states_.pop_front();
   }
   return true;
+}
+
+void NmpcService::hold_until_phase(std::uint64_t state_publish_ns) {
+  // Realtime: indi applies plan k from tick k+1 on (it issues command k before the solve ends),
+  // so holding the plan until a fixed phase of the period costs the control nothing and makes
+  // plans arrive 10 ms apart whatever each solve took: the deadline (1.5 periods) then sees the
+  // solve's variation only beyond the phase. Never longer than the phase (clocks of two hosts).
+  const double phase_ns = s_.realtime.plan_publish_phase_ms * 1e6 *
+                          std::max(1, s_.controller.nmpc_period_ticks);
+  if (phase_ns <= 0.0) return;
+  const std::uint64_t now = dds::wall_ns();
+  const double wait_ns =
+      std::min(phase_ns, static_cast<double>(state_publish_ns) + phase_ns - static_cast<double>(now));
+  if (wait_ns > 0.0) std::this_thread::sleep_for(std::chrono::nanoseconds(std::llround(wait_ns)));
 }
 
 int NmpcService::run() {
@@ -142,7 +176,8 @@ int NmpcService::run() {
   spdlog::info(
       "done: {} solves, {} failed, {} ticks skipped, solve max {:.2f} ms, {} plan deadline "
       "misses offered",
-      solves_, failures_, skipped_, solve_ms_max_, plan_w_.deadline_misses());
+      solves_, failures_, skipped_, solve_ms_max_,
+      end_published_ ? misses_at_end_ : plan_w_.deadline_misses());
   node_.set_state(end_ || !closed_loop_ ? ServiceState::kFinished : ServiceState::kFailed);
   status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100)
                                               : std::chrono::milliseconds(500));

@@ -20,6 +20,7 @@ class NmpcService {
   void take_inputs();
   bool step();  // false: waiting (lockstep: the bound of the tick before)
   void publish_status();
+  void hold_until_phase(std::uint64_t state_publish_ns);
 
   const scenario::Scenario& s_;
   dds::Clock clock_;
@@ -39,6 +40,8 @@ class NmpcService {
   long bound_tick_ = -1;  // newest bound received (even if rejected)
   double wbar_ = 0.0;     // [rad/s^2] newest accepted bound
   bool end_ = false;
+  bool end_published_ = false;      // the plan of the end-of-run sample is out
+  std::uint64_t misses_at_end_ = 0;  // offered deadline misses then
   msg::Plan plan_msg_;
   std::uint64_t solves_ = 0, failures_ = 0, skipped_ = 0;
   double solve_ms_last_ = 0.0, solve_ms_max_ = 0.0;

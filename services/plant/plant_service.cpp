@@ -31,7 +31,7 @@ PlantService::PlantService(const dds::ServiceOptions& opt, const Options& po)
       state_w_(node_.participant(), dds::topic::kState, dds::data_profile(clock_),
                clock_ == Clock::kRealtime ? 1.5 * opt.scenario.dt_s : 0.0),
       truth_w_(node_.participant(), dds::topic::kTruth, dds::data_profile(clock_)),
-      cmd_r_(node_.participant(), dds::topic::kCommand, dds::data_profile(clock_),
+      cmd_r_(node_.participant(), dds::topic::kCommand, dds::control_profile(clock_),
              clock_ == Clock::kRealtime && closed_loop_
                  ? 1.5 * opt.scenario.controller.control_period_s
                  : 0.0),
@@ -64,7 +64,8 @@ void PlantService::publish_status() {
   h.samples_in = cmd_r_.taken();
   h.samples_out = state_w_.written() + truth_w_.written();
   h.rejected = rejections_.count();
-  h.deadline_misses = cmd_r_.deadline_misses();
+  // Up to the end of the run (then the command flow stops and the deadline expires once more).
+  h.deadline_misses = run_wall_s_ > 0.0 ? misses_at_end_ : cmd_r_.deadline_misses();
   h.fallbacks = held_ + zeroed_;
   node_.fill(st.health());
   st.overruns(overruns_);
@@ -268,11 +269,12 @@ int PlantService::run_realtime() {
     if (node_.stop_requested()) return 1;
     if (i % 100 == 0) node_.wait(std::chrono::nanoseconds(0));  // status when due
   }
+  misses_at_end_ = cmd_r_.deadline_misses();
   run_wall_s_ = std::chrono::duration<double>(steady_clock::now() - t0).count();
   spdlog::info(
       "realtime: {} overruns, {} samples with a held command, {} zeroed, {} command "
       "deadline misses",
-      overruns_, held_, zeroed_, cmd_r_.deadline_misses());
+      overruns_, held_, zeroed_, misses_at_end_);
   return 0;
 }
 

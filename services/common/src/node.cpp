@@ -39,6 +39,9 @@ const char* to_string(ServiceState s) {
 
 std::string status_topic(const std::string& service) { return "gustguard/status/" + service; }
 std::string data_profile(Clock c) { return c == Clock::kLockstep ? "gg.lockstep" : "gg.realtime"; }
+std::string control_profile(Clock c) {
+  return c == Clock::kLockstep ? "gg.lockstep" : "gg.realtime.control";
+}
 
 std::uint64_t wall_ns() {
   timespec ts{};

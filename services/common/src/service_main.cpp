@@ -62,6 +62,8 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app, 
                  "nice value -20..19 for every thread (19: a service off the control path "
                  "yields its core to the others)")
       ->check(CLI::Range(-20, 19));
+  app.add_flag("--lock-memory", opt.lock_memory,
+               "mlockall: no page faults mid-run (implied by --rt-priority)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -112,7 +114,10 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app, 
     } else {
       spdlog::info("SCHED_FIFO priority {}", opt.rt_priority);
     }
-    // And no page faults in the loop: the host reclaims cold pages of idle-looking processes.
+  }
+
+  if (opt.rt_priority > 0 || opt.lock_memory) {
+    // No page faults in the loop: the host reclaims cold pages of idle-looking processes.
     if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
       spdlog::warn("mlockall refused ({}): pages may be faulted in mid-run", std::strerror(errno));
     }

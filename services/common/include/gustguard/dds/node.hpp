@@ -58,6 +58,8 @@ inline const std::vector<std::string>& service_names() {
 // XML profile names (deploy/qos/*.xml): one per clock for the data topics, one for the logger's
 // readers, one for status, one for monitors (gustguard-top).
 std::string data_profile(Clock c);  // "gg.lockstep" | "gg.realtime"
+// Readers of the control loop: "gg.lockstep" | "gg.realtime.control" (best effort).
+std::string control_profile(Clock c);
 inline constexpr const char* kLoggerProfile = "gg.logger";
 inline constexpr const char* kStatusProfile = "gg.status";
 inline constexpr const char* kMonitorProfile = "gg.monitor";

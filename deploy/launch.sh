@@ -10,7 +10,8 @@
 # deploy/qos/loopback.xml); --netns-of starts it with `ip netns exec NS` (root; see
 # docs/architecture.md "Several hosts" and deploy/qos/make-multihost.sh).
 # Realtime runs put plant, indi and bound on SCHED_FIFO (80, 70, 60; --no-rt: normal priority);
-# the NMPC worker and the logger stay at normal priority, so a slow solve cannot starve the host.
+# the NMPC worker and the logger stay at normal priority, so a slow solve cannot starve the host
+# (the worker with --lock-memory). The logger runs at nice 19 in both clocks.
 # Waits for the plant to finish, lets the others finish (they exit on the end of the run) and
 # stops what is left, then writes DIR/manifest.json (the logger's, plus each service's host,
 # command line, exit code and log). DIR holds log.db, trajectory.csv, summary.json and logs/.
@@ -24,7 +25,7 @@ scenario="" out="" clock=lockstep domain="" log_level=info rt=1
 bin="${GUSTGUARD_BIN:-$root/build/bin}"
 services="logger,bound,nmpc,indi,plant"
 qos_of="" netns_of=""
-usage() { sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --scenario) scenario=$2; shift 2 ;;

@@ -148,8 +148,9 @@ void NmpcService::hold_until_phase(std::uint64_t state_publish_ns) {
   // so holding the plan until a fixed phase of the period costs the control nothing and makes
   // plans arrive 10 ms apart whatever each solve took: the deadline (1.5 periods) then sees the
   // solve's variation only beyond the phase. Never longer than the phase (clocks of two hosts).
-  const double phase_ns = s_.realtime.plan_publish_phase_ms * 1e6 *
-                          std::max(1, s_.controller.nmpc_period_ticks);
+  // Not scaled with nmpc_period_ticks: a 6.67 Hz plan must still arrive within its first tick,
+  // or indi would go on with the previous one beyond realtime.plan_max_age_ms.
+  const double phase_ns = s_.realtime.plan_publish_phase_ms * 1e6;
   if (phase_ns <= 0.0) return;
   const std::uint64_t now = dds::wall_ns();
   const double wait_ns =

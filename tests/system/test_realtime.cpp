@@ -42,6 +42,31 @@ TEST(Realtime, FiveSecondRunRemovesLcoAndReportsCounters) {
       s["latency_ms"]["state_to_command"]["p99"].get<double>());
 }
 
+// The paper's "6.67 Hz" worker in realtime: a plan every 150 ms, applied over its horizon. Its
+// plans must reach indi early enough that it never runs past realtime.plan_max_age_ms (a publish
+// phase scaled with the plan period did exactly that, and the LCO stayed).
+TEST(Realtime, PlanEvery150msRemovesLco) {
+  for (const char* exe : {"gustguard-indi", "gustguard-nmpc", "gustguard-bound"}) {
+    if (!have(exe)) GTEST_SKIP() << exe << " is not built yet";
+  }
+  TempDir tmp("realtime-6hz");
+  const fs::path scenario = write_scenario(tmp.path(), "realtime6hz", "indi_robust_nmpc", 5.0,
+                                           "  wbar: online\n  nmpc_period_ticks: 15\n");
+  std::string out;
+  const int rc =
+      run(source_path("deploy/launch.sh") + " --clock realtime --scenario " + scenario.string() +
+              " --out " + (tmp.path() / "dds").string() + " --domain " +
+              std::to_string(test_domain(14)) + " --bin " + GUSTGUARD_BINARY_DIR + "/bin",
+          &out);
+  ASSERT_EQ(rc, 0) << out;
+  const auto s = read_json(tmp.path() / "dds" / "summary.json");
+  ASSERT_FALSE(s.is_null());
+  EXPECT_LT(s["lco_pitch_amplitude_deg"].get<double>(), 0.5) << s.dump(2);
+  const auto& indi = s["distributed"]["services"]["indi"]["status"];
+  // Only the first tick (no plan yet) may fall back: the others have a plan within its age.
+  EXPECT_LE(indi["fallback_ticks"].get<long long>(), 15) << indi.dump(2);
+}
+
 // A stale command at the plant (realtime, no indi at all): the plant holds the last command
 // for realtime.command_hold_ms, then commands zero deflection, and counts both.
 TEST(Realtime, StaleCommandIsHeldThenZeroedAndCounted) {

@@ -69,11 +69,12 @@ struct RealtimeConfig {
   double plan_deadline_periods = 1.5;   // plan deadline as a multiple of the plan period
   double command_hold_ms = 30.0;        // plant holds a stale command this long, then zeroes it
   double plan_max_age_ms = 150.0;       // indi shifts an old plan this long, then falls back
-  // The worker's solve budget: a solve still running after this long stops (status time_limit,
-  // unusable: indi shifts the previous plan) and is published. 0: no limit.
+  // The worker's solve budget per 10 ms of plan period (x nmpc_period_ticks): a solve still
+  // running after this long stops (status time_limit, unusable: indi shifts the previous plan)
+  // and is published. 0: no limit.
   double solve_budget_ms = 8.0;
   // The worker publishes each plan this long after its state was published (at once if the
-  // solve took longer): plans arrive at a steady 10 ms spacing. 0: at once.
+  // solve took longer): plans arrive at a steady spacing. Not scaled. 0: at once.
   double plan_publish_phase_ms = 5.0;
 };
 

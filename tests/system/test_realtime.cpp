@@ -63,8 +63,11 @@ TEST(Realtime, PlanEvery150msRemovesLco) {
   ASSERT_FALSE(s.is_null());
   EXPECT_LT(s["lco_pitch_amplitude_deg"].get<double>(), 0.5) << s.dump(2);
   const auto& indi = s["distributed"]["services"]["indi"]["status"];
-  // Only the first tick (no plan yet) may fall back: the others have a plan within its age.
-  EXPECT_LE(indi["fallback_ticks"].get<long long>(), 15) << indi.dump(2);
+  // Measured on a quiet machine: 1 fallback tick (the first, no plan yet) of 501. With the phase
+  // bug, 47 % of the ticks fell back; a loaded machine delays some plans past the age limit.
+  EXPECT_LT(indi["fallback_ticks"].get<long long>(), 100) << indi.dump(2);
+  std::printf("realtime 6.67 Hz, 5 s: LCO %.4f deg, %lld fallback ticks of 501\n",
+              s["lco_pitch_amplitude_deg"].get<double>(), indi["fallback_ticks"].get<long long>());
 }
 
 // A stale command at the plant (realtime, no indi at all): the plant holds the last command

@@ -62,8 +62,12 @@ void IndiService::publish_status() {
 }
 
 bool IndiService::writers_matched() const {
-  // command: plant and logger; residue: bound monitor and logger.
-  return cmd_w_.matched() >= 2 && residue_w_.matched() >= 2 && plan_r_.matched() >= 1;
+  // command: plant and logger; residue: bound monitor and logger. The state reader must have
+  // matched the plant's writer from its own side too: in realtime it is best effort, and a
+  // best-effort reader drops what comes before it matched (the plant's start barrier waits for
+  // this "ready").
+  return cmd_w_.matched() >= 2 && residue_w_.matched() >= 2 && plan_r_.matched() >= 1 &&
+         state_r_.matched() >= 1;
 }
 
 void IndiService::take_inputs() {

@@ -163,7 +163,9 @@ int NmpcService::run() {
   loop.take_inputs = [this] { take_inputs(); };
   // plan: indi and logger; bound: the monitor's writer, when the bound is online.
   loop.outputs_matched = [this] {
-    return plan_w_.matched() >= 2 && (!s_.controller.wbar_online || bound_r_.matched() >= 1);
+    // The state reader too (best effort in realtime: it drops what comes before it matched).
+    return plan_w_.matched() >= 2 && state_r_.matched() >= 1 &&
+           (!s_.controller.wbar_online || bound_r_.matched() >= 1);
   };
   loop.step = [this] {
     const bool idle = step();

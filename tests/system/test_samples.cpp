@@ -25,6 +25,7 @@ TEST(Samples, MalformedStatesAreRejectedAndCounted) {
   Child indi({bin("gustguard-indi"), "--scenario", scenario.string(), "--domain",
               std::to_string(domain), "--clock", "realtime"},
              tmp.path() / "indi.log");
+  long seq0 = 0;  // first seq of the test samples (after the warm-up)
   {
     ggdds::Participant p(domain, "system-test-samples");
     // indi requests a 1.5 ms deadline on state in realtime: a writer must offer at least that.
@@ -34,48 +35,66 @@ TEST(Samples, MalformedStatesAreRejectedAndCounted) {
     for (int i = 0; i < 500 && w.matched() < 1; ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     ASSERT_GE(w.matched(), 1) << read_file(tmp.path() / "indi.log");
+    // In realtime indi's state reader is best effort, and a best-effort reader drops what comes
+    // before it has matched the writer from its own side. Warm up with valid samples until its
+    // status (once a second) has counted one; the test samples follow.
+    long long warm_in = -1;
+    for (int i = 0; i < 1000 && warm_in < 1; ++i, ++seq0) {
+      msg::State m;
+      ggdds::stamp(m.hdr(), seq0, seq0 / 10, seq0 * 0.001);
+      ASSERT_TRUE(w.write(m));
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      board.poll();
+      if (const auto h = board.latest("indi")) warm_in = static_cast<long long>(h->samples_in());
+    }
+    ASSERT_GE(warm_in, 1) << read_file(tmp.path() / "indi.log");
+    // Every warm-up sample indi took by now; the status after the test counts the rest.
     int bad = 0;
-    for (long seq = 0; seq < 30; ++seq) {
+    for (long i = 0; i < 30; ++i) {
+      const long seq = seq0 + i;
       msg::State m;
       ggdds::stamp(m.hdr(), seq, seq / 10, seq * 0.001);
-      if (seq == 5) {
+      if (i == 5) {
         m.x()[1] = std::numeric_limits<double>::quiet_NaN();
         ++bad;
       }
-      if (seq == 7) {
+      if (i == 7) {
         m.x()[1] = 1.0e6;
         ++bad;
       }
-      if (seq == 9) {
+      if (i == 9) {
         m.x()[0] = std::numeric_limits<double>::infinity();
         ++bad;
       }
-      if (seq == 11) {
+      if (i == 11) {
         m.hdr().version(static_cast<uint16_t>(msg::kIdlVersion + 1));
         ++bad;
       }
       ASSERT_TRUE(w.write(m));
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
-    // The status comes once a second; wait for one that has seen all 30 samples.
+    // The status comes once a second; wait for one that has seen all 30 test samples (taken
+    // counts the rejected ones too).
     long long rejected = -1, in = -1;
     for (int i = 0; i < 100; ++i) {
       board.poll();
       if (const auto h = board.latest("indi")) {
         rejected = static_cast<long long>(h->rejected());
         in = static_cast<long long>(h->samples_in());
-        if (in >= 30) break;
+        if (in >= warm_in + 30 && rejected >= bad) break;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
-    EXPECT_GE(in, 30);
+    EXPECT_GE(in, warm_in + 30);
     EXPECT_EQ(rejected, bad) << read_file(tmp.path() / "indi.log");
     EXPECT_EQ(indi.wait(0.0), -1) << "indi died: " << read_file(tmp.path() / "indi.log");
   }
   indi.signal(SIGTERM);
   EXPECT_EQ(indi.wait(30.0), 0);
   const std::string log = read_file(tmp.path() / "indi.log");
-  EXPECT_NE(log.find("rejected gustguard/state sample seq 5"), std::string::npos) << log;
+  EXPECT_NE(log.find("rejected gustguard/state sample seq " + std::to_string(seq0 + 5)),
+            std::string::npos)
+      << log;
   // As in Services.StopCleanlyOnSigterm: Fast DDS may leave the domain's port files when its
   // participants stop together; remove them.
   remove_orphan_port_files(domain);

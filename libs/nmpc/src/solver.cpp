@@ -1,18 +1,19 @@
 #include "gustguard/nmpc/solver.hpp"
 
-#include "gustguard/nmpc/condensed_ocp.hpp"
-#include "gustguard/nmpc/ipopt_clock.hpp"
+#include <malloc.h>
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
-#include <malloc.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
+
+#include "gustguard/nmpc/condensed_ocp.hpp"
+#include "gustguard/nmpc/ipopt_clock.hpp"
 
 namespace gustguard::nmpc {
 
@@ -61,11 +62,50 @@ class TnlpBase : public Ipopt::TNLP {
     }
     return true;
   }
+  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number* zl,
+                         const Number* zu, Index m, const Number*, const Number* lambda, Number obj,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    status_ = status;
+    objective_ = obj;
+    std::copy(x, x + n, sol_.x.begin());
+    std::copy(zl, zl + n, sol_.zl.begin());
+    std::copy(zu, zu + n, sol_.zu.begin());
+    std::copy(lambda, lambda + m, sol_.lam.begin());
+    finalized_ = true;
+  }
 
  protected:
   Ipopt::SolverReturn status_ = Ipopt::UNASSIGNED;
   int iterations_ = 0;
   double objective_ = 0.0;
+  // A primal-dual point: the variables, their bound multipliers, the constraint multipliers.
+  struct Point {
+    std::vector<double> x, zl, zu, lam;
+  };
+  void size_points(int n, int m) {
+    for (Point* p : {&start_, &sol_}) {
+      p->x.assign(n, 0.0);
+      p->zl.assign(n, 0.0);
+      p->zu.assign(n, 0.0);
+      p->lam.assign(m, 0.0);
+    }
+  }
+  // get_starting_point's multipliers from start_; false (Ipopt then makes its own) when there
+  // are none to warm-start from.
+  bool start_multipliers(Index n, bool init_z, Number* zl, Number* zu, Index m, bool init_lambda,
+                         Number* lambda) const {
+    if ((init_z || init_lambda) && !have_multipliers_) return false;
+    if (init_z) {
+      std::copy(start_.zl.begin(), start_.zl.begin() + n, zl);
+      std::copy(start_.zu.begin(), start_.zu.begin() + n, zu);
+    }
+    if (init_lambda) std::copy(start_.lam.begin(), start_.lam.begin() + m, lambda);
+    return true;
+  }
+
+  Point start_;  // starting point of the next solve
+  Point sol_;    // last solution
+  bool have_multipliers_ = false;
   bool finalized_ = false;
   bool timed_out_ = false, deadline_on_ = false;
   std::chrono::steady_clock::time_point deadline_{};
@@ -76,71 +116,65 @@ class TnlpBase : public Ipopt::TNLP {
 class NmpcTnlp final : public TnlpBase {
  public:
   NmpcTnlp(const model::Params& p, const SolverOptions& o)
-      : ocp_(p, o.ocp),
-        mode_(o.hessian),
-        rollout_(o.warm_rollout),
-        z0_(ocp_.n()),
-        zl0_(ocp_.n()),
-        zu0_(ocp_.n()),
-        lam0_(ocp_.m()),
-        z_(ocp_.n()),
-        zl_(ocp_.n()),
-        zu_(ocp_.n()),
-        lam_(ocp_.m()) {}
+      : ocp_(p, o.ocp), mode_(o.hessian), rollout_(o.warm_rollout) {
+    size_points(ocp_.n(), ocp_.m());
+  }
 
   Ocp& ocp() override { return ocp_; }
 
   // Starting point for the next solve.
   void prepare_cold() override {
-    ocp_.initial_guess(z0_.data());
+    ocp_.initial_guess(start_.x.data());
     have_multipliers_ = false;
   }
   // The previous solution shifted one step: stage i takes stage i+1's values; the last stage
   // repeats the last input and simulates the terminal state. Multipliers shift the same way.
   void prepare_warm() override {
     const int N = ocp_.horizon(), S = Ocp::kStage;
-    std::copy(z_.begin() + S, z_.begin() + S * N, z0_.begin());
-    std::copy(z_.begin() + S * N, z_.begin() + S * N + kNx, z0_.begin() + S * (N - 1));
-    z0_[ocp_.iu(N - 1)] = z_[ocp_.iu(N - 1)];
+    std::copy(sol_.x.begin() + S, sol_.x.begin() + S * N, start_.x.begin());
+    std::copy(sol_.x.begin() + S * N, sol_.x.begin() + S * N + kNx, start_.x.begin() + S * (N - 1));
+    start_.x[ocp_.iu(N - 1)] = sol_.x[ocp_.iu(N - 1)];
     model::State xn;
-    ocp_.shoot(ocp_.state(z_.data(), N), ocp_.input(z_.data(), N - 1), &xn, nullptr, nullptr);
-    for (int j = 0; j < kNx; ++j) z0_[ocp_.ix(N) + j] = xn[j] / Ocp::kWx[j];
-    shift_slacks(z_, &z0_);
+    ocp_.shoot(ocp_.state(sol_.x.data(), N), ocp_.input(sol_.x.data(), N - 1), &xn, nullptr,
+               nullptr);
+    for (int j = 0; j < kNx; ++j) start_.x[ocp_.ix(N) + j] = xn[j] / Ocp::kWx[j];
+    shift_slacks(sol_.x, &start_.x);
     if (rollout_) {
       // States re-simulated from the new measurement under the shifted inputs: the starting
       // point then meets the dynamics, and only the slacks need to follow the pitch.
       model::State x = ocp_.x0();
       for (int i = 0; i < N; ++i) {
         model::State xn;
-        ocp_.shoot(x, ocp_.input(z0_.data(), i), &xn, nullptr, nullptr);
+        ocp_.shoot(x, ocp_.input(start_.x.data(), i), &xn, nullptr, nullptr);
         x = xn;
-        for (int j = 0; j < kNx; ++j) z0_[ocp_.ix(i + 1) + j] = x[j] / Ocp::kWx[j];
+        for (int j = 0; j < kNx; ++j) start_.x[ocp_.ix(i + 1) + j] = x[j] / Ocp::kWx[j];
         const double a = x[model::kAlpha];
         const TightenedBounds& b = ocp_.bounds();
-        z0_[ocp_.is(i + 1)] = std::max({0.0, a - b.hi(i + 1), b.lo(i + 1) - a});
+        start_.x[ocp_.is(i + 1)] = std::max({0.0, a - b.hi(i + 1), b.lo(i + 1) - a});
       }
     }
-    for (auto [src, dst] : {std::pair{&zl_, &zl0_}, std::pair{&zu_, &zu0_}}) {
+    for (auto [src, dst] : {std::pair{&sol_.zl, &start_.zl}, std::pair{&sol_.zu, &start_.zu}}) {
       std::copy(src->begin() + S, src->begin() + S * N + kNx, dst->begin());
       (*dst)[ocp_.iu(N - 1)] = (*src)[ocp_.iu(N - 1)];
       std::copy(src->begin() + S * N, src->begin() + S * N + kNx, dst->begin() + S * N);
       shift_slacks(*src, dst);
     }
-    std::copy(lam_.begin() + kNx, lam_.begin() + kNx * N, lam0_.begin());
-    std::copy(lam_.begin() + kNx * (N - 1), lam_.begin() + kNx * N, lam0_.begin() + kNx * (N - 1));
+    std::copy(sol_.lam.begin() + kNx, sol_.lam.begin() + kNx * N, start_.lam.begin());
+    std::copy(sol_.lam.begin() + kNx * (N - 1), sol_.lam.begin() + kNx * N,
+              start_.lam.begin() + kNx * (N - 1));
     const int p = kNx * N;
-    std::copy(lam_.begin() + p + 2, lam_.end(), lam0_.begin() + p);
-    std::copy(lam_.end() - 2, lam_.end(), lam0_.end() - 2);
+    std::copy(sol_.lam.begin() + p + 2, sol_.lam.end(), start_.lam.begin() + p);
+    std::copy(sol_.lam.end() - 2, sol_.lam.end(), start_.lam.end() - 2);
     have_multipliers_ = true;
   }
 
   void fill(Plan* P) override {
     const int N = ocp_.horizon();
-    for (int i = 1; i <= N; ++i) P->x[i] = ocp_.state(z_.data(), i);
-    for (int i = 0; i < N; ++i) P->u[i] = ocp_.input(z_.data(), i);
-    for (int i = 1; i <= N; ++i) P->slack[i - 1] = z_[ocp_.is(i)];
+    for (int i = 1; i <= N; ++i) P->x[i] = ocp_.state(sol_.x.data(), i);
+    for (int i = 0; i < N; ++i) P->u[i] = ocp_.input(sol_.x.data(), i);
+    for (int i = 1; i <= N; ++i) P->slack[i - 1] = sol_.x[ocp_.is(i)];
   }
-  double max_defect() override { return ocp_.max_defect(z_.data()); }
+  double max_defect() override { return ocp_.max_defect(sol_.x.data()); }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -159,17 +193,11 @@ class NmpcTnlp final : public TnlpBase {
   bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* zl, Number* zu,
                           Index m, bool init_lambda, Number* lambda) override {
     if (init_x) {
-      std::copy(z0_.begin(), z0_.end(), x);
+      std::copy(start_.x.begin(), start_.x.end(), x);
       // The measurement replaces the shifted first state (a fixed variable).
       for (int j = 0; j < kNx; ++j) x[ocp_.ix(0) + j] = ocp_.x0()[j] / Ocp::kWx[j];
     }
-    if ((init_z || init_lambda) && !have_multipliers_) return false;
-    if (init_z) {
-      std::copy(zl0_.begin(), zl0_.begin() + n, zl);
-      std::copy(zu0_.begin(), zu0_.begin() + n, zu);
-    }
-    if (init_lambda) std::copy(lam0_.begin(), lam0_.begin() + m, lambda);
-    return true;
+    return start_multipliers(n, init_z, zl, zu, m, init_lambda, lambda);
   }
   bool eval_f(Index, const Number* x, bool, Number& f) override {
     f = ocp_.objective(x);
@@ -203,17 +231,6 @@ class NmpcTnlp final : public TnlpBase {
     ocp_.hessian(mode_, x, sigma, lambda, values);
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number* zl,
-                         const Number* zu, Index m, const Number*, const Number* lambda, Number obj,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    status_ = status;
-    objective_ = obj;
-    std::copy(x, x + n, z_.begin());
-    std::copy(zl, zl + n, zl_.begin());
-    std::copy(zu, zu + n, zu_.begin());
-    std::copy(lambda, lambda + m, lam_.begin());
-    finalized_ = true;
-  }
 
  private:
   void shift_slacks(const std::vector<double>& src, std::vector<double>* dst) const {
@@ -225,55 +242,45 @@ class NmpcTnlp final : public TnlpBase {
   Ocp ocp_;
   HessianMode mode_;
   bool rollout_;
-  std::vector<double> z0_, zl0_, zu0_, lam0_;  // starting point of the next solve
-  std::vector<double> z_, zl_, zu_, lam_;      // last solution
-  bool have_multipliers_ = false;
 };
 
 // Single shooting (CondensedOcp): inputs and slacks only. The warm start shifts them (and their
 // multipliers) one step; the states follow from the new measurement by simulation.
 class CondensedTnlp final : public TnlpBase {
  public:
-  CondensedTnlp(const model::Params& p, const SolverOptions& o)
-      : ocp_(p, o.ocp),
-        mode_(o.hessian),
-        w0_(ocp_.n()),
-        wl0_(ocp_.n()),
-        wu0_(ocp_.n()),
-        lam0_(ocp_.m()),
-        w_(ocp_.n()),
-        wl_(ocp_.n()),
-        wu_(ocp_.n()),
-        lam_(ocp_.m()) {}
+  CondensedTnlp(const model::Params& p, const SolverOptions& o) : ocp_(p, o.ocp), mode_(o.hessian) {
+    size_points(ocp_.n(), ocp_.m());
+  }
 
   Ocp& ocp() override { return ocp_.ms(); }
 
   void prepare_cold() override {
-    ocp_.initial_guess(w0_.data());
+    ocp_.initial_guess(start_.x.data());
     have_multipliers_ = false;
   }
   void prepare_warm() override {
     const int N = ocp_.horizon();
-    for (auto [src, dst] : {std::pair{&w_, &w0_}, std::pair{&wl_, &wl0_}, std::pair{&wu_, &wu0_}}) {
+    for (auto [src, dst] : {std::pair{&sol_.x, &start_.x}, std::pair{&sol_.zl, &start_.zl},
+                            std::pair{&sol_.zu, &start_.zu}}) {
       shift(*src, dst);
     }
-    ocp_.slacks_from_violation(w0_.data());
-    std::copy(lam_.begin() + 2, lam_.end(), lam0_.begin());
-    std::copy(lam_.end() - 2, lam_.end(), lam0_.begin() + 2 * (N - 1));
+    ocp_.slacks_from_violation(start_.x.data());
+    std::copy(sol_.lam.begin() + 2, sol_.lam.end(), start_.lam.begin());
+    std::copy(sol_.lam.end() - 2, sol_.lam.end(), start_.lam.begin() + 2 * (N - 1));
     have_multipliers_ = true;
   }
   void fill(Plan* P) override {
     const int N = ocp_.horizon();
     const TightenedBounds& b = ocp_.ms().bounds();
     for (int i = 1; i <= N; ++i) {
-      P->x[i] = ocp_.state(w_.data(), i);
+      P->x[i] = ocp_.state(sol_.x.data(), i);
       // The pitch rows are nonlinear here, so Ipopt meets them to constr_viol_tol (plus its
       // bound relaxation), about 1e-8 rad, not exactly as the linear rows of multiple shooting:
       // the plan reports the slack its own pitch needs (at most ~2e-8 rad more than Ipopt's).
       const double a = P->x[i][model::kAlpha];
-      P->slack[i - 1] = std::max({w_[ocp_.is(i)], a - b.hi(i), b.lo(i) - a});
+      P->slack[i - 1] = std::max({sol_.x[ocp_.is(i)], a - b.hi(i), b.lo(i) - a});
     }
-    for (int i = 0; i < N; ++i) P->u[i] = ocp_.input(w_.data(), i);
+    for (int i = 0; i < N; ++i) P->u[i] = ocp_.input(sol_.x.data(), i);
   }
   // The states are the simulation: the same shooting map gives them, so no defect.
   double max_defect() override { return 0.0; }
@@ -294,14 +301,8 @@ class CondensedTnlp final : public TnlpBase {
   }
   bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* zl, Number* zu,
                           Index m, bool init_lambda, Number* lambda) override {
-    if (init_x) std::copy(w0_.begin(), w0_.end(), x);
-    if ((init_z || init_lambda) && !have_multipliers_) return false;
-    if (init_z) {
-      std::copy(wl0_.begin(), wl0_.begin() + n, zl);
-      std::copy(wu0_.begin(), wu0_.begin() + n, zu);
-    }
-    if (init_lambda) std::copy(lam0_.begin(), lam0_.begin() + m, lambda);
-    return true;
+    if (init_x) std::copy(start_.x.begin(), start_.x.end(), x);
+    return start_multipliers(n, init_z, zl, zu, m, init_lambda, lambda);
   }
   bool eval_f(Index, const Number* x, bool new_x, Number& f) override {
     if (new_x) ocp_.invalidate();
@@ -338,17 +339,6 @@ class CondensedTnlp final : public TnlpBase {
     ocp_.hessian(mode_, x, sigma, lambda, values);
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number* zl,
-                         const Number* zu, Index m, const Number*, const Number* lambda, Number obj,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    status_ = status;
-    objective_ = obj;
-    std::copy(x, x + n, w_.begin());
-    std::copy(zl, zl + n, wl_.begin());
-    std::copy(zu, zu + n, wu_.begin());
-    std::copy(lambda, lambda + m, lam_.begin());
-    finalized_ = true;
-  }
 
  private:
   // Inputs and slacks one step ahead, the last repeated.
@@ -362,9 +352,6 @@ class CondensedTnlp final : public TnlpBase {
 
   CondensedOcp ocp_;
   HessianMode mode_;
-  std::vector<double> w0_, wl0_, wu0_, lam0_;  // starting point of the next solve
-  std::vector<double> w_, wl_, wu_, lam_;      // last solution
-  bool have_multipliers_ = false;
 };
 
 SolveStatus to_status(Ipopt::ApplicationReturnStatus s) {
@@ -600,7 +587,8 @@ const Plan& Solver::solve(const model::State& x0, double wbar) {
     }
   }
   P.status = ran ? to_status(rs) : SolveStatus::kFailed;
-  if (ran && rs == Ipopt::User_Requested_Stop && nlp.timed_out()) P.status = SolveStatus::kTimeLimit;
+  if (ran && rs == Ipopt::User_Requested_Stop && nlp.timed_out())
+    P.status = SolveStatus::kTimeLimit;
   if (ran && nlp.finalized()) {
     // x*_0 is the measurement itself (unscaling x0 ./ W_x would round it).
     P.x[0] = x0;

@@ -250,6 +250,16 @@ void make_figures(const SuiteOptions& o, const std::string& suite, const Log& lo
   if (rc != 0) log("figures: tools/plot_suite.py failed (exit " + std::to_string(rc) + ")");
 }
 
+// Every suite's outputs: summary.json, manifest.json (from `base`), report.md, the figures.
+void write_outputs(const SuiteOptions& o, const std::string& suite, const json& summary,
+                   const Scenario& base, double wall_s, const std::string& start,
+                   const std::string& report, const Log& log) {
+  sim::write_json(summary, o.out_dir + "/summary.json");
+  sim::write_json(manifest(o, suite, base, wall_s, start), o.out_dir + "/manifest.json");
+  write_text(o.out_dir + "/report.md", report);
+  make_figures(o, suite, log);
+}
+
 std::string pct(double v) { return fmt("%.2f %%", v); }
 
 }  // namespace
@@ -394,9 +404,6 @@ nlohmann::json run_paper_suite(const SuiteOptions& o, const Log& log) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary["wall_s"] = wall;
-  sim::write_json(summary, o.out_dir + "/summary.json");
-  sim::write_json(manifest(o, "paper", variant(indi, "paper_suite", G, D), wall, start),
-                  o.out_dir + "/manifest.json");
 
   // report.md
   std::ostringstream md;
@@ -502,8 +509,8 @@ nlohmann::json run_paper_suite(const SuiteOptions& o, const Log& log) {
   md << "\nFigures: fig1_deviations_6p67hz.png, fig2_nmpc_100hz.png, fig3_phase_portraits.png, "
         "fig4_time_histories.png, fig5_tightened_tubes.png, fig6_online.png, "
         "fig7_bounds_online_offline.png, fig8_online_tube.png.\n";
-  write_text(o.out_dir + "/report.md", md.str());
-  make_figures(o, "paper", log);
+  write_outputs(o, "paper", summary, variant(indi, "paper_suite", G, D), wall, start, md.str(),
+                log);
   return summary;
 }
 
@@ -588,11 +595,8 @@ nlohmann::json run_authority_suite(const SuiteOptions& o, const Log& log) {
         "33.70 % peak-pitch reduction.\n";
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   json summary = {{"suite", "authority"}, {"gust_mps", G}, {"rows", rows}, {"wall_s", wall}};
-  sim::write_json(summary, o.out_dir + "/summary.json");
-  sim::write_json(manifest(o, "authority", variant(indi, "authority_suite", G, D), wall, start),
-                  o.out_dir + "/manifest.json");
-  write_text(o.out_dir + "/report.md", md.str());
-  make_figures(o, "authority", log);
+  write_outputs(o, "authority", summary, variant(indi, "authority_suite", G, D), wall, start,
+                md.str(), log);
   return summary;
 }
 
@@ -712,10 +716,7 @@ nlohmann::json run_gustmap_suite(const SuiteOptions& o, const Log& log) {
   json summary = {{"suite", "gustmap"}, {"limit_deg", limit}, {"amplitudes_mps", o.map_amplitudes},
                   {"frequencies_hz", o.map_frequencies}, {"schemes", o.map_schemes}, {"cells", cells},
                   {"largest_amplitude", largest}, {"bisection_rounds", round}, {"wall_s", wall}};
-  sim::write_json(summary, o.out_dir + "/summary.json");
-  sim::write_json(manifest(o, "gustmap", base["indi_robust_nmpc"], wall, start), o.out_dir + "/manifest.json");
-  write_text(o.out_dir + "/report.md", md.str());
-  make_figures(o, "gustmap", log);
+  write_outputs(o, "gustmap", summary, base["indi_robust_nmpc"], wall, start, md.str(), log);
   return summary;
 }
 

@@ -47,14 +47,10 @@ void IndiService::publish_status() {
   h.samples_in = state_r_.taken() + plan_r_.taken();
   h.samples_out = cmd_w_.written() + residue_w_.written();
   h.rejected = rejections_.count();
-  // Counted up to the end of the run: after the last sample the flows stop and every deadline
-  // expires once more, which is not a miss of the run.
-  const std::uint64_t plan_misses = end_ ? plan_misses_at_end_ : plan_r_.deadline_misses();
-  const std::uint64_t state_misses = end_ ? state_misses_at_end_ : state_r_.deadline_misses();
-  h.deadline_misses = plan_misses + state_misses;
+  h.deadline_misses = plan_r_.deadline_misses() + state_r_.deadline_misses();
   h.fallbacks = fallback_;
   node_.fill(st.health());
-  st.plan_deadline_misses(plan_misses);
+  st.plan_deadline_misses(plan_r_.deadline_misses());
   st.shifted_plan_ticks(shifted_);
   st.fallback_ticks(fallback_);
   st.unusable_plans(unusable_);
@@ -166,8 +162,8 @@ bool IndiService::step() {
     }
     if ((st.hdr().flags() & msg::kFlagEndOfRun) && !end_) {
       end_ = true;
-      plan_misses_at_end_ = plan_r_.deadline_misses();
-      state_misses_at_end_ = state_r_.deadline_misses();
+      plan_r_.end_deadline_count();
+      state_r_.end_deadline_count();
     }
     states_.pop_front();
   }
@@ -193,7 +189,7 @@ int IndiService::run() {
       "done: {} commands, {} with a shifted plan, {} fallback, {} unusable plans, {} plan "
       "deadline misses, {} state gaps, {} ticks skipped and {} behind the worker (realtime)",
       cmd_w_.written(), shifted_, fallback_, unusable_,
-      end_ ? plan_misses_at_end_ : plan_r_.deadline_misses(), gaps_,
+      plan_r_.deadline_misses(), gaps_,
       skipped_ticks_, behind_);
   node_.set_state(end_ || !closed_loop_ ? ServiceState::kFinished : ServiceState::kFailed);
   status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100)

@@ -40,7 +40,6 @@ class IndiService {
   dds::Rejections rejections_{"indi"};
 
   std::deque<msg::State> states_;
-  std::uint64_t plan_misses_at_end_ = 0, state_misses_at_end_ = 0;  // frozen at the end of run
   std::optional<nmpc::Plan> plan_;  // newest accepted plan
   std::uint64_t plan_publish_ns_ = 0;
   long plan_seen_tick_ = -1;  // newest plan tick received, even if rejected

@@ -71,8 +71,7 @@ void NmpcService::publish_status() {
   h.samples_in = state_r_.taken() + bound_r_.taken();
   h.samples_out = plan_w_.written();
   h.rejected = rejections_.count();
-  // Up to the end of the run (after the last plan the deadline expires once more).
-  h.deadline_misses = end_published_ ? misses_at_end_ : plan_w_.deadline_misses();
+  h.deadline_misses = plan_w_.deadline_misses();
   h.fallbacks = failures_;
   node_.fill(st.health());
   st.solves(solves_);
@@ -134,10 +133,7 @@ bool NmpcService::step() {
     dds::stamp(plan_msg_.hdr(), seq, k, st.hdr().sim_time_s(), 0);
     if (!plan_w_.write(plan_msg_)) spdlog::warn("plan {}: write failed", k);
     node_.health().last_seq = seq;
-    if (st.hdr().flags() & msg::kFlagEndOfRun) {
-      end_published_ = true;
-      misses_at_end_ = plan_w_.deadline_misses();
-    }
+    if (st.hdr().flags() & msg::kFlagEndOfRun) plan_w_.end_deadline_count();
     states_.pop_front();
   }
   return true;
@@ -180,7 +176,7 @@ int NmpcService::run() {
       "done: {} solves, {} failed, {} ticks skipped, solve max {:.2f} ms, {} plan deadline "
       "misses offered",
       solves_, failures_, skipped_, solve_ms_max_,
-      end_published_ ? misses_at_end_ : plan_w_.deadline_misses());
+      plan_w_.deadline_misses());
   node_.set_state(end_ || !closed_loop_ ? ServiceState::kFinished : ServiceState::kFailed);
   status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100)
                                               : std::chrono::milliseconds(500));

@@ -40,8 +40,6 @@ class NmpcService {
   long bound_tick_ = -1;  // newest bound received (even if rejected)
   double wbar_ = 0.0;     // [rad/s^2] newest accepted bound
   bool end_ = false;
-  bool end_published_ = false;      // the plan of the end-of-run sample is out
-  std::uint64_t misses_at_end_ = 0;  // offered deadline misses then
   msg::Plan plan_msg_;
   std::uint64_t solves_ = 0, failures_ = 0, skipped_ = 0;
   double solve_ms_last_ = 0.0, solve_ms_max_ = 0.0;

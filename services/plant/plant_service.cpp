@@ -64,8 +64,7 @@ void PlantService::publish_status() {
   h.samples_in = cmd_r_.taken();
   h.samples_out = state_w_.written() + truth_w_.written();
   h.rejected = rejections_.count();
-  // Up to the end of the run (then the command flow stops and the deadline expires once more).
-  h.deadline_misses = run_wall_s_ > 0.0 ? misses_at_end_ : cmd_r_.deadline_misses();
+  h.deadline_misses = cmd_r_.deadline_misses();
   h.fallbacks = held_ + zeroed_;
   node_.fill(st.health());
   st.overruns(overruns_);
@@ -269,12 +268,12 @@ int PlantService::run_realtime() {
     if (node_.stop_requested()) return 1;
     if (i % 100 == 0) node_.wait(std::chrono::nanoseconds(0));  // status when due
   }
-  misses_at_end_ = cmd_r_.deadline_misses();
+  cmd_r_.end_deadline_count();
   run_wall_s_ = std::chrono::duration<double>(steady_clock::now() - t0).count();
   spdlog::info(
       "realtime: {} overruns, {} samples with a held command, {} zeroed, {} command "
       "deadline misses",
-      overruns_, held_, zeroed_, misses_at_end_);
+      overruns_, held_, zeroed_, cmd_r_.deadline_misses());
   return 0;
 }
 

@@ -50,7 +50,6 @@ class PlantService {
 
   msg::State state_msg_;
   msg::Truth truth_msg_;
-  std::uint64_t misses_at_end_ = 0;  // command deadline misses at the end of the run
   std::vector<msg::Truth> pending_truth_;  // lockstep: the last tick's, written at the next tick
   msg::Command cmd_msg_;
   // Newest accepted command: tick, value, wall-clock receipt.

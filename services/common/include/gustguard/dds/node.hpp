@@ -138,7 +138,13 @@ class Writer {
   std::uint64_t deadline_misses() const {
     fdds::OfferedDeadlineMissedStatus s;
     writer_->get_offered_deadline_missed_status(s);
-    return static_cast<std::uint64_t>(s.total_count);
+    return ended_ ? misses_at_end_ : static_cast<std::uint64_t>(s.total_count);
+  }
+  // The run is over: deadline_misses() keeps the count it has now. After the last sample the flow
+  // stops and the deadline expires once more, which is not a miss of the run.
+  void end_deadline_count() {
+    misses_at_end_ = deadline_misses();
+    ended_ = true;
   }
   std::uint64_t written() const { return written_; }
   fdds::DataWriter* get() const { return writer_; }
@@ -147,6 +153,8 @@ class Writer {
   std::string topic_name_;
   fdds::DataWriter* writer_ = nullptr;
   std::uint64_t written_ = 0;
+  bool ended_ = false;
+  std::uint64_t misses_at_end_ = 0;
 };
 
 template <class Msg, class PubSub>
@@ -193,10 +201,16 @@ class Reader {
     reader_->get_subscription_matched_status(s);
     return s.current_count;
   }
+  // Reading the status also resets its condition (take() relies on it).
   std::uint64_t deadline_misses() const {
     fdds::RequestedDeadlineMissedStatus s;
     reader_->get_requested_deadline_missed_status(s);
-    return static_cast<std::uint64_t>(s.total_count);
+    return ended_ ? misses_at_end_ : static_cast<std::uint64_t>(s.total_count);
+  }
+  // As Writer::end_deadline_count.
+  void end_deadline_count() {
+    misses_at_end_ = deadline_misses();
+    ended_ = true;
   }
   std::uint64_t taken() const { return taken_; }
   fdds::DataReader* get() const { return reader_; }
@@ -206,6 +220,8 @@ class Reader {
   fdds::DataReader* reader_ = nullptr;
   std::uint64_t taken_ = 0;
   bool deadline_enabled_ = false;
+  bool ended_ = false;
+  std::uint64_t misses_at_end_ = 0;
 };
 
 using StateWriter = Writer<msg::State, msg::StatePubSubType>;

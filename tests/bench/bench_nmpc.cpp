@@ -193,38 +193,30 @@ int main(int argc, char** argv) {
             << " deg, |alpha| last above 0.5 deg at " << last_above << " s, loop failures "
             << loop.failures << "\n";
 
-  // 2. Tuned solver over the recorded states, warm-started in sequence.
-  Stats best;
-  {
-    nmpc::Solver solver(params, tuned);
+  // A fresh solver with options o over the recorded states, warm-started in sequence as in the
+  // loop; each solve's wall time (Plan::solve_ms) and thread CPU time.
+  auto solve_all = [&](const nmpc::SolverOptions& o) {
+    Stats st;
+    nmpc::Solver solver(params, o);
     for (const State& x : states) {
       const double c0 = thread_cpu_ms();
       const nmpc::Plan& p = solver.solve(x, wbar);
-      best.add(p, thread_cpu_ms() - c0);
+      st.add(p, thread_cpu_ms() - c0);
     }
-  }
+    return st;
+  };
+  // 2. Tuned solver.
+  const Stats best = solve_all(tuned);
   // 2b. The same with the other getrusage setting (ipopt_clock.cpp), same states, same process.
   Stats other;
   if (!no_clock_pass) {
     nmpc::SolverOptions o = tuned;
     o.quiet_ipopt_clock = !tuned.quiet_ipopt_clock;
-    nmpc::Solver solver(params, o);
-    for (const State& x : states) {
-      const double c0 = thread_cpu_ms();
-      const nmpc::Plan& p = solver.solve(x, wbar);
-      other.add(p, thread_cpu_ms() - c0);
-    }
+    other = solve_all(o);
   }
   // 3. Baseline.
   Stats bl;
-  if (!no_baseline) {
-    nmpc::Solver solver(params, base);
-    for (const State& x : states) {
-      const double c0 = thread_cpu_ms();
-      const nmpc::Plan& p = solver.solve(x, wbar);
-      bl.add(p, thread_cpu_ms() - c0);
-    }
-  }
+  if (!no_baseline) bl = solve_all(base);
   auto dump = [](const char* name, const Stats& s) {
     std::cerr << name << ":";
     for (const auto& [k, v] : s.statuses) std::cerr << " " << k << "=" << v;

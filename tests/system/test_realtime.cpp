@@ -8,6 +8,16 @@
 
 using namespace gg_system;
 
+namespace {
+// deploy/launch.sh --clock realtime on the test's domain slot, with this build's services.
+int launch_realtime(const fs::path& scenario, const fs::path& out_dir, int slot, std::string* out) {
+  return run(source_path("deploy/launch.sh") + " --clock realtime --scenario " + scenario.string() +
+                 " --out " + out_dir.string() + " --domain " + std::to_string(test_domain(slot)) +
+                 " --bin " + GUSTGUARD_BINARY_DIR + "/bin",
+             out);
+}
+}  // namespace
+
 TEST(Realtime, FiveSecondRunRemovesLcoAndReportsCounters) {
   for (const char* exe : {"gustguard-indi", "gustguard-nmpc", "gustguard-bound"}) {
     if (!have(exe)) GTEST_SKIP() << exe << " is not built yet";
@@ -16,11 +26,7 @@ TEST(Realtime, FiveSecondRunRemovesLcoAndReportsCounters) {
   const fs::path scenario =
       write_scenario(tmp.path(), "realtime", "indi_robust_nmpc", 5.0, "  wbar: online\n");
   std::string out;
-  const int rc =
-      run(source_path("deploy/launch.sh") + " --clock realtime --scenario " + scenario.string() +
-              " --out " + (tmp.path() / "dds").string() + " --domain " +
-              std::to_string(test_domain(10)) + " --bin " + GUSTGUARD_BINARY_DIR + "/bin",
-          &out);
+  const int rc = launch_realtime(scenario, tmp.path() / "dds", 10, &out);
   ASSERT_EQ(rc, 0) << out;
   const auto s = read_json(tmp.path() / "dds" / "summary.json");
   ASSERT_FALSE(s.is_null());
@@ -53,11 +59,7 @@ TEST(Realtime, PlanEvery150msRemovesLco) {
   const fs::path scenario = write_scenario(tmp.path(), "realtime6hz", "indi_robust_nmpc", 5.0,
                                            "  wbar: online\n  nmpc_period_ticks: 15\n");
   std::string out;
-  const int rc =
-      run(source_path("deploy/launch.sh") + " --clock realtime --scenario " + scenario.string() +
-              " --out " + (tmp.path() / "dds").string() + " --domain " +
-              std::to_string(test_domain(14)) + " --bin " + GUSTGUARD_BINARY_DIR + "/bin",
-          &out);
+  const int rc = launch_realtime(scenario, tmp.path() / "dds", 14, &out);
   ASSERT_EQ(rc, 0) << out;
   const auto s = read_json(tmp.path() / "dds" / "summary.json");
   ASSERT_FALSE(s.is_null());

@@ -70,7 +70,7 @@ for s in "${!svc_qos[@]}"; do
   [ -f "${svc_qos[$s]}" ] || { echo "launch.sh: --qos-of $s: no file ${svc_qos[$s]}" >&2; exit 2; }
   svc_qos[$s]=$(cd "$(dirname "${svc_qos[$s]}")" && pwd)/$(basename "${svc_qos[$s]}")
 done
-if [ ${#svc_netns[@]} -gt 0 ]; then
+if [ -n "$netns_of" ]; then
   [ "$(id -u)" = 0 ] || { echo "launch.sh: --netns-of needs root (ip netns exec)" >&2; exit 2; }
   for s in "${!svc_netns[@]}"; do
     [ -e "/run/netns/${svc_netns[$s]}" ] || { echo "launch.sh: --netns-of $s: no network namespace ${svc_netns[$s]} (ip netns add)" >&2; exit 2; }

@@ -11,7 +11,7 @@ namespace gustguard {
 using dds::Clock;
 using dds::ServiceState;
 
-IndiService::IndiService(const dds::ServiceOptions& opt)
+IndiService::IndiService(const dds::ServiceOptions& opt, bool inline_handlers)
     : s_(opt.scenario),
       clock_(opt.clock),
       closed_loop_(opt.scenario.closed_loop()),
@@ -31,26 +31,52 @@ IndiService::IndiService(const dds::ServiceOptions& opt)
              clock_ == Clock::kRealtime ? 1.5 * opt.scenario.controller.control_period_s : 0.0),
       residue_w_(node_.participant(), dds::topic::kResidue, dds::data_profile(clock_)),
       status_w_(dds::make_status_writer<msg::IndiStatus, msg::IndiStatusPubSubType>(node_)),
-      board_(node_.participant(), {"plant"}) {
-  node_.attach(state_r_.condition());
-  node_.attach(plan_r_.condition());
+      board_(node_.participant(), {"plant"}),
+      inline_(inline_handlers) {
+  if (inline_) {
+    // Each handler takes its own reader only: Fast DDS holds that reader's lock around it.
+    state_r_.on_data([this] {
+      std::lock_guard<std::mutex> l(m_);
+      take_states();
+      step();
+    });
+    plan_r_.on_data([this] {
+      std::lock_guard<std::mutex> l(m_);
+      take_plans();
+      step();
+    });
+  } else {
+    node_.attach(state_r_.condition());
+    node_.attach(plan_r_.condition());
+  }
   board_.attach(node_);
   node_.set_status_publisher([this] { publish_status(); });
   dds::set_stop_handler([this] { node_.request_stop(); });
-  spdlog::info("scenario {}: {} scheme, plan every {} ticks, {} clock", s_.name,
-               s_.controller.scheme, plan_period_, dds::to_string(clock_));
+  spdlog::info("scenario {}: {} scheme, plan every {} ticks, {} clock, {}", s_.name,
+               s_.controller.scheme, plan_period_, dds::to_string(clock_),
+               inline_ ? "inline handlers" : "waitset");
+}
+
+IndiService::~IndiService() {
+  // The handlers use members that go before the readers do.
+  state_r_.stop_handler();
+  plan_r_.stop_handler();
 }
 
 void IndiService::publish_status() {
+  // Reader statuses first: never call into a reader while holding m_ (node.hpp, on_data).
+  const std::uint64_t plan_misses = plan_r_.deadline_misses();
+  const std::uint64_t state_misses = state_r_.deadline_misses();
+  std::lock_guard<std::mutex> l(m_);
   msg::IndiStatus st;
   auto& h = node_.health();
   h.samples_in = state_r_.taken() + plan_r_.taken();
   h.samples_out = cmd_w_.written() + residue_w_.written();
   h.rejected = rejections_.count();
-  h.deadline_misses = plan_r_.deadline_misses() + state_r_.deadline_misses();
+  h.deadline_misses = plan_misses + state_misses;
   h.fallbacks = fallback_;
   node_.fill(st.health());
-  st.plan_deadline_misses(plan_r_.deadline_misses());
+  st.plan_deadline_misses(plan_misses);
   st.shifted_plan_ticks(shifted_);
   st.fallback_ticks(fallback_);
   st.unusable_plans(unusable_);
@@ -66,12 +92,15 @@ bool IndiService::writers_matched() const {
          state_r_.matched() >= 1;
 }
 
-void IndiService::take_inputs() {
+void IndiService::take_states() {
   msg::State sm;
   while (state_r_.take(sm)) {
     if (!rejections_.accept(dds::topic::kState, sm.hdr().seq(), dds::check(sm))) continue;
     states_.push_back(sm);
   }
+}
+
+void IndiService::take_plans() {
   msg::Plan pm;
   std::uint64_t rx = 0;
   while (plan_r_.take(pm, &rx)) {
@@ -91,6 +120,9 @@ void IndiService::take_inputs() {
     plan_ = p;
     plan_publish_ns_ = pm.hdr().publish_ns();
   }
+}
+
+void IndiService::warn_deadline_misses() {
   const std::uint64_t misses = plan_r_.deadline_misses();
   if (misses != last_deadline_misses_) {
     if (last_deadline_misses_ < 10 || misses / 100 != last_deadline_misses_ / 100) {
@@ -172,16 +204,30 @@ bool IndiService::step() {
 
 int IndiService::run() {
   dds::ConsumerLoop loop;
-  loop.take_inputs = [this] { take_inputs(); };
+  loop.take_inputs = [this] {
+    warn_deadline_misses();
+    if (inline_) return;
+    take_states();
+    take_plans();
+  };
   loop.outputs_matched = [this] { return writers_matched(); };
   loop.step = [this] {
-    step();
+    std::lock_guard<std::mutex> l(m_);
+    if (!inline_) step();
     return end_;
   };
   loop.inputs_taken = [this] { return state_r_.taken(); };
-  loop.pending = [this] { return !states_.empty(); };
-  loop.on_end_missing = [this] { end_ = true; };
+  loop.pending = [this] {
+    std::lock_guard<std::mutex> l(m_);
+    return !states_.empty();
+  };
+  loop.on_end_missing = [this] {
+    std::lock_guard<std::mutex> l(m_);
+    end_ = true;
+  };
   dds::run_consumer(node_, board_, closed_loop_, loop);
+  state_r_.stop_handler();
+  plan_r_.stop_handler();
   // Everything written must reach the plant, bound monitor and logger before we go.
   cmd_w_.wait_acked(dds::ack_wait(node_));
   residue_w_.wait_acked(dds::ack_wait(node_));

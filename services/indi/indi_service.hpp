@@ -1,6 +1,7 @@
 #pragma once
 #include <deque>
 #include <memory>
+#include <mutex>
 #include <optional>
 
 #include "gustguard/dds/convert.hpp"
@@ -13,11 +14,14 @@ namespace gustguard {
 
 class IndiService {
  public:
-  explicit IndiService(const dds::ServiceOptions& opt);
+  explicit IndiService(const dds::ServiceOptions& opt, bool inline_handlers = true);
+  ~IndiService();
   int run();
 
  private:
-  void take_inputs();
+  void take_states();
+  void take_plans();
+  void warn_deadline_misses();
   // Processes queued states in order; false when it must wait (lockstep: the tick's plan).
   bool step();
   bool command_tick(long k, long seq, double t);
@@ -39,6 +43,12 @@ class IndiService {
   dds::StatusBoard board_;
   dds::Rejections rejections_{"indi"};
 
+  // Inline handlers (default): the state and plan readers are drained and the tick computed on
+  // Fast DDS's receive threads (two of them when the plan comes over UDP and the state over
+  // shared memory); m_ guards everything below against them and the status publisher. Off
+  // (--waitset): everything on the service's thread, woken by the waitset.
+  bool inline_;
+  std::mutex m_;
   std::deque<msg::State> states_;
   std::optional<nmpc::Plan> plan_;  // newest accepted plan
   std::uint64_t plan_publish_ns_ = 0;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <sstream>
 #include <thread>
 
@@ -19,10 +20,11 @@ namespace {
 constexpr double kAlphaTolerance = 1e-9;  // [rad]
 
 std::string launch_cmd(const fs::path& scenario, const fs::path& out, int domain,
-                       const std::string& services = "", const std::string& clock = "lockstep") {
+                       const std::string& services = "", const std::string& clock = "lockstep",
+                       const fs::path& bin_dir = fs::path(GUSTGUARD_BINARY_DIR) / "bin") {
   std::string c = source_path("deploy/launch.sh") + " --scenario " + scenario.string() + " --out " +
                   out.string() + " --domain " + std::to_string(domain) + " --clock " + clock +
-                  " --bin " + std::string(GUSTGUARD_BINARY_DIR) + "/bin";
+                  " --bin " + bin_dir.string();
   if (!services.empty()) c += " --services " + services;
   return c;
 }
@@ -41,7 +43,22 @@ struct Scheme {
   std::string scheme;      // controller.scheme
   std::string controller;  // extra controller YAML
   int slot;                // domain slot (system_helpers.hpp)
+  bool indi_waitset = false;  // gustguard-indi --waitset instead of its inline handlers
 };
+
+// A bin directory of links to the built services, with gustguard-indi run as `indi_args`.
+fs::path wrapped_bin(const fs::path& dir, const std::string& indi_args) {
+  const fs::path built = fs::path(GUSTGUARD_BINARY_DIR) / "bin";
+  fs::create_directories(dir);
+  for (const auto& e : fs::directory_iterator(built)) {
+    if (e.path().filename() != "gustguard-indi") fs::create_symlink(e.path(), dir / e.path().filename());
+  }
+  const fs::path w = dir / "gustguard-indi";
+  std::ofstream(w) << "#!/bin/sh\nexec " << (built / "gustguard-indi").string() << " " << indi_args
+                   << " \"$@\"\n";
+  fs::permissions(w, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec);
+  return dir;
+}
 
 void PrintTo(const Scheme& s, std::ostream* os) { *os << s.name; }
 
@@ -67,8 +84,11 @@ TEST_P(LockstepEqualsInProcess, PitchMatchesEverySample) {
   ASSERT_EQ(sim_rc, 0) << out;
 
   const int domain = test_domain(c.slot);
-  const int rc =
-      run(launch_cmd(scenario, tmp.path() / "dds", domain, closed ? "" : "logger,plant"), &out);
+  const fs::path bin_dir = c.indi_waitset ? wrapped_bin(tmp.path() / "bin", "--waitset")
+                                          : fs::path(GUSTGUARD_BINARY_DIR) / "bin";
+  const int rc = run(launch_cmd(scenario, tmp.path() / "dds", domain,
+                                closed ? "" : "logger,plant", "lockstep", bin_dir),
+                     &out);
   ASSERT_EQ(rc, 0) << out;
 
   const Csv ref = read_csv(tmp.path() / "sim" / "trajectory.csv");
@@ -106,7 +126,10 @@ INSTANTIATE_TEST_SUITE_P(
                       Scheme{"robust_nmpc", "robust_nmpc", "  wbar: 40.0\n", 2},
                       Scheme{"indi_robust_nmpc_online", "indi_robust_nmpc", "  wbar: online\n", 3},
                       Scheme{"indi_robust_nmpc_online_6hz", "indi_robust_nmpc",
-                             "  wbar: online\n  nmpc_period_ticks: 15\n", 4}),
+                             "  wbar: online\n  nmpc_period_ticks: 15\n", 4},
+                      // indi on its waitset thread, the comparison path of its inline handlers.
+                      Scheme{"indi_robust_nmpc_online_indi_waitset", "indi_robust_nmpc",
+                             "  wbar: online\n", 15, true}),
     [](const auto& info) { return info.param.name; });
 
 // The logger loses nothing: every state seq from the first to the last, every plan of the

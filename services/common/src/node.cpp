@@ -110,6 +110,12 @@ Participant::~Participant() {
   if (participant_ == nullptr) return;
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  handlers_.clear();  // no reader is left to call them
+}
+
+DataHandler* Participant::make_handler() {
+  handlers_.push_back(std::make_unique<DataHandler>());
+  return handlers_.back().get();
 }
 
 fdds::Topic* Participant::topic(const std::string& name, fdds::TypeSupport type) {

@@ -3,8 +3,9 @@
 // (QoS from named XML profiles, deadlines from the scenario), a waitset that wakes on data, on a
 // stop request or when the status is due, and the health counters every status carries.
 //
-// No callbacks: readers are drained from the waitset loop on the service's own thread, so no
-// service ever blocks inside a DDS callback.
+// Readers are drained either from the waitset loop on the service's own thread, or (Reader::
+// on_data) inline on Fast DDS's receive thread by a handler that never waits: it takes, computes
+// and writes to writers whose history cannot fill (architecture.md, "Inline handlers").
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -16,6 +17,7 @@
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
@@ -23,6 +25,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -76,6 +79,25 @@ enum class ServiceState : std::uint16_t {
 };
 const char* to_string(ServiceState s);
 
+// The listener behind Reader::on_data: runs a handler on Fast DDS's receive thread. Owned by the
+// Participant, so that it outlives every DataReader that may still call it; set(nullptr) waits
+// for a handler that is running and no handler runs after it.
+class DataHandler : public fdds::DataReaderListener {
+ public:
+  void set(std::function<void()> f) {
+    std::lock_guard<std::mutex> l(m_);
+    f_ = std::move(f);
+  }
+  void on_data_available(fdds::DataReader*) override {
+    std::lock_guard<std::mutex> l(m_);
+    if (f_) f_();
+  }
+
+ private:
+  std::mutex m_;
+  std::function<void()> f_;
+};
+
 class Participant {
  public:
   // From the default participant profile of FASTRTPS_DEFAULT_PROFILES_FILE. Refuses to start
@@ -94,9 +116,12 @@ class Participant {
 
   fdds::DataWriterQos writer_qos(const std::string& profile) const;  // throws if absent
   fdds::DataReaderQos reader_qos(const std::string& profile) const;
+  // A handler slot that lives until the participant and its readers are deleted.
+  DataHandler* make_handler();
 
  private:
   fdds::DomainParticipant* participant_ = nullptr;
+  std::vector<std::unique_ptr<DataHandler>> handlers_;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
 };
@@ -164,7 +189,7 @@ class Reader {
   // reader, filtered on the writer's side (sample_filter.hpp); for Header-first types.
   Reader(Participant& p, const std::string& topic_name, const std::string& profile,
          double deadline_s = 0.0, long every_nth = 1)
-      : topic_name_(topic_name) {
+      : participant_(&p), topic_name_(topic_name) {
     fdds::DataReaderQos q = p.reader_qos(profile);
     if (deadline_s > 0.0) q.deadline().period = to_duration(deadline_s);
     fdds::Topic* t = p.topic(topic_name, fdds::TypeSupport(new PubSub()));
@@ -177,8 +202,25 @@ class Reader {
     reader_->get_statuscondition().set_enabled_statuses(m);
     deadline_enabled_ = deadline_s > 0.0;
   }
+  ~Reader() { stop_handler(); }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
   const std::string& topic_name() const { return topic_name_; }
   fdds::Condition& condition() { return reader_->get_statuscondition(); }
+  // Runs `f` on Fast DDS's receive thread whenever data arrives, instead of waking a waitset (do
+  // not attach condition() then). `f` drains the reader with take() and must never wait. Set it
+  // before the service reports ready: a sample already queued wakes nobody until the next one.
+  // Fast DDS holds the reader's lock while `f` runs, so a lock `f` takes must never be held by a
+  // thread while it calls into this reader (take, matched, deadline_misses).
+  void on_data(std::function<void()> f) {
+    if (handler_ == nullptr) handler_ = participant_->make_handler();
+    handler_->set(std::move(f));
+    reader_->set_listener(handler_, fdds::StatusMask::data_available());
+  }
+  // Waits for a running handler; none runs after (the service's members it uses may go next).
+  void stop_handler() {
+    if (handler_ != nullptr) handler_->set(nullptr);
+  }
   // Takes the next sample with valid data; false when none is left. Call until false on every
   // wake-up: the data-available status is reset by a take, not by the last one.
   bool take(Msg& out, std::uint64_t* receipt_ns = nullptr) {
@@ -186,7 +228,7 @@ class Reader {
     while (reader_->take_next_sample(&out, &info) ==
            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      ++taken_;
+      taken_.fetch_add(1, std::memory_order_relaxed);
       if (receipt_ns != nullptr) *receipt_ns = wall_ns();
       return true;
     }
@@ -212,13 +254,15 @@ class Reader {
     misses_at_end_ = deadline_misses();
     ended_ = true;
   }
-  std::uint64_t taken() const { return taken_; }
+  std::uint64_t taken() const { return taken_.load(std::memory_order_relaxed); }
   fdds::DataReader* get() const { return reader_; }
 
  private:
+  Participant* participant_;
   std::string topic_name_;
   fdds::DataReader* reader_ = nullptr;
-  std::uint64_t taken_ = 0;
+  DataHandler* handler_ = nullptr;
+  std::atomic<std::uint64_t> taken_{0};
   bool deadline_enabled_ = false;
   bool ended_ = false;
   std::uint64_t misses_at_end_ = 0;

@@ -58,6 +58,10 @@
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <!-- No heartbeat with every sample: each one made every reliable reader answer with an
+             ACKNACK that the writer's receive thread processed under the writer's lock. The
+             periodic heartbeat (below) still drives acknowledgements and repairs. -->
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
       </qos>
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
@@ -71,6 +75,12 @@
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+        <!-- Fast DDS 2.9 arms a nack-suppression timer for every sample it sends to a reliable
+             reader; at the default 0 s the event thread wakes at once, takes the writer's lock
+             and contends with the next write, a thread wake-up per sample per process
+             (perf, lockstep plant). 10 ms: a NACK for a sample that is 10 ms old is still
+             answered; the lockstep run is 6 % shorter (docs/benchmarks.md). -->
+        <nackSupressionDuration><sec>0</sec><nanosec>10000000</nanosec></nackSupressionDuration>
       </times>
     </data_writer>
     <data_reader profile_name="gg.lockstep">
@@ -102,6 +112,10 @@
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <!-- No heartbeat with every sample: each one made every reliable reader answer with an
+             ACKNACK that the writer's receive thread processed under the writer's lock. The
+             periodic heartbeat (below) still drives acknowledgements and repairs. -->
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
@@ -115,6 +129,12 @@
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+        <!-- Fast DDS 2.9 arms a nack-suppression timer for every sample it sends to a reliable
+             reader; at the default 0 s the event thread wakes at once, takes the writer's lock
+             and contends with the next write, a thread wake-up per sample per process
+             (perf, lockstep plant). 10 ms: a NACK for a sample that is 10 ms old is still
+             answered; the lockstep run is 6 % shorter (docs/benchmarks.md). -->
+        <nackSupressionDuration><sec>0</sec><nanosec>10000000</nanosec></nackSupressionDuration>
       </times>
     </data_writer>
     <data_reader profile_name="gg.realtime">

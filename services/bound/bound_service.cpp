@@ -9,7 +9,7 @@ namespace gustguard {
 using dds::Clock;
 using dds::ServiceState;
 
-BoundService::BoundService(const dds::ServiceOptions& opt)
+BoundService::BoundService(const dds::ServiceOptions& opt, bool waitset)
     : s_(opt.scenario),
       clock_(opt.clock),
       closed_loop_(opt.scenario.closed_loop()),
@@ -18,15 +18,26 @@ BoundService::BoundService(const dds::ServiceOptions& opt)
       residue_r_(node_.participant(), dds::topic::kResidue, dds::data_profile(clock_)),
       bound_w_(node_.participant(), dds::topic::kBound, dds::data_profile(clock_)),
       status_w_(dds::make_status_writer<msg::BoundStatus, msg::BoundStatusPubSubType>(node_)),
-      board_(node_.participant(), {"plant", "indi"}) {
+      board_(node_.participant(), {"plant", "indi"}),
+      inline_(!waitset) {
   if (stage_) wbar_ = stage_->initial();
-  node_.attach(residue_r_.condition());
+  if (inline_) {
+    residue_r_.on_data([this] {
+      std::lock_guard<std::mutex> l(m_);
+      take_inputs();
+    });
+  } else {
+    node_.attach(residue_r_.condition());
+  }
   board_.attach(node_);
   node_.set_status_publisher([this] { publish_status(); });
   dds::set_stop_handler([this] { node_.request_stop(); });
 }
 
+BoundService::~BoundService() { residue_r_.stop_handler(); }
+
 void BoundService::publish_status() {
+  std::lock_guard<std::mutex> l(m_);
   msg::BoundStatus st;
   auto& h = node_.health();
   h.samples_in = residue_r_.taken();
@@ -62,13 +73,20 @@ void BoundService::take_inputs() {
 
 int BoundService::run() {
   dds::ConsumerLoop loop;
-  loop.take_inputs = [this] { take_inputs(); };
+  loop.take_inputs = [this] {
+    if (!inline_) take_inputs();
+  };
   // bound: the NMPC worker (online) and the logger.
   loop.outputs_matched = [this] { return bound_w_.matched() >= (s_.controller.wbar_online ? 2 : 1); };
   loop.step = [this] {
-    if (end_) return true;
-    // indi says "finished" only after we acknowledged its last residue.
+    {
+      std::lock_guard<std::mutex> l(m_);
+      if (end_) return true;
+    }
+    // indi says "finished" only after we acknowledged its last residue; it may still wait for
+    // the handler (stopped first: never call into the reader while holding m_).
     if (board_.at_least("indi", ServiceState::kFinished)) {
+      residue_r_.stop_handler();
       take_inputs();
       return true;
     }
@@ -78,6 +96,7 @@ int BoundService::run() {
   loop.end_grace = std::chrono::seconds(3);
   loop.end_missing_message = "the plant finished and indi sent nothing more for 3 s";
   dds::run_consumer(node_, board_, closed_loop_, loop);
+  residue_r_.stop_handler();
   bound_w_.wait_acked(dds::ack_wait(node_));
   spdlog::info("done: {} residues, {} invalid, {} bounds, last wbar {:.4g} rad/s^2",
                residue_r_.taken(), invalid_, bound_w_.written(), wbar_);

@@ -1,5 +1,6 @@
 #pragma once
 #include <memory>
+#include <mutex>
 
 #include "gustguard/dds/convert.hpp"
 #include "gustguard/dds/node.hpp"
@@ -11,7 +12,9 @@ namespace gustguard {
 
 class BoundService {
  public:
-  explicit BoundService(const dds::ServiceOptions& opt);
+  // waitset: drain the residue reader on the service's thread (for comparison).
+  explicit BoundService(const dds::ServiceOptions& opt, bool waitset = false);
+  ~BoundService();
   int run();
 
  private:
@@ -28,6 +31,10 @@ class BoundService {
   dds::StatusWriter<msg::BoundStatus, msg::BoundStatusPubSubType> status_w_;
   dds::StatusBoard board_;
   dds::Rejections rejections_{"bound"};
+  // Inline (default): residues are taken and the bound written on Fast DDS's receive thread
+  // (architecture.md, "Inline handlers"); m_ guards what follows against it and the status.
+  bool inline_;
+  std::mutex m_;
   msg::Bound bound_msg_;
   double wbar_ = 0.0;
   long fill_ = 0;

@@ -11,8 +11,12 @@ int main(int argc, char** argv) {
   app.add_flag("--all-states", all_states,
                "subscribe to every state sample, not only those of the solving ticks (the "
                "comparison in docs/benchmarks.md)");
+  bool waitset = false;
+  app.add_flag("--waitset", waitset,
+               "lockstep: drain the readers and solve on the service's thread, woken by a "
+               "waitset, instead of inline on Fast DDS's receive thread (for comparison)");
   return gustguard::dds::service_main("nmpc", argc, argv, app, opt, [&](auto& o) {
-    gustguard::NmpcService svc(o, all_states);
+    gustguard::NmpcService svc(o, all_states, waitset);
     return svc.run();
   });
 }

@@ -14,7 +14,7 @@ namespace gustguard {
 using dds::Clock;
 using dds::ServiceState;
 
-NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states)
+NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool waitset)
     : s_(opt.scenario),
       clock_(opt.clock),
       closed_loop_(opt.scenario.closed_loop()),
@@ -46,15 +46,30 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states)
                         opt.scenario.controller.control_period_s
                   : 0.0),
       status_w_(dds::make_status_writer<msg::NmpcStatus, msg::NmpcStatusPubSubType>(node_)),
-      board_(node_.participant(), {"plant"}) {
+      board_(node_.participant(), {"plant"}),
+      inline_(opt.clock == Clock::kLockstep && !waitset) {
   if (bound_initial_) wbar_ = bound_initial_->initial();
   if (stage_ && clock_ == Clock::kRealtime) {
     // The first solve of a process pays for first-touch page faults and allocations (about 10
     // ms here): pay it before the run, from the state the run starts in.
     stage_->warm_up(model::State::Zero(), wbar_);
   }
-  node_.attach(state_r_.condition());
-  node_.attach(bound_r_.condition());
+  if (inline_) {
+    // Each handler takes its own reader only: Fast DDS holds that reader's lock around it.
+    state_r_.on_data([this] {
+      std::lock_guard<std::mutex> l(m_);
+      take_states();
+      step();
+    });
+    bound_r_.on_data([this] {
+      std::lock_guard<std::mutex> l(m_);
+      take_bounds();
+      step();
+    });
+  } else {
+    node_.attach(state_r_.condition());
+    node_.attach(bound_r_.condition());
+  }
   board_.attach(node_);
   node_.set_status_publisher([this] { publish_status(); });
   dds::set_stop_handler([this] { node_.request_stop(); });
@@ -63,15 +78,24 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states)
       s_.controller.scheme, s_.controller.nmpc_period_ticks,
       s_.controller.wbar_online ? std::string("online") : std::to_string(s_.controller.wbar),
       dds::to_string(clock_));
+  if (inline_) spdlog::info("lockstep: inline handlers");
+}
+
+NmpcService::~NmpcService() {
+  // The handlers use members that go before the readers do.
+  state_r_.stop_handler();
+  bound_r_.stop_handler();
 }
 
 void NmpcService::publish_status() {
+  const std::uint64_t misses = plan_w_.deadline_misses();
+  std::lock_guard<std::mutex> l(m_);
   msg::NmpcStatus st;
   auto& h = node_.health();
   h.samples_in = state_r_.taken() + bound_r_.taken();
   h.samples_out = plan_w_.written();
   h.rejected = rejections_.count();
-  h.deadline_misses = plan_w_.deadline_misses();
+  h.deadline_misses = misses;
   h.fallbacks = failures_;
   node_.fill(st.health());
   st.solves(solves_);
@@ -82,7 +106,7 @@ void NmpcService::publish_status() {
   status_w_.write(st);
 }
 
-void NmpcService::take_inputs() {
+void NmpcService::take_states() {
   msg::State sm;
   while (state_r_.take(sm)) {
     if (!rejections_.accept(dds::topic::kState, sm.hdr().seq(), dds::check(sm))) continue;
@@ -94,6 +118,9 @@ void NmpcService::take_inputs() {
       states_.push_back(sm);
     }
   }
+}
+
+void NmpcService::take_bounds() {
   msg::Bound bm;
   while (bound_r_.take(bm)) {
     bound_tick_ = std::max<long>(bound_tick_, bm.hdr().tick());
@@ -156,7 +183,11 @@ void NmpcService::hold_until_phase(std::uint64_t state_publish_ns) {
 
 int NmpcService::run() {
   dds::ConsumerLoop loop;
-  loop.take_inputs = [this] { take_inputs(); };
+  loop.take_inputs = [this] {
+    if (inline_) return;
+    take_states();
+    take_bounds();
+  };
   // plan: indi and logger; bound: the monitor's writer, when the bound is online.
   loop.outputs_matched = [this] {
     // The state reader too (best effort in realtime: it drops what comes before it matched).
@@ -164,13 +195,22 @@ int NmpcService::run() {
            (!s_.controller.wbar_online || bound_r_.matched() >= 1);
   };
   loop.step = [this] {
-    const bool idle = step();
+    std::lock_guard<std::mutex> l(m_);
+    const bool idle = inline_ ? states_.empty() : step();
     return end_ && idle;
   };
   loop.inputs_taken = [this] { return state_r_.taken(); };
-  loop.pending = [this] { return !states_.empty(); };
-  loop.on_end_missing = [this] { end_ = true; };
+  loop.pending = [this] {
+    std::lock_guard<std::mutex> l(m_);
+    return !states_.empty();
+  };
+  loop.on_end_missing = [this] {
+    std::lock_guard<std::mutex> l(m_);
+    end_ = true;
+  };
   dds::run_consumer(node_, board_, closed_loop_, loop);
+  state_r_.stop_handler();
+  bound_r_.stop_handler();
   plan_w_.wait_acked(dds::ack_wait(node_));
   spdlog::info(
       "done: {} solves, {} failed, {} ticks skipped, solve max {:.2f} ms, {} plan deadline "

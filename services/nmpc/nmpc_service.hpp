@@ -1,6 +1,7 @@
 #pragma once
 #include <deque>
 #include <memory>
+#include <mutex>
 
 #include "gustguard/dds/convert.hpp"
 #include "gustguard/dds/node.hpp"
@@ -13,11 +14,14 @@ namespace gustguard {
 class NmpcService {
  public:
   // all_states: subscribe to every state sample (unfiltered), for comparison.
-  NmpcService(const dds::ServiceOptions& opt, bool all_states = false);
+  // waitset: no inline handlers in lockstep either (for comparison).
+  NmpcService(const dds::ServiceOptions& opt, bool all_states = false, bool waitset = false);
+  ~NmpcService();
   int run();
 
  private:
-  void take_inputs();
+  void take_states();
+  void take_bounds();
   bool step();  // false: waiting (lockstep: the bound of the tick before)
   void publish_status();
   void hold_until_phase(std::uint64_t state_publish_ns);
@@ -36,6 +40,11 @@ class NmpcService {
   dds::StatusBoard board_;
   dds::Rejections rejections_{"nmpc"};
 
+  // Lockstep (unless --waitset): the state and bound readers are drained and the solve run on
+  // Fast DDS's receive thread (architecture.md, "Inline handlers"); m_ guards what follows against
+  // it and the status publisher. Realtime: the waitset (a solve there may wait for its phase).
+  bool inline_;
+  std::mutex m_;
   std::deque<msg::State> states_;
   long bound_tick_ = -1;  // newest bound received (even if rejected)
   double wbar_ = 0.0;     // [rad/s^2] newest accepted bound

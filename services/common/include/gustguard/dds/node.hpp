@@ -141,6 +141,19 @@ class Writer {
     writer_ = p.publisher()->create_datawriter(t, q);
     if (writer_ == nullptr) throw std::runtime_error("cannot create writer on " + topic_name);
   }
+  // Drops what is still unacknowledged before the participant deletes the writer: at the end of
+  // a run everything is acknowledged already (the services wait for it); after a stop, Fast DDS
+  // 2.9 released a large unacknowledged history one sample at a time while its heartbeat event
+  // built GAPs for the holes this left, each under the writer's lock, and a stopped lockstep
+  // plant hung in its participant's deletion for more than 30 s (gdb: RTPSWriter::deinit against
+  // StatefulWriter::add_gaps_for_holes_in_history_).
+  ~Writer() {
+    size_t removed = 0;
+    if (writer_ != nullptr) writer_->clear_history(&removed);
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+  Writer(Writer&&) = delete;
   const std::string& topic_name() const { return topic_name_; }
   // Writes msg; false (logged by the caller) if Fast DDS refused it.
   bool write(Msg& msg) {

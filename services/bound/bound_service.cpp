@@ -21,14 +21,7 @@ BoundService::BoundService(const dds::ServiceOptions& opt, bool waitset)
       board_(node_.participant(), {"plant", "indi"}),
       inline_(!waitset) {
   if (stage_) wbar_ = stage_->initial();
-  if (inline_) {
-    residue_r_.on_data([this] {
-      std::lock_guard<std::mutex> l(m_);
-      take_inputs();
-    });
-  } else {
-    node_.attach(residue_r_.condition());
-  }
+  dds::serve(node_, residue_r_, inline_, m_, [this] { take_inputs(); });
   board_.attach(node_);
   node_.set_status_publisher([this] { publish_status(); });
   dds::set_stop_handler([this] { node_.request_stop(); });

@@ -33,22 +33,14 @@ IndiService::IndiService(const dds::ServiceOptions& opt, bool inline_handlers)
       status_w_(dds::make_status_writer<msg::IndiStatus, msg::IndiStatusPubSubType>(node_)),
       board_(node_.participant(), {"plant"}),
       inline_(inline_handlers) {
-  if (inline_) {
-    // Each handler takes its own reader only: Fast DDS holds that reader's lock around it.
-    state_r_.on_data([this] {
-      std::lock_guard<std::mutex> l(m_);
-      take_states();
-      step();
-    });
-    plan_r_.on_data([this] {
-      std::lock_guard<std::mutex> l(m_);
-      take_plans();
-      step();
-    });
-  } else {
-    node_.attach(state_r_.condition());
-    node_.attach(plan_r_.condition());
-  }
+  dds::serve(node_, state_r_, inline_, m_, [this] {
+    take_states();
+    step();
+  });
+  dds::serve(node_, plan_r_, inline_, m_, [this] {
+    take_plans();
+    step();
+  });
   board_.attach(node_);
   node_.set_status_publisher([this] { publish_status(); });
   dds::set_stop_handler([this] { node_.request_stop(); });

@@ -54,22 +54,14 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool w
     // ms here): pay it before the run, from the state the run starts in.
     stage_->warm_up(model::State::Zero(), wbar_);
   }
-  if (inline_) {
-    // Each handler takes its own reader only: Fast DDS holds that reader's lock around it.
-    state_r_.on_data([this] {
-      std::lock_guard<std::mutex> l(m_);
-      take_states();
-      step();
-    });
-    bound_r_.on_data([this] {
-      std::lock_guard<std::mutex> l(m_);
-      take_bounds();
-      step();
-    });
-  } else {
-    node_.attach(state_r_.condition());
-    node_.attach(bound_r_.condition());
-  }
+  dds::serve(node_, state_r_, inline_, m_, [this] {
+    take_states();
+    step();
+  });
+  dds::serve(node_, bound_r_, inline_, m_, [this] {
+    take_bounds();
+    step();
+  });
   board_.attach(node_);
   node_.set_status_publisher([this] { publish_status(); });
   dds::set_stop_handler([this] { node_.request_stop(); });

@@ -341,6 +341,22 @@ class Node {
   std::chrono::steady_clock::time_point start_, last_status_;
 };
 
+// A service's input: inline, `work` runs on Fast DDS's receive thread under the service's mutex
+// `m` whenever `reader` has data (Reader::on_data; `work` takes only this reader: Fast DDS holds
+// that reader's lock around it); otherwise the reader wakes the node's waitset and the service's
+// loop takes it.
+template <class R>
+void serve(Node& node, R& reader, bool inline_handler, std::mutex& m, std::function<void()> work) {
+  if (!inline_handler) {
+    node.attach(reader.condition());
+    return;
+  }
+  reader.on_data([&m, work = std::move(work)] {
+    std::lock_guard<std::mutex> l(m);
+    work();
+  });
+}
+
 // A status writer for one service's status type (reliable, transient-local, keep-last 1, so a
 // late reader, the plant's start barrier or gustguard-top, sees the newest one).
 template <class Msg, class PubSub>

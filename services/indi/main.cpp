@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
                "on Fast DDS's receive threads (for comparison)");
   return gustguard::dds::service_main("indi", argc, argv, app, opt, [&](auto& o) {
     gustguard::IndiService svc(o, !waitset);
-    return svc.run();
+    const int rc = svc.run();
+    gustguard::dds::teardown_begins(rc);  // the entities go with svc
+    return rc;
   });
 }

@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
   return gustguard::dds::service_main("logger", argc, argv, app, opt, [&](auto& o) {
     if (lo.out_dir.empty()) throw std::invalid_argument("--out DIR is required");
     gustguard::LoggerService svc(o, lo);
-    return svc.run();
+    const int rc = svc.run();
+    gustguard::dds::teardown_begins(rc);  // the entities go with svc
+    return rc;
   });
 }

@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
                "waitset, instead of inline on Fast DDS's receive thread (for comparison)");
   return gustguard::dds::service_main("nmpc", argc, argv, app, opt, [&](auto& o) {
     gustguard::NmpcService svc(o, all_states, waitset);
-    return svc.run();
+    const int rc = svc.run();
+    gustguard::dds::teardown_begins(rc);  // the entities go with svc
+    return rc;
   });
 }

@@ -1,14 +1,20 @@
 // A malformed sample (non-finite, out of range, another IDL version) is rejected, counted in the
 // status and logged; the service goes on.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <thread>
 #include <vector>
 
 #include "gustguard/dds/node.hpp"
+#include "gustguard/dds/service_main.hpp"
 #include "gustguard/dds/status_board.hpp"
 #include "system_helpers.hpp"
 
@@ -137,4 +143,102 @@ TEST(Samples, FilteredStateReaderGetsEveryNthAndTheEndOfRun) {
   EXPECT_EQ(filtered, (std::vector<long long>{0, 10, 20, 23}));
   EXPECT_EQ(all.size(), 24u);
   remove_orphan_port_files(domain);
+}
+
+// Reader::on_data: the handler runs on Fast DDS's thread for every sample, under the caller's
+// mutex when served inline; stop_handler() waits for a handler that is running and none runs
+// after it, though samples keep arriving.
+TEST(Samples, InlineHandlerRunsOnDataAndNeverAfterStop) {
+  const int domain = test_domain(16);
+  {
+    ggdds::Participant pw(domain, "system-test-inline-writer");
+    ggdds::Node node("indi", domain, ggdds::Clock::kLockstep);
+    const std::string prof = ggdds::data_profile(ggdds::Clock::kLockstep);
+    ggdds::StateWriter w(pw, ggdds::topic::kState, prof);
+    ggdds::StateReader r(node.participant(), ggdds::topic::kState, prof);
+    std::mutex m;
+    std::vector<long long> seen;  // guarded by m
+    std::atomic<bool> in_handler{false}, slow{false};
+    std::atomic<int> after_stop{0};
+    std::atomic<bool> stopped{false};
+    ggdds::serve(node, r, true, m, [&] {
+      in_handler = true;
+      msg::State s;
+      while (r.take(s)) seen.push_back(s.hdr().seq());
+      if (stopped) ++after_stop;
+      if (slow) std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      in_handler = false;
+    });
+    for (int i = 0; i < 500 && (w.matched() < 1 || r.matched() < 1); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_EQ(w.matched(), 1);
+    auto write = [&](long seq) {
+      msg::State s;
+      ggdds::stamp(s.hdr(), seq, seq / 10, seq * 0.001);
+      ASSERT_TRUE(w.write(s));
+    };
+    for (long seq = 0; seq < 50; ++seq) write(seq);
+    ASSERT_TRUE(w.wait_acked(std::chrono::milliseconds(3000)));
+    for (int i = 0; i < 200; ++i) {
+      {
+        std::lock_guard<std::mutex> l(m);
+        if (seen.size() >= 50) break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    {
+      std::lock_guard<std::mutex> l(m);
+      ASSERT_EQ(seen.size(), 50u);
+      for (long seq = 0; seq < 50; ++seq) EXPECT_EQ(seen[seq], seq);
+    }
+    // A handler that is still running when the stop comes: stop_handler() waits for it.
+    // Written from a thread of its own: both participants are in this process, and Fast DDS's
+    // intra-process delivery runs the handler on the writing thread.
+    slow = true;
+    std::thread writer([&] { write(50); });
+    for (int i = 0; i < 2000 && !in_handler; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    const bool was_running = in_handler.load();
+    const auto t0 = std::chrono::steady_clock::now();
+    r.stop_handler();
+    const auto waited = std::chrono::steady_clock::now() - t0;
+    const bool still_running = in_handler.load();
+    writer.join();
+    ASSERT_TRUE(was_running);
+    EXPECT_FALSE(still_running) << "stop_handler() returned while the handler ran";
+    EXPECT_GE(waited, std::chrono::milliseconds(100));
+    stopped = true;
+    for (long seq = 51; seq < 60; ++seq) write(seq);
+    ASSERT_TRUE(w.wait_acked(std::chrono::milliseconds(3000)));
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    EXPECT_EQ(after_stop.load(), 0);
+    std::lock_guard<std::mutex> l(m);
+    EXPECT_EQ(seen.size(), 51u);
+  }
+  remove_orphan_port_files(domain);
+}
+
+// The teardown watchdog: a process whose DDS teardown hangs after teardown_begins(rc) exits with
+// rc after kTeardownLimit (here a child that would otherwise sleep for 20 s and exit 0).
+TEST(Services, TeardownWatchdogEndsAHungTeardown) {
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ggdds::teardown_begins(7);
+    std::this_thread::sleep_for(std::chrono::seconds(20));
+    _exit(0);
+  }
+  int status = 0;
+  pid_t done = 0;
+  for (int i = 0; i < 150 && done == 0; ++i) {
+    done = waitpid(child, &status, WNOHANG);
+    if (done == 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  if (done == 0) {
+    kill(child, SIGKILL);
+    waitpid(child, &status, 0);
+    FAIL() << "the child was still running after 15 s";
+  }
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 7);
 }

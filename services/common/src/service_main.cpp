@@ -9,6 +9,9 @@
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
+#include <condition_variable>
+#include <unistd.h>
 #include <cstdio>
 #include <cstring>
 #include <mutex>
@@ -45,6 +48,28 @@ void set_stop_handler(std::function<void()> f) {
 }
 
 bool stop_signalled() { return g_signalled.load(); }
+
+namespace {
+// The teardown watchdog (service_main.hpp, teardown_begins).
+std::mutex g_td_mutex;
+std::condition_variable g_td_cv;
+bool g_td_done = false;
+std::thread g_td_thread;
+}  // namespace
+
+void teardown_begins(int rc) {
+  std::lock_guard<std::mutex> l(g_td_mutex);
+  if (g_td_thread.joinable()) return;
+  g_td_thread = std::thread([rc] {
+    std::unique_lock<std::mutex> lk(g_td_mutex);
+    if (g_td_cv.wait_for(lk, kTeardownLimit, [] { return g_td_done; })) return;
+    spdlog::error("deleting the DDS entities took more than {} s: exiting without them ({})",
+                  std::chrono::duration<double>(kTeardownLimit).count(), rc);
+    spdlog::default_logger()->flush();
+    std::fflush(nullptr);
+    _exit(rc);
+  });
+}
 
 int service_main(const std::string& name, int argc, char** argv, CLI::App& app, ServiceOptions& opt,
                  const std::function<int(ServiceOptions&)>& run, bool need_scenario) {
@@ -144,6 +169,12 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app, 
   set_stop_handler({});
   pthread_kill(sig.native_handle(), SIGUSR2);
   sig.join();
+  {
+    std::lock_guard<std::mutex> l(g_td_mutex);
+    g_td_done = true;
+  }
+  g_td_cv.notify_all();
+  if (g_td_thread.joinable()) g_td_thread.join();
   return rc;
 }
 

@@ -4,6 +4,7 @@
 // turned into a stop request on a thread of their own, and exit codes (0 done or stopped, 1
 // runtime failure, 2 configuration error).
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <functional>
 #include <string>
 
@@ -23,6 +24,14 @@ struct ServiceOptions {
   Clock clock = Clock::kLockstep;
   scenario::Scenario scenario;
 };
+
+// The service's work is done with exit code `rc`; what follows is the deletion of its DDS entities.
+// If that takes longer than kTeardownLimit, the process logs it and exits with `rc` at once:
+// Fast DDS 2.9 was seen to hang for more than 30 s deleting a writer after all its readers
+// stopped at the same moment (architecture.md, "Tests"). Call it just before the service object
+// goes (main.cpp: `rc = svc.run(); teardown_begins(rc); return rc;`).
+inline constexpr std::chrono::milliseconds kTeardownLimit{2000};
+void teardown_begins(int rc);
 
 // Called on the signal thread when SIGINT or SIGTERM arrives (set it to the node's request_stop).
 void set_stop_handler(std::function<void()> f);

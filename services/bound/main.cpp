@@ -12,8 +12,6 @@ int main(int argc, char** argv) {
                "of inline on Fast DDS's receive thread (for comparison)");
   return gustguard::dds::service_main("bound", argc, argv, app, opt, [&](auto& o) {
     gustguard::BoundService svc(o, waitset);
-    const int rc = svc.run();
-    gustguard::dds::teardown_begins(rc);  // the entities go with svc
-    return rc;
+    return gustguard::dds::run_service(svc);
   });
 }

@@ -11,7 +11,7 @@ namespace gustguard {
 using dds::Clock;
 using dds::ServiceState;
 
-IndiService::IndiService(const dds::ServiceOptions& opt, bool inline_handlers)
+IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset)
     : s_(opt.scenario),
       clock_(opt.clock),
       closed_loop_(opt.scenario.closed_loop()),
@@ -32,15 +32,21 @@ IndiService::IndiService(const dds::ServiceOptions& opt, bool inline_handlers)
       residue_w_(node_.participant(), dds::topic::kResidue, dds::data_profile(clock_)),
       status_w_(dds::make_status_writer<msg::IndiStatus, msg::IndiStatusPubSubType>(node_)),
       board_(node_.participant(), {"plant"}),
-      inline_(inline_handlers) {
-  dds::serve(node_, state_r_, inline_, m_, [this] {
-    take_states();
-    step();
-  });
-  dds::serve(node_, plan_r_, inline_, m_, [this] {
-    take_plans();
-    step();
-  });
+      inline_(!waitset) {
+  dds::serve(
+      node_, state_r_, inline_, m_,
+      [this] {
+        take_states();
+        step();
+      },
+      [this] { end_deadline_counts(); });
+  dds::serve(
+      node_, plan_r_, inline_, m_,
+      [this] {
+        take_plans();
+        step();
+      },
+      [this] { end_deadline_counts(); });
   board_.attach(node_);
   node_.set_status_publisher([this] { publish_status(); });
   dds::set_stop_handler([this] { node_.request_stop(); });
@@ -112,6 +118,16 @@ void IndiService::take_plans() {
     plan_ = p;
     plan_publish_ns_ = pm.hdr().publish_ns();
   }
+}
+
+void IndiService::end_deadline_counts() {
+  {
+    std::lock_guard<std::mutex> l(m_);
+    if (!end_counts_due_) return;
+    end_counts_due_ = false;
+  }
+  plan_r_.end_deadline_count();
+  state_r_.end_deadline_count();
 }
 
 void IndiService::warn_deadline_misses() {
@@ -186,8 +202,7 @@ bool IndiService::step() {
     }
     if ((st.hdr().flags() & msg::kFlagEndOfRun) && !end_) {
       end_ = true;
-      plan_r_.end_deadline_count();
-      state_r_.end_deadline_count();
+      end_counts_due_ = true;
     }
     states_.pop_front();
   }
@@ -204,8 +219,12 @@ int IndiService::run() {
   };
   loop.outputs_matched = [this] { return writers_matched(); };
   loop.step = [this] {
+    {
+      std::lock_guard<std::mutex> l(m_);
+      if (!inline_) step();
+    }
+    end_deadline_counts();
     std::lock_guard<std::mutex> l(m_);
-    if (!inline_) step();
     return end_;
   };
   loop.inputs_taken = [this] { return state_r_.taken(); };

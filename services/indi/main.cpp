@@ -11,9 +11,7 @@ int main(int argc, char** argv) {
                "drain the readers on the service's thread, woken by a waitset, instead of inline "
                "on Fast DDS's receive threads (for comparison)");
   return gustguard::dds::service_main("indi", argc, argv, app, opt, [&](auto& o) {
-    gustguard::IndiService svc(o, !waitset);
-    const int rc = svc.run();
-    gustguard::dds::teardown_begins(rc);  // the entities go with svc
-    return rc;
+    gustguard::IndiService svc(o, waitset);
+    return gustguard::dds::run_service(svc);
   });
 }

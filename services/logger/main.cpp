@@ -34,8 +34,6 @@ int main(int argc, char** argv) {
   return gustguard::dds::service_main("logger", argc, argv, app, opt, [&](auto& o) {
     if (lo.out_dir.empty()) throw std::invalid_argument("--out DIR is required");
     gustguard::LoggerService svc(o, lo);
-    const int rc = svc.run();
-    gustguard::dds::teardown_begins(rc);  // the entities go with svc
-    return rc;
+    return gustguard::dds::run_service(svc);
   });
 }

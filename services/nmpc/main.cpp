@@ -17,8 +17,6 @@ int main(int argc, char** argv) {
                "waitset, instead of inline on Fast DDS's receive thread (for comparison)");
   return gustguard::dds::service_main("nmpc", argc, argv, app, opt, [&](auto& o) {
     gustguard::NmpcService svc(o, all_states, waitset);
-    const int rc = svc.run();
-    gustguard::dds::teardown_begins(rc);  // the entities go with svc
-    return rc;
+    return gustguard::dds::run_service(svc);
   });
 }

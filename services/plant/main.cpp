@@ -17,8 +17,6 @@ int main(int argc, char** argv) {
                  "[s] lockstep: give up waiting for a tick's command after this");
   return gustguard::dds::service_main("plant", argc, argv, app, opt, [&](auto& o) {
     gustguard::PlantService svc(o, po);
-    const int rc = svc.run();
-    gustguard::dds::teardown_begins(rc);  // the entities go with svc
-    return rc;
+    return gustguard::dds::run_service(svc);
   });
 }

@@ -361,7 +361,6 @@ SolveStatus to_status(Ipopt::ApplicationReturnStatus s) {
     case Ipopt::Solved_To_Acceptable_Level:
       return SolveStatus::kAcceptable;
     case Ipopt::Maximum_Iterations_Exceeded:
-      return SolveStatus::kMaxIterations;
     case Ipopt::Maximum_CpuTime_Exceeded:
       return SolveStatus::kMaxIterations;
     case Ipopt::Infeasible_Problem_Detected:

@@ -343,17 +343,22 @@ class Node {
 
 // A service's input: inline, `work` runs on Fast DDS's receive thread under the service's mutex
 // `m` whenever `reader` has data (Reader::on_data; `work` takes only this reader: Fast DDS holds
-// that reader's lock around it); otherwise the reader wakes the node's waitset and the service's
-// loop takes it.
+// that reader's lock around it), then `after` (if any) once `m` is released, for what must call
+// into another reader; otherwise the reader wakes the node's waitset and the service's loop takes
+// it.
 template <class R>
-void serve(Node& node, R& reader, bool inline_handler, std::mutex& m, std::function<void()> work) {
+void serve(Node& node, R& reader, bool inline_handler, std::mutex& m, std::function<void()> work,
+           std::function<void()> after = {}) {
   if (!inline_handler) {
     node.attach(reader.condition());
     return;
   }
-  reader.on_data([&m, work = std::move(work)] {
-    std::lock_guard<std::mutex> l(m);
-    work();
+  reader.on_data([&m, work = std::move(work), after = std::move(after)] {
+    {
+      std::lock_guard<std::mutex> l(m);
+      work();
+    }
+    if (after) after();
   });
 }
 

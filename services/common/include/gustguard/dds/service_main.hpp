@@ -28,10 +28,19 @@ struct ServiceOptions {
 // The service's work is done with exit code `rc`; what follows is the deletion of its DDS entities.
 // If that takes longer than kTeardownLimit, the process logs it and exits with `rc` at once:
 // Fast DDS 2.9 was seen to hang for more than 30 s deleting a writer after all its readers
-// stopped at the same moment (architecture.md, "Tests"). Call it just before the service object
-// goes (main.cpp: `rc = svc.run(); teardown_begins(rc); return rc;`).
+// stopped at the same moment (architecture.md, "Tests"). Every service's main() calls it through
+// run_service(svc).
 inline constexpr std::chrono::milliseconds kTeardownLimit{2000};
 void teardown_begins(int rc);
+
+// The end of a service's main(): runs it, then arms the teardown watchdog (above)
+// for the deletion of its DDS entities, which go with `svc` after this returns.
+template <class Service>
+int run_service(Service& svc) {
+  const int rc = svc.run();
+  teardown_begins(rc);
+  return rc;
+}
 
 // Called on the signal thread when SIGINT or SIGTERM arrives (set it to the node's request_stop).
 void set_stop_handler(std::function<void()> f);

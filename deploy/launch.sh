@@ -100,19 +100,27 @@ ls -1 /dev/shm > "$shm_before" 2>/dev/null
 
 declare -A pid cmd rc svc_profiles
 cleanup_shm() {
-  # Files Fast DDS made during this run that no live process maps any more (a service that
+  # Files Fast DDS made during this run that no live process uses any more (a service that
   # was killed leaves its segments behind).
   # Port files of this run's domain (fastrtps_port<port>, ports 7400 + 250 d + 0..249) are ours
   # whenever they appeared.
+  # "Uses" means maps or holds open: a segment's lock file (<segment>_el) is never mapped, only
+  # held open and flock()ed by its owner; removing it under a live owner (say, a run beside this
+  # one) would let others take the segment for dead.
   local f p lo=$((7400 + 250 * domain)) hi=$((7400 + 250 * domain + 249))
-  for f in $(ls -1 /dev/shm 2>/dev/null | grep -E '^(sem\.)?fastrtps_port[0-9]+'); do
-    p=$(echo "$f" | sed -E 's/^(sem\.)?fastrtps_port([0-9]+).*/\2/')
-    if [ "$p" -ge $lo ] && [ "$p" -le $hi ] && ! grep -qsF "/dev/shm/$f" /proc/[0-9]*/maps 2>/dev/null; then
-      rm -f "/dev/shm/$f"
+  local files in_use
+  files=$(ls -1 /dev/shm 2>/dev/null | grep -E '^(fastrtps_|fast_datasharing_|sem\.fastrtps_)')
+  # Listed before the snapshot of what is in use: a file made in between is in use when seen.
+  in_use=$({ find /proc/[0-9]*/fd -maxdepth 1 -lname '/dev/shm/*' -printf '%l\n' 2>/dev/null
+             cat /proc/[0-9]*/maps 2>/dev/null | grep -o '/dev/shm/.*'; } | sort -u)
+  for f in $files; do
+    if echo "$f" | grep -qE '^(sem\.)?fastrtps_port[0-9]+'; then
+      p=$(echo "$f" | sed -E 's/^(sem\.)?fastrtps_port([0-9]+).*/\2/')
+      { [ "$p" -ge $lo ] && [ "$p" -le $hi ]; } || continue
+    elif grep -qxF "$f" "$shm_before"; then
+      continue
     fi
-  done
-  for f in $(ls -1 /dev/shm 2>/dev/null | grep -E '^(fastrtps_|fast_datasharing_|sem\.fastrtps_)' | grep -vxF -f "$shm_before"); do
-    if ! grep -qsF "/dev/shm/$f" /proc/[0-9]*/maps 2>/dev/null; then rm -f "/dev/shm/$f"; fi
+    if ! grep -qxF "/dev/shm/$f" <<<"$in_use"; then rm -f "/dev/shm/$f"; fi
   done
   rm -f "$shm_before"
 }

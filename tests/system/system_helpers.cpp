@@ -12,6 +12,7 @@
 #include <fstream>
 #include <functional>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -192,6 +193,30 @@ std::vector<std::string> shm_files() {
   return v;
 }
 
+std::set<std::string> shm_files_in_use() {
+  // A segment is mapped by its users; its lock file (<segment>_el) is only held open (and
+  // flock()ed) by its owner, so open descriptors count as well as mappings.
+  std::set<std::string> used;
+  std::error_code ec;
+  for (const auto& p : fs::directory_iterator("/proc", ec)) {
+    const std::string pid = p.path().filename().string();
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::error_code e2;
+    for (const auto& fd : fs::directory_iterator(p.path() / "fd", e2)) {
+      std::error_code e3;
+      const fs::path target = fs::read_symlink(fd.path(), e3);
+      if (!e3 && target.parent_path() == "/dev/shm") used.insert(target.filename().string());
+    }
+    std::ifstream maps(p.path() / "maps");
+    std::string line;
+    while (std::getline(maps, line)) {
+      const auto at = line.find("/dev/shm/");
+      if (at != std::string::npos) used.insert(line.substr(at + 9));
+    }
+  }
+  return used;
+}
+
 namespace {
 int port_of(const std::string& name) {
   std::smatch m;
@@ -201,16 +226,17 @@ int port_of(const std::string& name) {
 }  // namespace
 
 std::vector<std::string> orphan_shm_files(int domain, const std::vector<std::string>* before) {
-  std::string maps;
-  run("cat /proc/[0-9]*/maps 2>/dev/null | grep /dev/shm/", &maps);
+  // Listed before the snapshot of what is in use, so that a file made in between is seen in use.
+  const auto files = shm_files();
+  const std::set<std::string> used = shm_files_in_use();
   const int lo = 7400 + 250 * domain, hi = lo + 249;
   std::vector<std::string> v;
-  for (const auto& n : shm_files()) {
+  for (const auto& n : files) {
     const int port = port_of(n);
     const bool ours = port >= lo && port <= hi;
     const bool is_new =
         before != nullptr && port < 0 && !std::binary_search(before->begin(), before->end(), n);
-    if ((ours || is_new) && maps.find("/dev/shm/" + n) == std::string::npos) v.push_back(n);
+    if ((ours || is_new) && used.count(n) == 0) v.push_back(n);
   }
   return v;
 }

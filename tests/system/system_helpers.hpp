@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -74,5 +75,7 @@ std::vector<std::string> orphan_shm_files(int domain,
 // Removes the orphaned port files of `domain` (a test cleans what its processes left).
 void remove_orphan_port_files(int domain);
 std::vector<std::string> shm_files();
+// Names of the /dev/shm files some live process maps or holds open.
+std::set<std::string> shm_files_in_use();
 
 }  // namespace gg_system

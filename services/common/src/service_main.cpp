@@ -13,6 +13,7 @@
 #include <condition_variable>
 #include <unistd.h>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <thread>
@@ -67,6 +68,13 @@ void teardown_begins(int rc) {
                   std::chrono::duration<double>(kTeardownLimit).count(), rc);
     spdlog::default_logger()->flush();
     std::fflush(nullptr);
+    if (const char* v = std::getenv("GUSTGUARD_TEARDOWN_STACKS"); v != nullptr && *v == '1') {
+      // For finding the cause (architecture.md, "Tests"): every thread's stack, into the log.
+      const std::string cmd = "gdb -p " + std::to_string(getpid()) +
+                              " -batch -ex 'thread apply all bt' 1>&2 2>/dev/null";
+      if (std::system(cmd.c_str()) != 0) spdlog::error("gdb could not print the stacks");
+      std::fflush(nullptr);
+    }
     _exit(rc);
   });
 }

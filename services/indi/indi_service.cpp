@@ -20,15 +20,19 @@ IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset)
       stage_(closed_loop_ ? scheme::make_indi_stage(opt.scenario) : nullptr),
       node_("indi", opt.domain, opt.clock),
       state_r_(node_.participant(), dds::topic::kState, dds::control_profile(clock_),
-               clock_ == Clock::kRealtime ? 1.5 * opt.scenario.dt_s : 0.0),
-      // The plan deadline: about 1.5 plan periods, from the scenario (realtime only).
+               dds::Deadline{clock_ == Clock::kRealtime ? 1.5 * opt.scenario.dt_s : 0.0}),
+      // The plan deadline: about 1.5 plan periods, from the scenario (realtime only), declared
+      // as the topic's DDS deadline QoS.
       plan_r_(node_.participant(), dds::topic::kPlan, dds::control_profile(clock_),
-              clock_ == Clock::kRealtime && closed_loop_
-                  ? opt.scenario.realtime.plan_deadline_periods * plan_period_ *
-                        opt.scenario.controller.control_period_s
-                  : 0.0),
+              dds::Deadline{clock_ == Clock::kRealtime && closed_loop_
+                                ? opt.scenario.realtime.plan_deadline_periods * plan_period_ *
+                                      opt.scenario.controller.control_period_s
+                                : 0.0,
+                            true}),
       cmd_w_(node_.participant(), dds::topic::kCommand, dds::data_profile(clock_),
-             clock_ == Clock::kRealtime ? 1.5 * opt.scenario.controller.control_period_s : 0.0),
+             dds::Deadline{clock_ == Clock::kRealtime
+                               ? 1.5 * opt.scenario.controller.control_period_s
+                               : 0.0}),
       residue_w_(node_.participant(), dds::topic::kResidue, dds::data_profile(clock_)),
       status_w_(dds::make_status_writer<msg::IndiStatus, msg::IndiStatusPubSubType>(node_)),
       board_(node_.participant(), {"plant"}),

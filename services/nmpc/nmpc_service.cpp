@@ -32,19 +32,21 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool w
       node_("nmpc", opt.domain, opt.clock),
       // Only the samples the worker solves from: sample 10k of every solving tick k (and the
       // end-of-run marker), filtered on the plant's side (sample_filter.hpp).
-      state_r_(node_.participant(), dds::topic::kState, dds::control_profile(clock_), 0.0,
+      state_r_(node_.participant(), dds::topic::kState, dds::control_profile(clock_), {},
                closed_loop_ && !all_states
                    ? std::lround(opt.scenario.controller.control_period_s /
                                           opt.scenario.dt_s) *
                          std::max(1, opt.scenario.controller.nmpc_period_ticks)
                    : 1),
       bound_r_(node_.participant(), dds::topic::kBound, dds::control_profile(clock_)),
+      // The plan topic's deadline, declared as its DDS deadline QoS (as indi requests it).
       plan_w_(node_.participant(), dds::topic::kPlan, dds::data_profile(clock_),
-              clock_ == Clock::kRealtime && closed_loop_
-                  ? opt.scenario.realtime.plan_deadline_periods *
-                        opt.scenario.controller.nmpc_period_ticks *
-                        opt.scenario.controller.control_period_s
-                  : 0.0),
+              dds::Deadline{clock_ == Clock::kRealtime && closed_loop_
+                                ? opt.scenario.realtime.plan_deadline_periods *
+                                      opt.scenario.controller.nmpc_period_ticks *
+                                      opt.scenario.controller.control_period_s
+                                : 0.0,
+                            true}),
       status_w_(dds::make_status_writer<msg::NmpcStatus, msg::NmpcStatusPubSubType>(node_)),
       board_(node_.participant(), {"plant"}),
       inline_(opt.clock == Clock::kLockstep && !waitset) {

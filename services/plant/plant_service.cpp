@@ -29,12 +29,12 @@ PlantService::PlantService(const dds::ServiceOptions& opt, const Options& po)
       plant_(opt.scenario),
       node_("plant", opt.domain, opt.clock),
       state_w_(node_.participant(), dds::topic::kState, dds::data_profile(clock_),
-               clock_ == Clock::kRealtime ? 1.5 * opt.scenario.dt_s : 0.0),
+               dds::Deadline{clock_ == Clock::kRealtime ? 1.5 * opt.scenario.dt_s : 0.0}),
       truth_w_(node_.participant(), dds::topic::kTruth, dds::data_profile(clock_)),
       cmd_r_(node_.participant(), dds::topic::kCommand, dds::control_profile(clock_),
-             clock_ == Clock::kRealtime && closed_loop_
-                 ? 1.5 * opt.scenario.controller.control_period_s
-                 : 0.0),
+             dds::Deadline{clock_ == Clock::kRealtime && closed_loop_
+                               ? 1.5 * opt.scenario.controller.control_period_s
+                               : 0.0}),
       status_w_(dds::make_status_writer<msg::PlantStatus, msg::PlantStatusPubSubType>(node_)) {
   if (po_.expect.size() == 1 && po_.expect[0] == "none")
     po_.expect.clear();

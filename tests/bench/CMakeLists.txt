@@ -3,3 +3,13 @@ target_link_libraries(gustguard-bench-nmpc PRIVATE gg_nmpc gg_scenario gg_model 
                       nlohmann_json::nlohmann_json)
 set_target_properties(gustguard-bench-nmpc PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                       ${CMAKE_BINARY_DIR}/bin)
+
+# Fast DDS's deadline timers against the services' own count (docs/architecture.md, "QoS").
+if(TARGET gg_dds)
+  add_executable(gustguard-probe-deadline probe_deadline.cpp)
+  target_link_libraries(gustguard-probe-deadline PRIVATE gg_dds CLI11::CLI11)
+  target_compile_definitions(gustguard-probe-deadline PRIVATE
+                             GUSTGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  set_target_properties(gustguard-probe-deadline PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                        ${CMAKE_BINARY_DIR}/bin)
+endif()

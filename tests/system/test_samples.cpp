@@ -34,9 +34,9 @@ TEST(Samples, MalformedStatesAreRejectedAndCounted) {
   long seq0 = 0;  // first seq of the test samples (after the warm-up)
   {
     ggdds::Participant p(domain, "system-test-samples");
-    // indi requests a 1.5 ms deadline on state in realtime: a writer must offer at least that.
-    ggdds::StateWriter w(p, ggdds::topic::kState, ggdds::data_profile(ggdds::Clock::kRealtime),
-                         0.0015);
+    // indi counts a 1.5 ms deadline on state in realtime, not declared as DDS QoS: any writer
+    // matches.
+    ggdds::StateWriter w(p, ggdds::topic::kState, ggdds::data_profile(ggdds::Clock::kRealtime));
     ggdds::StatusBoard board(p, {"indi"});
     for (int i = 0; i < 500 && w.matched() < 1; ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -120,7 +120,7 @@ TEST(Samples, FilteredStateReaderGetsEveryNthAndTheEndOfRun) {
     ggdds::Participant pr(domain, "system-test-filter-reader");
     const std::string prof = ggdds::data_profile(ggdds::Clock::kLockstep);
     ggdds::StateWriter w(pw, ggdds::topic::kState, prof);
-    ggdds::StateReader every10(pr, ggdds::topic::kState, prof, 0.0, 10);
+    ggdds::StateReader every10(pr, ggdds::topic::kState, prof, {}, 10);
     ggdds::StateReader every1(pr, ggdds::topic::kState, prof);
     for (int i = 0; i < 500 && (w.matched() < 2 || every10.matched() < 1 || every1.matched() < 1);
          ++i)
@@ -241,4 +241,35 @@ TEST(Services, TeardownWatchdogEndsAHungTeardown) {
   }
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 7);
+}
+
+// DeadlineMonitor: one miss per whole period without a sample, the silence since the last sample
+// counted until the run ends, none before the first sample; a clock step back starts over.
+TEST(Samples, DeadlineMonitorCountsEveryPeriodWithoutASample) {
+  const std::uint64_t ms = 1000000;
+  ggdds::DeadlineMonitor off;
+  EXPECT_FALSE(off.enabled());
+  off.sample(1 * ms);
+  EXPECT_EQ(off.misses(100 * ms), 0u);
+
+  ggdds::DeadlineMonitor m(0.015);  // 15 ms
+  ASSERT_TRUE(m.enabled());
+  EXPECT_EQ(m.misses(1000 * ms), 0u) << "no sample yet";
+  m.sample(1000 * ms);
+  m.sample(1010 * ms);
+  m.sample(1024900000);  // 14.9 ms: in time
+  EXPECT_EQ(m.misses(1030 * ms), 0u);
+  m.sample(1040 * ms);  // 15.1 ms: one
+  EXPECT_EQ(m.misses(1040 * ms), 1u);
+  m.sample(1077 * ms);  // 37 ms: two (at 15 and 30 ms)
+  EXPECT_EQ(m.misses(1077 * ms), 3u);
+  EXPECT_EQ(m.misses(1091 * ms), 3u) << "14 ms since the last sample";
+  EXPECT_EQ(m.misses(1123 * ms), 6u) << "46 ms since the last sample: a stopped flow goes on missing";
+  m.sample(1050 * ms);  // a clock step back: the flow starts again from here
+  EXPECT_EQ(m.misses(1060 * ms), 3u);
+  m.sample(1061 * ms);
+  m.end();
+  EXPECT_EQ(m.misses(5000 * ms), 3u) << "the silence after the end is not a miss";
+  m.sample(6000 * ms);
+  EXPECT_EQ(m.misses(6000 * ms), 3u) << "nothing counts after the end";
 }

@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "gustguard/dds/deadline.hpp"
 #include "gustguard/dds/sample_filter.hpp"
 #include "gustguard_topics.h"
 #include "gustguard_topicsPubSubTypes.h"
@@ -126,17 +127,19 @@ class Participant {
   fdds::Subscriber* subscriber_ = nullptr;
 };
 
-// Deadline period [s] applied on top of a profile (0: none, as in lockstep).
+// A period [s] as a DDS Duration (the declared deadline QoS, deadline.hpp).
 Duration to_duration(double seconds);
 
 template <class Msg, class PubSub>
 class Writer {
  public:
+  // `deadline`: the offered deadline, counted by write() (deadline.hpp).
   Writer(Participant& p, const std::string& topic_name, const std::string& profile,
-         double deadline_s = 0.0)
-      : topic_name_(topic_name) {
+         Deadline deadline = {})
+      : topic_name_(topic_name), deadline_(deadline.period_s) {
     fdds::DataWriterQos q = p.writer_qos(profile);
-    if (deadline_s > 0.0) q.deadline().period = to_duration(deadline_s);
+    if (deadline.declare && deadline.period_s > 0.0)
+      q.deadline().period = to_duration(deadline.period_s);
     fdds::Topic* t = p.topic(topic_name, fdds::TypeSupport(new PubSub()));
     writer_ = p.publisher()->create_datawriter(t, q);
     if (writer_ == nullptr) throw std::runtime_error("cannot create writer on " + topic_name);
@@ -158,7 +161,10 @@ class Writer {
   // Writes msg; false (logged by the caller) if Fast DDS refused it.
   bool write(Msg& msg) {
     const bool ok = writer_->write(&msg);
-    if (ok) ++written_;
+    if (ok) {
+      ++written_;
+      deadline_.sample(wall_ns());
+    }
     return ok;
   }
   int matched() const {
@@ -173,17 +179,10 @@ class Writer {
     return writer_->wait_for_acknowledgments(d) ==
            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
-  std::uint64_t deadline_misses() const {
-    fdds::OfferedDeadlineMissedStatus s;
-    writer_->get_offered_deadline_missed_status(s);
-    return ended_ ? misses_at_end_ : static_cast<std::uint64_t>(s.total_count);
-  }
-  // The run is over: deadline_misses() keeps the count it has now. After the last sample the flow
-  // stops and the deadline expires once more, which is not a miss of the run.
-  void end_deadline_count() {
-    misses_at_end_ = deadline_misses();
-    ended_ = true;
-  }
+  // Offered-deadline misses so far: periods between writes, and since the last one.
+  std::uint64_t deadline_misses() const { return deadline_.misses(wall_ns()); }
+  // The run is over: the silence after the last sample is not a miss of the run.
+  void end_deadline_count() { deadline_.end(); }
   std::uint64_t written() const { return written_; }
   fdds::DataWriter* get() const { return writer_; }
 
@@ -191,8 +190,7 @@ class Writer {
   std::string topic_name_;
   fdds::DataWriter* writer_ = nullptr;
   std::uint64_t written_ = 0;
-  bool ended_ = false;
-  std::uint64_t misses_at_end_ = 0;
+  DeadlineMonitor deadline_;
 };
 
 template <class Msg, class PubSub>
@@ -200,20 +198,22 @@ class Reader {
  public:
   // every_nth > 1: only samples with seq % every_nth == 0 (and the end-of-run marker) reach this
   // reader, filtered on the writer's side (sample_filter.hpp); for Header-first types.
+  // `deadline`: the requested deadline, counted by take() from each sample's reception time
+  // (deadline.hpp).
   Reader(Participant& p, const std::string& topic_name, const std::string& profile,
-         double deadline_s = 0.0, long every_nth = 1)
-      : participant_(&p), topic_name_(topic_name) {
+         Deadline deadline = {}, long every_nth = 1)
+      : participant_(&p), topic_name_(topic_name), deadline_(deadline.period_s) {
     fdds::DataReaderQos q = p.reader_qos(profile);
-    if (deadline_s > 0.0) q.deadline().period = to_duration(deadline_s);
+    if (deadline.declare && deadline.period_s > 0.0)
+      q.deadline().period = to_duration(deadline.period_s);
     fdds::Topic* t = p.topic(topic_name, fdds::TypeSupport(new PubSub()));
     fdds::TopicDescription* d = t;
     if (every_nth > 1) d = every_nth_topic(p.get(), t, every_nth);
     reader_ = p.subscriber()->create_datareader(d, q);
     if (reader_ == nullptr) throw std::runtime_error("cannot create reader on " + topic_name);
-    fdds::StatusMask m = fdds::StatusMask::data_available();
-    if (deadline_s > 0.0) m << fdds::StatusMask::requested_deadline_missed();
-    reader_->get_statuscondition().set_enabled_statuses(m);
-    deadline_enabled_ = deadline_s > 0.0;
+    // Data only: Fast DDS's own deadline status is not used (deadline.hpp), so it never wakes
+    // the waitset.
+    reader_->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
   }
   ~Reader() { stop_handler(); }
   Reader(const Reader&) = delete;
@@ -243,12 +243,13 @@ class Reader {
       if (!info.valid_data) continue;
       taken_.fetch_add(1, std::memory_order_relaxed);
       if (receipt_ns != nullptr) *receipt_ns = wall_ns();
+      if (deadline_.enabled()) {
+        // When the sample arrived, not when the service took it (Fast DDS fills it, wall clock).
+        const std::int64_t rx = info.reception_timestamp.to_ns();
+        deadline_.sample(rx > 0 ? static_cast<std::uint64_t>(rx) : wall_ns());
+      }
       return true;
     }
-    // A missed deadline keeps the status condition triggered until the status is read: read it
-    // here, at the end of every wake-up's draining, or the waitset returns at once and the
-    // service spins (it did, at SCHED_FIFO, taking a whole core from the NMPC worker).
-    if (deadline_enabled_) deadline_misses();
     return false;
   }
   int matched() const {
@@ -256,17 +257,10 @@ class Reader {
     reader_->get_subscription_matched_status(s);
     return s.current_count;
   }
-  // Reading the status also resets its condition (take() relies on it).
-  std::uint64_t deadline_misses() const {
-    fdds::RequestedDeadlineMissedStatus s;
-    reader_->get_requested_deadline_missed_status(s);
-    return ended_ ? misses_at_end_ : static_cast<std::uint64_t>(s.total_count);
-  }
+  // Requested-deadline misses so far: periods between the samples taken, and since the last.
+  std::uint64_t deadline_misses() const { return deadline_.misses(wall_ns()); }
   // As Writer::end_deadline_count.
-  void end_deadline_count() {
-    misses_at_end_ = deadline_misses();
-    ended_ = true;
-  }
+  void end_deadline_count() { deadline_.end(); }
   std::uint64_t taken() const { return taken_.load(std::memory_order_relaxed); }
   fdds::DataReader* get() const { return reader_; }
 
@@ -276,9 +270,7 @@ class Reader {
   fdds::DataReader* reader_ = nullptr;
   DataHandler* handler_ = nullptr;
   std::atomic<std::uint64_t> taken_{0};
-  bool deadline_enabled_ = false;
-  bool ended_ = false;
-  std::uint64_t misses_at_end_ = 0;
+  DeadlineMonitor deadline_;
 };
 
 using StateWriter = Writer<msg::State, msg::StatePubSubType>;

@@ -4,11 +4,14 @@
 #
 #   deploy/launch.sh --scenario FILE --out DIR [--clock lockstep|realtime] [--domain N]
 #                    [--bin DIR] [--services plant,logger,...] [--log-level LEVEL] [--no-rt]
-#                    [--qos-of svc=FILE[,svc=FILE]] [--netns-of svc=NS[,svc=NS]]
+#                    [--qos-of svc=FILE[,svc=FILE]] [--netns-of svc=NS[,svc=NS]] [--keep-awake]
 #
 # --qos-of gives a service a profile of its own (default: FASTRTPS_DEFAULT_PROFILES_FILE, else
 # deploy/qos/loopback.xml); --netns-of starts it with `ip netns exec NS` (root; see
 # docs/architecture.md "Several hosts" and deploy/qos/make-multihost.sh).
+# --keep-awake (realtime only): one SCHED_IDLE busy loop per CPU for the run, so that no vCPU
+# halts; on a VM a halted vCPU wakes late (docs/architecture.md, "Keeping the CPUs awake"). It
+# takes every idle cycle of the machine, and never a cycle another task wants.
 # Realtime runs put plant, indi and bound on SCHED_FIFO (80, 70, 60; --no-rt: normal priority);
 # the NMPC worker and the logger stay at normal priority, so a slow solve cannot starve the host
 # (the worker with --lock-memory). The logger runs at nice 19 in both clocks.
@@ -24,8 +27,8 @@ root=$(cd "$here/.." && pwd)
 scenario="" out="" clock=lockstep domain="" log_level=info rt=1
 bin="${GUSTGUARD_BIN:-$root/build/bin}"
 services="logger,bound,nmpc,indi,plant"
-qos_of="" netns_of=""
-usage() { sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+qos_of="" netns_of="" keep_awake=0
+usage() { sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --scenario) scenario=$2; shift 2 ;;
@@ -36,6 +39,7 @@ while [ $# -gt 0 ]; do
     --services) services=$2; shift 2 ;;
     --log-level) log_level=$2; shift 2 ;;
     --no-rt) rt=0; shift ;;
+    --keep-awake) keep_awake=1; shift ;;
     --qos-of) qos_of=$2; shift 2 ;;
     --netns-of) netns_of=$2; shift 2 ;;
     -h|--help) usage ;;
@@ -45,6 +49,9 @@ done
 [ -n "$scenario" ] && [ -n "$out" ] || usage
 [ -f "$scenario" ] || { echo "launch.sh: no scenario file $scenario" >&2; exit 2; }
 case "$clock" in lockstep|realtime) ;; *) echo "launch.sh: --clock lockstep|realtime" >&2; exit 2 ;; esac
+if [ $keep_awake = 1 ] && [ "$clock" != realtime ]; then
+  echo "launch.sh: --keep-awake is for --clock realtime (in lockstep the loops only slowed the run)" >&2; exit 2
+fi
 scenario=$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")
 IFS=, read -r -a svc_list <<< "$services"
 for s in "${svc_list[@]}"; do
@@ -144,9 +151,27 @@ stop_all() {
     fi
   done
 }
-on_signal() { echo "launch.sh: interrupted, stopping the services" >&2; stop_all; cleanup_shm; exit 130; }
+# --keep-awake's busy loops, one per CPU, named after the domain (ps shows gustguard-keep-awake-D).
+spin_pids=()
+start_spinners() {
+  local i n
+  n=$(nproc)
+  for i in $(seq 1 "$n"); do
+    chrt -i 0 bash -c 'while :; do :; done' "gustguard-keep-awake-$domain" </dev/null >/dev/null 2>&1 &
+    spin_pids+=($!)
+  done
+  echo "launch.sh: --keep-awake: $n SCHED_IDLE busy loops" >&2
+}
+stop_spinners() {
+  [ ${#spin_pids[@]} -gt 0 ] || return 0
+  kill -KILL "${spin_pids[@]}" 2>/dev/null
+  wait "${spin_pids[@]}" 2>/dev/null
+  spin_pids=()
+}
+on_signal() { echo "launch.sh: interrupted, stopping the services" >&2; stop_all; stop_spinners; cleanup_shm; exit 130; }
 trap on_signal INT TERM
 
+[ $keep_awake = 1 ] && start_spinners
 start=$(date +%s.%N)
 echo "launch.sh: $(basename "$scenario") on domain $domain, $clock clock, services ${services}; logs in $out/logs" >&2
 : > "$out/services.txt"
@@ -209,6 +234,7 @@ else
   done
 fi
 stop_all
+stop_spinners
 failed=()
 for s in "${svc_list[@]}"; do [ "${rc[$s]}" != 0 ] && failed+=("$s"); done
 end=$(date +%s.%N)
@@ -221,6 +247,7 @@ manifest_in="$out/manifest.json"
 } | python3 -c '
 import json, sys, socket
 path, domain, clock, wall, host = sys.argv[1], int(sys.argv[2]), sys.argv[3], float(sys.argv[4]), socket.gethostname()
+keep_awake = int(sys.argv[6])
 m = json.load(open(path))
 svcs = m.setdefault("services", {})
 for line in sys.stdin:
@@ -229,10 +256,11 @@ for line in sys.stdin:
     e.update({"host": e.get("host", host), "pid": int(pid), "exit_code": int(rc),
               "command_line": cmd, "log": "logs/%s.log" % name, "qos_profiles": qos})
 m["launcher"] = {"script": "deploy/launch.sh", "domain": domain, "clock": clock,
-                 "wall_time_s": wall, "qos_profiles": sys.argv[5]}
+                 "wall_time_s": wall, "qos_profiles": sys.argv[5],
+                 "keep_awake_loops": keep_awake}
 json.dump(m, open(path + ".tmp", "w"), indent=2); open(path + ".tmp", "a").write("\n")
 import os; os.replace(path + ".tmp", path)
-' "$manifest_in" "$domain" "$clock" "$(echo "$end - $start" | bc 2>/dev/null || python3 -c "print($end-$start)")" "$FASTRTPS_DEFAULT_PROFILES_FILE"
+' "$manifest_in" "$domain" "$clock" "$(echo "$end - $start" | bc 2>/dev/null || python3 -c "print($end-$start)")" "$FASTRTPS_DEFAULT_PROFILES_FILE" "$([ $keep_awake = 1 ] && nproc || echo 0)"
 
 cleanup_shm
 if [ ${#failed[@]} -gt 0 ]; then

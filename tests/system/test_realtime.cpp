@@ -2,6 +2,8 @@
 // counters are reported (their values are benchmark figures, not assertions). RUN_SERIAL.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 
 #include "system_helpers.hpp"
@@ -98,5 +100,36 @@ TEST(Realtime, StaleCommandIsHeldThenZeroedAndCounted) {
   EXPECT_NE(log.find("flap commanded to zero"), std::string::npos) << log;
   const auto left = orphan_shm_files(domain);
   EXPECT_TRUE(left.empty()) << left.size() << " files, first " << (left.empty() ? "" : left[0]);
+  remove_orphan_port_files(domain);
+}
+
+// launch.sh --keep-awake: one busy loop per CPU for the run, recorded in the manifest, and none
+// left when launch.sh returns; refused in lockstep.
+TEST(Realtime, KeepAwakeLoopsLastAsLongAsTheRun) {
+  TempDir tmp("keep-awake");
+  const fs::path scenario = write_scenario(tmp.path(), "awake", "open_loop", 1.0);
+  const int domain = test_domain(17);
+  const std::string base = source_path("deploy/launch.sh") + " --scenario " + scenario.string() +
+                           " --domain " + std::to_string(domain) + " --bin " +
+                           GUSTGUARD_BINARY_DIR + "/bin --services logger,plant --keep-awake";
+  std::string out;
+  EXPECT_EQ(run(base + " --out " + (tmp.path() / "lockstep").string(), &out), 2) << out;
+  EXPECT_NE(out.find("--keep-awake is for --clock realtime"), std::string::npos) << out;
+
+  ASSERT_EQ(run(base + " --clock realtime --out " + (tmp.path() / "dds").string(), &out), 0) << out;
+  const auto m = read_json(tmp.path() / "dds" / "manifest.json");
+  EXPECT_EQ(m["launcher"]["keep_awake_loops"].get<long>(), sysconf(_SC_NPROCESSORS_ONLN))
+      << m.dump(2);
+  EXPECT_EQ(read_json(tmp.path() / "dds" / "summary.json")["distributed"]["samples"]["state"]
+                .get<long>(),
+            1001);
+  // The loops are named gustguard-keep-awake-<domain> (their $0).
+  const std::string name = "gustguard-keep-awake-" + std::to_string(domain);
+  std::error_code ec;
+  for (const auto& p : fs::directory_iterator("/proc", ec)) {
+    const std::string cmdline = read_file(p.path() / "cmdline");
+    EXPECT_EQ(cmdline.find(name), std::string::npos)
+        << "a busy loop is still running: pid " << p.path().filename().string();
+  }
   remove_orphan_port_files(domain);
 }

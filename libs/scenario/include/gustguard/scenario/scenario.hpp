@@ -74,8 +74,10 @@ struct RealtimeConfig {
   // and is published. 0: no limit.
   double solve_budget_ms = 8.0;
   // The worker publishes each plan this long after its state was published (at once if the
-  // solve took longer): plans arrive at a steady spacing. Not scaled. 0: at once.
-  double plan_publish_phase_ms = 5.0;
+  // solve took longer): plans arrive at a steady spacing. Not scaled. 0: at once. 7 ms: a plan
+  // is late (deadline 1.5 periods) only if it leaves more than 5 ms after the phase, 12 ms after
+  // its state, beyond the 8 ms budget's longest solves (about 9.3 ms from the state).
+  double plan_publish_phase_ms = 7.0;
 };
 
 struct Scenario {

@@ -37,20 +37,14 @@ IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset)
       status_w_(dds::make_status_writer<msg::IndiStatus, msg::IndiStatusPubSubType>(node_)),
       board_(node_.participant(), {"plant"}),
       inline_(!waitset) {
-  dds::serve(
-      node_, state_r_, inline_, m_,
-      [this] {
-        take_states();
-        step();
-      },
-      [this] { end_deadline_counts(); });
-  dds::serve(
-      node_, plan_r_, inline_, m_,
-      [this] {
-        take_plans();
-        step();
-      },
-      [this] { end_deadline_counts(); });
+  dds::serve(node_, state_r_, inline_, m_, [this] {
+    take_states();
+    step();
+  });
+  dds::serve(node_, plan_r_, inline_, m_, [this] {
+    take_plans();
+    step();
+  });
   board_.attach(node_);
   node_.set_status_publisher([this] { publish_status(); });
   dds::set_stop_handler([this] { node_.request_stop(); });
@@ -66,10 +60,9 @@ IndiService::~IndiService() {
 }
 
 void IndiService::publish_status() {
-  // Reader statuses first: never call into a reader while holding m_ (node.hpp, on_data).
+  std::lock_guard<std::mutex> l(m_);
   const std::uint64_t plan_misses = plan_r_.deadline_misses();
   const std::uint64_t state_misses = state_r_.deadline_misses();
-  std::lock_guard<std::mutex> l(m_);
   msg::IndiStatus st;
   auto& h = node_.health();
   h.samples_in = state_r_.taken() + plan_r_.taken();
@@ -122,16 +115,6 @@ void IndiService::take_plans() {
     plan_ = p;
     plan_publish_ns_ = pm.hdr().publish_ns();
   }
-}
-
-void IndiService::end_deadline_counts() {
-  {
-    std::lock_guard<std::mutex> l(m_);
-    if (!end_counts_due_) return;
-    end_counts_due_ = false;
-  }
-  plan_r_.end_deadline_count();
-  state_r_.end_deadline_count();
 }
 
 void IndiService::warn_deadline_misses() {
@@ -206,7 +189,8 @@ bool IndiService::step() {
     }
     if ((st.hdr().flags() & msg::kFlagEndOfRun) && !end_) {
       end_ = true;
-      end_counts_due_ = true;
+      plan_r_.end_deadline_count();
+      state_r_.end_deadline_count();
     }
     states_.pop_front();
   }
@@ -223,12 +207,8 @@ int IndiService::run() {
   };
   loop.outputs_matched = [this] { return writers_matched(); };
   loop.step = [this] {
-    {
-      std::lock_guard<std::mutex> l(m_);
-      if (!inline_) step();
-    }
-    end_deadline_counts();
     std::lock_guard<std::mutex> l(m_);
+    if (!inline_) step();
     return end_;
   };
   loop.inputs_taken = [this] { return state_r_.taken(); };

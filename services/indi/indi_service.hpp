@@ -23,9 +23,6 @@ class IndiService {
   void take_states();
   void take_plans();
   void warn_deadline_misses();
-  // Stops the deadline counters once the end of the run was seen; calls into both readers, so
-  // never with m_ held (node.hpp, Reader::on_data).
-  void end_deadline_counts();
   // Processes queued states in order; false when it must wait (lockstep: the tick's plan).
   bool step();
   bool command_tick(long k, long seq, double t);
@@ -60,7 +57,6 @@ class IndiService {
   long expected_seq_ = 0;
   long pending_tick_ = -1;  // on_sample(10k) done, command k not yet
   bool end_ = false;
-  bool end_counts_due_ = false;  // end_ seen, deadline counters not stopped yet
   msg::Command cmd_msg_;
   msg::Residue residue_msg_;
   std::uint64_t shifted_ = 0, fallback_ = 0, unusable_ = 0, gaps_ = 0, skipped_ticks_ = 0,

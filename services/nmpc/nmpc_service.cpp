@@ -82,14 +82,13 @@ NmpcService::~NmpcService() {
 }
 
 void NmpcService::publish_status() {
-  const std::uint64_t misses = plan_w_.deadline_misses();
   std::lock_guard<std::mutex> l(m_);
   msg::NmpcStatus st;
   auto& h = node_.health();
   h.samples_in = state_r_.taken() + bound_r_.taken();
   h.samples_out = plan_w_.written();
   h.rejected = rejections_.count();
-  h.deadline_misses = misses;
+  h.deadline_misses = plan_w_.deadline_misses();
   h.fallbacks = failures_;
   node_.fill(st.health());
   st.solves(solves_);

@@ -163,7 +163,7 @@ class Writer {
     const bool ok = writer_->write(&msg);
     if (ok) {
       ++written_;
-      deadline_.sample(wall_ns());
+      if (deadline_.enabled()) deadline_.sample(wall_ns());
     }
     return ok;
   }
@@ -224,7 +224,7 @@ class Reader {
   // not attach condition() then). `f` drains the reader with take() and must never wait. Set it
   // before the service reports ready: a sample already queued wakes nobody until the next one.
   // Fast DDS holds the reader's lock while `f` runs, so a lock `f` takes must never be held by a
-  // thread while it calls into this reader (take, matched, deadline_misses).
+  // thread while it calls into this reader (take, matched).
   void on_data(std::function<void()> f) {
     if (handler_ == nullptr) handler_ = participant_->make_handler();
     handler_->set(std::move(f));
@@ -335,22 +335,17 @@ class Node {
 
 // A service's input: inline, `work` runs on Fast DDS's receive thread under the service's mutex
 // `m` whenever `reader` has data (Reader::on_data; `work` takes only this reader: Fast DDS holds
-// that reader's lock around it), then `after` (if any) once `m` is released, for what must call
-// into another reader; otherwise the reader wakes the node's waitset and the service's loop takes
-// it.
+// that reader's lock around it); otherwise the reader wakes the node's waitset and the service's
+// loop takes it.
 template <class R>
-void serve(Node& node, R& reader, bool inline_handler, std::mutex& m, std::function<void()> work,
-           std::function<void()> after = {}) {
+void serve(Node& node, R& reader, bool inline_handler, std::mutex& m, std::function<void()> work) {
   if (!inline_handler) {
     node.attach(reader.condition());
     return;
   }
-  reader.on_data([&m, work = std::move(work), after = std::move(after)] {
-    {
-      std::lock_guard<std::mutex> l(m);
-      work();
-    }
-    if (after) after();
+  reader.on_data([&m, work = std::move(work)] {
+    std::lock_guard<std::mutex> l(m);
+    work();
   });
 }
 

@@ -5,6 +5,7 @@
 #   deploy/launch.sh --scenario FILE --out DIR [--clock lockstep|realtime] [--domain N]
 #                    [--bin DIR] [--services plant,logger,...] [--log-level LEVEL] [--no-rt]
 #                    [--qos-of svc=FILE[,svc=FILE]] [--netns-of svc=NS[,svc=NS]] [--keep-awake]
+#                    [--worker-priority P] [--pin|--no-pin]
 #
 # --qos-of gives a service a profile of its own (default: FASTRTPS_DEFAULT_PROFILES_FILE, else
 # deploy/qos/loopback.xml); --netns-of starts it with `ip netns exec NS` (root; see
@@ -12,9 +13,14 @@
 # --keep-awake (realtime only): one SCHED_IDLE busy loop per CPU for the run, so that no vCPU
 # halts; on a VM a halted vCPU wakes late (docs/architecture.md, "Keeping the CPUs awake"). It
 # takes every idle cycle of the machine, and never a cycle another task wants.
-# Realtime runs put plant, indi and bound on SCHED_FIFO (80, 70, 60; --no-rt: normal priority);
-# the NMPC worker and the logger stay at normal priority, so a slow solve cannot starve the host
-# (the worker with --lock-memory). The logger runs at nice 19 in both clocks.
+# Realtime runs put plant, indi, bound and the NMPC worker on SCHED_FIFO (80, 70, 60, 50; --no-rt:
+# all at normal priority; --worker-priority P: the worker at P, 0 for normal priority). A solve
+# stops at its budget (8 ms of each 10), so the worker leaves a CPU at least a fifth of the
+# time. The logger stays at normal priority, at nice 19 in both clocks.
+# Realtime runs also pin (on two CPUs or more; --no-pin: they float, --pin: fail without two):
+# plant, indi and bound on the first CPU this script may use, the worker on the second, the
+# logger anywhere. indi is then woken on the plant's CPU, not through another CPU's interrupt,
+# and the worker has a CPU of its own (docs/architecture.md, "Pinning").
 # Waits for the plant to finish, lets the others finish (they exit on the end of the run) and
 # stops what is left, then writes DIR/manifest.json (the logger's, plus each service's host,
 # command line, exit code and log). DIR holds log.db, trajectory.csv, summary.json and logs/.
@@ -27,8 +33,8 @@ root=$(cd "$here/.." && pwd)
 scenario="" out="" clock=lockstep domain="" log_level=info rt=1
 bin="${GUSTGUARD_BIN:-$root/build/bin}"
 services="logger,bound,nmpc,indi,plant"
-qos_of="" netns_of="" keep_awake=0
-usage() { sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+qos_of="" netns_of="" keep_awake=0 worker_prio=50 pin=auto
+usage() { sed -n '2,28p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --scenario) scenario=$2; shift 2 ;;
@@ -40,6 +46,9 @@ while [ $# -gt 0 ]; do
     --log-level) log_level=$2; shift 2 ;;
     --no-rt) rt=0; shift ;;
     --keep-awake) keep_awake=1; shift ;;
+    --worker-priority) worker_prio=$2; shift 2 ;;
+    --pin) pin=1; shift ;;
+    --no-pin) pin=0; shift ;;
     --qos-of) qos_of=$2; shift 2 ;;
     --netns-of) netns_of=$2; shift 2 ;;
     -h|--help) usage ;;
@@ -49,8 +58,27 @@ done
 [ -n "$scenario" ] && [ -n "$out" ] || usage
 [ -f "$scenario" ] || { echo "launch.sh: no scenario file $scenario" >&2; exit 2; }
 case "$clock" in lockstep|realtime) ;; *) echo "launch.sh: --clock lockstep|realtime" >&2; exit 2 ;; esac
+case "$worker_prio" in ''|*[!0-9]*) echo "launch.sh: --worker-priority takes 0..99, not '$worker_prio'" >&2; exit 2 ;; esac
+[ "$worker_prio" -le 99 ] || { echo "launch.sh: --worker-priority takes 0..99, not '$worker_prio'" >&2; exit 2; }
 if [ $keep_awake = 1 ] && [ "$clock" != realtime ]; then
   echo "launch.sh: --keep-awake is for --clock realtime (in lockstep the loops only slowed the run)" >&2; exit 2
+fi
+if [ $pin = 1 ] && [ "$clock" != realtime ]; then
+  echo "launch.sh: --pin is for --clock realtime (lockstep was slower pinned: docs/architecture.md)" >&2; exit 2
+fi
+# Pinning: --pin needs two CPUs; by default a realtime run with SCHED_FIFO pins when it can.
+pin_asked=$pin
+[ $pin = auto ] && { [ "$clock" = realtime ] && [ $rt = 1 ] && pin=1 || pin=0; }
+declare -A svc_cpu=()
+if [ $pin = 1 ]; then
+  read -r cpu_control cpu_worker < <(python3 -c 'import os; c = sorted(os.sched_getaffinity(0)); print(*c[:2])')
+  if [ -n "${cpu_worker:-}" ]; then
+    svc_cpu=([plant]=$cpu_control [indi]=$cpu_control [bound]=$cpu_control [nmpc]=$cpu_worker)
+  elif [ "$pin_asked" = 1 ]; then
+    echo "launch.sh: --pin needs two CPUs; this process may use only CPU ${cpu_control:-?}" >&2; exit 2
+  else
+    echo "launch.sh: one CPU only: the services are not pinned" >&2; pin=0
+  fi
 fi
 scenario=$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")
 IFS=, read -r -a svc_list <<< "$services"
@@ -181,10 +209,10 @@ for s in "${svc_list[@]}"; do
   # leave one (its backlog waits in the reliable keep-all histories; docs/benchmarks.md).
   [ "$s" = logger ] && args+=(--out "$out" --nice 19)
   if [ "$clock" = realtime ] && [ $rt = 1 ]; then
-    case "$s" in plant) args+=(--rt-priority 80) ;; indi) args+=(--rt-priority 70) ;; bound) args+=(--rt-priority 60) ;; nmpc) args+=(--lock-memory) ;; esac
+    case "$s" in plant) args+=(--rt-priority 80) ;; indi) args+=(--rt-priority 70) ;; bound) args+=(--rt-priority 60) ;; nmpc) if [ "$worker_prio" -gt 0 ]; then args+=(--rt-priority "$worker_prio"); else args+=(--lock-memory); fi ;; esac
   fi
   profiles=$FASTRTPS_DEFAULT_PROFILES_FILE
-  # Realtime with SCHED_FIFO: the normal-priority services talk over UDP, not shared memory
+  # Realtime with SCHED_FIFO: the worker and the logger talk over UDP, not shared memory
   # (deploy/qos/loopback-udp.xml says why).
   if [ "$clock" = realtime ] && [ $rt = 1 ] && [ "$profiles" = "$root/deploy/qos/loopback.xml" ]; then
     case "$s" in nmpc|logger) profiles=$root/deploy/qos/loopback-udp.xml ;; esac
@@ -192,6 +220,8 @@ for s in "${svc_list[@]}"; do
   [ -n "${svc_qos[$s]:-}" ] && profiles=${svc_qos[$s]}
   # ip netns exec execs the service (same pid): signals and exit codes are the service's.
   [ -n "${svc_netns[$s]:-}" ] && args=(ip netns exec "${svc_netns[$s]}" "${args[@]}")
+  # taskset execs as well: affinity and pid carry over to the service.
+  [ -n "${svc_cpu[$s]:-}" ] && args=(taskset -c "${svc_cpu[$s]}" "${args[@]}")
   svc_profiles[$s]=$profiles
   FASTRTPS_DEFAULT_PROFILES_FILE=$profiles "${args[@]}" > "$out/logs/$s.log" 2>&1 &
   pid[$s]=$!
@@ -243,7 +273,7 @@ end=$(date +%s.%N)
 manifest_in="$out/manifest.json"
 [ -f "$manifest_in" ] || echo '{}' > "$manifest_in"
 {
-  for s in "${svc_list[@]}"; do printf '%s\t%s\t%s\t%s\t%s\n' "$s" "${pid[$s]}" "${rc[$s]}" "${svc_profiles[$s]}" "${cmd[$s]}"; done
+  for s in "${svc_list[@]}"; do printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$s" "${pid[$s]}" "${rc[$s]}" "${svc_profiles[$s]}" "${svc_cpu[$s]:--1}" "${cmd[$s]}"; done
 } | python3 -c '
 import json, sys, socket
 path, domain, clock, wall, host = sys.argv[1], int(sys.argv[2]), sys.argv[3], float(sys.argv[4]), socket.gethostname()
@@ -251,16 +281,18 @@ keep_awake = int(sys.argv[6])
 m = json.load(open(path))
 svcs = m.setdefault("services", {})
 for line in sys.stdin:
-    name, pid, rc, qos, cmd = line.rstrip("\n").split("\t", 4)
+    name, pid, rc, qos, cpu, cmd = line.rstrip("\n").split("\t", 5)
     e = svcs.setdefault(name, {})
     e.update({"host": e.get("host", host), "pid": int(pid), "exit_code": int(rc),
               "command_line": cmd, "log": "logs/%s.log" % name, "qos_profiles": qos})
+    if int(cpu) >= 0:
+        e["cpu"] = int(cpu)
 m["launcher"] = {"script": "deploy/launch.sh", "domain": domain, "clock": clock,
                  "wall_time_s": wall, "qos_profiles": sys.argv[5],
-                 "keep_awake_loops": keep_awake}
+                 "keep_awake_loops": keep_awake, "pinned": sys.argv[7] == "1"}
 json.dump(m, open(path + ".tmp", "w"), indent=2); open(path + ".tmp", "a").write("\n")
 import os; os.replace(path + ".tmp", path)
-' "$manifest_in" "$domain" "$clock" "$(echo "$end - $start" | bc 2>/dev/null || python3 -c "print($end-$start)")" "$FASTRTPS_DEFAULT_PROFILES_FILE" "$([ $keep_awake = 1 ] && nproc || echo 0)"
+' "$manifest_in" "$domain" "$clock" "$(echo "$end - $start" | bc 2>/dev/null || python3 -c "print($end-$start)")" "$FASTRTPS_DEFAULT_PROFILES_FILE" "$([ $keep_awake = 1 ] && nproc || echo 0)" "$pin"
 
 cleanup_shm
 if [ ${#failed[@]} -gt 0 ]; then

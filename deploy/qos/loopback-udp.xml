@@ -1,10 +1,10 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- Kept by hand beside loopback.xml, which it equals except that the
      participant has no shared-memory transport (UDP on 127.0.0.1 only). launch.sh gives it, in
-     realtime runs, to the services that stay at normal priority (nmpc worker, logger): Fast DDS's
-     shared-memory ports are guarded by interprocess mutexes without priority inheritance, so a
-     normal-priority peer preempted while holding one would stall the SCHED_FIFO plant. Over UDP
-     the kernel's socket buffers sit in between. -->
+     realtime runs, to the logger (normal priority) and the NMPC worker (SCHED_FIFO 50, below the
+     plant, indi and bound): Fast DDS's shared-memory ports are guarded by interprocess mutexes
+     without priority inheritance, so a lower-priority peer preempted while holding one would
+     stall the SCHED_FIFO plant. Over UDP the kernel's socket buffers sit in between. -->
 <!-- gustguard QoS, single host: every participant stays on this machine. UDP only on 127.0.0.1
      (interface whitelist, unicast discovery to 127.0.0.1, no multicast), plus shared memory.
      Select with FASTRTPS_DEFAULT_PROFILES_FILE=deploy/qos/loopback.xml (Fast DDS 2.9 reads that

@@ -2,9 +2,12 @@
 // counters are reported (their values are benchmark figures, not assertions). RUN_SERIAL.
 #include <gtest/gtest.h>
 
+#include <sched.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "system_helpers.hpp"
 
@@ -41,6 +44,22 @@ TEST(Realtime, FiveSecondRunRemovesLcoAndReportsCounters) {
     EXPECT_TRUE(svc[name].contains("fallbacks")) << name;
   }
   EXPECT_EQ(s["distributed"]["samples"]["state"].get<long>(), 5001);
+  // launch.sh puts the worker on SCHED_FIFO 50, below plant, indi and bound (80, 70, 60); the
+  // service logs the policy it got, or that it was refused (no CAP_SYS_NICE).
+  for (const auto& [svc_name, prio] : {std::pair<const char*, int>{"plant", 80}, {"indi", 70},
+                                       {"bound", 60}, {"nmpc", 50}}) {
+    const std::string log = read_file(tmp.path() / "dds" / "logs" / (std::string(svc_name) + ".log"));
+    const std::string p = std::to_string(prio);
+    EXPECT_TRUE(log.find("SCHED_FIFO priority " + p) != std::string::npos ||
+                log.find("SCHED_FIFO " + p + " refused") != std::string::npos)
+        << svc_name << ":\n" << log;
+  }
+  // ... and pins them when it may use two CPUs (the test below checks where).
+  cpu_set_t cpus;
+  CPU_ZERO(&cpus);
+  ASSERT_EQ(sched_getaffinity(0, sizeof cpus, &cpus), 0);
+  const auto m = read_json(tmp.path() / "dds" / "manifest.json");
+  EXPECT_EQ(m["launcher"]["pinned"].get<bool>(), CPU_COUNT(&cpus) >= 2) << m.dump(2);
   std::printf(
       "realtime 5 s: LCO %.4f deg; indi deadline misses %lld, fallbacks %lld; plant "
       "deadline misses %lld, fallbacks %lld; indi hop (state->command) p99 %.3f ms\n",
@@ -131,5 +150,71 @@ TEST(Realtime, KeepAwakeLoopsLastAsLongAsTheRun) {
     EXPECT_EQ(cmdline.find(name), std::string::npos)
         << "a busy loop is still running: pid " << p.path().filename().string();
   }
+  remove_orphan_port_files(domain);
+}
+
+// launch.sh --pin (the realtime default on two CPUs): plant, indi and bound on one CPU, the worker
+// on another, as the manifest and each service's own log (its affinity, read by the service)
+// say; refused in lockstep; --no-pin leaves them where the scheduler puts them.
+TEST(Realtime, PinPutsTheControlLoopOnOneCpuAndTheWorkerOnAnother) {
+  for (const char* exe : {"gustguard-indi", "gustguard-nmpc", "gustguard-bound"}) {
+    if (!have(exe)) GTEST_SKIP() << exe << " is not built yet";
+  }
+  cpu_set_t cpus;
+  CPU_ZERO(&cpus);
+  ASSERT_EQ(sched_getaffinity(0, sizeof cpus, &cpus), 0);
+  if (CPU_COUNT(&cpus) < 2) GTEST_SKIP() << "--pin needs two CPUs";
+  std::vector<int> allowed;
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (CPU_ISSET(c, &cpus)) allowed.push_back(c);
+  }
+  TempDir tmp("pin");
+  const fs::path scenario =
+      write_scenario(tmp.path(), "pin", "indi_robust_nmpc", 2.0, "  wbar: online\n");
+  const int domain = test_domain(18);
+  const std::string base = source_path("deploy/launch.sh") + " --scenario " + scenario.string() +
+                           " --domain " + std::to_string(domain) + " --bin " +
+                           GUSTGUARD_BINARY_DIR + "/bin --pin";
+  std::string out;
+  EXPECT_EQ(run(base + " --out " + (tmp.path() / "lockstep").string(), &out), 2) << out;
+  EXPECT_NE(out.find("--pin is for --clock realtime"), std::string::npos) << out;
+
+  ASSERT_EQ(run(base + " --clock realtime --out " + (tmp.path() / "dds").string(), &out), 0) << out;
+  const auto m = read_json(tmp.path() / "dds" / "manifest.json");
+  EXPECT_TRUE(m["launcher"]["pinned"].get<bool>()) << m.dump(2);
+  const std::pair<const char*, int> expected[] = {
+      {"plant", allowed[0]}, {"indi", allowed[0]}, {"bound", allowed[0]}, {"nmpc", allowed[1]}};
+  for (const auto& [name, cpu] : expected) {
+    EXPECT_EQ(m["services"][name]["cpu"].get<int>(), cpu) << name << ": " << m.dump(2);
+    const std::string log = read_file(tmp.path() / "dds" / "logs" / (std::string(name) + ".log"));
+    EXPECT_NE(log.find("CPU affinity " + std::to_string(cpu) + " "), std::string::npos)
+        << name << ":\n" << log;
+  }
+  EXPECT_FALSE(m["services"]["logger"].contains("cpu")) << m.dump(2);
+  EXPECT_EQ(read_json(tmp.path() / "dds" / "summary.json")["distributed"]["samples"]["state"]
+                .get<long>(),
+            2001);
+
+  ASSERT_EQ(run(source_path("deploy/launch.sh") + " --scenario " + scenario.string() +
+                    " --domain " + std::to_string(domain) + " --bin " + GUSTGUARD_BINARY_DIR +
+                    "/bin --clock realtime --no-pin --out " + (tmp.path() / "free").string(),
+                &out),
+            0)
+      << out;
+  const auto free = read_json(tmp.path() / "free" / "manifest.json");
+  EXPECT_FALSE(free["launcher"]["pinned"].get<bool>()) << free.dump(2);
+  for (const char* name : {"plant", "indi", "bound", "nmpc", "logger"}) {
+    EXPECT_FALSE(free["services"][name].contains("cpu")) << name << ": " << free.dump(2);
+    // (A service logs its affinity when it is narrower than the machine's: only if this test
+    // itself runs on every CPU must the free services say nothing.)
+    if (CPU_COUNT(&cpus) == sysconf(_SC_NPROCESSORS_ONLN)) {
+      EXPECT_EQ(read_file(tmp.path() / "free" / "logs" / (std::string(name) + ".log"))
+                    .find("CPU affinity"),
+                std::string::npos)
+          << name;
+    }
+  }
+  const auto left = orphan_shm_files(domain);
+  EXPECT_TRUE(left.empty()) << left.size() << " files, first " << (left.empty() ? "" : left[0]);
   remove_orphan_port_files(domain);
 }

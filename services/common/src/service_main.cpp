@@ -149,6 +149,20 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app, 
     }
   }
 
+  {
+    // launch.sh --pin restricts the control services to a CPU each: say where this one runs.
+    cpu_set_t cpus;
+    CPU_ZERO(&cpus);
+    const long online = sysconf(_SC_NPROCESSORS_ONLN);
+    if (sched_getaffinity(0, sizeof cpus, &cpus) == 0 && CPU_COUNT(&cpus) < online) {
+      std::string list;
+      for (int c = 0; c < CPU_SETSIZE; ++c) {
+        if (CPU_ISSET(c, &cpus)) list += (list.empty() ? "" : ",") + std::to_string(c);
+      }
+      spdlog::info("CPU affinity {} (of {} online)", list, online);
+    }
+  }
+
   if (opt.rt_priority > 0 || opt.lock_memory) {
     // No page faults in the loop: the host reclaims cold pages of idle-looking processes.
     if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {

@@ -198,8 +198,11 @@ def main():
         for s0, s1, mm, cpu in spans:
             if mm != "runnable" or s1 - s0 < 0.0005 or cpu is None:
                 continue
-            ran = collections.Counter(nc for t, c, _, _, nxt, nc in switches
-                                      if c == cpu and s0 - 0.01 <= t <= s1 and nxt != solver)
+            # What ran there: the task current when the wait began, and each switched in during it.
+            on_cpu = [(t, nxt, nc) for t, c, _, _, nxt, nc in switches if c == cpu]
+            before = [x for x in on_cpu if x[0] < s0]
+            ran = collections.Counter(nc for t, nxt, nc in (before[-1:] + [x for x in on_cpu if s0 <= x[0] <= s1])
+                                      if nxt != solver)
             detail.append(f"waited {(s1 - s0) * 1e3:.1f} ms on cpu{cpu} (silent at most "
                           f"{silence(cpu, s0, s1) * 1e3:.1f} ms; ran there: "
                           + ", ".join(f"{c} x{n}" for c, n in ran.most_common(3)) + ")")

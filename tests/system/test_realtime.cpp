@@ -14,12 +14,29 @@
 using namespace gg_system;
 
 namespace {
-// deploy/launch.sh --clock realtime on the test's domain slot, with this build's services.
+// deploy/launch.sh on `domain` with this build's services (options and --out to be added).
+std::string launch_cmd(const fs::path& scenario, int domain) {
+  return source_path("deploy/launch.sh") + " --scenario " + scenario.string() + " --domain " +
+         std::to_string(domain) + " --bin " + GUSTGUARD_BINARY_DIR + "/bin";
+}
+
+// deploy/launch.sh --clock realtime on the test's domain slot.
 int launch_realtime(const fs::path& scenario, const fs::path& out_dir, int slot, std::string* out) {
-  return run(source_path("deploy/launch.sh") + " --clock realtime --scenario " + scenario.string() +
-                 " --out " + out_dir.string() + " --domain " + std::to_string(test_domain(slot)) +
-                 " --bin " + GUSTGUARD_BINARY_DIR + "/bin",
+  return run(launch_cmd(scenario, test_domain(slot)) + " --clock realtime --out " +
+                 out_dir.string(),
              out);
+}
+
+// The CPUs this test may run on (and so launch.sh, which it starts).
+std::vector<int> allowed_cpus() {
+  cpu_set_t cpus;
+  CPU_ZERO(&cpus);
+  std::vector<int> v;
+  if (sched_getaffinity(0, sizeof cpus, &cpus) != 0) return v;
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (CPU_ISSET(c, &cpus)) v.push_back(c);
+  }
+  return v;
 }
 }  // namespace
 
@@ -55,11 +72,8 @@ TEST(Realtime, FiveSecondRunRemovesLcoAndReportsCounters) {
         << svc_name << ":\n" << log;
   }
   // ... and pins them when it may use two CPUs (the test below checks where).
-  cpu_set_t cpus;
-  CPU_ZERO(&cpus);
-  ASSERT_EQ(sched_getaffinity(0, sizeof cpus, &cpus), 0);
   const auto m = read_json(tmp.path() / "dds" / "manifest.json");
-  EXPECT_EQ(m["launcher"]["pinned"].get<bool>(), CPU_COUNT(&cpus) >= 2) << m.dump(2);
+  EXPECT_EQ(m["launcher"]["pinned"].get<bool>(), allowed_cpus().size() >= 2) << m.dump(2);
   std::printf(
       "realtime 5 s: LCO %.4f deg; indi deadline misses %lld, fallbacks %lld; plant "
       "deadline misses %lld, fallbacks %lld; indi hop (state->command) p99 %.3f ms\n",
@@ -128,9 +142,7 @@ TEST(Realtime, KeepAwakeLoopsLastAsLongAsTheRun) {
   TempDir tmp("keep-awake");
   const fs::path scenario = write_scenario(tmp.path(), "awake", "open_loop", 1.0);
   const int domain = test_domain(17);
-  const std::string base = source_path("deploy/launch.sh") + " --scenario " + scenario.string() +
-                           " --domain " + std::to_string(domain) + " --bin " +
-                           GUSTGUARD_BINARY_DIR + "/bin --services logger,plant --keep-awake";
+  const std::string base = launch_cmd(scenario, domain) + " --services logger,plant --keep-awake";
   std::string out;
   EXPECT_EQ(run(base + " --out " + (tmp.path() / "lockstep").string(), &out), 2) << out;
   EXPECT_NE(out.find("--keep-awake is for --clock realtime"), std::string::npos) << out;
@@ -160,21 +172,13 @@ TEST(Realtime, PinPutsTheControlLoopOnOneCpuAndTheWorkerOnAnother) {
   for (const char* exe : {"gustguard-indi", "gustguard-nmpc", "gustguard-bound"}) {
     if (!have(exe)) GTEST_SKIP() << exe << " is not built yet";
   }
-  cpu_set_t cpus;
-  CPU_ZERO(&cpus);
-  ASSERT_EQ(sched_getaffinity(0, sizeof cpus, &cpus), 0);
-  if (CPU_COUNT(&cpus) < 2) GTEST_SKIP() << "--pin needs two CPUs";
-  std::vector<int> allowed;
-  for (int c = 0; c < CPU_SETSIZE; ++c) {
-    if (CPU_ISSET(c, &cpus)) allowed.push_back(c);
-  }
+  const std::vector<int> allowed = allowed_cpus();
+  if (allowed.size() < 2) GTEST_SKIP() << "--pin needs two CPUs";
   TempDir tmp("pin");
   const fs::path scenario =
       write_scenario(tmp.path(), "pin", "indi_robust_nmpc", 2.0, "  wbar: online\n");
   const int domain = test_domain(18);
-  const std::string base = source_path("deploy/launch.sh") + " --scenario " + scenario.string() +
-                           " --domain " + std::to_string(domain) + " --bin " +
-                           GUSTGUARD_BINARY_DIR + "/bin --pin";
+  const std::string base = launch_cmd(scenario, domain) + " --pin";
   std::string out;
   EXPECT_EQ(run(base + " --out " + (tmp.path() / "lockstep").string(), &out), 2) << out;
   EXPECT_NE(out.find("--pin is for --clock realtime"), std::string::npos) << out;
@@ -195,9 +199,8 @@ TEST(Realtime, PinPutsTheControlLoopOnOneCpuAndTheWorkerOnAnother) {
                 .get<long>(),
             2001);
 
-  ASSERT_EQ(run(source_path("deploy/launch.sh") + " --scenario " + scenario.string() +
-                    " --domain " + std::to_string(domain) + " --bin " + GUSTGUARD_BINARY_DIR +
-                    "/bin --clock realtime --no-pin --out " + (tmp.path() / "free").string(),
+  ASSERT_EQ(run(launch_cmd(scenario, domain) + " --clock realtime --no-pin --out " +
+                    (tmp.path() / "free").string(),
                 &out),
             0)
       << out;
@@ -207,7 +210,7 @@ TEST(Realtime, PinPutsTheControlLoopOnOneCpuAndTheWorkerOnAnother) {
     EXPECT_FALSE(free["services"][name].contains("cpu")) << name << ": " << free.dump(2);
     // (A service logs its affinity when it is narrower than the machine's: only if this test
     // itself runs on every CPU must the free services say nothing.)
-    if (CPU_COUNT(&cpus) == sysconf(_SC_NPROCESSORS_ONLN)) {
+    if (static_cast<long>(allowed.size()) == sysconf(_SC_NPROCESSORS_ONLN)) {
       EXPECT_EQ(read_file(tmp.path() / "free" / "logs" / (std::string(name) + ".log"))
                     .find("CPU affinity"),
                 std::string::npos)

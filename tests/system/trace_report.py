@@ -169,7 +169,7 @@ def main():
         if nxt in nm:
             last_in[nxt] = t
     solver = max(nm, key=lambda p: run_time[p]) if nm else None
-    late_plans = [(a, b) for a, b in zip(plans, plans[1:]) if (b[2] - a[2]) / 1e6 > deadline]
+    late_plans = [(a, b) for (a, b), g in zip(zip(plans, plans[1:]), gaps) if g > deadline]
     print(f"\n3. plan gaps beyond {deadline:.1f} ms (1.5 x the median gap): {len(late_plans)}")
     for a, b in late_plans:
         tick, seq, pub, solve_ms = b

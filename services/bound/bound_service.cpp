@@ -70,7 +70,9 @@ int BoundService::run() {
     if (!inline_) take_inputs();
   };
   // bound: the NMPC worker (online) and the logger.
-  loop.outputs_matched = [this] { return bound_w_.matched() >= (s_.controller.wbar_online ? 2 : 1); };
+  loop.outputs_matched = [this] {
+    return bound_w_.matched() >= (s_.controller.wbar_online ? 2 : 1);
+  };
   loop.step = [this] {
     {
       std::lock_guard<std::mutex> l(m_);

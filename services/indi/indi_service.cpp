@@ -2,9 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
-#include "gustguard/dds/consumer_loop.hpp"
-
 #include <cmath>
+
+#include "gustguard/dds/consumer_loop.hpp"
 
 namespace gustguard {
 
@@ -29,10 +29,10 @@ IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset)
                                       opt.scenario.controller.control_period_s
                                 : 0.0,
                             true}),
-      cmd_w_(node_.participant(), dds::topic::kCommand, dds::data_profile(clock_),
-             dds::Deadline{clock_ == Clock::kRealtime
-                               ? 1.5 * opt.scenario.controller.control_period_s
-                               : 0.0}),
+      cmd_w_(
+          node_.participant(), dds::topic::kCommand, dds::data_profile(clock_),
+          dds::Deadline{clock_ == Clock::kRealtime ? 1.5 * opt.scenario.controller.control_period_s
+                                                   : 0.0}),
       residue_w_(node_.participant(), dds::topic::kResidue, dds::data_profile(clock_)),
       status_w_(dds::make_status_writer<msg::IndiStatus, msg::IndiStatusPubSubType>(node_)),
       board_(node_.participant(), {"plant"}),
@@ -229,8 +229,7 @@ int IndiService::run() {
   spdlog::info(
       "done: {} commands, {} with a shifted plan, {} fallback, {} unusable plans, {} plan "
       "deadline misses, {} state gaps, {} ticks skipped and {} behind the worker (realtime)",
-      cmd_w_.written(), shifted_, fallback_, unusable_,
-      plan_r_.deadline_misses(), gaps_,
+      cmd_w_.written(), shifted_, fallback_, unusable_, plan_r_.deadline_misses(), gaps_,
       skipped_ticks_, behind_);
   node_.set_state(end_ || !closed_loop_ ? ServiceState::kFinished : ServiceState::kFailed);
   status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100)

@@ -2,12 +2,12 @@
 
 #include <spdlog/spdlog.h>
 
-#include "gustguard/dds/consumer_loop.hpp"
-
 #include <algorithm>
 #include <chrono>
-#include <thread>
 #include <cmath>
+#include <thread>
+
+#include "gustguard/dds/consumer_loop.hpp"
 
 namespace gustguard {
 
@@ -34,8 +34,7 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool w
       // end-of-run marker), filtered on the plant's side (sample_filter.hpp).
       state_r_(node_.participant(), dds::topic::kState, dds::control_profile(clock_), {},
                closed_loop_ && !all_states
-                   ? std::lround(opt.scenario.controller.control_period_s /
-                                          opt.scenario.dt_s) *
+                   ? std::lround(opt.scenario.controller.control_period_s / opt.scenario.dt_s) *
                          std::max(1, opt.scenario.controller.nmpc_period_ticks)
                    : 1),
       bound_r_(node_.participant(), dds::topic::kBound, dds::control_profile(clock_)),
@@ -169,8 +168,8 @@ void NmpcService::hold_until_phase(std::uint64_t state_publish_ns) {
   const double phase_ns = s_.realtime.plan_publish_phase_ms * 1e6;
   if (phase_ns <= 0.0) return;
   const std::uint64_t now = dds::wall_ns();
-  const double wait_ns =
-      std::min(phase_ns, static_cast<double>(state_publish_ns) + phase_ns - static_cast<double>(now));
+  const double wait_ns = std::min(
+      phase_ns, static_cast<double>(state_publish_ns) + phase_ns - static_cast<double>(now));
   if (wait_ns > 0.0) std::this_thread::sleep_for(std::chrono::nanoseconds(std::llround(wait_ns)));
 }
 
@@ -208,8 +207,7 @@ int NmpcService::run() {
   spdlog::info(
       "done: {} solves, {} failed, {} ticks skipped, solve max {:.2f} ms, {} plan deadline "
       "misses offered",
-      solves_, failures_, skipped_, solve_ms_max_,
-      plan_w_.deadline_misses());
+      solves_, failures_, skipped_, solve_ms_max_, plan_w_.deadline_misses());
   node_.set_state(end_ || !closed_loop_ ? ServiceState::kFinished : ServiceState::kFailed);
   status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100)
                                               : std::chrono::milliseconds(500));

@@ -85,10 +85,12 @@ int main(int argc, char** argv) {
         last = pct;
       }
     });
-    spdlog::info("max pitch {:.3f} deg, min pitch {:.3f} deg, peak plunge {:.3f} mm, LCO amplitude {:.3f} deg",
-                 summary["max_pitch_deg"].get<double>(), summary["min_pitch_deg"].get<double>(),
-                 1e3 * summary["peak_plunge_m"].get<double>(),
-                 summary["lco_pitch_amplitude_deg"].get<double>());
+    spdlog::info(
+        "max pitch {:.3f} deg, min pitch {:.3f} deg, peak plunge {:.3f} mm, LCO amplitude {:.3f} "
+        "deg",
+        summary["max_pitch_deg"].get<double>(), summary["min_pitch_deg"].get<double>(),
+        1e3 * summary["peak_plunge_m"].get<double>(),
+        summary["lco_pitch_amplitude_deg"].get<double>());
     spdlog::info("wrote {}/trajectory.csv, summary.json, manifest.json",
                  std::filesystem::absolute(out_dir).string());
   } catch (const gustguard::config::ConfigError& e) {

@@ -187,11 +187,10 @@ int main(int argc, char** argv) {
     }
   }
   std::cerr << "closed loop: " << nmpc::to_string(tuned.ocp.formulation) << ", Q_u "
-            << tuned.ocp.Q_u << ", hessian " << nmpc::to_string(tuned.hessian)
-            << ", peak |alpha| " << model::rad2deg(peak)
-            << " deg, last 1 s alpha amplitude " << model::rad2deg(0.5 * (hi - lo))
-            << " deg, |alpha| last above 0.5 deg at " << last_above << " s, loop failures "
-            << loop.failures << "\n";
+            << tuned.ocp.Q_u << ", hessian " << nmpc::to_string(tuned.hessian) << ", peak |alpha| "
+            << model::rad2deg(peak) << " deg, last 1 s alpha amplitude "
+            << model::rad2deg(0.5 * (hi - lo)) << " deg, |alpha| last above 0.5 deg at "
+            << last_above << " s, loop failures " << loop.failures << "\n";
 
   // A fresh solver with options o over the recorded states, warm-started in sequence as in the
   // loop; each solve's wall time (Plan::solve_ms) and thread CPU time.

@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
   std::vector<double> periods_ms = {10.0, 13.0, 14.2, 14.6, 14.9};
   int domain = 230;
   CLI::App app("Fast DDS requested-deadline counting against the services' own count");
-  app.add_option("--deadline-ms", deadline_ms, "requested deadline [ms]")->check(CLI::PositiveNumber);
+  app.add_option("--deadline-ms", deadline_ms, "requested deadline [ms]")
+      ->check(CLI::PositiveNumber);
   app.add_option("--periods-ms", periods_ms, "writer periods [ms]")->delimiter(',');
   app.add_option("--seconds", seconds, "seconds per period")->check(CLI::PositiveNumber);
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
@@ -66,7 +67,8 @@ int main(int argc, char** argv) {
       ++seq;
       w.write(s);
       for (int k = 0; k < 100; ++k) {
-        if (r.get()->take_next_sample(&t, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        if (r.get()->take_next_sample(&t, &info) ==
+            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
           gaps.sample(static_cast<std::uint64_t>(info.reception_timestamp.to_ns()));
           break;
         }

@@ -11,8 +11,7 @@
 namespace gg_test {
 
 TempDir::TempDir(const std::string& tag) {
-  path_ = std::filesystem::temp_directory_path() /
-          ("gg_" + tag + "_" + std::to_string(::getpid()));
+  path_ = std::filesystem::temp_directory_path() / ("gg_" + tag + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(path_);
   std::filesystem::create_directories(path_);
 }

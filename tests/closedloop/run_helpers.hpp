@@ -1,9 +1,8 @@
 #pragma once
 // Runs build/bin/gustguard-sim as a user would, in a fresh temporary directory per test.
 #include <filesystem>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace gg_test {
 

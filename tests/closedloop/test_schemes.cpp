@@ -79,7 +79,8 @@ TEST(nmpc, RobustRemovesTheLco) {
 
 TEST(indi, OfflineBoundRemovesTheLcoAndReports) {
   TempDir tmp("cl_indi");
-  const auto r = run_sim(source_path("deploy/scenarios/indi_robust_nmpc_g4.yaml"), tmp.path() / "run");
+  const auto r =
+      run_sim(source_path("deploy/scenarios/indi_robust_nmpc_g4.yaml"), tmp.path() / "run");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_LT(r.summary["lco_pitch_amplitude_deg"].get<double>(), 0.5);
   for (const char* k : {"residue_alpha_sup", "wbar_online_mean", "wbar_online_max",
@@ -112,8 +113,9 @@ TEST(indi, OnlineBoundRemovesTheLcoAndFeedsTheTightening) {
 TEST(scheme, PitchDamperExampleRunsAndIsValidated) {
   TempDir tmp("cl_damper");
   const auto path = tmp.path() / "damper.yaml";
-  std::ofstream(path) << "duration_s: 2\ngust: {amplitude_mps: 2}\ncontroller:\n  scheme: pitch_damper\n"
-                         "  pitch_damper: {k_alpha: 0.4, k_alphadot: 0.02}\n";
+  std::ofstream(path)
+      << "duration_s: 2\ngust: {amplitude_mps: 2}\ncontroller:\n  scheme: pitch_damper\n"
+         "  pitch_damper: {k_alpha: 0.4, k_alphadot: 0.02}\n";
   const auto r = run_sim(path.string(), tmp.path() / "run");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.manifest["scenario"]["controller"]["pitch_damper"]["k_alpha"], 0.4);

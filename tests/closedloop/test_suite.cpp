@@ -19,7 +19,8 @@ using nlohmann::json;
 namespace {
 
 int run(const std::string& args, std::string* output) {
-  const std::string cmd = std::string(GUSTGUARD_BINARY_DIR) + "/bin/gustguard-sim " + args + " 2>&1";
+  const std::string cmd =
+      std::string(GUSTGUARD_BINARY_DIR) + "/bin/gustguard-sim " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return -1;
   std::array<char, 1024> buf{};
@@ -79,13 +80,15 @@ json PaperSuite::summary_;
 }  // namespace
 
 TEST_F(PaperSuite, ReportsEverySchemeAndBound) {
-  for (const char* s : {"open_loop", "nmpc", "robust_nmpc", "indi_robust_nmpc", "indi_robust_nmpc_online"}) {
+  for (const char* s :
+       {"open_loop", "nmpc", "robust_nmpc", "indi_robust_nmpc", "indi_robust_nmpc_online"}) {
     for (const char* k : {"peak_plunge_m", "peak_pitch_deg", "plunge_reduction_pct",
                           "pitch_reduction_pct", "lco_pitch_amplitude_deg", "time_above_20deg_s"}) {
       EXPECT_TRUE(summary_["schemes"][s].contains(k)) << s << "." << k;
     }
   }
-  for (const char* k : {"nmpc_6p67hz", "nmpc_100hz", "indi_robust_nmpc", "residue_sup", "online_mean"}) {
+  for (const char* k :
+       {"nmpc_6p67hz", "nmpc_100hz", "indi_robust_nmpc", "residue_sup", "online_mean"}) {
     EXPECT_GT(summary_["wbar"][k].get<double>(), 0.0) << k;
   }
   EXPECT_TRUE(summary_["prescient"].contains("peak_pitch_deg"));
@@ -117,14 +120,16 @@ TEST_F(PaperSuite, PitchOrderingOfTheSchemes) {
 }
 
 TEST_F(PaperSuite, OnlineBoundRelaxesTheOfflineOne) {
-  EXPECT_LT(summary_["wbar"]["online_mean"].get<double>(), summary_["wbar"]["nmpc_100hz"].get<double>());
+  EXPECT_LT(summary_["wbar"]["online_mean"].get<double>(),
+            summary_["wbar"]["nmpc_100hz"].get<double>());
 }
 
 TEST(suite, IndiCoupledKeepsG33WithinTheLimit) {
   // At G = 3.3 m/s the open loop just exceeds 20 deg; the INDI-coupled scheme stays inside.
   TempDir tmp("suite_g33");
   for (const char* base : {"openloop_g4", "indi_robust_nmpc_online_g4"}) {
-    std::string text = gg_test::read_file(source_path(std::string("deploy/scenarios/") + base + ".yaml"));
+    std::string text =
+        gg_test::read_file(source_path(std::string("deploy/scenarios/") + base + ".yaml"));
     const auto p = text.find("amplitude_mps: 4");
     ASSERT_NE(p, std::string::npos);
     text.replace(p, 16, "amplitude_mps: 3.3");
@@ -150,7 +155,8 @@ TEST(suite, SmallGustMapRunsAndIndiHoldsAtLeastOpenLoop) {
             0)
       << out;
   const json s = json::parse(gg_test::read_file(tmp.path() / "map/summary.json"));
-  EXPECT_EQ(s["cells"].size(), s["amplitudes_mps"].size() * s["frequencies_hz"].size() * s["schemes"].size());
+  EXPECT_EQ(s["cells"].size(),
+            s["amplitudes_mps"].size() * s["frequencies_hz"].size() * s["schemes"].size());
   for (double f : s["frequencies_hz"]) {
     double ol = -1, indi = -1;
     for (const auto& c : s["largest_amplitude"]) {

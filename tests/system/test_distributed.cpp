@@ -39,10 +39,10 @@ long long query_int(sqlite3* db, const std::string& sql) {
 }
 
 struct Scheme {
-  std::string name;        // test name
-  std::string scheme;      // controller.scheme
-  std::string controller;  // extra controller YAML
-  int slot;                // domain slot (system_helpers.hpp)
+  std::string name;           // test name
+  std::string scheme;         // controller.scheme
+  std::string controller;     // extra controller YAML
+  int slot;                   // domain slot (system_helpers.hpp)
   bool indi_waitset = false;  // gustguard-indi --waitset instead of its inline handlers
 };
 
@@ -51,7 +51,8 @@ fs::path wrapped_bin(const fs::path& dir, const std::string& indi_args) {
   const fs::path built = fs::path(GUSTGUARD_BINARY_DIR) / "bin";
   fs::create_directories(dir);
   for (const auto& e : fs::directory_iterator(built)) {
-    if (e.path().filename() != "gustguard-indi") fs::create_symlink(e.path(), dir / e.path().filename());
+    if (e.path().filename() != "gustguard-indi")
+      fs::create_symlink(e.path(), dir / e.path().filename());
   }
   const fs::path w = dir / "gustguard-indi";
   std::ofstream(w) << "#!/bin/sh\nexec " << (built / "gustguard-indi").string() << " " << indi_args
@@ -86,8 +87,8 @@ TEST_P(LockstepEqualsInProcess, PitchMatchesEverySample) {
   const int domain = test_domain(c.slot);
   const fs::path bin_dir = c.indi_waitset ? wrapped_bin(tmp.path() / "bin", "--waitset")
                                           : fs::path(GUSTGUARD_BINARY_DIR) / "bin";
-  const int rc = run(launch_cmd(scenario, tmp.path() / "dds", domain,
-                                closed ? "" : "logger,plant", "lockstep", bin_dir),
+  const int rc = run(launch_cmd(scenario, tmp.path() / "dds", domain, closed ? "" : "logger,plant",
+                                "lockstep", bin_dir),
                      &out);
   ASSERT_EQ(rc, 0) << out;
 

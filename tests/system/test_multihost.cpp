@@ -340,11 +340,10 @@ TEST(MultiHost, lockstep_through_discovery_server_equals_in_process) {
                         const std::string& services, const std::string& log) {
       setenv("FASTRTPS_DEFAULT_PROFILES_FILE", xml.c_str(), 1);
       return std::make_unique<Child>(
-          std::vector<std::string>{f.ip, "netns", "exec", ns, "/bin/bash",
-                                   source_path("deploy/launch.sh"), "--scenario", scenario.string(),
-                                   "--out", out.string(), "--domain", std::to_string(domain),
-                                   "--bin", std::string(GUSTGUARD_BINARY_DIR) + "/bin",
-                                   "--services", services},
+          std::vector<std::string>{
+              f.ip, "netns", "exec", ns, "/bin/bash", source_path("deploy/launch.sh"), "--scenario",
+              scenario.string(), "--out", out.string(), "--domain", std::to_string(domain), "--bin",
+              std::string(GUSTGUARD_BINARY_DIR) + "/bin", "--services", services},
           tmp.path() / log);
     };
     auto b = launcher(net.b(), xb, dds_b, "nmpc", "launch-b.log");

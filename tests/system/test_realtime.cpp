@@ -1,7 +1,6 @@
 // Realtime on loopback: a 5 s run completes, the LCO is gone, and the deadline and fallback
 // counters are reported (their values are benchmark figures, not assertions). RUN_SERIAL.
 #include <gtest/gtest.h>
-
 #include <sched.h>
 #include <unistd.h>
 
@@ -22,9 +21,8 @@ std::string launch_cmd(const fs::path& scenario, int domain) {
 
 // deploy/launch.sh --clock realtime on the test's domain slot.
 int launch_realtime(const fs::path& scenario, const fs::path& out_dir, int slot, std::string* out) {
-  return run(launch_cmd(scenario, test_domain(slot)) + " --clock realtime --out " +
-                 out_dir.string(),
-             out);
+  return run(
+      launch_cmd(scenario, test_domain(slot)) + " --clock realtime --out " + out_dir.string(), out);
 }
 
 // The CPUs this test may run on (and so launch.sh, which it starts).
@@ -63,13 +61,15 @@ TEST(Realtime, FiveSecondRunRemovesLcoAndReportsCounters) {
   EXPECT_EQ(s["distributed"]["samples"]["state"].get<long>(), 5001);
   // launch.sh puts the worker on SCHED_FIFO 50, below plant, indi and bound (80, 70, 60); the
   // service logs the policy it got, or that it was refused (no CAP_SYS_NICE).
-  for (const auto& [svc_name, prio] : {std::pair<const char*, int>{"plant", 80}, {"indi", 70},
-                                       {"bound", 60}, {"nmpc", 50}}) {
-    const std::string log = read_file(tmp.path() / "dds" / "logs" / (std::string(svc_name) + ".log"));
+  for (const auto& [svc_name, prio] :
+       {std::pair<const char*, int>{"plant", 80}, {"indi", 70}, {"bound", 60}, {"nmpc", 50}}) {
+    const std::string log =
+        read_file(tmp.path() / "dds" / "logs" / (std::string(svc_name) + ".log"));
     const std::string p = std::to_string(prio);
     EXPECT_TRUE(log.find("SCHED_FIFO priority " + p) != std::string::npos ||
                 log.find("SCHED_FIFO " + p + " refused") != std::string::npos)
-        << svc_name << ":\n" << log;
+        << svc_name << ":\n"
+        << log;
   }
   // ... and pins them when it may use two CPUs (the test below checks where).
   const auto m = read_json(tmp.path() / "dds" / "manifest.json");
@@ -151,9 +151,9 @@ TEST(Realtime, KeepAwakeLoopsLastAsLongAsTheRun) {
   const auto m = read_json(tmp.path() / "dds" / "manifest.json");
   EXPECT_EQ(m["launcher"]["keep_awake_loops"].get<long>(), sysconf(_SC_NPROCESSORS_ONLN))
       << m.dump(2);
-  EXPECT_EQ(read_json(tmp.path() / "dds" / "summary.json")["distributed"]["samples"]["state"]
-                .get<long>(),
-            1001);
+  EXPECT_EQ(
+      read_json(tmp.path() / "dds" / "summary.json")["distributed"]["samples"]["state"].get<long>(),
+      1001);
   // The loops are named gustguard-keep-awake-<domain> (their $0).
   const std::string name = "gustguard-keep-awake-" + std::to_string(domain);
   std::error_code ec;
@@ -192,12 +192,13 @@ TEST(Realtime, PinPutsTheControlLoopOnOneCpuAndTheWorkerOnAnother) {
     EXPECT_EQ(m["services"][name]["cpu"].get<int>(), cpu) << name << ": " << m.dump(2);
     const std::string log = read_file(tmp.path() / "dds" / "logs" / (std::string(name) + ".log"));
     EXPECT_NE(log.find("CPU affinity " + std::to_string(cpu) + " "), std::string::npos)
-        << name << ":\n" << log;
+        << name << ":\n"
+        << log;
   }
   EXPECT_FALSE(m["services"]["logger"].contains("cpu")) << m.dump(2);
-  EXPECT_EQ(read_json(tmp.path() / "dds" / "summary.json")["distributed"]["samples"]["state"]
-                .get<long>(),
-            2001);
+  EXPECT_EQ(
+      read_json(tmp.path() / "dds" / "summary.json")["distributed"]["samples"]["state"].get<long>(),
+      2001);
 
   ASSERT_EQ(run(launch_cmd(scenario, domain) + " --clock realtime --no-pin --out " +
                     (tmp.path() / "free").string(),

@@ -264,7 +264,8 @@ TEST(Samples, DeadlineMonitorCountsEveryPeriodWithoutASample) {
   m.sample(1077 * ms);  // 37 ms: two (at 15 and 30 ms)
   EXPECT_EQ(m.misses(1077 * ms), 3u);
   EXPECT_EQ(m.misses(1091 * ms), 3u) << "14 ms since the last sample";
-  EXPECT_EQ(m.misses(1123 * ms), 6u) << "46 ms since the last sample: a stopped flow goes on missing";
+  EXPECT_EQ(m.misses(1123 * ms), 6u)
+      << "46 ms since the last sample: a stopped flow goes on missing";
   m.sample(1050 * ms);  // a clock step back: the flow starts again from here
   EXPECT_EQ(m.misses(1060 * ms), 3u);
   m.sample(1061 * ms);

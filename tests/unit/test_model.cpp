@@ -110,7 +110,8 @@ void expect_jacobians_match(const WingModel& m, const State& x, double u, double
     xm[j] -= h;
     const State fd = (m.derivative(xp, u, gw) - m.derivative(xm, u, gw)) / (2 * h);
     for (int i = 0; i < kNx; ++i) {
-      const double scale = std::max(std::fabs(fd[i]), 1e-3 * A.row(i).cwiseAbs().maxCoeff() + 1e-12);
+      const double scale =
+          std::max(std::fabs(fd[i]), 1e-3 * A.row(i).cwiseAbs().maxCoeff() + 1e-12);
       EXPECT_LE(std::fabs(A(i, j) - fd[i]) / scale, 1e-6) << "A(" << i << "," << j << ")";
     }
   }
@@ -130,7 +131,7 @@ TEST(model, JacobiansMatchCentralDifferences) {
       State x;
       x << 0.02 * uni(rng), 0.4 * uni(rng), 0.3 * uni(rng), 5.0 * uni(rng), 0.17 * uni(rng);
       const double u = 0.17 * uni(rng);
-      expect_jacobians_match(m, x, u, 0.0);            // nominal model
+      expect_jacobians_match(m, x, u, 0.0);                           // nominal model
       expect_jacobians_match(m, x, u, 4.0 * (uni(rng) + 1.0) / 2.0);  // with the gust
     }
   }

@@ -120,10 +120,10 @@ TEST_F(Validation, OutOfRangeValuesAreRefused) {
 
 TEST_F(Validation, NonFiniteNumbersAreRefused) {
   expect_refused(replace(kGood, "duration_s: 1.0", "duration_s: .inf"), "duration_s", 1, "finite");
-  expect_refused(replace(kGood, "amplitude_mps: 4", "amplitude_mps: .nan"), "gust.amplitude_mps",
-                 3, "finite");
-  expect_refused(replace(kGood, "amplitude_mps: 4", "amplitude_mps: nan"), "gust.amplitude_mps",
-                 3, "finite");
+  expect_refused(replace(kGood, "amplitude_mps: 4", "amplitude_mps: .nan"), "gust.amplitude_mps", 3,
+                 "finite");
+  expect_refused(replace(kGood, "amplitude_mps: 4", "amplitude_mps: nan"), "gust.amplitude_mps", 3,
+                 "finite");
 }
 
 TEST_F(Validation, MissingFileNamesThePath) {
@@ -188,7 +188,8 @@ TEST_F(Validation, SimulatorExitsTwoWithTheMessage) {
   const std::string bad = write("bad.yaml", replace(kGood, "duration_s: 1.0", "duration_s: -1"));
   const std::string missing = (dir_ / "missing.yaml").string();
   for (const std::string& path : {bad, missing}) {
-    const std::string cmd = sim + " --scenario " + path + " --out " + (dir_ / "out").string() + " 2>&1";
+    const std::string cmd =
+        sim + " --scenario " + path + " --out " + (dir_ / "out").string() + " 2>&1";
     FILE* p = popen(cmd.c_str(), "r");
     ASSERT_NE(p, nullptr);
     std::string out;

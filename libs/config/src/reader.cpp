@@ -285,8 +285,8 @@ void ConfigReader::collect(const YAML::Node& n, const std::string& prefix,
                            std::vector<std::pair<std::string, int>>* out) const {
   if (!n.IsMap()) return;
   for (const auto& kv : n) {
-    const std::string k = prefix.empty() ? kv.first.as<std::string>()
-                                         : prefix + "." + kv.first.as<std::string>();
+    const std::string k =
+        prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>();
     out->emplace_back(k, kv.first.Mark().line + 1);
     collect(kv.second, k, out);
   }

@@ -50,14 +50,13 @@ void check_consistency(const Params& p, const std::string& origin) {
     throw ConfigError(origin, "m_w", 0, "wing mass must not exceed the plunging mass m_t");
   }
   const double det = p.m_t * p.I_a() - std::pow(p.m_w * p.x_a() * p.b, 2);
-  if (!(det > 0.0)) throw ConfigError(origin, "I_cg", 0, "the mass matrix must be positive definite");
+  if (!(det > 0.0))
+    throw ConfigError(origin, "I_cg", 0, "the mass matrix must be positive definite");
 }
 
 }  // namespace
 
-const char* to_string(GustCoupling c) {
-  return c == GustCoupling::kPaper ? "paper" : "aero_only";
-}
+const char* to_string(GustCoupling c) { return c == GustCoupling::kPaper ? "paper" : "aero_only"; }
 
 std::string params_dir() {
   if (const char* env = std::getenv("GUSTGUARD_PARAMS_DIR")) return env;
@@ -73,7 +72,8 @@ Params load_params(const std::string& name_or_path) {
   p.source_file = std::filesystem::absolute(path).string();
   p.name = r.string("name", std::filesystem::path(path).stem().string());
   r.string("description", std::string());
-  const std::string coupling = r.string("gust_coupling", std::string("paper"), {"paper", "aero_only"});
+  const std::string coupling =
+      r.string("gust_coupling", std::string("paper"), {"paper", "aero_only"});
   p.gust_coupling = coupling == "paper" ? GustCoupling::kPaper : GustCoupling::kAeroOnly;
   for (const Field& f : fields()) {
     const std::string k = f.key;

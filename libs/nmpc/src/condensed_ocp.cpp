@@ -199,8 +199,7 @@ void CondensedOcp::hessian(HessianMode mode, const double* w, double sigma, cons
     Z_.row(kNx).head(cols).setZero();
     Z_(kNx, i) = 1.0;
     HZ_.leftCols(cols).noalias() = Hi * Z_.leftCols(cols);
-    H_.topLeftCorner(cols, cols).noalias() +=
-        Z_.leftCols(cols).transpose() * HZ_.leftCols(cols);
+    H_.topLeftCorner(cols, cols).noalias() += Z_.leftCols(cols).transpose() * HZ_.leftCols(cols);
   }
   for (int j = 0; j < 2; ++j) {
     H_.noalias() += (sigma * 2.0 * Ocp::kQN[j]) * S_[N_].row(j).transpose() * S_[N_].row(j);

@@ -25,7 +25,8 @@ void no_keys(ConfigReader&, Scenario&) {}
 
 // pitch_damper: beta_c = -(k_alpha alpha + k_alphadot alphadot), clamped (libs/scheme).
 void pitch_damper_keys(ConfigReader& r, Scenario& s) {
-  s.scheme_params["k_alpha"] = r.number("controller.pitch_damper.k_alpha", 0.5, Range::non_negative());
+  s.scheme_params["k_alpha"] =
+      r.number("controller.pitch_damper.k_alpha", 0.5, Range::non_negative());
   s.scheme_params["k_alphadot"] =
       r.number("controller.pitch_damper.k_alphadot", 0.05, Range::non_negative());
 }
@@ -87,19 +88,19 @@ Scenario load_scenario(const std::string& path) {
   }
   c.nmpc_period_ticks =
       static_cast<int>(r.integer("controller.nmpc_period_ticks", 1, Range::closed(1, 100)));
-  const std::string w = r.number_or_word("controller.wbar", 0.0, &c.wbar, {"online"},
-                                         Range::closed(0.0, 1.0e6));
+  const std::string w =
+      r.number_or_word("controller.wbar", 0.0, &c.wbar, {"online"}, Range::closed(0.0, 1.0e6));
   c.wbar_online = (w == "online");
   NmpcConfig& n = c.nmpc;
-  n.horizon_steps = static_cast<int>(r.integer("controller.horizon_steps", n.horizon_steps,
-                                               Range::closed(1, 100)));
-  n.rk4_substeps = static_cast<int>(r.integer("controller.rk4_substeps", n.rk4_substeps,
-                                              Range::closed(1, 100)));
+  n.horizon_steps = static_cast<int>(
+      r.integer("controller.horizon_steps", n.horizon_steps, Range::closed(1, 100)));
+  n.rk4_substeps =
+      static_cast<int>(r.integer("controller.rk4_substeps", n.rk4_substeps, Range::closed(1, 100)));
   n.Q_u = r.number("controller.Q_u", n.Q_u, Range::non_negative());
   n.slack_l1 = r.number("controller.slack_l1", n.slack_l1, Range::non_negative());
   n.slack_l2 = r.number("controller.slack_l2", n.slack_l2, Range::non_negative());
-  n.max_iterations = static_cast<int>(r.integer("controller.max_iterations", n.max_iterations,
-                                                Range::closed(1, 10000)));
+  n.max_iterations = static_cast<int>(
+      r.integer("controller.max_iterations", n.max_iterations, Range::closed(1, 10000)));
   n.tolerance = r.number("controller.tolerance", n.tolerance, {0.0, 1.0, true, false});
   n.hessian_exact =
       r.string("controller.hessian", std::string("exact"), {"exact", "quasi_newton"}) == "exact";
@@ -109,12 +110,14 @@ Scenario load_scenario(const std::string& path) {
   t.lipschitz = r.number("controller.lipschitz", t.lipschitz, Range::positive());
   t.limit_deg = r.number("controller.limit_deg", t.limit_deg, {0.0, 90.0, true, false});
   t.margin_deg = r.number("controller.margin_deg", t.margin_deg, Range::closed(0.0, 90.0));
-  if (t.margin_deg > t.limit_deg) r.fail("controller.margin_deg", "expected <= controller.limit_deg");
+  if (t.margin_deg > t.limit_deg)
+    r.fail("controller.margin_deg", "expected <= controller.limit_deg");
   if (!c.wbar_online && c.wbar > 0.0 && c.scheme == "nmpc") {
     r.fail("controller.wbar", "nominal nmpc uses no bound: expected 0 or use robust_nmpc");
   }
   if (c.wbar_online && c.scheme != "indi_robust_nmpc") {
-    r.fail("controller.wbar", "'online' needs scheme indi_robust_nmpc (the residue comes from INDI)");
+    r.fail("controller.wbar",
+           "'online' needs scheme indi_robust_nmpc (the residue comes from INDI)");
   }
 
   s.indi.filter_order = static_cast<int>(r.integer("indi.filter_order", 2, Range::closed(1, 2)));
@@ -125,12 +128,11 @@ Scenario load_scenario(const std::string& path) {
   s.indi.k_u = r.number("indi.k_u", s.indi.k_u, Range::positive());
 
   s.bound.window_s = r.number("bound.window_s", s.bound.window_s, {0.0, 10.0, true, false});
-  s.bound.initial_wbar = r.number("bound.initial_wbar", s.bound.initial_wbar,
-                                  Range::closed(0.0, 1.0e6));
+  s.bound.initial_wbar =
+      r.number("bound.initial_wbar", s.bound.initial_wbar, Range::closed(0.0, 1.0e6));
 
-  const std::vector<double> ns =
-      r.numbers("sensors.noise_std", std::vector<double>(model::kNx, 0.0), model::kNx,
-                Range::non_negative());
+  const std::vector<double> ns = r.numbers(
+      "sensors.noise_std", std::vector<double>(model::kNx, 0.0), model::kNx, Range::non_negative());
   for (int i = 0; i < model::kNx; ++i) s.sensors.noise_std[i] = ns[i];
   s.sensors.delay_ms = r.number("sensors.delay_ms", 0.0, Range::closed(0.0, 1000.0));
   if (s.sensors.delay_ms != std::floor(s.sensors.delay_ms)) {
@@ -151,11 +153,11 @@ Scenario load_scenario(const std::string& path) {
   r.finish();
 
   // The parameter set: errors there name the parameter file; overrides name the scenario.
-  s.params = model::load_params(s.parameters.find('/') != std::string::npos &&
-                                        !std::filesystem::path(s.parameters).is_absolute()
-                                    ? (std::filesystem::path(s.file).parent_path() / s.parameters)
-                                          .string()
-                                    : s.parameters);
+  s.params =
+      model::load_params(s.parameters.find('/') != std::string::npos &&
+                                 !std::filesystem::path(s.parameters).is_absolute()
+                             ? (std::filesystem::path(s.file).parent_path() / s.parameters).string()
+                             : s.parameters);
   model::apply_overrides(s.params, s.parameter_overrides, s.file);
   return s;
 }

@@ -32,7 +32,8 @@ void RunSummary::add_command(bool saturated, bool fallback) {
 }
 
 void RunSummary::add_residue(bool valid, double w_res_alpha) {
-  if (valid && std::isfinite(w_res_alpha)) residue_sup_ = std::max(residue_sup_, std::fabs(w_res_alpha));
+  if (valid && std::isfinite(w_res_alpha))
+    residue_sup_ = std::max(residue_sup_, std::fabs(w_res_alpha));
 }
 
 void RunSummary::add_bound(double wbar) {
@@ -52,9 +53,8 @@ void RunSummary::write(nlohmann::json* summary, bool online, double wbar_offline
                {"mean_iterations", solve_ms_.empty() ? 0.0 : static_cast<double>(iterations_) / n},
                {"solve_ms_median", percentile(solve_ms_, 0.5)},
                {"solve_ms_p99", percentile(solve_ms_, 0.99)},
-               {"solve_ms_max", solve_ms_.empty()
-                                    ? 0.0
-                                    : *std::max_element(solve_ms_.begin(), solve_ms_.end())}};
+               {"solve_ms_max",
+                solve_ms_.empty() ? 0.0 : *std::max_element(solve_ms_.begin(), solve_ms_.end())}};
   s["residue_alpha_sup"] = residue_sup_;
   s["wbar_offline"] = online ? nlohmann::json(nullptr) : nlohmann::json(wbar_offline);
   s["wbar_online_mean"] = online && bounds_ > 0 ? bound_sum_ / static_cast<double>(bounds_) : 0.0;

@@ -1,9 +1,9 @@
 #include "gustguard/scheme/staged_scheme.hpp"
 
-#include "gustguard/scheme/run_summary.hpp"
-
 #include <algorithm>
 #include <cmath>
+
+#include "gustguard/scheme/run_summary.hpp"
 
 namespace gustguard::scheme {
 
@@ -74,9 +74,9 @@ TickOutput StagedScheme::on_tick(long k, long seq, double t) {
 }
 
 std::vector<std::string> StagedScheme::columns() const {
-  return {"alpha_pred_1", "solve_ms",  "w_alpha",   "w_res_alpha", "wbar_used", "wbar_online",
-          "u0",           "beta_d",    "alpha_lo_1", "alpha_hi_1", "slack_1",   "plan_age",
-          "nmpc_status",  "fallback"};
+  return {"alpha_pred_1", "solve_ms", "w_alpha",     "w_res_alpha", "wbar_used",
+          "wbar_online",  "u0",       "beta_d",      "alpha_lo_1",  "alpha_hi_1",
+          "slack_1",      "plan_age", "nmpc_status", "fallback"};
 }
 
 void StagedScheme::values(std::vector<double>* out) const {

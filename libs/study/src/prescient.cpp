@@ -16,9 +16,9 @@ namespace {
 
 using Ipopt::Index;
 using Ipopt::Number;
+using model::InputJacobian;
 using model::State;
 using model::StateJacobian;
-using model::InputJacobian;
 
 constexpr double kDt = 1e-3;  // plant step [s]
 
@@ -57,8 +57,7 @@ class PrescientNlp final : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl,
-                       Number* gu) override {
+  bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
     for (Index i = 0; i < M_; ++i) {
       xl[i] = -beta_max_;
       xu[i] = beta_max_;
@@ -128,8 +127,8 @@ class PrescientNlp final : public Ipopt::TNLP {
     }
     return true;
   }
-  bool eval_h(Index, const Number*, bool, Number, Index, const Number*, bool, Index, Index*,
-              Index*, Number*) override {
+  bool eval_h(Index, const Number*, bool, Number, Index, const Number*, bool, Index, Index*, Index*,
+              Number*) override {
     return false;
   }
   void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number*,
@@ -242,7 +241,8 @@ PrescientResult prescient_bound(const model::Params& p, const model::Gust& g,
   for (double sw : {0.1, 0.2, 0.3}) {
     for (double sign : {1.0, -1.0}) {
       std::vector<double> u(M);
-      for (int j = 0; j < M; ++j) u[j] = (j * o.control_step_s < g.start_s + sw ? sign : -sign) * bm;
+      for (int j = 0; j < M; ++j)
+        u[j] = (j * o.control_step_s < g.start_s + sw ? sign : -sign) * bm;
       starts.push_back({"bang_" + std::string(sign > 0 ? "pos" : "neg") + "_switch_" +
                             std::to_string(static_cast<int>(sw * 1000)) + "ms",
                         u});
@@ -250,7 +250,8 @@ PrescientResult prescient_bound(const model::Params& p, const model::Gust& g,
   }
   {
     std::vector<double> u(M);
-    for (int j = 0; j < M; ++j) u[j] = 0.5 * bm * std::sin(2.0 * model::kPi * g.frequency_hz * j * o.control_step_s);
+    for (int j = 0; j < M; ++j)
+      u[j] = 0.5 * bm * std::sin(2.0 * model::kPi * g.frequency_hz * j * o.control_step_s);
     starts.push_back({"sine", u});
   }
 

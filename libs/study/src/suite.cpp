@@ -21,9 +21,9 @@ namespace gustguard::study {
 namespace {
 
 namespace fs = std::filesystem;
+using model::rad2deg;
 using nlohmann::json;
 using scenario::Scenario;
-using model::rad2deg;
 
 // The paper's figures (Zhang & Wang, IFASD 2024), for the report's side-by-side tables.
 struct PaperRow {
@@ -127,8 +127,8 @@ std::vector<json> run_cases(const std::vector<Case>& cases, const SuiteOptions& 
                             std::vector<Job> extra = {}) {
   std::vector<Job> jobs;
   for (const Case& c : cases) {
-    jobs.push_back({c.label + " (" + c.s.controller.scheme + ", G = " +
-                        fmt("%.2g", c.s.gust.amplitude_mps) + " m/s)",
+    jobs.push_back({c.label + " (" + c.s.controller.scheme +
+                        ", G = " + fmt("%.2g", c.s.gust.amplitude_mps) + " m/s)",
                     [c, runs_dir] { return run_case(c, runs_dir); }});
   }
   for (Job& j : extra) jobs.push_back(std::move(j));
@@ -146,7 +146,8 @@ json tightening_table(double wbar, const Scenario& s) {
   json steps = json::array();
   int infeasible = 0, margin = 0;
   for (int i = 1; i <= s.controller.nmpc.horizon_steps; ++i) {
-    const double B = rad2deg(bound::deviation_bound(wbar, t.lipschitz, i * s.controller.nmpc.step_s));
+    const double B =
+        rad2deg(bound::deviation_bound(wbar, t.lipschitz, i * s.controller.nmpc.step_s));
     const double b = std::max(t.margin_deg, t.limit_deg - B);
     infeasible += B >= t.limit_deg ? 1 : 0;
     margin += (t.limit_deg - B) < t.margin_deg ? 1 : 0;
@@ -169,9 +170,9 @@ json scheme_row(const json& summary, const json& ol) {
             {"pitch_reduction_pct", 100.0 * (op - pp) / op},
             {"lco_pitch_amplitude_deg", summary["lco_pitch_amplitude_deg"]},
             {"time_above_20deg_s", summary["time_above_20deg_s"]}};
-  for (const char* k : {"nmpc", "residue_alpha_sup", "wbar_online_mean", "wbar_online_max",
-                        "command_saturation_share", "max_slack_deg", "fallback_ticks",
-                        "wbar_offline"}) {
+  for (const char* k :
+       {"nmpc", "residue_alpha_sup", "wbar_online_mean", "wbar_online_max",
+        "command_saturation_share", "max_slack_deg", "fallback_ticks", "wbar_offline"}) {
     if (summary.contains(k)) r[k] = summary[k];
   }
   return r;
@@ -222,8 +223,8 @@ PrescientResult prescient_from(const json& j) {
   return r;
 }
 
-json manifest(const SuiteOptions& o, const std::string& suite, const Scenario& base,
-              double wall_s, const std::string& start) {
+json manifest(const SuiteOptions& o, const std::string& suite, const Scenario& base, double wall_s,
+              const std::string& start) {
   json m = sim::manifest_json(base, wall_s, start);
   m["runner"] = "gustguard-sim --suite " + suite;
   m["suite"] = {{"name", suite},
@@ -292,7 +293,8 @@ nlohmann::json run_paper_suite(const SuiteOptions& o, const Log& log) {
     extra.push_back(prescient_job(pres, model::kAlpha));
     extra.push_back(prescient_job(pres, model::kH));
   }
-  log("paper suite: identification runs, open loop" + std::string(o.prescient ? ", prescient bound" : ""));
+  log("paper suite: identification runs, open loop" +
+      std::string(o.prescient ? ", prescient bound" : ""));
   const std::vector<json> ra = run_cases(a, o, runs, log, "identification", std::move(extra));
 
   std::map<std::string, json> by_label;
@@ -321,7 +323,8 @@ nlohmann::json run_paper_suite(const SuiteOptions& o, const Log& log) {
     s.controller.wbar = id100.wbar;
     b.push_back({g == G ? "indi_robust_nmpc" : "indi_robust_nmpc_g" + fmt("%g", g), s, true, true});
   }
-  b.push_back({"indi_robust_nmpc_online", variant(online, "indi_robust_nmpc_online", G, D), true, true});
+  b.push_back(
+      {"indi_robust_nmpc_online", variant(online, "indi_robust_nmpc_online", G, D), true, true});
   log("paper suite: robust schemes with wbar = " + fmt("%.0f", id100.wbar));
   const std::vector<json> rb = run_cases(b, o, runs, log, "robust schemes");
   for (size_t i = 0; i < b.size(); ++i) by_label[b[i].label] = rb[i];
@@ -357,28 +360,42 @@ nlohmann::json run_paper_suite(const SuiteOptions& o, const Log& log) {
                         "indi_robust_nmpc_residue_bound", "indi_robust_nmpc_identified_bound"}) {
     schemes[k] = scheme_row(by_label[k]["summary"], ols);
   }
-  json summary = {{"suite", "paper"}, {"gust_mps", G}, {"duration_s", D}, {"lipschitz", l},
-                  {"step_s", n100.controller.nmpc.step_s}, {"schemes", schemes}};
+  json summary = {{"suite", "paper"},
+                  {"gust_mps", G},
+                  {"duration_s", D},
+                  {"lipschitz", l},
+                  {"step_s", n100.controller.nmpc.step_s},
+                  {"schemes", schemes}};
   const double online_mean = by_label["indi_robust_nmpc_online"]["summary"]["wbar_online_mean"];
-  summary["wbar"] = {{"nmpc_6p67hz", id667.wbar},
-                     {"nmpc_100hz", id100.wbar},
-                     {"indi_robust_nmpc", id_indi.wbar},
-                     {"residue_sup", residue_sup},
-                     {"online_mean", online_mean},
-                     {"online_max", by_label["indi_robust_nmpc_online"]["summary"]["wbar_online_max"]},
-                     {"reduction_100hz_vs_6p67hz_pct", 100.0 * (1.0 - id100.wbar / id667.wbar)},
-                     {"reduction_indi_vs_100hz_pct", 100.0 * (1.0 - id_indi.wbar / id100.wbar)},
-                     {"paper", {{"nmpc_6p67hz", kPaperWbar667},
-                                {"nmpc_100hz", kPaperWbar100},
-                                {"indi_robust_nmpc", kPaperWbarIndi},
-                                {"reduction_indi_vs_100hz_pct", 81.67}}}};
-  summary["identification"] = {
-      {"nmpc_6p67hz", {{"deviations", id667.used}, {"worst_tick", id667.worst.tick},
-                       {"worst_step", id667.worst.step}, {"worst_deviation_deg", rad2deg(id667.worst.deviation)}}},
-      {"nmpc_100hz", {{"deviations", id100.used}, {"worst_tick", id100.worst.tick},
-                      {"worst_step", id100.worst.step}, {"worst_deviation_deg", rad2deg(id100.worst.deviation)}}},
-      {"indi_robust_nmpc", {{"deviations", id_indi.used}, {"worst_tick", id_indi.worst.tick},
-                            {"worst_step", id_indi.worst.step}, {"worst_deviation_deg", rad2deg(id_indi.worst.deviation)}}}};
+  summary["wbar"] = {
+      {"nmpc_6p67hz", id667.wbar},
+      {"nmpc_100hz", id100.wbar},
+      {"indi_robust_nmpc", id_indi.wbar},
+      {"residue_sup", residue_sup},
+      {"online_mean", online_mean},
+      {"online_max", by_label["indi_robust_nmpc_online"]["summary"]["wbar_online_max"]},
+      {"reduction_100hz_vs_6p67hz_pct", 100.0 * (1.0 - id100.wbar / id667.wbar)},
+      {"reduction_indi_vs_100hz_pct", 100.0 * (1.0 - id_indi.wbar / id100.wbar)},
+      {"paper",
+       {{"nmpc_6p67hz", kPaperWbar667},
+        {"nmpc_100hz", kPaperWbar100},
+        {"indi_robust_nmpc", kPaperWbarIndi},
+        {"reduction_indi_vs_100hz_pct", 81.67}}}};
+  summary["identification"] = {{"nmpc_6p67hz",
+                                {{"deviations", id667.used},
+                                 {"worst_tick", id667.worst.tick},
+                                 {"worst_step", id667.worst.step},
+                                 {"worst_deviation_deg", rad2deg(id667.worst.deviation)}}},
+                               {"nmpc_100hz",
+                                {{"deviations", id100.used},
+                                 {"worst_tick", id100.worst.tick},
+                                 {"worst_step", id100.worst.step},
+                                 {"worst_deviation_deg", rad2deg(id100.worst.deviation)}}},
+                               {"indi_robust_nmpc",
+                                {{"deviations", id_indi.used},
+                                 {"worst_tick", id_indi.worst.tick},
+                                 {"worst_step", id_indi.worst.step},
+                                 {"worst_deviation_deg", rad2deg(id_indi.worst.deviation)}}}};
   summary["tightening"] = {{"nmpc_6p67hz", tightening_table(id667.wbar, n100)},
                            {"nmpc_100hz", tightening_table(id100.wbar, n100)},
                            {"indi_robust_nmpc", tightening_table(id_indi.wbar, n100)},
@@ -392,7 +409,9 @@ nlohmann::json run_paper_suite(const SuiteOptions& o, const Log& log) {
     pj["peak_plunge_m"] = hj["peak_plunge_m"];
     pj["plunge_reduction_pct"] = hj["plunge_reduction_pct"];
     pj["plunge_beta_c"] = hj["beta_c"];
-    pj["note"] = "best local optimum of a non-convex min-max problem from several starts: an upper bound of the true limit";
+    pj["note"] =
+        "best local optimum of a non-convex min-max problem from several starts: an upper bound of "
+        "the true limit";
     summary["prescient"] = pj;
     for (auto& [name, row] : summary["schemes"].items()) {
       if (name == "open_loop") continue;
@@ -412,7 +431,9 @@ nlohmann::json run_paper_suite(const SuiteOptions& o, const Log& log) {
      << " m/s, 1-cos at " << ol.gust.frequency_hz << " Hz, " << D << " s runs. Wall time "
      << fmt("%.1f", wall) << " s with " << o.workers << " worker processes.\n\n";
   md << "## Peak plunge and pitch at G = " << G << " m/s (paper 5.3, 5.4)\n\n"
-     << "| scheme | peak plunge (mm) | plunge reduction | paper | peak pitch (deg) | pitch reduction | paper | share of prescient pitch reduction | LCO amplitude (deg) | time above 20 deg (s) | max slack (deg) |\n"
+     << "| scheme | peak plunge (mm) | plunge reduction | paper | peak pitch (deg) | pitch "
+        "reduction | paper | share of prescient pitch reduction | LCO amplitude (deg) | time above "
+        "20 deg (s) | max slack (deg) |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   auto row = [&](const std::string& name, const std::string& shown) {
     const json& r = summary["schemes"][name];
@@ -424,9 +445,10 @@ nlohmann::json run_paper_suite(const SuiteOptions& o, const Log& log) {
       }
     }
     if (name == "open_loop") pap_p = fmt("%.2f deg", kPaperOpenLoopPeakDeg);
-    const std::string share = r.contains("share_of_prescient_pitch_reduction")
-                                  ? fmt("%.0f %%", 100.0 * r["share_of_prescient_pitch_reduction"].get<double>())
-                                  : "-";
+    const std::string share =
+        r.contains("share_of_prescient_pitch_reduction")
+            ? fmt("%.0f %%", 100.0 * r["share_of_prescient_pitch_reduction"].get<double>())
+            : "-";
     md << "| " << shown << " | " << fmt("%.3f", 1e3 * r["peak_plunge_m"].get<double>()) << " | "
        << pct(r["plunge_reduction_pct"]) << " | " << pap_h << " | "
        << fmt("%.3f", r["peak_pitch_deg"].get<double>()) << " | " << pct(r["pitch_reduction_pct"])
@@ -442,29 +464,37 @@ nlohmann::json run_paper_suite(const SuiteOptions& o, const Log& log) {
   row("robust_nmpc", fmt("robust NMPC (wbar = %.0f)", id100.wbar));
   row("indi_robust_nmpc", fmt("INDI-coupled robust NMPC (wbar = %.0f)", id100.wbar));
   row("indi_robust_nmpc_online", "INDI-coupled robust NMPC (online wbar)");
-  row("indi_robust_nmpc_residue_bound", fmt("INDI-coupled robust NMPC (wbar = residue sup %.0f)", residue_sup));
-  row("indi_robust_nmpc_identified_bound", fmt("INDI-coupled robust NMPC (wbar = INDI-identified %.0f)", id_indi.wbar));
+  row("indi_robust_nmpc_residue_bound",
+      fmt("INDI-coupled robust NMPC (wbar = residue sup %.0f)", residue_sup));
+  row("indi_robust_nmpc_identified_bound",
+      fmt("INDI-coupled robust NMPC (wbar = INDI-identified %.0f)", id_indi.wbar));
   if (o.prescient) {
     const json& p = summary["prescient"];
     md << "| prescient bound (gust known, best of " << p["starts"] << " starts) | "
-       << fmt("%.3f", 1e3 * p["peak_plunge_m"].get<double>()) << " | " << pct(p["plunge_reduction_pct"])
-       << " | - | " << fmt("%.3f", p["peak_pitch_deg"].get<double>()) << " | "
-       << pct(p["pitch_reduction_pct"]) << " | - | 100 % | - | - | - |\n";
+       << fmt("%.3f", 1e3 * p["peak_plunge_m"].get<double>()) << " | "
+       << pct(p["plunge_reduction_pct"]) << " | - | "
+       << fmt("%.3f", p["peak_pitch_deg"].get<double>()) << " | " << pct(p["pitch_reduction_pct"])
+       << " | - | 100 % | - | - | - |\n";
   }
   md << "\nReductions are against this model's open loop (peak pitch "
-     << fmt("%.2f", ols["peak_pitch_deg"].get<double>()) << " deg; the paper's open loop: 24.43 deg). "
+     << fmt("%.2f", ols["peak_pitch_deg"].get<double>())
+     << " deg; the paper's open loop: 24.43 deg). "
      << "The prescient bound is the lowest peak any flap history within +-10 deg reaches with the "
      << "gust known in advance (best local optimum found: an upper bound of the true limit).\n\n";
 
   md << "## Offline bounds wbar (paper 5.1, 5.2, 5.4)\n\n"
-     << "| bound | ours (rad/s^2) | paper (rad/s^2) | deviations used | worst at (tick, step) |\n|---|---|---|---|---|\n"
+     << "| bound | ours (rad/s^2) | paper (rad/s^2) | deviations used | worst at (tick, step) "
+        "|\n|---|---|---|---|---|\n"
      << "| nominal NMPC, plan over 15 ticks (6.67 Hz), G = 1..4 | " << fmt("%.0f", id667.wbar)
-     << " | 3500 | " << id667.used << " | " << id667.worst.tick << ", " << id667.worst.step << " |\n"
-     << "| nominal NMPC, 100 Hz, G = 1..4 | " << fmt("%.0f", id100.wbar) << " | 1200 (text also 1260) | "
-     << id100.used << " | " << id100.worst.tick << ", " << id100.worst.step << " |\n"
+     << " | 3500 | " << id667.used << " | " << id667.worst.tick << ", " << id667.worst.step
+     << " |\n"
+     << "| nominal NMPC, 100 Hz, G = 1..4 | " << fmt("%.0f", id100.wbar)
+     << " | 1200 (text also 1260) | " << id100.used << " | " << id100.worst.tick << ", "
+     << id100.worst.step << " |\n"
      << "| INDI-coupled robust NMPC, G = 1..4 | " << fmt("%.0f", id_indi.wbar) << " | 220 | "
      << id_indi.used << " | " << id_indi.worst.tick << ", " << id_indi.worst.step << " |\n"
-     << "| INDI residue supremum (eq. 15), G = 1..4 | " << fmt("%.0f", residue_sup) << " | - | - | - |\n"
+     << "| INDI residue supremum (eq. 15), G = 1..4 | " << fmt("%.0f", residue_sup)
+     << " | - | - | - |\n"
      << "| online bound, mean / max over the G = 4 run | " << fmt("%.0f", online_mean) << " / "
      << fmt("%.0f", summary["wbar"]["online_max"].get<double>()) << " | - | - | - |\n\n"
      << "Reduction 100 Hz vs 6.67 Hz: " << pct(summary["wbar"]["reduction_100hz_vs_6p67hz_pct"])
@@ -472,20 +502,26 @@ nlohmann::json run_paper_suite(const SuiteOptions& o, const Log& log) {
      << pct(summary["wbar"]["reduction_indi_vs_100hz_pct"]) << " (paper 81.67 %).\n\n";
 
   md << "## Tightened pitch bounds (eq. 21 with the +-5 deg margin)\n\n"
-     << "| wbar | B_a(1) (deg) | B_a(2) (deg) | bound at step 1 | bound at step 2 | steps with B_a >= 20 deg (infeasible without margin) | steps on the margin |\n|---|---|---|---|---|---|---|\n";
-  for (const char* k : {"paper_3500", "nmpc_6p67hz", "paper_1200", "nmpc_100hz", "indi_robust_nmpc", "residue_sup"}) {
+     << "| wbar | B_a(1) (deg) | B_a(2) (deg) | bound at step 1 | bound at step 2 | steps with B_a "
+        ">= 20 deg (infeasible without margin) | steps on the margin "
+        "|\n|---|---|---|---|---|---|---|\n";
+  for (const char* k : {"paper_3500", "nmpc_6p67hz", "paper_1200", "nmpc_100hz", "indi_robust_nmpc",
+                        "residue_sup"}) {
     const json& t = summary["tightening"][k];
     md << "| " << k << " = " << fmt("%.0f", t["wbar"].get<double>()) << " | "
-       << fmt("%.2f", t["B_a1_deg"].get<double>()) << " | " << fmt("%.2f", t["B_a2_deg"].get<double>())
-       << " | +-" << fmt("%.2f", t["steps"][0]["bound_deg"].get<double>()) << " | +-"
+       << fmt("%.2f", t["B_a1_deg"].get<double>()) << " | "
+       << fmt("%.2f", t["B_a2_deg"].get<double>()) << " | +-"
+       << fmt("%.2f", t["steps"][0]["bound_deg"].get<double>()) << " | +-"
        << fmt("%.2f", t["steps"][1]["bound_deg"].get<double>()) << " | " << t["infeasible_steps"]
        << " of 15 | " << t["margin_steps"] << " of 15 |\n";
   }
-  md << "\nPaper: wbar = 3500 gives B_a(1) = 10.55 deg (+-9.45 deg) and infeasible sets from step 2; "
+  md << "\nPaper: wbar = 3500 gives B_a(1) = 10.55 deg (+-9.45 deg) and infeasible sets from step "
+        "2; "
      << "wbar = 1200 gives B_a(2) = 15.24 deg (+-4.76 deg, widened to +-5 by the margin) and "
      << "infeasible sets after step 2.\n\n";
 
-  md << "## Solver\n\n| scheme | solves | failures | mean iterations | median (ms) | p99 (ms) | max (ms) |\n|---|---|---|---|---|---|---|\n";
+  md << "## Solver\n\n| scheme | solves | failures | mean iterations | median (ms) | p99 (ms) | "
+        "max (ms) |\n|---|---|---|---|---|---|---|\n";
   for (const char* k : {"nmpc", "robust_nmpc", "indi_robust_nmpc", "indi_robust_nmpc_online"}) {
     const json& r = summary["schemes"][k];
     if (!r.contains("nmpc")) continue;
@@ -498,7 +534,8 @@ nlohmann::json run_paper_suite(const SuiteOptions& o, const Log& log) {
   }
   md << "\nSolve times in a suite are measured with two worker processes sharing the machine; "
         "the solver's own figures are in docs/benchmarks.md.\n\n";
-  md << "## INDI\n\n| run | residue sup (rad/s^2) | command saturation (share of ticks) | mean online wbar | max online wbar |\n|---|---|---|---|---|\n";
+  md << "## INDI\n\n| run | residue sup (rad/s^2) | command saturation (share of ticks) | mean "
+        "online wbar | max online wbar |\n|---|---|---|---|---|\n";
   for (const char* k : {"indi_robust_nmpc", "indi_robust_nmpc_online"}) {
     const json& r = summary["schemes"][k];
     md << "| " << k << " | " << fmt("%.0f", r.value("residue_alpha_sup", 0.0)) << " | "
@@ -513,7 +550,6 @@ nlohmann::json run_paper_suite(const SuiteOptions& o, const Log& log) {
                 log);
   return summary;
 }
-
 
 // ---------------------------------------------------------------------------------------------
 // Flap effectiveness: c_lb and c_mb scaled. At each scale the 100 Hz bound is identified again
@@ -543,7 +579,9 @@ nlohmann::json run_authority_suite(const SuiteOptions& o, const Log& log) {
     a.push_back({"nmpc_" + ks, scaled(variant(n100, "nmpc_" + ks, G, D), k), true, false});
     a.push_back({"indi_robust_nmpc_online_" + ks,
                  scaled(variant(online, "indi_robust_nmpc_online_" + ks, G, D), k), false, false});
-    if (o.prescient) extra.push_back(prescient_job(scaled(variant(ol, "prescient_" + ks, G, D), k), model::kAlpha));
+    if (o.prescient)
+      extra.push_back(
+          prescient_job(scaled(variant(ol, "prescient_" + ks, G, D), k), model::kAlpha));
   }
   log("authority suite: open loop, nominal NMPC, online INDI-coupled, prescient bound");
   const std::vector<json> ra = run_cases(a, o, runs, log, "authority", std::move(extra));
@@ -564,18 +602,29 @@ nlohmann::json run_authority_suite(const SuiteOptions& o, const Log& log) {
   const std::vector<json> rb = run_cases(b, o, runs, log, "authority, robust");
   json rows = json::array();
   std::ostringstream md;
-  md << "# Flap-effectiveness sweep\n\n`gustguard-sim --suite authority`: `c_lb` and `c_mb` scaled, G = "
+  md << "# Flap-effectiveness sweep\n\n`gustguard-sim --suite authority`: `c_lb` and `c_mb` "
+        "scaled, G = "
      << G << " m/s. Peak-pitch reduction against the open loop of the same scale (the open loop "
-     << "does not depend on the flap); wbar identified at 100 Hz from that scale's nominal NMPC run.\n\n"
-     << "| scale | wbar (rad/s^2) | nominal NMPC | robust NMPC | INDI-coupled robust NMPC | INDI-coupled, online | prescient bound | INDI-coupled share of prescient |\n|---|---|---|---|---|---|---|---|\n";
+     << "does not depend on the flap); wbar identified at 100 Hz from that scale's nominal NMPC "
+        "run.\n\n"
+     << "| scale | wbar (rad/s^2) | nominal NMPC | robust NMPC | INDI-coupled robust NMPC | "
+        "INDI-coupled, online | prescient bound | INDI-coupled share of prescient "
+        "|\n|---|---|---|---|---|---|---|---|\n";
   const size_t np = o.authority_scales.size();
   for (size_t i = 0; i < np; ++i) {
     const double k = o.authority_scales[i];
     const json ols = ra[3 * i]["summary"];
-    const json rn = scheme_row(ra[3 * i + 1]["summary"], ols), ron = scheme_row(ra[3 * i + 2]["summary"], ols),
-               rr = scheme_row(rb[2 * i]["summary"], ols), ri = scheme_row(rb[2 * i + 1]["summary"], ols);
-    json row = {{"scale", k}, {"wbar", wbar[i]}, {"open_loop", scheme_row(ols, ols)}, {"nmpc", rn},
-                {"robust_nmpc", rr}, {"indi_robust_nmpc", ri}, {"indi_robust_nmpc_online", ron}};
+    const json rn = scheme_row(ra[3 * i + 1]["summary"], ols),
+               ron = scheme_row(ra[3 * i + 2]["summary"], ols),
+               rr = scheme_row(rb[2 * i]["summary"], ols),
+               ri = scheme_row(rb[2 * i + 1]["summary"], ols);
+    json row = {{"scale", k},
+                {"wbar", wbar[i]},
+                {"open_loop", scheme_row(ols, ols)},
+                {"nmpc", rn},
+                {"robust_nmpc", rr},
+                {"indi_robust_nmpc", ri},
+                {"indi_robust_nmpc_online", ron}};
     std::string pres = "-", share = "-";
     if (o.prescient) {
       const PrescientResult p = prescient_from(ra[3 * np + i]);
@@ -589,9 +638,11 @@ nlohmann::json run_authority_suite(const SuiteOptions& o, const Log& log) {
       return pct(r["pitch_reduction_pct"]) + fmt(" (%.2f deg)", r["peak_pitch_deg"].get<double>());
     };
     md << "| " << fmt("%g", k) << " | " << fmt("%.0f", wbar[i]) << " | " << cell(rn) << " | "
-       << cell(rr) << " | " << cell(ri) << " | " << cell(ron) << " | " << pres << " | " << share << " |\n";
+       << cell(rr) << " | " << cell(ri) << " | " << cell(ron) << " | " << pres << " | " << share
+       << " |\n";
   }
-  md << "\nPaper, at the published flap effectiveness: nominal 6.54 %, robust 19.72 %, INDI-coupled "
+  md << "\nPaper, at the published flap effectiveness: nominal 6.54 %, robust 19.72 %, "
+        "INDI-coupled "
         "33.70 % peak-pitch reduction.\n";
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   json summary = {{"suite", "authority"}, {"gust_mps", G}, {"rows", rows}, {"wall_s", wall}};
@@ -627,7 +678,8 @@ nlohmann::json run_gustmap_suite(const SuiteOptions& o, const Log& log) {
   std::vector<Case> grid;
   for (const std::string& sc : o.map_schemes) {
     for (double f : o.map_frequencies) {
-      for (double A : o.map_amplitudes) grid.push_back({sc + fmt("_A%g", A) + fmt("_f%g", f), make(sc, A, f), false, false});
+      for (double A : o.map_amplitudes)
+        grid.push_back({sc + fmt("_A%g", A) + fmt("_f%g", f), make(sc, A, f), false, false});
     }
   }
   log("gust map: " + std::to_string(grid.size()) + " runs");
@@ -635,12 +687,13 @@ nlohmann::json run_gustmap_suite(const SuiteOptions& o, const Log& log) {
   json cells = json::array();
   for (size_t i = 0; i < grid.size(); ++i) {
     const json& s = rg[i]["summary"];
-    cells.push_back({{"scheme", o.map_schemes[i / (o.map_frequencies.size() * o.map_amplitudes.size())]},
-                     {"amplitude_mps", grid[i].s.gust.amplitude_mps},
-                     {"frequency_hz", grid[i].s.gust.frequency_hz},
-                     {"peak_pitch_deg", s["peak_pitch_deg"]},
-                     {"time_above_20deg_s", s["time_above_20deg_s"]},
-                     {"lco_pitch_amplitude_deg", s["lco_pitch_amplitude_deg"]}});
+    cells.push_back(
+        {{"scheme", o.map_schemes[i / (o.map_frequencies.size() * o.map_amplitudes.size())]},
+         {"amplitude_mps", grid[i].s.gust.amplitude_mps},
+         {"frequency_hz", grid[i].s.gust.frequency_hz},
+         {"peak_pitch_deg", s["peak_pitch_deg"]},
+         {"time_above_20deg_s", s["time_above_20deg_s"]},
+         {"lco_pitch_amplitude_deg", s["lco_pitch_amplitude_deg"]}});
   }
   // Bisection, all (scheme, frequency) chains advanced together so that both cores are busy.
   struct Chain {
@@ -673,9 +726,11 @@ nlohmann::json run_gustmap_suite(const SuiteOptions& o, const Log& log) {
   json largest = json::array();
   std::ostringstream md;
   md << "# Gust map\n\n`gustguard-sim --suite gustmap`: peak pitch over gust amplitude x frequency "
-        "for every scheme (robust schemes with their scenario's wbar), and per frequency the largest "
-        "1-cos amplitude each scheme keeps within +-" << limit << " deg (bisection to "
-     << o.bisection_tol_mps << " m/s, up to " << o.bisection_max_mps << " m/s).\n\n"
+        "for every scheme (robust schemes with their scenario's wbar), and per frequency the "
+        "largest "
+        "1-cos amplitude each scheme keeps within +-"
+     << limit << " deg (bisection to " << o.bisection_tol_mps << " m/s, up to "
+     << o.bisection_max_mps << " m/s).\n\n"
      << "## Largest amplitude kept within +-" << limit << " deg (m/s)\n\n| frequency (Hz) |";
   for (const auto& sc : o.map_schemes) md << " " << sc << " |";
   md << " INDI-coupled margin over open loop |\n|---|";
@@ -686,7 +741,8 @@ nlohmann::json run_gustmap_suite(const SuiteOptions& o, const Log& log) {
     double ol_amp = 0, indi_amp = 0;
     for (size_t si = 0; si < o.map_schemes.size(); ++si) {
       const Chain& c = chains[si * o.map_frequencies.size() + fi];
-      largest.push_back({{"scheme", c.scheme}, {"frequency_hz", c.f}, {"largest_amplitude_mps", c.lo}});
+      largest.push_back(
+          {{"scheme", c.scheme}, {"frequency_hz", c.f}, {"largest_amplitude_mps", c.lo}});
       md << " " << fmt("%.2f", c.lo) << " |";
       if (c.scheme == "open_loop") ol_amp = c.lo;
       if (c.scheme == "indi_robust_nmpc") indi_amp = c.lo;
@@ -711,11 +767,18 @@ nlohmann::json run_gustmap_suite(const SuiteOptions& o, const Log& log) {
     }
     md << "\n";
   }
-  md << "`*`: beyond +-" << limit << " deg. Heat maps: gustmap_peak_pitch.png, gustmap_violation.png.\n";
+  md << "`*`: beyond +-" << limit
+     << " deg. Heat maps: gustmap_peak_pitch.png, gustmap_violation.png.\n";
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  json summary = {{"suite", "gustmap"}, {"limit_deg", limit}, {"amplitudes_mps", o.map_amplitudes},
-                  {"frequencies_hz", o.map_frequencies}, {"schemes", o.map_schemes}, {"cells", cells},
-                  {"largest_amplitude", largest}, {"bisection_rounds", round}, {"wall_s", wall}};
+  json summary = {{"suite", "gustmap"},
+                  {"limit_deg", limit},
+                  {"amplitudes_mps", o.map_amplitudes},
+                  {"frequencies_hz", o.map_frequencies},
+                  {"schemes", o.map_schemes},
+                  {"cells", cells},
+                  {"largest_amplitude", largest},
+                  {"bisection_rounds", round},
+                  {"wall_s", wall}};
   write_outputs(o, "gustmap", summary, base["indi_robust_nmpc"], wall, start, md.str(), log);
   return summary;
 }

@@ -3,9 +3,9 @@
 #include <fastcdr/Cdr.h>
 #include <fastcdr/FastBuffer.h>
 
+#include <cstdlib>
 #include <fastdds/dds/topic/IContentFilter.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
-#include <cstdlib>
 #include <stdexcept>
 
 #include "gustguard_topics.h"
@@ -50,8 +50,7 @@ class Factory final : public fdds::IContentFilterFactory {
  public:
   ReturnCode_t create_content_filter(const char* /*filter_class_name*/, const char* /*type_name*/,
                                      const fdds::TopicDataType* /*data_type*/,
-                                     const char* /*filter_expression*/,
-                                     const ParameterSeq& params,
+                                     const char* /*filter_expression*/, const ParameterSeq& params,
                                      fdds::IContentFilter*& instance) override {
     if (params.length() != 1 || params[0] == nullptr) return ReturnCode_t::RETCODE_BAD_PARAMETER;
     char* end = nullptr;

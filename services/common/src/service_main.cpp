@@ -2,16 +2,16 @@
 
 #include <pthread.h>
 #include <sched.h>
-#include <sys/resource.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <sys/mman.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <condition_variable>
-#include <unistd.h>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>

@@ -2,14 +2,13 @@
 // converges, its plan meets the input bounds exactly, the dynamics to 1e-8 and the tightened
 // pitch bounds up to its slack; derivatives pass Ipopt's checker; an infeasible start gives slack.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
-
-#include <sys/resource.h>
-#include <time.h>
 
 #include "gustguard/model/params.hpp"
 #include "gustguard/model/wing_model.hpp"
@@ -160,8 +159,10 @@ TEST(nmpc, single_and_multiple_shooting_give_the_same_plan) {
       for (int i = 0; i < pa.horizon; ++i) du = std::max(du, std::fabs(pa.u[i] - pb.u[i]));
       if (du > 2e-4) {
         ++ties;
-        std::printf("tie: wbar %g, alpha0 %.4f rad, costs %.8g (multiple) %.8g (single), "
-                    "max |du| %.3g rad\n", wbar, x[model::kAlpha], pa.cost, pb.cost, du);
+        std::printf(
+            "tie: wbar %g, alpha0 %.4f rad, costs %.8g (multiple) %.8g (single), "
+            "max |du| %.3g rad\n",
+            wbar, x[model::kAlpha], pa.cost, pb.cost, du);
         continue;
       }
       for (int i = 0; i < pa.horizon; ++i) {
@@ -343,8 +344,8 @@ TEST(nmpc, quiet_ipopt_clock_changes_no_plan_and_only_calls_inside_a_solve) {
     const detail::QuietIpoptClock scope(true);
     rusage q{};
     ASSERT_EQ(getrusage(RUSAGE_SELF, &q), 0);
-    EXPECT_NEAR(q.ru_utime.tv_sec + 1e-6 * q.ru_utime.tv_usec,
-                mono.tv_sec + 1e-9 * mono.tv_nsec, 1.0);
+    EXPECT_NEAR(q.ru_utime.tv_sec + 1e-6 * q.ru_utime.tv_usec, mono.tv_sec + 1e-9 * mono.tv_nsec,
+                1.0);
     EXPECT_EQ(q.ru_stime.tv_sec, 0);
     // RUSAGE_CHILDREN is never answered from the clock.
     ASSERT_EQ(getrusage(RUSAGE_CHILDREN, &q), 0);

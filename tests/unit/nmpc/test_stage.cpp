@@ -53,8 +53,7 @@ TEST(nmpc, stage_reports_a_non_finite_state_as_a_failed_plan) {
 // controller.formulation selects the NLP; single shooting by default; other values are refused.
 TEST(nmpc, scenario_selects_the_formulation) {
   const scenario::Scenario d = load("nmpc_100hz_g4.yaml");
-  EXPECT_EQ(nmpc::solver_options(d.controller).ocp.formulation,
-            nmpc::Formulation::kSingleShooting);
+  EXPECT_EQ(nmpc::solver_options(d.controller).ocp.formulation, nmpc::Formulation::kSingleShooting);
   const std::string path = ::testing::TempDir() + "gustguard_formulation.yaml";
   auto with = [&](const std::string& value) {
     std::ofstream f(path);

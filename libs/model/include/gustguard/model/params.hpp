@@ -17,24 +17,25 @@ struct Params {
   std::string name = "paper";
   std::string source_file;  // where it was loaded from ("" = built-in defaults)
 
-  double U = 15.0;           // [m/s] free-stream speed
-  double rho = 1.225;        // [kg/m^3]
-  double b = 0.135;          // [m] semichord
-  double s = 0.6;            // [m] span
-  double a_e = -0.6847;      // [-] elastic axis, fraction of semichord from mid-chord
-  double m_t = 12.387;       // [kg] plunging mass
-  double m_w = 2.049;        // [kg] wing mass
-  double x_cg = 0.0873;      // [m] centre of mass behind the leading edge
-  double I_cg = 0.0517;      // [kg m^2] pitch inertia about the centre of mass
-  double c_h = 27.43;        // [kg/s] plunge damping
-  double c_a = 0.036;        // [kg m^2/s] pitch damping
-  double k_h0 = 2844.4;      // [N/m] linear plunge stiffness
-  double k_h2 = 0.9;         // [1/m^2] k_h(h) = k_h0 (1 + k_h2 h^2)
-  std::array<double, 5> k_a = {2.82, -22.1, 1315.5, -8580.0, 17289.7};  // k_a(a) = k_a[0] (1 + k_a[1] a + ...) [N m/rad]
-  double c_la = 6.28;        // [1/rad] lift slope
-  double c_lb = 3.358;       // [1/rad] lift per flap deflection
-  double c_mb = -0.635;      // [1/rad] moment per flap deflection
-  double w_c = 60.0;         // [rad/s] actuator bandwidth
+  double U = 15.0;       // [m/s] free-stream speed
+  double rho = 1.225;    // [kg/m^3]
+  double b = 0.135;      // [m] semichord
+  double s = 0.6;        // [m] span
+  double a_e = -0.6847;  // [-] elastic axis, fraction of semichord from mid-chord
+  double m_t = 12.387;   // [kg] plunging mass
+  double m_w = 2.049;    // [kg] wing mass
+  double x_cg = 0.0873;  // [m] centre of mass behind the leading edge
+  double I_cg = 0.0517;  // [kg m^2] pitch inertia about the centre of mass
+  double c_h = 27.43;    // [kg/s] plunge damping
+  double c_a = 0.036;    // [kg m^2/s] pitch damping
+  double k_h0 = 2844.4;  // [N/m] linear plunge stiffness
+  double k_h2 = 0.9;     // [1/m^2] k_h(h) = k_h0 (1 + k_h2 h^2)
+  std::array<double, 5> k_a = {2.82, -22.1, 1315.5, -8580.0,
+                               17289.7};  // k_a(a) = k_a[0] (1 + k_a[1] a + ...) [N m/rad]
+  double c_la = 6.28;                     // [1/rad] lift slope
+  double c_lb = 3.358;                    // [1/rad] lift per flap deflection
+  double c_mb = -0.635;                   // [1/rad] moment per flap deflection
+  double w_c = 60.0;                      // [rad/s] actuator bandwidth
   double beta_max = 0.17453292519943295;  // [rad] |beta|, |beta_c| limit (10 deg)
   GustCoupling gust_coupling = GustCoupling::kPaper;
 

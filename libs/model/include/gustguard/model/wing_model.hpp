@@ -38,7 +38,7 @@ class WingModel {
   double qbs_ = 0.0;      // rho U^2 b s [N]
   double qb2s_ = 0.0;     // rho U^2 b^2 s [N m]
   double c_ma_ = 0.0;
-  double ra_ = 0.0;       // (1/2 - a_e) b / U [s]: pitch-rate term in the effective angle
+  double ra_ = 0.0;  // (1/2 - a_e) b / U [s]: pitch-rate term in the effective angle
 };
 
 // One classic RK4 step of length dt [s] from time t, beta_c held, gust at t, t+dt/2, t+dt.

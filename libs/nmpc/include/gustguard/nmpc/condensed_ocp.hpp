@@ -46,8 +46,7 @@ class CondensedOcp {
   void jacobian_structure(int* irow, int* jcol) const;
   void jacobian(const double* w, double* v);
   void hessian_structure(HessianMode mode, int* irow, int* jcol) const;
-  void hessian(HessianMode mode, const double* w, double sigma, const double* lambda,
-               double* v);
+  void hessian(HessianMode mode, const double* w, double sigma, const double* lambda, double* v);
 
   // Cold guess: u = 0, slack = the violation of the simulated pitch.
   void initial_guess(double* w);
@@ -64,13 +63,13 @@ class CondensedOcp {
   Ocp ms_;
   int N_;
   bool have_states_ = false, have_jac_ = false;
-  std::vector<double> wc_;                        // the point the cache was computed at
-  std::vector<model::State> X_;                   // x_0 .. x_N (SI)
-  std::vector<double> zs_;                        // (x~_i, u~_i) per stage, 6 doubles each
-  std::vector<Ocp::StageJacobian> J_;             // scaled stage Jacobians [A~ B~]
-  std::vector<Sens> S_;                           // dx~_i/du~, 5 x N, i = 0..N
-  std::vector<model::State> lam_;                 // adjoint (defect multipliers), i = 0..N-1
-  Eigen::MatrixXd H_;                             // reduced Hessian, N x N
+  std::vector<double> wc_;             // the point the cache was computed at
+  std::vector<model::State> X_;        // x_0 .. x_N (SI)
+  std::vector<double> zs_;             // (x~_i, u~_i) per stage, 6 doubles each
+  std::vector<Ocp::StageJacobian> J_;  // scaled stage Jacobians [A~ B~]
+  std::vector<Sens> S_;                // dx~_i/du~, 5 x N, i = 0..N
+  std::vector<model::State> lam_;      // adjoint (defect multipliers), i = 0..N-1
+  Eigen::MatrixXd H_;                  // reduced Hessian, N x N
   Eigen::Matrix<double, Ocp::kStage, Eigen::Dynamic> Z_, HZ_;  // scratch, 6 x N
 };
 

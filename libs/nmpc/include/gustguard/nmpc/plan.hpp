@@ -26,22 +26,24 @@ struct Plan {
   Plan() {
     for (auto& xi : x) xi.setZero();
   }
-  long seq = -1;        // plant sample the plan was solved from
-  long tick = -1;       // control tick k of that sample
-  double t = 0.0;       // [s] simulated time of that sample
-  int horizon = 0;      // N
-  double step_s = 0.01; // [s] T / N
-  double wbar = 0.0;    // [rad/s^2] residue bound the tightening used
-  std::array<double, kMaxHorizon> u{};                // [rad] u*_0 .. u*_{N-1}
-  std::array<model::State, kMaxHorizon + 1> x{};     // x*_0 .. x*_N (SI, rad)
+  long seq = -1;                                  // plant sample the plan was solved from
+  long tick = -1;                                 // control tick k of that sample
+  double t = 0.0;                                 // [s] simulated time of that sample
+  int horizon = 0;                                // N
+  double step_s = 0.01;                           // [s] T / N
+  double wbar = 0.0;                              // [rad/s^2] residue bound the tightening used
+  std::array<double, kMaxHorizon> u{};            // [rad] u*_0 .. u*_{N-1}
+  std::array<model::State, kMaxHorizon + 1> x{};  // x*_0 .. x*_N (SI, rad)
   std::array<double, kMaxHorizon> alpha_lo{}, alpha_hi{};  // [rad] bounds at steps 1..N (index i-1)
-  std::array<double, kMaxHorizon> slack{};            // [rad] pitch slack at steps 1..N (index i-1)
+  std::array<double, kMaxHorizon> slack{};  // [rad] pitch slack at steps 1..N (index i-1)
   SolveStatus status = SolveStatus::kNotSolved;
   int iterations = 0;
   double solve_ms = 0.0;  // [ms] wall time of the solve
   double cost = 0.0;      // objective at the solution
 
-  bool usable() const { return status == SolveStatus::kSuccess || status == SolveStatus::kAcceptable; }
+  bool usable() const {
+    return status == SolveStatus::kSuccess || status == SolveStatus::kAcceptable;
+  }
   // The plan j control periods after it was solved (j = 0 is fresh): the input u*_j, the
   // predicted flap deflection one step further x*_{j+1}[beta] (model.md "A plan that is j ticks
   // old"), and the pitch it predicted for the end of that period. j beyond the horizon uses the

@@ -23,7 +23,7 @@ namespace gustguard::nmpc {
 struct SolverOptions {
   OcpConfig ocp;
   HessianMode hessian = HessianMode::kExact;
-  int max_iterations = 50;    // Ipopt max_iter
+  int max_iterations = 50;  // Ipopt max_iter
   // [ms] stop a solve after this long (wall time, checked once per iteration), status
   // kTimeLimit (0: no limit). The realtime worker sets it (realtime.solve_budget_ms).
   double time_limit_ms = 0.0;

@@ -3,10 +3,9 @@
 // anything runs. The defaults filled in here are what manifest.json records.
 #include <array>
 #include <map>
-#include <vector>
-
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "gustguard/model/gust.hpp"
 #include "gustguard/model/params.hpp"
@@ -15,23 +14,23 @@
 namespace gustguard::scenario {
 
 struct NmpcConfig {
-  int horizon_steps = 15;       // N
-  double step_s = 0.01;         // T / N [s]
-  int rk4_substeps = 5;         // RK4 steps per shooting interval (docs/nmpc.md)
-  double Q_u = 0.01;            // input weight on the scaled input (the paper leaves it blank)
-  double slack_l1 = 1.0e3;      // exact-penalty weight, linear, per rad of slack (scaled cost units)
-  double slack_l2 = 1.0e4;      // quadratic penalty weight per rad^2
-  int max_iterations = 50;      // Ipopt max_iter
-  double tolerance = 1.0e-6;    // Ipopt tol
-  bool hessian_exact = true;    // false: limited-memory quasi-Newton
+  int horizon_steps = 15;     // N
+  double step_s = 0.01;       // T / N [s]
+  int rk4_substeps = 5;       // RK4 steps per shooting interval (docs/nmpc.md)
+  double Q_u = 0.01;          // input weight on the scaled input (the paper leaves it blank)
+  double slack_l1 = 1.0e3;    // exact-penalty weight, linear, per rad of slack (scaled cost units)
+  double slack_l2 = 1.0e4;    // quadratic penalty weight per rad^2
+  int max_iterations = 50;    // Ipopt max_iter
+  double tolerance = 1.0e-6;  // Ipopt tol
+  bool hessian_exact = true;  // false: limited-memory quasi-Newton
   bool single_shooting = true;  // controller.formulation: single_shooting (condensed, inputs
                                 // only) or multiple_shooting (docs/nmpc.md "Formulations")
 };
 
 struct TighteningConfig {
-  double lipschitz = 15.0;      // l [1/s]
-  double limit_deg = 20.0;      // nominal pitch constraint [deg]
-  double margin_deg = 5.0;      // the tightened bound is never tighter than this [deg]
+  double lipschitz = 15.0;  // l [1/s]
+  double limit_deg = 20.0;  // nominal pitch constraint [deg]
+  double margin_deg = 5.0;  // the tightened bound is never tighter than this [deg]
 };
 
 struct ControllerConfig {
@@ -48,27 +47,27 @@ struct IndiConfig {
   // Default filter: critically damped (no overshoot, so a step in the disturbance does not
   // inflate the online supremum), 50 Hz: the lowest cutoff at which eq. 23 with k_u = 4 keeps a
   // 25 % gain margin at 100 Hz (20 Hz, zeta 0.7071 is unstable there). docs/indi.md.
-  int filter_order = 2;             // 1 or 2
-  double filter_cutoff_hz = 50.0;   // [Hz] natural frequency of the sensor filter
-  double filter_damping = 1.0;      // second-order filter damping ratio
-  double k_u = 4.0;                 // actuator tracking gain (eq. 23)
+  int filter_order = 2;            // 1 or 2
+  double filter_cutoff_hz = 50.0;  // [Hz] natural frequency of the sensor filter
+  double filter_damping = 1.0;     // second-order filter damping ratio
+  double k_u = 4.0;                // actuator tracking gain (eq. 23)
 };
 
 struct BoundConfig {
-  double window_s = 0.15;           // t_s of eq. 16 [s]
-  double initial_wbar = 0.0;        // [rad/s^2] online bound before the window has data
+  double window_s = 0.15;     // t_s of eq. 16 [s]
+  double initial_wbar = 0.0;  // [rad/s^2] online bound before the window has data
 };
 
 struct SensorConfig {
   std::array<double, model::kNx> noise_std = {0, 0, 0, 0, 0};  // per state, SI units
-  double delay_ms = 0.0;            // [ms] whole samples at 1 kHz
+  double delay_ms = 0.0;                                       // [ms] whole samples at 1 kHz
   unsigned long seed = 1;
 };
 
 struct RealtimeConfig {
-  double plan_deadline_periods = 1.5;   // plan deadline as a multiple of the plan period
-  double command_hold_ms = 30.0;        // plant holds a stale command this long, then zeroes it
-  double plan_max_age_ms = 150.0;       // indi shifts an old plan this long, then falls back
+  double plan_deadline_periods = 1.5;  // plan deadline as a multiple of the plan period
+  double command_hold_ms = 30.0;       // plant holds a stale command this long, then zeroes it
+  double plan_max_age_ms = 150.0;      // indi shifts an old plan this long, then falls back
   // The worker's solve budget per 10 ms of plan period (x nmpc_period_ticks): a solve still
   // running after this long stops (status time_limit, unusable: indi shifts the previous plan)
   // and is published. 0: no limit.
@@ -82,13 +81,13 @@ struct RealtimeConfig {
 
 struct Scenario {
   std::string name;
-  std::string file;                 // absolute path it was loaded from
-  double duration_s = 5.0;          // [s]
-  double dt_s = 0.001;              // [s] plant step (1 kHz)
+  std::string file;         // absolute path it was loaded from
+  double duration_s = 5.0;  // [s]
+  double dt_s = 0.001;      // [s] plant step (1 kHz)
   model::Gust gust{4.0, 2.0, 0.0};
-  std::string parameters = "paper"; // parameter set name or file
+  std::string parameters = "paper";  // parameter set name or file
   std::map<std::string, double> parameter_overrides;
-  model::Params params;             // resolved set with overrides applied
+  model::Params params;  // resolved set with overrides applied
   model::State initial_state = model::State::Zero();
   ControllerConfig controller;
   // Keys of schemes that carry their own parameters (controller.<scheme>.<key>), as read by
@@ -99,7 +98,7 @@ struct Scenario {
   SensorConfig sensors;
   RealtimeConfig realtime;
 
-  long samples() const;             // number of 1 kHz steps
+  long samples() const;  // number of 1 kHz steps
   bool closed_loop() const { return controller.scheme != "open_loop"; }
 };
 

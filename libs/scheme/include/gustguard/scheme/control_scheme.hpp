@@ -6,10 +6,9 @@
 // sample up to seq 10k through on_sample(); on_tick(k) returns the command the plant holds over
 // samples 10k+1 .. 10k+10.
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "gustguard/model/types.hpp"
 #include "gustguard/scenario/scenario.hpp"

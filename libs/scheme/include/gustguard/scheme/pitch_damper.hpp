@@ -12,8 +12,8 @@ namespace gustguard::scheme {
 class PitchDamper final : public ControlScheme {
  public:
   explicit PitchDamper(const scenario::Scenario& s)
-      : k_alpha_(s.scheme_params.at("k_alpha")),          // [rad/rad]
-        k_alphadot_(s.scheme_params.at("k_alphadot")),    // [rad/(rad/s)]
+      : k_alpha_(s.scheme_params.at("k_alpha")),        // [rad/rad]
+        k_alphadot_(s.scheme_params.at("k_alphadot")),  // [rad/(rad/s)]
         beta_max_(s.params.beta_max) {}
 
   std::string name() const override { return "pitch_damper"; }

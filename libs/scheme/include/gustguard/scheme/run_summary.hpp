@@ -2,9 +2,8 @@
 // The closed-loop figures of a run's summary.json (solver statistics, residue supremum, online
 // bound, saturation, fallbacks, slack), accumulated from per-tick records. The in-process
 // StagedScheme and the DDS logger feed the same accumulator, so both report the same figures.
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "gustguard/nmpc/plan.hpp"
 #include "gustguard/scheme/stages.hpp"

@@ -14,20 +14,20 @@ namespace gustguard::scheme {
 struct TickRecord {
   long tick = 0;
   long seq = 0;
-  bool solved = false;         // a new plan was solved on this tick
-  long plan_tick = -1;         // tick of the plan in use
-  int plan_age = 0;            // [ticks]
-  double wbar_used = 0.0;      // [rad/s^2] bound the plan in use was solved with
-  double bound_out = 0.0;      // [rad/s^2] online bound published on this tick
+  bool solved = false;     // a new plan was solved on this tick
+  long plan_tick = -1;     // tick of the plan in use
+  int plan_age = 0;        // [ticks]
+  double wbar_used = 0.0;  // [rad/s^2] bound the plan in use was solved with
+  double bound_out = 0.0;  // [rad/s^2] online bound published on this tick
   CommandSample command;
   ResidueSample residue;
   nmpc::SolveStatus status = nmpc::SolveStatus::kNotSolved;
   int iterations = 0;
-  double solve_ms = 0.0;       // [ms] this tick's solve (0 when none)
-  double alpha_pred_1 = 0.0;   // [rad] the plan's pitch for this tick's end
+  double solve_ms = 0.0;                      // [ms] this tick's solve (0 when none)
+  double alpha_pred_1 = 0.0;                  // [rad] the plan's pitch for this tick's end
   double alpha_lo_1 = 0.0, alpha_hi_1 = 0.0;  // [rad] tightened bound at that step
-  double slack_1 = 0.0;        // [rad]
-  double max_slack = 0.0;      // [rad] largest slack of the plan in use
+  double slack_1 = 0.0;                       // [rad]
+  double max_slack = 0.0;                     // [rad] largest slack of the plan in use
 };
 
 class StagedScheme final : public ControlScheme {

@@ -13,17 +13,17 @@ namespace gustguard::scheme {
 
 // What indi publishes each tick (command and residue topics).
 struct CommandSample {
-  long seq = -1;          // plant sample of the tick (10 k)
+  long seq = -1;  // plant sample of the tick (10 k)
   long tick = -1;
-  double beta_c = 0.0;    // [rad] flap command for samples seq+1 .. seq+10, inside the limits
-  double u0 = 0.0;        // [rad] the plan's input for this tick (u*_j)
-  double beta_ref = 0.0;  // [rad] the plan's flap deflection one step ahead (beta1*, or x*_{j+1})
-  double beta_d = 0.0;    // [rad] INDI's desired deflection (eq. 22); = beta_ref without INDI
-  double beta_f = 0.0;    // [rad] filtered flap deflection
-  int plan_age = 0;       // [ticks] age of the plan used
-  bool saturated = false; // the tanh law was within 1 % of a limit
-  bool fallback = false;  // no usable plan: the documented safe law was used
-  bool nonfinite = false; // a non-finite input was met: u0, clamped, was commanded
+  double beta_c = 0.0;     // [rad] flap command for samples seq+1 .. seq+10, inside the limits
+  double u0 = 0.0;         // [rad] the plan's input for this tick (u*_j)
+  double beta_ref = 0.0;   // [rad] the plan's flap deflection one step ahead (beta1*, or x*_{j+1})
+  double beta_d = 0.0;     // [rad] INDI's desired deflection (eq. 22); = beta_ref without INDI
+  double beta_f = 0.0;     // [rad] filtered flap deflection
+  int plan_age = 0;        // [ticks] age of the plan used
+  bool saturated = false;  // the tanh law was within 1 % of a limit
+  bool fallback = false;   // no usable plan: the documented safe law was used
+  bool nonfinite = false;  // a non-finite input was met: u0, clamped, was commanded
 };
 
 struct ResidueSample {
@@ -37,8 +37,8 @@ struct ResidueSample {
 struct BoundSample {
   long seq = -1;
   long tick = -1;
-  double wbar = 0.0;   // [rad/s^2] bound for the next tick's tightening
-  int window_fill = 0; // residues in the window
+  double wbar = 0.0;    // [rad/s^2] bound for the next tick's tightening
+  int window_fill = 0;  // residues in the window
 };
 
 // The NMPC worker of one scenario: solves on its ticks (k % nmpc_period_ticks == 0).

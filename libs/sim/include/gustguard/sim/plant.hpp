@@ -18,7 +18,7 @@ class Plant {
   // actuator's limits (the hard bound |beta_c| <= beta_max).
   void step(double beta_c);
 
-  long seq() const { return seq_; }        // sample index: 0 is the initial state
+  long seq() const { return seq_; }  // sample index: 0 is the initial state
   double time() const { return seq_ * dt_; }
   const model::State& truth() const { return x_; }
   double gust_velocity() const { return gust_.velocity(time()); }

@@ -2,10 +2,9 @@
 // The in-process runner: plant and control scheme in one loop, in the lockstep order of
 // architecture.md, and the run directory it writes (trajectory.csv, summary.json, manifest.json).
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "gustguard/scenario/scenario.hpp"
 #include "gustguard/scheme/control_scheme.hpp"
@@ -14,7 +13,7 @@ namespace gustguard::sim {
 
 // A run held in memory: one row per 1 kHz sample.
 struct Trajectory {
-  std::vector<std::string> columns;        // t,h,alpha,hdot,alphadot,beta,beta_c,gust, extras...
+  std::vector<std::string> columns;  // t,h,alpha,hdot,alphadot,beta,beta_c,gust, extras...
   std::vector<std::vector<double>> rows;
   int column(const std::string& name) const;  // -1 if absent
   std::vector<double> series(const std::string& name) const;

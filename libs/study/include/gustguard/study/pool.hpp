@@ -3,15 +3,14 @@
 // not threads: Ipopt 3.11 with Debian's sequential MUMPS keeps global state and is not safe to
 // run in two threads of one process. Each job returns JSON; the results come back in job order.
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace gustguard::study {
 
 struct Job {
-  std::string label;                  // for progress lines
+  std::string label;  // for progress lines
   std::function<nlohmann::json()> run;
 };
 

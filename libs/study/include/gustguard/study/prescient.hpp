@@ -21,19 +21,20 @@ struct PrescientOptions {
   // Starting flap histories (names as in prescient.cpp): "zero", "sine" and the bang-bang
   // histories "bang_pos_switch_<ms>ms" / "bang_neg_switch_<ms>ms" (full flap one way, then the
   // other from <ms> after the gust starts). Empty: all of them.
-  std::vector<std::string> starts = {"zero", "sine", "bang_neg_switch_200ms", "bang_pos_switch_100ms"};
+  std::vector<std::string> starts = {"zero", "sine", "bang_neg_switch_200ms",
+                                     "bang_pos_switch_100ms"};
   double tolerance = 1e-6;
 };
 
 struct PrescientResult {
-  double peak = 0.0;               // [rad] or [m]: simulated at 1 ms with the best history
-  double peak_deg_or_mm = 0.0;     // the same in deg (pitch) or mm (plunge)
-  std::vector<double> beta_c;      // [rad] the best flap history, one value per control step
+  double peak = 0.0;            // [rad] or [m]: simulated at 1 ms with the best history
+  double peak_deg_or_mm = 0.0;  // the same in deg (pitch) or mm (plunge)
+  std::vector<double> beta_c;   // [rad] the best flap history, one value per control step
   double control_step_s = 0.01;
-  std::string best_start;          // which start gave it
+  std::string best_start;  // which start gave it
   int starts = 0;
   int converged_starts = 0;
-  std::vector<double> start_peaks; // simulated peak from every start, same unit as `peak`
+  std::vector<double> start_peaks;  // simulated peak from every start, same unit as `peak`
   double wall_s = 0.0;
 };
 

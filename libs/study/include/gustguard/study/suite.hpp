@@ -4,22 +4,21 @@
 // `--suite gustmap` (amplitude x frequency map, beyond the paper). Each writes a directory with
 // report.md, summary.json, manifest.json, the runs it made and PNG figures.
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace gustguard::study {
 
 struct SuiteOptions {
   std::string out_dir;
-  std::string scenarios_dir;          // where the base scenarios are (deploy/scenarios)
-  int workers = 2;                    // processes
-  bool quick = false;                 // the CI version: fewer gusts, shorter runs
-  bool figures = true;                // call tools/plot_suite.py
-  double duration_s = 5.0;            // every run's length
+  std::string scenarios_dir;  // where the base scenarios are (deploy/scenarios)
+  int workers = 2;            // processes
+  bool quick = false;         // the CI version: fewer gusts, shorter runs
+  bool figures = true;        // call tools/plot_suite.py
+  double duration_s = 5.0;    // every run's length
   std::vector<double> identification_gusts = {1.0, 2.0, 3.0, 4.0};  // [m/s]
-  double gust_mps = 4.0;              // the comparison gust
+  double gust_mps = 4.0;                                            // the comparison gust
   bool prescient = true;
   // gustmap
   std::vector<double> map_amplitudes = {0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0};  // [m/s]

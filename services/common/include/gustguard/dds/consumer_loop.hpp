@@ -15,11 +15,11 @@ namespace gustguard::dds {
 
 struct ConsumerLoop {
   std::function<void()> take_inputs;
-  std::function<bool()> outputs_matched;       // every reader of the service's outputs is there
-  std::function<bool()> step;                  // work on what was taken; true: the run is over
-  std::function<std::uint64_t()> inputs_taken; // grows while inputs arrive
-  std::function<bool()> pending;               // inputs taken but not yet used (optional)
-  std::function<void()> on_end_missing;        // the plant finished, the end never came (optional)
+  std::function<bool()> outputs_matched;        // every reader of the service's outputs is there
+  std::function<bool()> step;                   // work on what was taken; true: the run is over
+  std::function<std::uint64_t()> inputs_taken;  // grows while inputs arrive
+  std::function<bool()> pending;                // inputs taken but not yet used (optional)
+  std::function<void()> on_end_missing;         // the plant finished, the end never came (optional)
   std::chrono::seconds end_grace{2};
   std::string end_missing_message = "the plant finished but the end-of-run sample never arrived";
 };

@@ -18,9 +18,9 @@ struct ServiceOptions {
   int domain = 0;
   std::string clock_name = "lockstep";
   std::string log_level = "info";
-  int rt_priority = 0;  // SCHED_FIFO priority of every thread of the service (0: normal)
+  int rt_priority = 0;       // SCHED_FIFO priority of every thread of the service (0: normal)
   bool lock_memory = false;  // mlockall (implied by rt_priority)
-  int nice = 0;         // nice value of every thread (launch.sh: 19 for the logger)
+  int nice = 0;              // nice value of every thread (launch.sh: 19 for the logger)
   Clock clock = Clock::kLockstep;
   scenario::Scenario scenario;
 };

@@ -5,7 +5,45 @@
 
 #include <cmath>
 
+#include "gustguard/dds/fields.hpp"
+
 namespace gustguard::dds {
+
+// The members each check and conversion below handles, against the IDL (fields.hpp): a member
+// added to a type, or removed, fails the build here until the code below handles it.
+static_assert(fields::members_are<msg::Header>({"version", "seq", "tick", "sim_time_s",
+                                                "publish_ns", "flags"}),
+              "msg::Header changed in the IDL: update check(Header) and the to_* conversions");
+static_assert(fields::members_are<msg::State>({"hdr", "x"}),
+              "msg::State changed in the IDL: update check(State), to_state, from_state");
+static_assert(fields::members_are<msg::Truth>({"hdr", "x", "gust_mps", "beta_c", "command_age_ms",
+                                               "command_source"}),
+              "msg::Truth changed in the IDL: update check(Truth)");
+static_assert(fields::members_are<msg::Plan>({"hdr", "horizon", "step_s", "wbar", "u", "x",
+                                              "alpha_lo", "alpha_hi", "slack", "status",
+                                              "iterations", "solve_ms", "cost"}),
+              "msg::Plan changed in the IDL: update check(Plan), to_plan, from_plan");
+static_assert(fields::members_are<msg::Command>({"hdr", "beta_c", "u0", "beta_ref", "beta_d",
+                                                 "beta_f", "plan_age", "plan_tick",
+                                                 "plan_publish_ns", "saturated", "fallback",
+                                                 "nonfinite"}),
+              "msg::Command changed in the IDL: update check(Command), to_command, from_command");
+static_assert(fields::members_are<msg::Residue>({"hdr", "w_h", "w_alpha", "w_res_h", "w_res_alpha",
+                                                 "valid"}),
+              "msg::Residue changed in the IDL: update check(Residue), to_residue, from_residue");
+static_assert(fields::members_are<msg::Bound>({"hdr", "wbar", "window_fill"}),
+              "msg::Bound changed in the IDL: update check(Bound), to_bound, from_bound");
+// The arrays hold what the library types hold.
+static_assert(fields::extent<decltype(msg::State().x())> == model::kNx);
+static_assert(fields::extent<decltype(msg::Truth().x())> == model::kNx);
+static_assert(fields::extent<decltype(msg::Plan().u())> == nmpc::kMaxHorizon);
+static_assert(fields::extent<decltype(msg::Plan().alpha_lo())> == nmpc::kMaxHorizon);
+static_assert(fields::extent<decltype(msg::Plan().alpha_hi())> == nmpc::kMaxHorizon);
+static_assert(fields::extent<decltype(msg::Plan().slack())> == nmpc::kMaxHorizon);
+static_assert(fields::extent<decltype(msg::Plan().x())> ==
+              std::tuple_size_v<decltype(nmpc::Plan::x)>);
+static_assert(fields::extent<decltype(msg::Plan().x()[0])> == model::kNx);
+static_assert(msg::kMaxHorizon == nmpc::kMaxHorizon && msg::kNx == model::kNx);
 
 namespace {
 // Physical envelopes far outside anything the wing can do: a value beyond them is a corrupt
@@ -16,7 +54,7 @@ constexpr double kAccelLimit = 1.0e7;  // [m/s^2 or rad/s^2] disturbance estimat
 
 bool finite(double v) { return std::isfinite(v); }
 
-std::string check_x(const std::array<double, 5>& x, const char* what) {
+std::string check_x(const std::array<double, model::kNx>& x, const char* what) {
   static const char* names[model::kNx] = {"h", "alpha", "hdot", "alphadot", "beta"};
   for (int i = 0; i < model::kNx; ++i) {
     if (!finite(x[i])) return fmt::format("{}.{} is not finite", what, names[i]);

@@ -1,10 +1,7 @@
-set(sources src/registry.cpp src/run_summary.cpp)
-foreach(f staged_scheme nmpc_stage indi_stage bound_stage)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${f}.cpp)
-    list(APPEND sources src/${f}.cpp)
-  endif()
-endforeach()
-add_library(gg_scheme ${sources})
+add_library(gg_scheme
+  src/registry.cpp src/run_summary.cpp src/staged_scheme.cpp
+  src/nmpc_stage.cpp src/indi_stage.cpp src/bound_stage.cpp
+  src/plan_holder.cpp src/command_hold.cpp src/tick_record.cpp)
 target_include_directories(gg_scheme PUBLIC include)
 target_link_libraries(gg_scheme PUBLIC gg_scenario gg_model gg_nmpc gg_indi gg_bound
                       nlohmann_json::nlohmann_json)

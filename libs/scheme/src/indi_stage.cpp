@@ -38,6 +38,7 @@ class IndiStageImpl final : public IndiStage {
     c.seq = seq;
     c.tick = tick;
     c.plan_age = plan_age;
+    c.plan_tick = plan != nullptr ? plan->tick : -1;
     c.beta_f = filter_.beta_f();
 
     // The plan as it stands j ticks after its solve; without one, the documented fallback: a zero

@@ -7,6 +7,7 @@
 #include "gustguard/nmpc/from_scenario.hpp"
 #include "gustguard/nmpc/solver.hpp"
 #include "gustguard/scheme/stages.hpp"
+#include "gustguard/scheme/tick_order.hpp"
 
 namespace gustguard::scheme {
 namespace {
@@ -14,8 +15,7 @@ namespace {
 class NmpcStageImpl final : public NmpcStage {
  public:
   NmpcStageImpl(const scenario::Scenario& s, double time_limit_ms)
-      : period_(std::max(1, s.controller.nmpc_period_ticks)),
-        solver_(s.params, options(s, time_limit_ms)) {}
+      : order_(s), solver_(s.params, options(s, time_limit_ms)) {}
 
   static nmpc::SolverOptions options(const scenario::Scenario& s, double time_limit_ms) {
     nmpc::SolverOptions o = nmpc::solver_options(s.controller);
@@ -23,7 +23,7 @@ class NmpcStageImpl final : public NmpcStage {
     return o;
   }
 
-  bool solves_at(long tick) const override { return tick >= 0 && tick % period_ == 0; }
+  bool solves_at(long tick) const override { return order_.worker_solves_at(tick); }
 
   const nmpc::Plan& solve(long tick, long seq, double t, const model::State& x,
                           double wbar) override {
@@ -51,7 +51,7 @@ class NmpcStageImpl final : public NmpcStage {
   }
 
  private:
-  int period_;
+  TickOrder order_;
   nmpc::Solver solver_;
   nmpc::Plan plan_;
 };

@@ -44,6 +44,16 @@ void RunSummary::add_bound(double wbar) {
 
 void RunSummary::add_slack(double slack_rad) { max_slack_ = std::max(max_slack_, slack_rad); }
 
+void RunSummary::add_tick(const TickRecord& r, bool online) {
+  if (r.solved) add_solve(r.status, r.iterations, r.solve_ms);
+  if (r.has_command) {
+    add_command(r.command.saturated, r.command.fallback);
+    if (r.plan_tick >= 0) add_slack(r.max_slack);
+  }
+  if (r.has_residue) add_residue(r.residue.valid, r.residue.w_res_alpha);
+  if (online && r.has_bound) add_bound(r.bound_out);
+}
+
 void RunSummary::write(nlohmann::json* summary, bool online, double wbar_offline) const {
   nlohmann::json& s = *summary;
   const double n = static_cast<double>(solve_ms_.size());

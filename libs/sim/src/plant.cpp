@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gustguard/scheme/command_hold.hpp"
+
 namespace gustguard::sim {
 
 Plant::Plant(const scenario::Scenario& s)
@@ -17,8 +19,7 @@ Plant::Plant(const scenario::Scenario& s)
 }
 
 void Plant::step(double beta_c) {
-  if (!std::isfinite(beta_c)) beta_c = 0.0;
-  beta_c = std::clamp(beta_c, -beta_max_, beta_max_);
+  beta_c = scheme::CommandHold::limited(beta_c, beta_max_);
   x_ = model::rk4_step(model_, x_, beta_c, time(), dt_, gust_);
   // The actuator is rate-limited by its own dynamics; its position limit is hard.
   x_[model::kBeta] = std::clamp(x_[model::kBeta], -beta_max_, beta_max_);

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "gustguard/model/types.hpp"
+#include "gustguard/scheme/command_hold.hpp"
 #include "gustguard/sim/plant.hpp"
 #include "gustguard/version.hpp"
 
@@ -82,7 +83,9 @@ Trajectory run(const scenario::Scenario& s, scheme::ControlScheme* scheme,
     scheme->on_sample(i, t, plant.measured());
     if (i % ticks_per_period == 0) {
       const scheme::TickOutput out = scheme->on_tick(i / ticks_per_period, i, t);
-      beta_c = out.beta_c;
+      // What the actuator takes: the trajectory records the command applied (as the plant's
+      // truth does in a distributed run).
+      beta_c = scheme::CommandHold::limited(out.beta_c, s.params.beta_max);
       scheme->values(&extra_values);
       extra_values.resize(extra.size(), 0.0);
     }

@@ -7,6 +7,7 @@
 
 #include "gustguard/nmpc/plan.hpp"
 #include "gustguard/scheme/stages.hpp"
+#include "gustguard/scheme/tick_record.hpp"
 
 namespace gustguard::scheme {
 
@@ -20,6 +21,8 @@ class RunSummary {
   void add_residue(bool valid, double w_res_alpha);  // [rad/s^2]
   void add_bound(double wbar);                       // [rad/s^2] online bound published
   void add_slack(double slack_rad);                  // largest slack of the plan in use
+  // Everything a tick record holds (the solve, the command and its plan, residue, bound).
+  void add_tick(const TickRecord& r, bool online);
 
   // Writes nmpc.{solves,failures,mean_iterations,solve_ms_median,solve_ms_p99,solve_ms_max},
   // residue_alpha_sup, wbar_offline (null when online), wbar_online_mean, wbar_online_max,

@@ -21,6 +21,7 @@ struct CommandSample {
   double beta_d = 0.0;     // [rad] INDI's desired deflection (eq. 22); = beta_ref without INDI
   double beta_f = 0.0;     // [rad] filtered flap deflection
   int plan_age = 0;        // [ticks] age of the plan used
+  long plan_tick = -1;     // tick of the plan used (the newest usable, even too old), -1 none
   bool saturated = false;  // the tanh law was within 1 % of a limit
   bool fallback = false;   // no usable plan: the documented safe law was used
   bool nonfinite = false;  // a non-finite input was met: u0, clamped, was commanded

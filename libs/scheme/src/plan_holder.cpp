@@ -1,0 +1,84 @@
+#include "gustguard/scheme/plan_holder.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace gustguard::scheme {
+
+const char* to_string(PlanOffer o) {
+  switch (o) {
+    case PlanOffer::kAccepted:
+      return "accepted";
+    case PlanOffer::kUnusable:
+      return "unusable";
+    case PlanOffer::kRepeat:
+      return "repeated or out of order";
+    case PlanOffer::kUnknownSource:
+      return "unknown source";
+  }
+  return "?";
+}
+
+PlanHolder::PlanHolder(const Options& o)
+    : src_(static_cast<size_t>(std::max(1, o.sources))),
+      period_(std::max(1, o.period_ticks)),
+      lag_(o.takeover_lag_ticks > 0 ? o.takeover_lag_ticks : 2L * std::max(1, o.period_ticks)) {}
+
+PlanOffer PlanHolder::offer(const nmpc::Plan& p, int source) {
+  if (source < 0 || source >= sources()) return PlanOffer::kUnknownSource;
+  Source& s = src_[static_cast<size_t>(source)];
+  if (p.tick <= s.newest) return PlanOffer::kRepeat;
+  s.newest = p.tick;
+  if (!p.usable()) {
+    ++unusable_;
+    return PlanOffer::kUnusable;
+  }
+  s.plan = p;
+  s.has_usable = true;
+  return PlanOffer::kAccepted;
+}
+
+void PlanHolder::take_over_from(int to) {
+  if (to == owner_) return;
+  owner_ = to;
+  ++takeovers_;
+}
+
+void PlanHolder::set_alive(int source, bool alive) {
+  if (source < 0 || source >= sources()) return;
+  src_[static_cast<size_t>(source)].alive = alive;
+  if (alive || source != owner_) return;
+  // The owner is gone: the live source with the newest plan (the lowest rank among equals).
+  int best = -1;
+  for (int i = 0; i < sources(); ++i) {
+    const Source& s = src_[static_cast<size_t>(i)];
+    if (s.alive && (best < 0 || s.newest > src_[static_cast<size_t>(best)].newest)) best = i;
+  }
+  if (best >= 0) take_over_from(best);
+}
+
+PlanUse PlanHolder::use(long k) {
+  // The lag rule: the owner missed plans that a live source delivered.
+  const long own = owner_newest_tick();
+  int best = owner_;
+  for (int i = 0; i < sources(); ++i) {
+    const Source& s = src_[static_cast<size_t>(i)];
+    if (i == owner_ || !s.alive || s.newest < own + lag_) continue;
+    if (best == owner_ || s.newest > src_[static_cast<size_t>(best)].newest) best = i;
+  }
+  take_over_from(best);
+
+  PlanUse u;
+  u.source = owner_;
+  const Source& o = src_[static_cast<size_t>(owner_)];
+  if (!o.has_usable) return u;
+  u.plan = &o.plan;
+  const long age = k - o.plan.tick;
+  u.behind = age < 0;
+  // Bounded so that it fits the int of a command sample whatever ticks the plans carried.
+  u.age = std::clamp<long>(age, 0, std::numeric_limits<int>::max());
+  u.shifted = u.age > k % period_;
+  return u;
+}
+
+}  // namespace gustguard::scheme

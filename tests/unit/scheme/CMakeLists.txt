@@ -1,0 +1,3 @@
+gg_add_test(test_scheme unit
+  SOURCES test_tick_rules.cpp test_run_log.cpp
+  LIBS gg_scheme gg_sim gg_scenario gg_model)

@@ -1,0 +1,245 @@
+// The rules of a control tick (libs/scheme): the lockstep order, which plan drives a tick and how
+// old it is (with a standby source), the bound a solve uses, and the plant's stale-command rule.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "gustguard/model/params.hpp"
+#include "gustguard/scheme/bound_choice.hpp"
+#include "gustguard/scheme/command_hold.hpp"
+#include "gustguard/scheme/plan_holder.hpp"
+#include "gustguard/scheme/tick_order.hpp"
+#include "gustguard/scheme/tick_record.hpp"
+
+using namespace gustguard;
+using scheme::PlanHolder;
+using scheme::PlanOffer;
+
+namespace {
+
+scenario::Scenario make(const char* scheme, int period = 1, bool online = false) {
+  scenario::Scenario s;
+  s.params = model::load_params("paper");
+  s.controller.scheme = scheme;
+  s.controller.nmpc_period_ticks = period;
+  s.controller.wbar_online = online;
+  s.controller.wbar = online ? 0.0 : 1200.0;
+  s.bound.initial_wbar = 220.0;
+  s.duration_s = 1.0;
+  return s;
+}
+
+nmpc::Plan plan(long tick, nmpc::SolveStatus st = nmpc::SolveStatus::kSuccess) {
+  nmpc::Plan p;
+  p.tick = tick;
+  p.seq = 10 * tick;
+  p.horizon = 15;
+  p.status = st;
+  for (int j = 0; j < 15; ++j) p.u[static_cast<size_t>(j)] = 0.01 * (j + 1) + tick;
+  return p;
+}
+
+}  // namespace
+
+TEST(TickOrder, LockstepWaitsForExactlyTheInputsOfTheTick) {
+  const scheme::TickOrder o(make("indi_robust_nmpc", 15, true));
+  EXPECT_EQ(o.samples_per_tick(), 10);
+  EXPECT_EQ(o.last_seq(), 1000);
+  EXPECT_EQ(o.last_tick(), 100);
+  EXPECT_TRUE(o.is_tick_sample(30));
+  EXPECT_FALSE(o.is_tick_sample(31));
+  EXPECT_FALSE(o.is_tick_sample(-10));
+  EXPECT_TRUE(o.worker_solves_at(0));
+  EXPECT_FALSE(o.worker_solves_at(14));
+  EXPECT_TRUE(o.worker_solves_at(15));
+  EXPECT_EQ(o.scheduled_plan_age(17), 2);
+  // The worker: bound k-1 (online), none needed before tick 1.
+  EXPECT_TRUE(o.worker_may_solve(0, -1));
+  EXPECT_FALSE(o.worker_may_solve(15, 13));
+  EXPECT_TRUE(o.worker_may_solve(15, 14));
+  // indi: plan k on the worker's ticks only.
+  EXPECT_FALSE(o.indi_may_command(15, 0));
+  EXPECT_TRUE(o.indi_may_command(15, 15));
+  EXPECT_TRUE(o.indi_may_command(16, 15));
+  // The plant: command k.
+  EXPECT_FALSE(o.plant_may_integrate(16, 15));
+  EXPECT_TRUE(o.plant_may_integrate(16, 16));
+  // Realtime catch-up: a later tick's sample already queued.
+  EXPECT_TRUE(o.superseded(3, 40));
+  EXPECT_FALSE(o.superseded(3, 39));
+  // Offline bound, open loop: nothing to wait for.
+  const scheme::TickOrder off(make("robust_nmpc"));
+  EXPECT_TRUE(off.worker_may_solve(7, -1));
+  const scheme::TickOrder open(make("open_loop"));
+  EXPECT_TRUE(open.plant_may_integrate(7, -1));
+}
+
+TEST(PlanHolder, KeepsTheNewestUsablePlanAndAgesIt) {
+  PlanHolder h({1, 1});
+  EXPECT_EQ(h.use(0).plan, nullptr);
+  EXPECT_EQ(h.offer(plan(0), 0), PlanOffer::kAccepted);
+  EXPECT_EQ(h.offer(plan(0), 0), PlanOffer::kRepeat);
+  EXPECT_EQ(h.offer(plan(1, nmpc::SolveStatus::kMaxIterations), 0), PlanOffer::kUnusable);
+  EXPECT_EQ(h.owner_newest_tick(), 1);  // seen: the worker is alive
+  scheme::PlanUse u = h.use(1);
+  ASSERT_NE(u.plan, nullptr);
+  EXPECT_EQ(u.plan->tick, 0);  // the failed solve is stale: the last usable plan goes on
+  EXPECT_EQ(u.age, 1);
+  EXPECT_TRUE(u.shifted);
+  EXPECT_EQ(h.offer(plan(3), 0), PlanOffer::kAccepted);
+  EXPECT_EQ(h.offer(plan(2), 0), PlanOffer::kRepeat);  // out of order
+  u = h.use(3);
+  EXPECT_EQ(u.plan->tick, 3);
+  EXPECT_EQ(u.age, 0);
+  EXPECT_FALSE(u.shifted);
+  // Realtime, indi behind the worker: a plan from a later state is used as fresh.
+  u = h.use(2);
+  EXPECT_TRUE(u.behind);
+  EXPECT_EQ(u.age, 0);
+  EXPECT_EQ(h.offer(plan(4), 7), PlanOffer::kUnknownSource);
+  EXPECT_EQ(h.unusable(), 1u);
+}
+
+TEST(PlanHolder, AgesWithinTheScheduleOfASlowWorkerAreNotShifted) {
+  PlanHolder h({1, 15});
+  h.offer(plan(15), 0);
+  EXPECT_FALSE(h.use(29).shifted);
+  EXPECT_TRUE(h.use(30).shifted);
+}
+
+TEST(PlanHolder, AnAbsurdTickCannotWrapTheAge) {
+  PlanHolder h({1, 1});
+  EXPECT_EQ(h.offer(plan(-5), 0), PlanOffer::kRepeat);  // before any tick of the run
+  h.offer(plan(0), 0);
+  const scheme::PlanUse u = h.use(900000000000000L);
+  EXPECT_EQ(u.age, std::numeric_limits<int>::max());
+}
+
+TEST(PlanHolder, StandbyTakesOverWhenTheOwnerIsLostAndKeepsTheStream) {
+  PlanHolder h({2, 1});
+  for (long k = 0; k <= 5; ++k) {
+    h.offer(plan(k), 0);
+    h.offer(plan(k), 1);
+    EXPECT_EQ(h.use(k).source, 0);
+  }
+  h.offer(plan(6), 1);  // the primary died before plan 6
+  h.set_alive(0, false);
+  EXPECT_EQ(h.owner(), 1);
+  const scheme::PlanUse u = h.use(6);
+  EXPECT_EQ(u.source, 1);
+  EXPECT_EQ(u.plan->tick, 6);  // no gap
+  EXPECT_EQ(h.takeovers(), 1u);
+  // The primary restarts (cold) and delivers again: it does not take the stream back.
+  h.set_alive(0, true);
+  for (long k = 7; k <= 12; ++k) {
+    h.offer(plan(k), 0);
+    h.offer(plan(k), 1);
+    EXPECT_EQ(h.use(k).source, 1);
+  }
+  EXPECT_EQ(h.takeovers(), 1u);
+}
+
+TEST(PlanHolder, AnOwnerThatFallsBehindLosesTheStreamAfterTheLag) {
+  PlanHolder h({2, 1});
+  h.offer(plan(0), 0);
+  h.offer(plan(0), 1);
+  // Realtime: the primary stops delivering, the standby goes on; two workers at the same phase
+  // trade places by one tick on arrival order, so one tick behind is not yet a takeover.
+  h.offer(plan(1), 1);
+  EXPECT_EQ(h.use(2).source, 0);
+  h.offer(plan(2), 1);
+  const scheme::PlanUse u = h.use(3);
+  EXPECT_EQ(u.source, 1);
+  EXPECT_EQ(u.plan->tick, 2);
+  EXPECT_EQ(h.takeovers(), 1u);
+}
+
+TEST(BoundChoice, OfflineValueOrTheNewestOnlineBound) {
+  const scheme::BoundChoice off(make("robust_nmpc"));
+  EXPECT_DOUBLE_EQ(off.for_solve(0), 1200.0);
+  EXPECT_DOUBLE_EQ(off.for_solve(50), 1200.0);
+  scheme::BoundChoice on(make("indi_robust_nmpc", 1, true));
+  EXPECT_DOUBLE_EQ(on.for_solve(0), 220.0);  // bound "-1"
+  EXPECT_DOUBLE_EQ(on.for_solve(5), 220.0);  // none has come yet
+  EXPECT_TRUE(on.offer(0, 300.0));
+  EXPECT_DOUBLE_EQ(on.for_solve(0), 220.0);  // tick 0 always uses bound "-1"
+  EXPECT_DOUBLE_EQ(on.for_solve(1), 300.0);
+  EXPECT_TRUE(on.offer(1, 350.0));
+  EXPECT_FALSE(on.offer(1, 999.0));  // repeated
+  EXPECT_FALSE(on.offer(0, 999.0));  // older
+  EXPECT_DOUBLE_EQ(on.for_solve(2), 350.0);
+  EXPECT_EQ(on.newest_tick(), 1);
+}
+
+TEST(CommandHold, LockstepAppliesTheCommandOfTheTick) {
+  scheme::CommandHold open(make("open_loop"));
+  EXPECT_EQ(open.lockstep().source, scheme::CommandHold::Source::kNone);
+  scheme::CommandHold h(make("indi_robust_nmpc"));
+  EXPECT_TRUE(h.offer(0, 0.05, 0));
+  EXPECT_FALSE(h.offer(0, 0.07, 0));  // repeated
+  EXPECT_TRUE(h.offer(2, 0.06, 0));
+  EXPECT_FALSE(h.offer(1, 0.07, 0));  // out of order
+  EXPECT_EQ(h.newest_tick(), 2);
+  const auto a = h.lockstep();
+  EXPECT_DOUBLE_EQ(a.beta_c, 0.06);
+  EXPECT_EQ(a.source, scheme::CommandHold::Source::kFresh);
+}
+
+TEST(CommandHold, RealtimeHoldsAStaleCommandThenZeroesItAndCounts) {
+  scenario::Scenario s = make("indi_robust_nmpc");
+  s.realtime.command_hold_ms = 30.0;
+  scheme::CommandHold h(s);
+  const std::uint64_t start = 1'000'000'000, ms = 1'000'000;
+  // Before the first command the hold counts from the start of the run.
+  EXPECT_EQ(h.realtime(start + 5 * ms, start).source, scheme::CommandHold::Source::kNone);
+  EXPECT_EQ(h.realtime(start + 40 * ms, start).source, scheme::CommandHold::Source::kZeroed);
+  h.offer(0, 0.1, start + 50 * ms);
+  auto a = h.realtime(start + 60 * ms, start);  // 10 ms: fresh (<= 15 ms)
+  EXPECT_EQ(a.source, scheme::CommandHold::Source::kFresh);
+  EXPECT_DOUBLE_EQ(a.beta_c, 0.1);
+  EXPECT_NEAR(a.age_ms, 10.0, 1e-9);
+  a = h.realtime(start + 70 * ms, start);  // 20 ms: held
+  EXPECT_EQ(a.source, scheme::CommandHold::Source::kHeld);
+  EXPECT_DOUBLE_EQ(a.beta_c, 0.1);
+  a = h.realtime(start + 81 * ms, start);  // 31 ms: zeroed
+  EXPECT_EQ(a.source, scheme::CommandHold::Source::kZeroed);
+  EXPECT_EQ(a.beta_c, 0.0);
+  EXPECT_EQ(h.held(), 1u);
+  EXPECT_EQ(h.zeroed(), 2u);
+}
+
+TEST(CommandHold, AppliesOnlyWhatTheActuatorCanTake) {
+  const double max = model::load_params("paper").beta_max;
+  EXPECT_EQ(scheme::CommandHold::limited(std::numeric_limits<double>::quiet_NaN(), max), 0.0);
+  EXPECT_EQ(scheme::CommandHold::limited(1.0, max), max);
+  EXPECT_EQ(scheme::CommandHold::limited(-1.0, max), -max);
+  scheme::CommandHold h(make("indi_robust_nmpc"));
+  h.offer(0, 5.0, 0);
+  EXPECT_EQ(h.lockstep().beta_c, max);  // the truth records the command applied
+}
+
+TEST(TickRecord, ColumnsAndValuesOfATick) {
+  nmpc::Plan p = plan(4);
+  p.wbar = 220.0;
+  for (int i = 0; i <= 15; ++i) p.x[static_cast<size_t>(i)][model::kAlpha] = 0.001 * i;
+  for (int i = 0; i < 15; ++i) {
+    p.alpha_lo[static_cast<size_t>(i)] = -0.1 - i;
+    p.alpha_hi[static_cast<size_t>(i)] = 0.1 + i;
+    p.slack[static_cast<size_t>(i)] = i == 9 ? 0.02 : 0.0;
+  }
+  scheme::TickRecord r;
+  scheme::record_plan_in_use(p, 2, &r);
+  EXPECT_EQ(r.plan_tick, 4);
+  EXPECT_DOUBLE_EQ(r.alpha_pred_1, 0.003);  // x*_{j+1}
+  EXPECT_DOUBLE_EQ(r.alpha_hi_1, 2.1);
+  EXPECT_DOUBLE_EQ(r.max_slack, 0.02);
+  scheme::record_plan_in_use(p, 40, &r);  // beyond the horizon: the last step
+  EXPECT_DOUBLE_EQ(r.alpha_pred_1, 0.015);
+  EXPECT_DOUBLE_EQ(r.alpha_lo_1, -14.1);
+  std::vector<double> v;
+  scheme::tick_values(r, &v);
+  EXPECT_EQ(v.size(), scheme::tick_columns().size());
+  EXPECT_EQ(v[11], 40.0);  // plan_age
+  EXPECT_EQ(v[12], static_cast<double>(nmpc::SolveStatus::kNotSolved));
+}

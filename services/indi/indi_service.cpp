@@ -15,8 +15,7 @@ IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset)
     : s_(opt.scenario),
       clock_(opt.clock),
       closed_loop_(opt.scenario.closed_loop()),
-      ticks_per_period_(std::lround(opt.scenario.controller.control_period_s / opt.scenario.dt_s)),
-      plan_period_(opt.scenario.controller.nmpc_period_ticks),
+      order_(opt.scenario),
       stage_(closed_loop_ ? scheme::make_indi_stage(opt.scenario) : nullptr),
       node_("indi", opt.domain, opt.clock),
       state_r_(node_.participant(), dds::topic::kState, dds::control_profile(clock_),
@@ -25,7 +24,8 @@ IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset)
       // as the topic's DDS deadline QoS.
       plan_r_(node_.participant(), dds::topic::kPlan, dds::control_profile(clock_),
               dds::Deadline{clock_ == Clock::kRealtime && closed_loop_
-                                ? opt.scenario.realtime.plan_deadline_periods * plan_period_ *
+                                ? opt.scenario.realtime.plan_deadline_periods *
+                                      order_.plan_period_ticks() *
                                       opt.scenario.controller.control_period_s
                                 : 0.0,
                             true}),
@@ -36,7 +36,8 @@ IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset)
       residue_w_(node_.participant(), dds::topic::kResidue, dds::data_profile(clock_)),
       status_w_(dds::make_status_writer<msg::IndiStatus, msg::IndiStatusPubSubType>(node_)),
       board_(node_.participant(), {"plant"}),
-      inline_(!waitset) {
+      inline_(!waitset),
+      plans_(scheme::PlanHolder::Options{1, order_.plan_period_ticks()}) {
   dds::serve(node_, state_r_, inline_, m_, [this] {
     take_states();
     step();
@@ -49,7 +50,7 @@ IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset)
   node_.set_status_publisher([this] { publish_status(); });
   dds::set_stop_handler([this] { node_.request_stop(); });
   spdlog::info("scenario {}: {} scheme, plan every {} ticks, {} clock, {}", s_.name,
-               s_.controller.scheme, plan_period_, dds::to_string(clock_),
+               s_.controller.scheme, order_.plan_period_ticks(), dds::to_string(clock_),
                inline_ ? "inline handlers" : "waitset");
 }
 
@@ -74,7 +75,7 @@ void IndiService::publish_status() {
   st.plan_deadline_misses(plan_misses);
   st.shifted_plan_ticks(shifted_);
   st.fallback_ticks(fallback_);
-  st.unusable_plans(unusable_);
+  st.unusable_plans(plans_.unusable());
   status_w_.write(st);
 }
 
@@ -97,23 +98,22 @@ void IndiService::take_states() {
 
 void IndiService::take_plans() {
   msg::Plan pm;
-  std::uint64_t rx = 0;
-  while (plan_r_.take(pm, &rx)) {
-    plan_seen_tick_ = std::max<long>(plan_seen_tick_, pm.hdr().tick());
+  while (plan_r_.take(pm)) {
     if (!rejections_.accept(dds::topic::kPlan, pm.hdr().seq(), dds::check(pm))) continue;
-    if (plan_ && pm.hdr().tick() <= plan_->tick) continue;
-    nmpc::Plan p = dds::to_plan(pm);
-    // A failed solve is treated as stale: the last usable plan goes on being shifted (as the
-    // in-process StagedScheme does).
-    if (!p.usable()) {
-      if (unusable_++ % 20 == 0) {
-        spdlog::warn("plan {}: solve {}: keeping plan {} ({} unusable so far)", p.tick,
-                     nmpc::to_string(p.status), plan_ ? plan_->tick : -1, unusable_);
-      }
-      continue;
+    const nmpc::Plan p = dds::to_plan(pm);
+    switch (plans_.offer(p, 0)) {
+      case scheme::PlanOffer::kAccepted:
+        plan_publish_ns_ = pm.hdr().publish_ns();
+        break;
+      case scheme::PlanOffer::kUnusable:
+        if (plans_.unusable() % 20 == 1) {
+          spdlog::warn("plan {}: solve {}: the last usable plan goes on ({} unusable so far)",
+                       p.tick, nmpc::to_string(p.status), plans_.unusable());
+        }
+        break;
+      default:
+        break;
     }
-    plan_ = p;
-    plan_publish_ns_ = pm.hdr().publish_ns();
   }
 }
 
@@ -129,29 +129,22 @@ void IndiService::warn_deadline_misses() {
   }
 }
 
-bool IndiService::command_tick(long k, long seq, double /*t*/) {
-  const bool solving_tick = k % plan_period_ == 0;
-  if (clock_ == Clock::kLockstep && solving_tick && plan_seen_tick_ < k) return false;
-  const nmpc::Plan* p = plan_ ? &*plan_ : nullptr;
-  int age = p ? static_cast<int>(k - p->tick) : 0;
-  if (age < 0) {
-    // Realtime, indi behind the worker: the plan was solved from a later state than this tick's.
-    ++behind_;
-    age = 0;
+bool IndiService::command_tick(long k, long seq) {
+  if (clock_ == Clock::kLockstep && !order_.indi_may_command(k, plans_.owner_newest_tick())) {
+    return false;
   }
+  const scheme::PlanUse use = plans_.use(k);
+  if (use.behind) ++behind_;  // realtime: the worker solved from a later state than this tick's
+  if (use.shifted) ++shifted_;
   scheme::ResidueSample r;
-  const scheme::CommandSample c = stage_->command(k, seq, p, age, &r);
-  if (p && age > k % plan_period_) ++shifted_;
-  if (c.fallback) {
-    if (fallback_++ % 100 == 0) {
-      spdlog::warn("tick {}: no usable plan (age {} ticks): fallback law ({} ticks so far)", k,
-                   p ? age : -1, fallback_);
-    }
+  const scheme::CommandSample c = stage_->command(k, seq, use.plan, static_cast<int>(use.age), &r);
+  if (c.fallback && fallback_++ % 100 == 0) {
+    spdlog::warn("tick {}: no usable plan (age {} ticks): fallback law ({} ticks so far)", k,
+                 use.plan ? use.age : -1, fallback_);
   }
   const msg::State& st = states_.front();
   dds::from_command(c, &cmd_msg_);
-  cmd_msg_.plan_tick(p ? p->tick : -1);
-  cmd_msg_.plan_publish_ns(p ? plan_publish_ns_ : 0);
+  cmd_msg_.plan_publish_ns(use.plan ? plan_publish_ns_ : 0);
   dds::stamp(cmd_msg_.hdr(), seq, k, st.hdr().sim_time_s(), st.hdr().flags());
   if (!cmd_w_.write(cmd_msg_)) spdlog::warn("command {}: write failed", k);
   dds::from_residue(r, &residue_msg_);
@@ -174,17 +167,17 @@ bool IndiService::step() {
       expected_seq_ = seq + 1;
       node_.health().last_seq = seq;
       if (closed_loop_) stage_->on_sample(seq, st.hdr().sim_time_s(), dds::to_state(st));
-      if (closed_loop_ && seq % ticks_per_period_ == 0) pending_tick_ = seq / ticks_per_period_;
+      if (closed_loop_ && order_.is_tick_sample(seq)) pending_tick_ = order_.tick_of(seq);
     }
     if (pending_tick_ >= 0 && clock_ == Clock::kRealtime &&
-        states_.back().hdr().seq() / ticks_per_period_ > pending_tick_) {
+        order_.superseded(pending_tick_, states_.back().hdr().seq())) {
       // Realtime and behind: a later tick's sample is already here; its command is the one the
       // plant needs (every sample is still filtered).
       ++skipped_ticks_;
       pending_tick_ = -1;
     }
     if (pending_tick_ >= 0) {
-      if (!command_tick(pending_tick_, seq, st.hdr().sim_time_s())) return false;
+      if (!command_tick(pending_tick_, seq)) return false;
       pending_tick_ = -1;
     }
     if ((st.hdr().flags() & msg::kFlagEndOfRun) && !end_) {
@@ -229,7 +222,7 @@ int IndiService::run() {
   spdlog::info(
       "done: {} commands, {} with a shifted plan, {} fallback, {} unusable plans, {} plan "
       "deadline misses, {} state gaps, {} ticks skipped and {} behind the worker (realtime)",
-      cmd_w_.written(), shifted_, fallback_, unusable_, plan_r_.deadline_misses(), gaps_,
+      cmd_w_.written(), shifted_, fallback_, plans_.unusable(), plan_r_.deadline_misses(), gaps_,
       skipped_ticks_, behind_);
   node_.set_state(end_ || !closed_loop_ ? ServiceState::kFinished : ServiceState::kFailed);
   status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100)

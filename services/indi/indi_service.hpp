@@ -2,13 +2,14 @@
 #include <deque>
 #include <memory>
 #include <mutex>
-#include <optional>
 
 #include "gustguard/dds/convert.hpp"
 #include "gustguard/dds/node.hpp"
 #include "gustguard/dds/service_main.hpp"
 #include "gustguard/dds/status_board.hpp"
+#include "gustguard/scheme/plan_holder.hpp"
 #include "gustguard/scheme/stages.hpp"
+#include "gustguard/scheme/tick_order.hpp"
 
 namespace gustguard {
 
@@ -25,15 +26,14 @@ class IndiService {
   void warn_deadline_misses();
   // Processes queued states in order; false when it must wait (lockstep: the tick's plan).
   bool step();
-  bool command_tick(long k, long seq, double t);
+  bool command_tick(long k, long seq);
   void publish_status();
   bool writers_matched() const;
 
   const scenario::Scenario& s_;
   dds::Clock clock_;
   bool closed_loop_;
-  long ticks_per_period_;
-  int plan_period_;  // [ticks] the worker solves when k % plan_period_ == 0
+  scheme::TickOrder order_;
   std::unique_ptr<scheme::IndiStage> stage_;
   dds::Node node_;
   dds::StateReader state_r_;
@@ -51,16 +51,14 @@ class IndiService {
   bool inline_;
   std::mutex m_;
   std::deque<msg::State> states_;
-  std::optional<nmpc::Plan> plan_;  // newest accepted plan
-  std::uint64_t plan_publish_ns_ = 0;
-  long plan_seen_tick_ = -1;  // newest plan tick received, even if rejected
+  scheme::PlanHolder plans_;
+  std::uint64_t plan_publish_ns_ = 0;  // publish stamp of the owner's newest usable plan
   long expected_seq_ = 0;
   long pending_tick_ = -1;  // on_sample(10k) done, command k not yet
   bool end_ = false;
   msg::Command cmd_msg_;
   msg::Residue residue_msg_;
-  std::uint64_t shifted_ = 0, fallback_ = 0, unusable_ = 0, gaps_ = 0, skipped_ticks_ = 0,
-                behind_ = 0;
+  std::uint64_t shifted_ = 0, fallback_ = 0, gaps_ = 0, skipped_ticks_ = 0, behind_ = 0;
   std::uint64_t last_deadline_misses_ = 0;
 };
 

@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
       return gustguard::dds::service_main(
           "logger", argc, argv, app, opt,
           [&](auto&) {
-            return gustguard::LoggerService::export_csv(
+            return gustguard::logger::export_csv(
                 lo.db_path.empty() ? export_dir + "/log.db" : lo.db_path, export_dir);
           },
           false);

@@ -18,7 +18,7 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool w
     : s_(opt.scenario),
       clock_(opt.clock),
       closed_loop_(opt.scenario.closed_loop()),
-      ticks_per_period_(std::lround(opt.scenario.controller.control_period_s / opt.scenario.dt_s)),
+      order_(opt.scenario),
       // Configure before any DDS entity: the solver allocates everything up front.
       // Realtime: a solve budget (realtime.solve_budget_ms per 10 ms of plan period), so that a
       // long gust-phase solve is published on time as unusable instead of missing its deadline.
@@ -28,15 +28,12 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool w
                                                         opt.scenario.controller.nmpc_period_ticks
                                                   : 0.0)
                           : nullptr),
-      bound_initial_(closed_loop_ ? scheme::make_bound_stage(opt.scenario) : nullptr),
       node_("nmpc", opt.domain, opt.clock),
       // Only the samples the worker solves from: sample 10k of every solving tick k (and the
       // end-of-run marker), filtered on the plant's side (sample_filter.hpp).
-      state_r_(node_.participant(), dds::topic::kState, dds::control_profile(clock_), {},
-               closed_loop_ && !all_states
-                   ? std::lround(opt.scenario.controller.control_period_s / opt.scenario.dt_s) *
-                         std::max(1, opt.scenario.controller.nmpc_period_ticks)
-                   : 1),
+      state_r_(
+          node_.participant(), dds::topic::kState, dds::control_profile(clock_), {},
+          closed_loop_ && !all_states ? order_.samples_per_tick() * order_.plan_period_ticks() : 1),
       bound_r_(node_.participant(), dds::topic::kBound, dds::control_profile(clock_)),
       // The plan topic's deadline, declared as its DDS deadline QoS (as indi requests it).
       plan_w_(node_.participant(), dds::topic::kPlan, dds::data_profile(clock_),
@@ -48,12 +45,12 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool w
                             true}),
       status_w_(dds::make_status_writer<msg::NmpcStatus, msg::NmpcStatusPubSubType>(node_)),
       board_(node_.participant(), {"plant"}),
-      inline_(opt.clock == Clock::kLockstep && !waitset) {
-  if (bound_initial_) wbar_ = bound_initial_->initial();
+      inline_(opt.clock == Clock::kLockstep && !waitset),
+      bounds_(opt.scenario) {
   if (stage_ && clock_ == Clock::kRealtime) {
     // The first solve of a process pays for first-touch page faults and allocations (about 10
     // ms here): pay it before the run, from the state the run starts in.
-    stage_->warm_up(model::State::Zero(), wbar_);
+    stage_->warm_up(model::State::Zero(), bounds_.for_solve(0));
   }
   dds::serve(node_, state_r_, inline_, m_, [this] {
     take_states();
@@ -106,7 +103,7 @@ void NmpcService::take_states() {
     if (!closed_loop_) continue;
     // Only the samples of the worker's own ticks matter.
     const long seq = sm.hdr().seq();
-    if (seq % ticks_per_period_ == 0 && stage_->solves_at(seq / ticks_per_period_)) {
+    if (order_.is_tick_sample(seq) && order_.worker_solves_at(order_.tick_of(seq))) {
       states_.push_back(sm);
     }
   }
@@ -115,9 +112,8 @@ void NmpcService::take_states() {
 void NmpcService::take_bounds() {
   msg::Bound bm;
   while (bound_r_.take(bm)) {
-    bound_tick_ = std::max<long>(bound_tick_, bm.hdr().tick());
     if (!rejections_.accept(dds::topic::kBound, bm.hdr().seq(), dds::check(bm))) continue;
-    wbar_ = bm.wbar();
+    bounds_.offer(bm.hdr().tick(), bm.wbar());
   }
 }
 
@@ -130,14 +126,13 @@ bool NmpcService::step() {
     }
     const msg::State& st = states_.front();
     const long seq = st.hdr().seq();
-    const long k = seq / ticks_per_period_;
-    double wbar = s_.controller.wbar;
-    if (s_.controller.wbar_online) {
-      // Lockstep: the bound of tick k-1 (bound "-1" is the configured initial value).
-      if (clock_ == Clock::kLockstep && k >= 1 && bound_tick_ < k - 1) return false;
-      wbar = (k >= 1 && bound_tick_ >= 0) ? wbar_ : bound_initial_->initial();
+    const long k = order_.tick_of(seq);
+    // Lockstep: the bound of tick k-1 first.
+    if (clock_ == Clock::kLockstep && !order_.worker_may_solve(k, bounds_.newest_tick())) {
+      return false;
     }
-    const nmpc::Plan& p = stage_->solve(k, seq, st.hdr().sim_time_s(), dds::to_state(st), wbar);
+    const nmpc::Plan& p =
+        stage_->solve(k, seq, st.hdr().sim_time_s(), dds::to_state(st), bounds_.for_solve(k));
     ++solves_;
     solve_ms_last_ = p.solve_ms;
     solve_ms_max_ = std::max(solve_ms_max_, p.solve_ms);

@@ -7,7 +7,9 @@
 #include "gustguard/dds/node.hpp"
 #include "gustguard/dds/service_main.hpp"
 #include "gustguard/dds/status_board.hpp"
+#include "gustguard/scheme/bound_choice.hpp"
 #include "gustguard/scheme/stages.hpp"
+#include "gustguard/scheme/tick_order.hpp"
 
 namespace gustguard {
 
@@ -29,9 +31,8 @@ class NmpcService {
   const scenario::Scenario& s_;
   dds::Clock clock_;
   bool closed_loop_;
-  long ticks_per_period_;
+  scheme::TickOrder order_;
   std::unique_ptr<scheme::NmpcStage> stage_;
-  std::unique_ptr<scheme::BoundStage> bound_initial_;  // only for bound "-1"
   dds::Node node_;
   dds::StateReader state_r_;
   dds::BoundReader bound_r_;
@@ -46,8 +47,7 @@ class NmpcService {
   bool inline_;
   std::mutex m_;
   std::deque<msg::State> states_;
-  long bound_tick_ = -1;  // newest bound received (even if rejected)
-  double wbar_ = 0.0;     // [rad/s^2] newest accepted bound
+  scheme::BoundChoice bounds_;
   bool end_ = false;
   msg::Plan plan_msg_;
   std::uint64_t solves_ = 0, failures_ = 0, skipped_ = 0;

@@ -24,8 +24,7 @@ PlantService::PlantService(const dds::ServiceOptions& opt, const Options& po)
       clock_(opt.clock),
       po_(po),
       closed_loop_(opt.scenario.closed_loop()),
-      n_(opt.scenario.samples()),
-      ticks_per_period_(std::lround(opt.scenario.controller.control_period_s / opt.scenario.dt_s)),
+      order_(opt.scenario),
       plant_(opt.scenario),
       node_("plant", opt.domain, opt.clock),
       state_w_(node_.participant(), dds::topic::kState, dds::data_profile(clock_),
@@ -35,7 +34,8 @@ PlantService::PlantService(const dds::ServiceOptions& opt, const Options& po)
              dds::Deadline{clock_ == Clock::kRealtime && closed_loop_
                                ? 1.5 * opt.scenario.controller.control_period_s
                                : 0.0}),
-      status_w_(dds::make_status_writer<msg::PlantStatus, msg::PlantStatusPubSubType>(node_)) {
+      status_w_(dds::make_status_writer<msg::PlantStatus, msg::PlantStatusPubSubType>(node_)),
+      hold_(opt.scenario) {
   if (po_.expect.size() == 1 && po_.expect[0] == "none")
     po_.expect.clear();
   else if (po_.expect.empty()) {
@@ -54,7 +54,7 @@ PlantService::PlantService(const dds::ServiceOptions& opt, const Options& po)
   node_.set_status_publisher([this] { publish_status(); });
   dds::set_stop_handler([this] { node_.request_stop(); });
   spdlog::info("scenario {}: {} scheme, {} samples, {} clock; start barrier waits for [{}]",
-               s_.name, s_.controller.scheme, n_ + 1, dds::to_string(clock_),
+               s_.name, s_.controller.scheme, order_.last_seq() + 1, dds::to_string(clock_),
                fmt::join(po_.expect, ", "));
 }
 
@@ -65,11 +65,11 @@ void PlantService::publish_status() {
   h.samples_out = state_w_.written() + truth_w_.written();
   h.rejected = rejections_.count();
   h.deadline_misses = cmd_r_.deadline_misses();
-  h.fallbacks = held_ + zeroed_;
+  h.fallbacks = hold_.held() + hold_.zeroed();
   node_.fill(st.health());
   st.overruns(overruns_);
-  st.command_held(held_);
-  st.command_zeroed(zeroed_);
+  st.command_held(hold_.held());
+  st.command_zeroed(hold_.zeroed());
   st.run_wall_s(run_wall_s_);
   status_w_.write(st);
 }
@@ -128,56 +128,52 @@ void PlantService::take_commands() {
     if (!rejections_.accept(dds::topic::kCommand, cmd_msg_.hdr().seq(), dds::check(cmd_msg_))) {
       continue;
     }
-    if (cmd_msg_.hdr().tick() <= cmd_tick_) continue;  // an older one, out of order
-    cmd_tick_ = cmd_msg_.hdr().tick();
-    cmd_beta_ = cmd_msg_.beta_c();
-    cmd_rx_ns_ = rx;
+    hold_.offer(cmd_msg_.hdr().tick(), cmd_msg_.beta_c(), rx);
   }
 }
 
 void PlantService::publish_state(long i, std::uint32_t flags) {
-  dds::stamp(state_msg_.hdr(), i, i / ticks_per_period_, plant_.time(), flags);
+  dds::stamp(state_msg_.hdr(), i, order_.tick_of(i), plant_.time(), flags);
   dds::from_state(plant_.measured(), &state_msg_);
   if (!state_w_.write(state_msg_)) spdlog::warn("state {}: write failed", i);
   node_.health().last_seq = i;
 }
 
-void PlantService::publish_truth(long i, double beta_c, double age_ms, int source,
+void PlantService::publish_truth(long i, const scheme::CommandHold::Applied& a,
                                  std::uint32_t flags) {
-  fill_truth(i, beta_c, age_ms, source, flags);
+  fill_truth(i, a, flags);
   if (!truth_w_.write(truth_msg_)) spdlog::warn("truth {}: write failed", i);
 }
 
-void PlantService::fill_truth(long i, double beta_c, double age_ms, int source,
-                              std::uint32_t flags) {
-  dds::stamp(truth_msg_.hdr(), i, i / ticks_per_period_, plant_.time(), flags);
+void PlantService::fill_truth(long i, const scheme::CommandHold::Applied& a, std::uint32_t flags) {
+  dds::stamp(truth_msg_.hdr(), i, order_.tick_of(i), plant_.time(), flags);
   const model::State& x = plant_.truth();
   for (int j = 0; j < model::kNx; ++j) truth_msg_.x()[j] = x[j];
   truth_msg_.gust_mps(plant_.gust_velocity());
-  truth_msg_.beta_c(beta_c);
-  truth_msg_.command_age_ms(age_ms);
-  truth_msg_.command_source(static_cast<uint16_t>(source));
+  truth_msg_.beta_c(a.beta_c);
+  truth_msg_.command_age_ms(a.age_ms);
+  truth_msg_.command_source(static_cast<uint16_t>(a.source));
 }
 
 int PlantService::run_lockstep() {
   const auto t0 = steady_clock::now();
-  double beta_c = 0.0;
-  for (long i = 0; i <= n_; ++i) {
-    const std::uint32_t flags = i == n_ ? msg::kFlagEndOfRun : 0;
+  const long n = order_.last_seq();
+  scheme::CommandHold::Applied applied = hold_.lockstep();
+  for (long i = 0; i <= n; ++i) {
+    const std::uint32_t flags = i == n ? msg::kFlagEndOfRun : 0;
     publish_state(i, flags);
-    if (closed_loop_ && i % ticks_per_period_ == 0) {
+    if (closed_loop_ && order_.is_tick_sample(i)) {
       // The truth of the last tick goes out now, while the controllers work on state 10k: off the
       // critical path of the tick (only the logger reads it).
       flush_truth();
-      // The plant waits for the command of the tick (architecture.md, step 5).
-      const long k = i / ticks_per_period_;
+      const long k = order_.tick_of(i);
       const auto w0 = steady_clock::now();
       for (;;) {
         take_commands();
         // The status samples too: a status reader left with data keeps the waitset triggered,
-        // and the plant spun here at 100 % of a core, on two cores, for the whole run.
+        // and the plant would spin here on a whole core.
         board_->poll();
-        if (cmd_tick_ >= k) break;
+        if (order_.plant_may_integrate(k, hold_.newest_tick())) break;
         if (!node_.wait(std::chrono::milliseconds(100))) return 1;
         if (steady_clock::now() - w0 > std::chrono::duration<double>(po_.tick_timeout_s)) {
           spdlog::error("lockstep: no command for tick {} after {} s (indi matched: {})", k,
@@ -185,16 +181,17 @@ int PlantService::run_lockstep() {
           return 1;
         }
       }
-      if (cmd_tick_ != k)
-        spdlog::warn("lockstep: command of tick {} while waiting for {}", cmd_tick_, k);
-      beta_c = cmd_beta_;
+      if (hold_.newest_tick() != k) {
+        spdlog::warn("lockstep: command of tick {} while waiting for {}", hold_.newest_tick(), k);
+      }
+      applied = hold_.lockstep();
     }
-    fill_truth(i, beta_c, 0.0, closed_loop_ ? 1 : 0, flags);
+    fill_truth(i, applied, flags);
     pending_truth_.push_back(truth_msg_);
-    if (!closed_loop_ && pending_truth_.size() >= static_cast<size_t>(ticks_per_period_)) {
+    if (!closed_loop_ && pending_truth_.size() >= static_cast<size_t>(order_.samples_per_tick())) {
       flush_truth();
     }
-    if (i < n_) plant_.step(beta_c);
+    if (i < n) plant_.step(applied.beta_c);
     if (node_.stop_requested()) return 1;
     if (i % 1000 == 0) node_.wait(std::chrono::nanoseconds(0));  // status when due
   }
@@ -212,16 +209,15 @@ void PlantService::flush_truth() {
 }
 
 int PlantService::run_realtime() {
-  // 1 kHz on the wall clock: each period takes the newest command (zero-order hold), publishes
-  // the sample, integrates one step. A command older than command_hold_ms is replaced by zero.
-  const double hold_ns = s_.realtime.command_hold_ms * 1e6;
-  const double fresh_ns = 1.5 * s_.controller.control_period_s * 1e9;
+  // 1 kHz on the wall clock: each period takes the newest command, publishes the sample and
+  // integrates one step with what the stale-command rule (CommandHold) applies.
+  const long n = order_.last_seq();
   const long period_ns = std::lround(s_.dt_s * 1e9);
   timespec next{};
   clock_gettime(CLOCK_MONOTONIC, &next);
   const auto t0 = steady_clock::now();
   const std::uint64_t start_ns = dds::wall_ns();
-  for (long i = 0; i <= n_; ++i) {
+  for (long i = 0; i <= n; ++i) {
     timespec now{};
     clock_gettime(CLOCK_MONOTONIC, &now);
     const long late_ns = (now.tv_sec - next.tv_sec) * 1000000000L + (now.tv_nsec - next.tv_nsec);
@@ -235,36 +231,17 @@ int PlantService::run_realtime() {
       ++next.tv_sec;
     }
 
-    const std::uint32_t flags = i == n_ ? msg::kFlagEndOfRun : 0;
+    const std::uint32_t flags = i == n ? msg::kFlagEndOfRun : 0;
     publish_state(i, flags);
     take_commands();
-    double beta_c = 0.0, age_ms = 0.0;
-    int source = 0;
-    if (closed_loop_) {
-      const std::uint64_t wall = dds::wall_ns();
-      // Before the first command the hold counts from the start of the run.
-      const std::uint64_t since = cmd_tick_ >= 0 ? cmd_rx_ns_ : start_ns;
-      const double age_ns = static_cast<double>(wall - std::min(wall, since));
-      age_ms = age_ns * 1e-6;
-      if (age_ns <= fresh_ns) {
-        beta_c = cmd_beta_;
-        source = cmd_tick_ >= 0 ? 1 : 0;
-      } else if (age_ns <= hold_ns) {
-        beta_c = cmd_beta_;
-        source = 2;
-        ++held_;
-      } else {
-        beta_c = 0.0;
-        source = 3;
-        if (zeroed_++ % 1000 == 0) {
-          spdlog::warn(
-              "command {:.1f} ms old (hold {} ms): flap commanded to zero ({} samples so far)",
-              age_ms, s_.realtime.command_hold_ms, zeroed_);
-        }
-      }
+    const std::uint64_t zeroed_before = hold_.zeroed();
+    const scheme::CommandHold::Applied a = hold_.realtime(dds::wall_ns(), start_ns);
+    if (hold_.zeroed() != zeroed_before && zeroed_before % 1000 == 0) {
+      spdlog::warn("command {:.1f} ms old (hold {} ms): flap commanded to zero ({} samples so far)",
+                   a.age_ms, s_.realtime.command_hold_ms, hold_.zeroed());
     }
-    publish_truth(i, beta_c, age_ms, source, flags);
-    if (i < n_) plant_.step(beta_c);
+    publish_truth(i, a, flags);
+    if (i < n) plant_.step(a.beta_c);
     if (node_.stop_requested()) return 1;
     if (i % 100 == 0) node_.wait(std::chrono::nanoseconds(0));  // status when due
   }
@@ -273,7 +250,7 @@ int PlantService::run_realtime() {
   spdlog::info(
       "realtime: {} overruns, {} samples with a held command, {} zeroed, {} command "
       "deadline misses",
-      overruns_, held_, zeroed_, cmd_r_.deadline_misses());
+      overruns_, hold_.held(), hold_.zeroed(), cmd_r_.deadline_misses());
   return 0;
 }
 
@@ -296,7 +273,7 @@ int PlantService::run() {
   const int rc = clock_ == Clock::kLockstep ? run_lockstep() : run_realtime();
   if (rc == 0) {
     finish();
-    spdlog::info("run done: {} samples in {:.3f} s wall", n_ + 1, run_wall_s_);
+    spdlog::info("run done: {} samples in {:.3f} s wall", order_.last_seq() + 1, run_wall_s_);
     node_.set_state(ServiceState::kFinished);
   } else {
     node_.set_state(ServiceState::kFailed);

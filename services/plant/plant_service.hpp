@@ -7,6 +7,8 @@
 #include "gustguard/dds/node.hpp"
 #include "gustguard/dds/service_main.hpp"
 #include "gustguard/dds/status_board.hpp"
+#include "gustguard/scheme/command_hold.hpp"
+#include "gustguard/scheme/tick_order.hpp"
 #include "gustguard/sim/plant.hpp"
 
 namespace gustguard {
@@ -26,8 +28,8 @@ class PlantService {
   int run_lockstep();
   int run_realtime();
   void publish_state(long i, std::uint32_t flags);
-  void publish_truth(long i, double beta_c, double age_ms, int source, std::uint32_t flags);
-  void fill_truth(long i, double beta_c, double age_ms, int source, std::uint32_t flags);
+  void publish_truth(long i, const scheme::CommandHold::Applied& a, std::uint32_t flags);
+  void fill_truth(long i, const scheme::CommandHold::Applied& a, std::uint32_t flags);
   void flush_truth();
   void take_commands();
   void publish_status();
@@ -37,8 +39,7 @@ class PlantService {
   dds::Clock clock_;
   Options po_;
   bool closed_loop_;
-  long n_;                 // last sample index
-  long ticks_per_period_;  // plant samples per control tick (10)
+  scheme::TickOrder order_;
   sim::Plant plant_;
   dds::Node node_;
   dds::StateWriter state_w_;
@@ -52,11 +53,8 @@ class PlantService {
   msg::Truth truth_msg_;
   std::vector<msg::Truth> pending_truth_;  // lockstep: the last tick's, written at the next tick
   msg::Command cmd_msg_;
-  // Newest accepted command: tick, value, wall-clock receipt.
-  long cmd_tick_ = -1;
-  double cmd_beta_ = 0.0;
-  std::uint64_t cmd_rx_ns_ = 0;
-  std::uint64_t overruns_ = 0, held_ = 0, zeroed_ = 0;
+  scheme::CommandHold hold_;
+  std::uint64_t overruns_ = 0;
   double run_wall_s_ = 0.0;
 };
 

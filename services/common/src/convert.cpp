@@ -206,6 +206,7 @@ scheme::CommandSample to_command(const msg::Command& m) {
   c.beta_d = m.beta_d();
   c.beta_f = m.beta_f();
   c.plan_age = m.plan_age();
+  c.plan_tick = m.plan_tick();
   c.saturated = m.saturated();
   c.fallback = m.fallback();
   c.nonfinite = m.nonfinite();
@@ -219,6 +220,7 @@ void from_command(const scheme::CommandSample& c, msg::Command* m) {
   m->beta_d(c.beta_d);
   m->beta_f(c.beta_f);
   m->plan_age(c.plan_age);
+  m->plan_tick(c.plan_tick);
   m->saturated(c.saturated);
   m->fallback(c.fallback);
   m->nonfinite(c.nonfinite);

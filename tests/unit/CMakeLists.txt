@@ -1,6 +1,6 @@
 gg_add_test(test_model unit SOURCES test_model.cpp test_gust.cpp LIBS gg_model)
 gg_add_test(test_config unit SOURCES test_validation.cpp LIBS gg_scenario)
-foreach(dir nmpc indi bound dds scheme)
+foreach(dir nmpc indi bound dds scheme linkem)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,5 +1,7 @@
 # gustguard-sim: the in-process runner (no DDS), the reference the distributed run must match.
 add_subdirectory(sim)
+# The link emulator for the worker "on another host" (no DDS).
+add_subdirectory(linkem)
 
 # The distributed system (architecture.md): five services over Fast DDS and a monitor.
 find_package(fastcdr REQUIRED)

@@ -2,7 +2,7 @@
 # test case takes a domain of its own (system_helpers.hpp) and stops what it starts. The
 # executables they run must be built: they depend on them.
 find_package(SQLite3 REQUIRED)
-set(gg_system_targets gustguard-sim gustguard-plant gustguard-logger)
+set(gg_system_targets gustguard-sim gustguard-plant gustguard-logger gustguard-linkem)
 foreach(t gustguard-indi gustguard-nmpc gustguard-bound gustguard-top)
   if(TARGET ${t})
     list(APPEND gg_system_targets ${t})
@@ -19,9 +19,14 @@ gg_add_test(test_samples system SOURCES test_samples.cpp system_helpers.cpp
 gg_add_test(test_trace_report system SOURCES test_trace_report.cpp system_helpers.cpp
             LIBS nlohmann_json::nlohmann_json TIMEOUT 120)
 # Two network namespaces (root; skipped otherwise): the worker in one, the rest in the other.
-gg_add_test(test_multihost system SOURCES test_multihost.cpp system_helpers.cpp
+gg_add_test(test_multihost system SOURCES test_multihost.cpp system_helpers.cpp netns.cpp
             LIBS nlohmann_json::nlohmann_json SERIAL TIMEOUT 600)
+# Link faults (tier and label `fault`): gustguard-linkem on the veth between two namespaces, with
+# UDP datagrams and with a realtime run whose worker is across the link (root; skipped otherwise).
+gg_add_test(test_linkem fault SOURCES test_linkem.cpp test_link_faults.cpp system_helpers.cpp
+            netns.cpp LIBS nlohmann_json::nlohmann_json SERIAL TIMEOUT 300)
 add_dependencies(test_distributed ${gg_system_targets})
 add_dependencies(test_realtime ${gg_system_targets})
 add_dependencies(test_samples ${gg_system_targets})
 add_dependencies(test_multihost ${gg_system_targets})
+add_dependencies(test_linkem ${gg_system_targets})

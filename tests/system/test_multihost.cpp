@@ -7,8 +7,8 @@
 //     in the first namespace starts the worker in the second (--netns-of, --qos-of);
 //   - lockstep_through_discovery_server_equals_in_process: a Fast DDS Discovery Server in the
 //     first namespace; one launch.sh per namespace, as on two real machines.
-// Needs root and `ip netns` (GTEST_SKIP otherwise). The namespaces are named after this process's
-// pid and removed, with every process left in them, whatever the outcome. RUN_SERIAL.
+// Needs root and `ip netns` (GTEST_SKIP otherwise). The namespaces (netns.hpp) are named after this
+// process's pid and removed, with every process left in them, whatever the outcome. RUN_SERIAL.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -19,6 +19,7 @@
 #include <sstream>
 #include <thread>
 
+#include "netns.hpp"
 #include "system_helpers.hpp"
 
 using namespace gg_system;
@@ -26,9 +27,6 @@ using namespace gg_system;
 namespace {
 
 constexpr double kAlphaTolerance = 1e-9;  // [rad]
-constexpr const char* kAddrA = "198.51.100.1";
-constexpr const char* kAddrB = "198.51.100.2";
-constexpr const char* kNsPrefix = "gg-mh-";
 
 std::string which(const std::string& exe) {
   std::string out;
@@ -36,138 +34,6 @@ std::string which(const std::string& exe) {
   while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
   return out;
 }
-
-std::vector<std::string> netns_list() {
-  std::string out;
-  run("ip netns list", &out);
-  std::vector<std::string> v;
-  std::istringstream in(out);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::string name;
-    if (ls >> name) v.push_back(name);
-  }
-  return v;
-}
-
-// A live process (a zombie is not: a killed test process may wait a while to be reaped).
-bool alive(pid_t pid) {
-  const std::string stat = read_file("/proc/" + std::to_string(pid) + "/stat");
-  const auto paren = stat.rfind(')');
-  return paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] != 'Z';
-}
-
-// Stops every process in namespace `ns` (SIGTERM, SIGKILL after 3 s) and deletes it.
-void remove_netns(const std::string& ns) {
-  for (int sig : {SIGTERM, SIGKILL}) {
-    for (int i = 0; i < 30; ++i) {
-      std::string pids;
-      run("ip netns pids " + ns, &pids);
-      std::istringstream in(pids);
-      bool any = false;
-      for (pid_t p; in >> p;) {
-        any = true;
-        if (i == 0 || sig == SIGKILL) ::kill(p, sig);
-      }
-      if (!any) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-  }
-  run("ip netns del " + ns);
-}
-
-// Two namespaces "gg-mh-<pid>-<tag>-a|b", each with lo up and one end of a veth pair,
-// 198.51.100.1/24 in a and .2/24 in b. Removed (with any process in them) by the destructor;
-// the constructor also removes the namespaces of earlier test processes that no longer exist.
-class NetnsPair {
- public:
-  explicit NetnsPair(const std::string& tag) {
-    const std::string pid = std::to_string(getpid());
-    a_ = kNsPrefix + pid + "-" + tag + "-a";
-    b_ = kNsPrefix + pid + "-" + tag + "-b";
-    const std::string va = "ggv" + pid + tag + "a", vb = "ggv" + pid + tag + "b";  // <= 15 chars
-    for (const auto& ns : netns_list()) {  // leftovers of a test process that was killed
-      static const std::regex re(std::string("^") + kNsPrefix + "([0-9]+)-");
-      std::smatch m;
-      if (std::regex_search(ns, m, re) && !alive(std::atoi(m[1].str().c_str()))) {
-        remove_netns(ns);
-      }
-    }
-    std::string out;
-    if (run("ip netns add " + a_, &out) != 0) {
-      unavailable_ = "ip netns add failed: " + out;
-      return;
-    }
-    made_a_ = true;
-    if (run("ip netns add " + b_, &out) != 0) {
-      unavailable_ = "ip netns add failed: " + out;
-      return;
-    }
-    made_b_ = true;
-    if (run("ip link add " + va + " netns " + a_ + " type veth peer name " + vb + " netns " + b_,
-            &out) != 0) {
-      unavailable_ = "cannot create a veth pair: " + out;
-      return;
-    }
-    for (const auto& [ns, dev, addr] : {std::tuple{a_, va, kAddrA}, std::tuple{b_, vb, kAddrB}}) {
-      const std::string c = "ip -n " + ns + " link set lo up && ip -n " + ns + " addr add " + addr +
-                            "/24 dev " + dev + " && ip -n " + ns + " link set " + dev + " up";
-      if (run(c, &out) != 0) error_ += c + ": " + out;
-    }
-    veth_a_ = va;
-    // Fast DDS reads the interfaces once, at start, and skips one that is not running yet (the
-    // veth carrier comes up through the kernel's link watch, up to a second later): wait for it.
-    for (const auto& [ns, dev] : {std::pair{a_, va}, std::pair{b_, vb}}) {
-      bool up = false;
-      for (int i = 0; i < 100 && !up && error_.empty(); ++i) {
-        run("ip netns exec " + ns + " cat /sys/class/net/" + dev + "/operstate", &out);
-        up = out.rfind("up", 0) == 0;
-        if (!up) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      }
-      if (!up && error_.empty()) error_ = dev + " in " + ns + " did not come up: " + out;
-    }
-  }
-  ~NetnsPair() {
-    if (made_b_) remove_netns(b_);
-    if (made_a_) remove_netns(a_);
-  }
-  NetnsPair(const NetnsPair&) = delete;
-  NetnsPair& operator=(const NetnsPair&) = delete;
-
-  const std::string& unavailable() const { return unavailable_; }  // non-empty: skip
-  const std::string& error() const { return error_; }              // non-empty: fail
-  const std::string& a() const { return a_; }
-  const std::string& b() const { return b_; }
-  // Bytes sent from a's end of the veth (everything that crossed "between the hosts").
-  long long tx_bytes_a() const {
-    std::string out;
-    run("ip netns exec " + a_ + " cat /sys/class/net/" + veth_a_ + "/statistics/tx_bytes", &out);
-    return std::atoll(out.c_str());
-  }
-  long long rx_bytes_a() const {
-    std::string out;
-    run("ip netns exec " + a_ + " cat /sys/class/net/" + veth_a_ + "/statistics/rx_bytes", &out);
-    return std::atoll(out.c_str());
-  }
-  // An IPv4 multicast group joined in namespace `ns` other than all-hosts (224.0.0.1).
-  static std::string multicast_groups(const std::string& ns) {
-    std::string out;
-    run("ip netns exec " + ns + " cat /proc/net/igmp", &out);
-    std::istringstream in(out);
-    std::string line, groups;
-    while (std::getline(in, line)) {
-      std::istringstream ls(line);
-      std::string g;
-      if (line.rfind('\t', 0) == 0 && ls >> g && g != "010000E0") groups += g + " ";
-    }
-    return groups;
-  }
-
- private:
-  std::string a_, b_, veth_a_, unavailable_, error_;
-  bool made_a_ = false, made_b_ = false;
-};
 
 struct Fixture {
   std::string skip;  // non-empty: GTEST_SKIP with this reason
@@ -182,15 +48,8 @@ Fixture check_prerequisites() {
       return f;
     }
   }
-  if (geteuid() != 0) {
-    f.skip = "needs root (network namespaces, ip netns exec); not run as root";
-    return f;
-  }
-  f.ip = which("ip");
-  std::string out;
-  if (f.ip.empty() || run("ip netns list", &out) != 0) {
-    f.skip = "`ip netns` is not available: " + out;
-  }
+  f.skip = netns_unavailable();
+  if (f.skip.empty()) f.ip = which("ip");
   return f;
 }
 

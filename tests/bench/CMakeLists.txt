@@ -13,3 +13,8 @@ if(TARGET gg_dds)
   set_target_properties(gustguard-probe-deadline PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                         ${CMAKE_BINARY_DIR}/bin)
 endif()
+
+# DDS round trips between two namespaces, through gustguard-linkem (docs/latency.md).
+add_executable(gustguard-probe-rtt probe_rtt.cpp)
+target_link_libraries(gustguard-probe-rtt PRIVATE gg_dds CLI11::CLI11 nlohmann_json::nlohmann_json)
+set_target_properties(gustguard-probe-rtt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -20,7 +20,7 @@ struct Options {
   std::string cut_file;                // the link is cut while this file exists
   std::string backend = "auto";        // auto | nfqueue | netem
   int queue_num = 7;
-  std::string iptables = "iptables";
+  std::string iptables = "auto";  // or the command: iptables, iptables-legacy
   std::string stats_file, ready_file;
   int rt_priority = 0;  // SCHED_FIFO priority, 0: normal
 };

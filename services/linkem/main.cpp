@@ -6,7 +6,8 @@
 //       [--delay-ms D] [--jitter-ms J] [--reorder] [--seed S] [--loss-pct P]
 //       [--cut AT:FOR ...] [--cut-for-s L] [--cut-file FILE]
 //       [--backend auto|nfqueue|netem] [--peer-netns B --peer-dev VETH_B]
-//       [--queue-num Q] [--iptables CMD] [--stats FILE] [--ready-file FILE] [--rt-priority P]
+//       [--queue-num Q] [--iptables auto|CMD] [--stats FILE] [--ready-file FILE]
+//       [--rt-priority P]
 //
 // It enters namespace A (never the machine's own) and changes nothing outside A (NFQUEUE) or the
 // two veth ends (netem). a_to_b are the packets leaving A through VETH_A, b_to_a those arriving.
@@ -77,7 +78,8 @@ int main(int argc, char** argv) {
   app.add_option("--peer-dev", o.peer_dev, "b's end of the veth (netem backend, b_to_a)");
   app.add_option("--queue-num", o.queue_num, "NFQUEUE number in namespace a")
       ->check(CLI::Range(0, 65535));
-  app.add_option("--iptables", o.iptables, "iptables command (iptables, iptables-legacy, ...)");
+  app.add_option("--iptables", o.iptables,
+                 "iptables command; auto: iptables, else iptables-legacy, whichever works here");
   app.add_option("--stats", o.stats_file, "JSON counts, rewritten each second and at exit");
   app.add_option("--ready-file", o.ready_file, "written (our pid) once the link is emulated");
   app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority, 0: normal")
@@ -125,6 +127,20 @@ int main(int argc, char** argv) {
     } else {
       o.backend = "nfqueue";
       spdlog::info("backend nfqueue: this kernel has no netem ({})", why);
+    }
+  }
+
+  if (o.backend == "nfqueue" && o.iptables == "auto") {
+    std::string out;
+    for (const char* cmd : {"iptables", "iptables-legacy"}) {
+      if (gl::run_command({cmd, "-w", "-S", "OUTPUT"}, &out) == 0) {
+        o.iptables = cmd;
+        break;
+      }
+    }
+    if (o.iptables == "auto") {
+      spdlog::error("neither iptables nor iptables-legacy works in {}: {}", o.netns, out);
+      return 1;
     }
   }
 

@@ -258,33 +258,42 @@ TEST(LinkEm, CutsAndRestoresBySignalAndByControlFile) {
   EXPECT_EQ(s["cuts"].get<int>(), 2);
 }
 
-TEST(LinkEm, ATimedCutLosesOneContiguousStretch) {
+// A scheduled window (--cut 0.5:0.2, from the emulator's start) and a SIGUSR1 cut that ends by
+// itself (--cut-for-s 0.2), 1 datagram per ms: two contiguous stretches lost, each counted.
+TEST(LinkEm, TimedCutsLoseOneContiguousStretchEach) {
   TempDir tmp("linkem-timedcut");
   GG_NETNS_PAIR_OR_SKIP(net, "t", prerequisites());
-  LinkEmulator em(net, {"--cut-for-s", "0.2"}, tmp.path());
+  LinkEmulator em(net, {"--cut", "0.5:0.2", "--cut-for-s", "0.2"}, tmp.path());
   ASSERT_TRUE(em.error().empty()) << em.error();
   std::thread cutter([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
     em.signal(SIGUSR1);
   });
-  const Flow f = send_flow(net.a(), net.b(), kAddrB, 1000, 1000);
+  const int n = 1500;
+  const Flow f = send_flow(net.a(), net.b(), kAddrB, n, 1000);
   cutter.join();
   ASSERT_EQ(em.stop(), 0) << em.log();
-  int first = -1, last = -1, lost = 0;
-  for (int i = 0; i < 1000; ++i) {
+  std::vector<std::pair<int, int>> stretches;  // [first, last] seq of each run of losses
+  for (int i = 0; i < n; ++i) {
     if (f.arrived[i] >= 0) continue;
-    ++lost;
-    if (first < 0) first = i;
-    last = i;
+    if (!stretches.empty() && stretches.back().second == i - 1) {
+      stretches.back().second = i;
+    } else {
+      stretches.push_back({i, i});
+    }
   }
-  ASSERT_GT(lost, 0);
-  EXPECT_EQ(last - first + 1, lost) << "the datagrams lost are not one stretch";
+  ASSERT_EQ(stretches.size(), 2u) << "the datagrams lost are not two stretches";
+  const int lost = (stretches[0].second - stretches[0].first + 1) +
+                   (stretches[1].second - stretches[1].first + 1);
   const auto s = em.stats();
   EXPECT_EQ(count(s, "a_to_b", "cut"), static_cast<std::uint64_t>(lost));
-  EXPECT_EQ(s["cuts"].get<int>(), 1);
-  EXPECT_GE(s["cut_s"].get<double>(), 0.2);
-  std::printf("[ linkem cut 0.2 s ] %d datagrams (1 per ms) lost, seq %d..%d; cut for %.4f s\n",
-              lost, first, last, s["cut_s"].get<double>());
+  EXPECT_EQ(s["cuts"].get<int>(), 2);
+  EXPECT_GE(s["cut_s"].get<double>(), 0.4);
+  std::printf(
+      "[ linkem cuts 2 x 0.2 s ] datagrams (1 per ms) lost: seq %d..%d and %d..%d; cut for %.4f s "
+      "in all\n",
+      stretches[0].first, stretches[0].second, stretches[1].first, stretches[1].second,
+      s["cut_s"].get<double>());
 }
 
 TEST(LinkEm, RemovesItsRulesOnSigtermAndSigintAndClearsAKilledOnesRules) {

@@ -28,28 +28,32 @@
 #include <stdexcept>
 
 #include "emulator.hpp"
+#include "gustguard/linkem/netem.hpp"
 #include "host.hpp"
 
 namespace gl = gustguard::linkem;
 
 namespace {
 
-// Whether the kernel has sch_netem: a netem qdisc added to the device and removed again.
+// Whether the netem backend can run here: its qdiscs and filter (prio, netem, u32) set up on the
+// device and removed again.
 bool netem_available(const std::string& netns, const std::string& dev, std::string* why) {
   if (!gl::have_command("tc")) {
     *why = "no tc";
     return false;
   }
-  std::string out;
-  if (gl::run_command({"tc", "-n", netns, "qdisc", "add", "dev", dev, "root", "handle",
-                       "9:", "netem", "delay", "0ms"},
-                      &out) != 0) {
-    *why = out.empty() ? "tc failed" : out;
-    while (!why->empty() && why->back() == '\n') why->pop_back();
-    return false;
+  bool ok = true;
+  for (const auto& cmd : gl::netem_setup(netns, dev, gl::LinkConfig{})) {
+    std::string out;
+    if (gl::run_command(cmd, &out) != 0) {
+      *why = out.empty() ? "tc failed" : out;
+      while (!why->empty() && why->back() == '\n') why->pop_back();
+      ok = false;
+      break;
+    }
   }
-  gl::run_command({"tc", "-n", netns, "qdisc", "del", "dev", dev, "root"});
-  return true;
+  gl::run_command(gl::netem_teardown(netns, dev));
+  return ok;
 }
 
 }  // namespace
@@ -126,7 +130,7 @@ int main(int argc, char** argv) {
       o.backend = "netem";
     } else {
       o.backend = "nfqueue";
-      spdlog::info("backend nfqueue: this kernel has no netem ({})", why);
+      spdlog::info("backend nfqueue: the netem backend cannot run here ({})", why);
     }
   }
 

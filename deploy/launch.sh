@@ -25,8 +25,8 @@
 # stops what is left, then writes DIR/manifest.json (the logger's, plus each service's host,
 # command line, exit code and log). DIR holds log.db, trajectory.csv, summary.json and logs/.
 # Exits 0 if every service did; otherwise non-zero, naming the services that failed. Leaves no
-# process and no /dev/shm file of its own behind.
-set -u
+# process and no /dev/shm file of its own behind, also when it fails or is interrupted.
+set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/.." && pwd)
 
@@ -133,7 +133,7 @@ rm -f "$out/log.db" "$out/log.db-wal" "$out/log.db-shm" "$out/summary.json" "$ou
 shm_before=$(mktemp)
 ls -1 /dev/shm > "$shm_before" 2>/dev/null
 
-declare -A pid cmd rc svc_profiles
+declare -A pid=() cmd=() rc=() svc_profiles=() svc_participant=()
 cleanup_shm() {
   # Files Fast DDS made during this run that no live process uses any more (a service that
   # was killed leaves its segments behind).
@@ -144,10 +144,11 @@ cleanup_shm() {
   # one) would let others take the segment for dead.
   local f p lo=$((7400 + 250 * domain)) hi=$((7400 + 250 * domain + 249))
   local files in_use
-  files=$(ls -1 /dev/shm 2>/dev/null | grep -E '^(fastrtps_|fast_datasharing_|sem\.fastrtps_)')
+  [ -n "$shm_before" ] || return 0
+  files=$(ls -1 /dev/shm 2>/dev/null | grep -E '^(fastrtps_|fast_datasharing_|sem\.fastrtps_)' || true)
   # Listed before the snapshot of what is in use: a file made in between is in use when seen.
   in_use=$({ find /proc/[0-9]*/fd -maxdepth 1 -lname '/dev/shm/*' -printf '%l\n' 2>/dev/null
-             cat /proc/[0-9]*/maps 2>/dev/null | grep -o '/dev/shm/.*'; } | sort -u)
+             cat /proc/[0-9]*/maps 2>/dev/null | grep -o '/dev/shm/.*' || true; } | sort -u)
   for f in $files; do
     if echo "$f" | grep -qE '^(sem\.)?fastrtps_port[0-9]+'; then
       p=$(echo "$f" | sed -E 's/^(sem\.)?fastrtps_port([0-9]+).*/\2/')
@@ -158,24 +159,34 @@ cleanup_shm() {
     if ! grep -qxF "/dev/shm/$f" <<<"$in_use"; then rm -f "/dev/shm/$f"; fi
   done
   rm -f "$shm_before"
+  shm_before=""
+}
+# reap SVC: if SVC's process has ended, records its exit code in rc[SVC]; fails while it runs.
+reap() {
+  local code=0
+  kill -0 "${pid[$1]}" 2>/dev/null && return 1
+  wait "${pid[$1]}" || code=$?
+  rc[$1]=$code
 }
 stop_all() {
-  local s
-  for s in "${!pid[@]}"; do [ -z "${rc[$s]:-}" ] && kill -TERM "${pid[$s]}" 2>/dev/null; done
+  local s alive
+  for s in "${!pid[@]}"; do
+    if [ -z "${rc[$s]:-}" ]; then kill -TERM "${pid[$s]}" 2>/dev/null || true; fi
+  done
   for _ in $(seq 1 30); do
-    local alive=0
+    alive=0
     for s in "${!pid[@]}"; do
-      if [ -z "${rc[$s]:-}" ]; then
-        if kill -0 "${pid[$s]}" 2>/dev/null; then alive=1; else wait "${pid[$s]}"; rc[$s]=$?; fi
-      fi
+      if [ -z "${rc[$s]:-}" ] && ! reap "$s"; then alive=1; fi
     done
-    [ $alive = 0 ] && return
+    [ $alive = 0 ] && return 0
     sleep 0.1
   done
   for s in "${!pid[@]}"; do
     if [ -z "${rc[$s]:-}" ]; then
       echo "launch.sh: $s did not stop within 3 s of SIGTERM: killed" >&2
-      kill -KILL "${pid[$s]}" 2>/dev/null; wait "${pid[$s]}"; rc[$s]=137
+      kill -KILL "${pid[$s]}" 2>/dev/null || true
+      wait "${pid[$s]}" 2>/dev/null || true
+      rc[$s]=137
     fi
   done
 }
@@ -192,14 +203,23 @@ start_spinners() {
 }
 stop_spinners() {
   [ ${#spin_pids[@]} -gt 0 ] || return 0
-  kill -KILL "${spin_pids[@]}" 2>/dev/null
-  wait "${spin_pids[@]}" 2>/dev/null
+  kill -KILL "${spin_pids[@]}" 2>/dev/null || true
+  wait "${spin_pids[@]}" 2>/dev/null || true
   spin_pids=()
 }
-on_signal() { echo "launch.sh: interrupted, stopping the services" >&2; stop_all; stop_spinners; cleanup_shm; exit 130; }
-trap on_signal INT TERM
+# Whatever ends this script (the end of the run, an error, a signal) stops what it started.
+on_exit() {
+  local code=$?
+  trap - EXIT INT TERM
+  stop_all
+  stop_spinners
+  cleanup_shm
+  exit $code
+}
+trap on_exit EXIT
+trap 'echo "launch.sh: interrupted, stopping the services" >&2; exit 130' INT TERM
 
-[ $keep_awake = 1 ] && start_spinners
+if [ $keep_awake = 1 ]; then start_spinners; fi
 start=$(date +%s.%N)
 echo "launch.sh: $(basename "$scenario") on domain $domain, $clock clock, services ${services}; logs in $out/logs" >&2
 : > "$out/services.txt"
@@ -207,23 +227,30 @@ for s in "${svc_list[@]}"; do
   args=("$bin/gustguard-$s" --scenario "$scenario" --domain "$domain" --clock "$clock" --log-level "$log_level")
   # The logger is off the control path: at nice 19 it takes a core only when the controllers
   # leave one (its backlog waits in the reliable keep-all histories; docs/benchmarks.md).
-  [ "$s" = logger ] && args+=(--out "$out" --nice 19)
+  if [ "$s" = logger ]; then args+=(--out "$out" --nice 19); fi
   if [ "$clock" = realtime ] && [ $rt = 1 ]; then
     case "$s" in plant) args+=(--rt-priority 80) ;; indi) args+=(--rt-priority 70) ;; bound) args+=(--rt-priority 60) ;; nmpc) if [ "$worker_prio" -gt 0 ]; then args+=(--rt-priority "$worker_prio"); else args+=(--lock-memory); fi ;; esac
   fi
   profiles=$FASTRTPS_DEFAULT_PROFILES_FILE
+  participant=""
   # Realtime with SCHED_FIFO: the worker and the logger talk over UDP, not shared memory
-  # (deploy/qos/loopback-udp.xml says why).
+  # (deploy/qos/loopback.xml, profile gg.participant.loopback.udp, says why).
   if [ "$clock" = realtime ] && [ $rt = 1 ] && [ "$profiles" = "$root/deploy/qos/loopback.xml" ]; then
-    case "$s" in nmpc|logger) profiles=$root/deploy/qos/loopback-udp.xml ;; esac
+    case "$s" in nmpc|logger) participant=gg.participant.loopback.udp ;; esac
   fi
-  [ -n "${svc_qos[$s]:-}" ] && profiles=${svc_qos[$s]}
+  if [ -n "${svc_qos[$s]:-}" ]; then profiles=${svc_qos[$s]}; participant=""; fi
   # ip netns exec execs the service (same pid): signals and exit codes are the service's.
-  [ -n "${svc_netns[$s]:-}" ] && args=(ip netns exec "${svc_netns[$s]}" "${args[@]}")
+  if [ -n "${svc_netns[$s]:-}" ]; then args=(ip netns exec "${svc_netns[$s]}" "${args[@]}"); fi
   # taskset execs as well: affinity and pid carry over to the service.
-  [ -n "${svc_cpu[$s]:-}" ] && args=(taskset -c "${svc_cpu[$s]}" "${args[@]}")
+  if [ -n "${svc_cpu[$s]:-}" ]; then args=(taskset -c "${svc_cpu[$s]}" "${args[@]}"); fi
   svc_profiles[$s]=$profiles
-  FASTRTPS_DEFAULT_PROFILES_FILE=$profiles "${args[@]}" > "$out/logs/$s.log" 2>&1 &
+  svc_participant[$s]=$participant
+  if [ -n "$participant" ]; then
+    FASTRTPS_DEFAULT_PROFILES_FILE=$profiles GUSTGUARD_PARTICIPANT_PROFILE=$participant \
+      "${args[@]}" > "$out/logs/$s.log" 2>&1 &
+  else
+    FASTRTPS_DEFAULT_PROFILES_FILE=$profiles "${args[@]}" > "$out/logs/$s.log" 2>&1 &
+  fi
   pid[$s]=$!
   cmd[$s]="${args[*]}"
   echo "$s ${pid[$s]} ${cmd[$s]}" >> "$out/services.txt"
@@ -232,18 +259,18 @@ done
 # Wait for the plant; a service that dies first ends the run.
 failed=()
 has_plant=0
-for s in "${svc_list[@]}"; do [ "$s" = plant ] && has_plant=1; done
+for s in "${svc_list[@]}"; do if [ "$s" = plant ]; then has_plant=1; fi; done
 while :; do
   for s in "${!pid[@]}"; do
-    if [ -z "${rc[$s]:-}" ] && ! kill -0 "${pid[$s]}" 2>/dev/null; then
-      wait "${pid[$s]}"; rc[$s]=$?
-      if [ "${rc[$s]}" != 0 ]; then failed+=("$s"); fi
-    fi
+    if [ -z "${rc[$s]:-}" ] && reap "$s" && [ "${rc[$s]}" != 0 ]; then failed+=("$s"); fi
   done
   [ ${#failed[@]} -gt 0 ] && break
-  if [ $has_plant = 1 ]; then [ -n "${rc[plant]:-}" ] && break
+  if [ $has_plant = 1 ]; then
+    [ -n "${rc[plant]:-}" ] && break
   else
-    alive=0; for s in "${!pid[@]}"; do [ -z "${rc[$s]:-}" ] && alive=1; done; [ $alive = 0 ] && break
+    alive=0
+    for s in "${!pid[@]}"; do if [ -z "${rc[$s]:-}" ]; then alive=1; fi; done
+    [ $alive = 0 ] && break
   fi
   sleep 0.1
 done
@@ -255,9 +282,7 @@ else
   for _ in $(seq 1 150); do
     alive=0
     for s in "${!pid[@]}"; do
-      if [ -z "${rc[$s]:-}" ]; then
-        if kill -0 "${pid[$s]}" 2>/dev/null; then alive=1; else wait "${pid[$s]}"; rc[$s]=$?; fi
-      fi
+      if [ -z "${rc[$s]:-}" ] && ! reap "$s"; then alive=1; fi
     done
     [ $alive = 0 ] && break
     sleep 0.1
@@ -266,14 +291,14 @@ fi
 stop_all
 stop_spinners
 failed=()
-for s in "${svc_list[@]}"; do [ "${rc[$s]}" != 0 ] && failed+=("$s"); done
+for s in "${svc_list[@]}"; do if [ "${rc[$s]}" != 0 ]; then failed+=("$s"); fi; done
 end=$(date +%s.%N)
 
 # manifest.json: the logger's, plus what only the launcher knows.
 manifest_in="$out/manifest.json"
 [ -f "$manifest_in" ] || echo '{}' > "$manifest_in"
 {
-  for s in "${svc_list[@]}"; do printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$s" "${pid[$s]}" "${rc[$s]}" "${svc_profiles[$s]}" "${svc_cpu[$s]:--1}" "${cmd[$s]}"; done
+  for s in "${svc_list[@]}"; do printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$s" "${pid[$s]}" "${rc[$s]}" "${svc_profiles[$s]}" "${svc_participant[$s]:-default}" "${svc_cpu[$s]:--1}" "${cmd[$s]}"; done
 } | python3 -c '
 import json, sys, socket
 path, domain, clock, wall, host = sys.argv[1], int(sys.argv[2]), sys.argv[3], float(sys.argv[4]), socket.gethostname()
@@ -281,10 +306,11 @@ keep_awake = int(sys.argv[6])
 m = json.load(open(path))
 svcs = m.setdefault("services", {})
 for line in sys.stdin:
-    name, pid, rc, qos, cpu, cmd = line.rstrip("\n").split("\t", 5)
+    name, pid, rc, qos, participant, cpu, cmd = line.rstrip("\n").split("\t", 6)
     e = svcs.setdefault(name, {})
     e.update({"host": e.get("host", host), "pid": int(pid), "exit_code": int(rc),
-              "command_line": cmd, "log": "logs/%s.log" % name, "qos_profiles": qos})
+              "command_line": cmd, "log": "logs/%s.log" % name, "qos_profiles": qos,
+              "participant_profile": participant})
     if int(cpu) >= 0:
         e["cpu"] = int(cpu)
 m["launcher"] = {"script": "deploy/launch.sh", "domain": domain, "clock": clock,

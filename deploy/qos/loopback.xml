@@ -1,9 +1,15 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- gustguard QoS, single host: every participant stays on this machine. UDP only on 127.0.0.1
-     (interface whitelist, unicast discovery to 127.0.0.1, no multicast), plus shared memory.
+     (interface whitelist, unicast discovery to 127.0.0.1, no multicast), plus shared memory in
+     the default participant profile.
      Select with FASTRTPS_DEFAULT_PROFILES_FILE=deploy/qos/loopback.xml (Fast DDS 2.9 reads that
-     spelling). Deadlines are not set here: they depend on the scenario's periods and the services
-     set them from it (realtime clock only; architecture.md "QoS"). -->
+     spelling). A service takes the default participant profile, or the one named by
+     GUSTGUARD_PARTICIPANT_PROFILE (services/common/src/node.cpp):
+       gg.participant.loopback      (default) shared memory and UDP on 127.0.0.1;
+       gg.participant.loopback.udp  UDP on 127.0.0.1 only.
+     The two differ only in their transports (system.Qos.* checks it). Deadlines are not set
+     here: they depend on the scenario's periods and the services set them from it (realtime
+     clock only; architecture.md "QoS"). -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
@@ -25,6 +31,39 @@
       <rtps>
         <userTransports>
           <transport_id>gg_shm</transport_id>
+          <transport_id>gg_udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <!-- Unicast discovery on 127.0.0.1: participant ids 0..31 of the domain are probed. -->
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+          <discovery_config>
+            <leaseDuration><sec>10</sec></leaseDuration>
+            <leaseAnnouncement><sec>2</sec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>10</count>
+              <period><nanosec>50000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+        <participantID>-1</participantID>
+      </rtps>
+    </participant>
+
+    <!-- Without shared memory. launch.sh gives it, in realtime runs with SCHED_FIFO, to the
+         logger (normal priority) and the NMPC worker (SCHED_FIFO 50, below the plant, indi and
+         bound): Fast DDS's shared-memory ports are guarded by interprocess mutexes without
+         priority inheritance, so a lower-priority peer preempted while holding one would stall
+         the SCHED_FIFO plant. Over UDP the kernel's socket buffers sit in between. Also for a
+         normal-priority monitor (gustguard-top) beside a realtime run. -->
+    <participant profile_name="gg.participant.loopback.udp">
+      <rtps>
+        <userTransports>
           <transport_id>gg_udp_loopback</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>

@@ -13,18 +13,25 @@
 # FASTRTPS_DEFAULT_PROFILES_FILE=FILE. Nothing in it uses multicast or shared memory.
 # The Discovery Server (server id 0, one per run: it ignores the domain id) runs on the host that
 # owns SADDR:  fastdds discovery -i 0 -l SADDR -p PORT -x server.xml
-set -eu
+set -euo pipefail
+# A command that fails unexpectedly is named on the way out (deliberate exits say why themselves).
+trap 'failed="$BASH_COMMAND (line $LINENO)"' ERR
+trap 'rc=$?; if [ $rc != 0 ] && [ -n "${failed:-}" ]; then echo "make-multihost.sh: failed: $failed" >&2; fi' EXIT
 here=$(cd "$(dirname "$0")" && pwd)
 usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+die() { echo "make-multihost.sh: $*" >&2; exit 2; }
 self="" server="" port=11811 as_server=0 port_given=0
 peers=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --self) self=${2:-}; shift 2 ;;
-    --peer) peers+=("${2:-}"); shift 2 ;;
-    --server) server=${2:-}; shift 2 ;;
+    --self|--peer|--server|--port) [ $# -ge 2 ] || die "$1 needs a value" ;;
+  esac
+  case "$1" in
+    --self) self=$2; shift 2 ;;
+    --peer) peers+=("$2"); shift 2 ;;
+    --server) server=$2; shift 2 ;;
     --as-server) as_server=1; shift ;;
-    --port) port=${2:-}; port_given=1; shift 2 ;;
+    --port) port=$2; port_given=1; shift 2 ;;
     -h|--help) usage ;;
     *) echo "make-multihost.sh: unknown argument '$1'" >&2; usage ;;
   esac
@@ -34,7 +41,6 @@ is_ipv4() {
   local i; for i in 1 2 3 4; do [ "${BASH_REMATCH[$i]}" -le 255 ] || return 1; done
 }
 is_port() { [[ $1 =~ ^[0-9]{1,5}$ ]] && [ "$1" -ge 1 ] && [ "$1" -le 65535 ]; }
-die() { echo "make-multihost.sh: $*" >&2; exit 2; }
 
 [ -n "$self" ] || usage
 is_ipv4 "$self" || die "--self '$self' is not an IPv4 address"
@@ -53,16 +59,28 @@ if [ -n "$server" ]; then
 fi
 is_port "$port" || die "port '$port' is not a UDP port"
 
-# The data profiles: everything after loopback.xml's participant profile. Each must keep
+# The data profiles: every element of loopback.xml after its transport descriptors except the
+# participant profiles (each with the comment and blank lines just before it). Each must keep
 # data-sharing off (it would go through /dev/shm, which does not cross hosts).
 data_profiles() {
   local f=$here/loopback.xml
-  awk 'f && /<\/profiles>/ { exit } f { print } /<\/participant>/ { f = 1 }' "$f" | sed '1{/^$/d}'
+  awk '
+    /<\/transport_descriptors>/ { f = 1; next }
+    !f { next }
+    /<\/profiles>/ { printf "%s", pending; exit }
+    skip { if (/<\/participant>/) skip = 0; next }
+    incomment { pending = pending $0 "\n"; if (/-->/) incomment = 0; next }
+    /^[ \t]*$/ { pending = pending "\n"; next }
+    /^[ \t]*<!--/ { pending = pending $0 "\n"; if (!/-->/) incomment = 1; next }
+    /^[ \t]*<participant[ >]/ { pending = ""; skip = 1; next }
+    { printf "%s%s\n", pending, $0; pending = "" }
+  ' "$f" | sed '1{/^$/d}'
 }
 profiles=$(data_profiles)
 n_entities=$(grep -cE '<data_(writer|reader) ' <<< "$profiles" || true)
 n_off=$(grep -c '<data_sharing><kind>OFF</kind></data_sharing>' <<< "$profiles" || true)
 grep -q 'profile_name="gg.lockstep"' <<< "$profiles" || die "no gg.lockstep profile in $here/loopback.xml"
+if grep -q '<participant' <<< "$profiles"; then die "$here/loopback.xml: a participant profile was not left out"; fi
 [ "$n_entities" = "$n_off" ] || die "$here/loopback.xml: $n_entities data profiles, $n_off with data-sharing off"
 
 if [ $as_server = 1 ]; then template=$here/discovery-server.xml.in

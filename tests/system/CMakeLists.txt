@@ -15,6 +15,8 @@ gg_add_test(test_realtime system SOURCES test_realtime.cpp system_helpers.cpp
             LIBS nlohmann_json::nlohmann_json SERIAL TIMEOUT 600)
 gg_add_test(test_samples system SOURCES test_samples.cpp system_helpers.cpp
             LIBS gg_dds nlohmann_json::nlohmann_json TIMEOUT 300)
+# The participant profiles of deploy/qos/loopback.xml (no process started).
+gg_add_test(test_qos system SOURCES test_qos.cpp system_helpers.cpp LIBS gg_dds TIMEOUT 120)
 # trace_report.py on a made-up trace (Python 3 only; no DDS).
 gg_add_test(test_trace_report system SOURCES test_trace_report.cpp system_helpers.cpp
             LIBS nlohmann_json::nlohmann_json TIMEOUT 120)

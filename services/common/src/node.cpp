@@ -1,5 +1,6 @@
 #include "gustguard/dds/node.hpp"
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -9,6 +10,8 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <filesystem>
+
+#include "gustguard/config/reader.hpp"
 
 namespace gustguard::dds {
 
@@ -69,17 +72,27 @@ namespace {
 std::string profiles_file() {
   const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
   if (env != nullptr && *env != '\0') {
-    if (!std::filesystem::exists(env)) {
-      throw std::runtime_error(std::string("FASTRTPS_DEFAULT_PROFILES_FILE=") + env +
-                               " does not exist");
+    if (!std::filesystem::is_regular_file(env)) {
+      throw config::ConfigError(env, "", 0,
+                                std::filesystem::exists(env)
+                                    ? "not a file (FASTRTPS_DEFAULT_PROFILES_FILE)"
+                                    : "file not found (FASTRTPS_DEFAULT_PROFILES_FILE)");
     }
     return env;
   }
-  if (std::filesystem::exists("DEFAULT_FASTRTPS_PROFILES.xml"))
+  if (std::filesystem::is_regular_file("DEFAULT_FASTRTPS_PROFILES.xml"))
     return "./DEFAULT_FASTRTPS_PROFILES.xml";
-  throw std::runtime_error(
-      "no QoS profile: set FASTRTPS_DEFAULT_PROFILES_FILE (deploy/qos/loopback.xml keeps all "
-      "traffic on this machine); the built-in transports would use every interface");
+  throw config::ConfigError(
+      "FASTRTPS_DEFAULT_PROFILES_FILE", "", 0,
+      "not set: expected a QoS profiles file (deploy/qos/loopback.xml keeps all traffic on this "
+      "machine); the built-in transports would use every interface");
+}
+
+// The participant profile a service asks for by name (deploy/qos/loopback.xml lists them);
+// empty: the file's default profile.
+std::string participant_profile_name() {
+  const char* env = std::getenv("GUSTGUARD_PARTICIPANT_PROFILE");
+  return env != nullptr ? env : "";
 }
 }  // namespace
 
@@ -87,14 +100,42 @@ Participant::Participant(int domain, const std::string& name) {
   const std::string file = profiles_file();
   auto* f = fdds::DomainParticipantFactory::get_instance();
   if (f->load_profiles() != ReturnCode_t::RETCODE_OK) {
-    throw std::runtime_error("cannot load the QoS profiles of " + file);
+    throw config::ConfigError(file, "", 0,
+                              "not a valid Fast DDS profiles file (its parser's message is above)");
   }
   fdds::DomainParticipantQos q = f->get_default_participant_qos();
+  const std::string profile = participant_profile_name();
+  if (!profile.empty() &&
+      f->get_participant_qos_from_profile(profile, q) != ReturnCode_t::RETCODE_OK) {
+    throw config::ConfigError(
+        file, "", 0,
+        "no <participant profile_name=\"" + profile + "\"> (GUSTGUARD_PARTICIPANT_PROFILE)");
+  }
+  if (q.transport().use_builtin_transports) {
+    // Also what Fast DDS falls back to when the file has no default participant profile, or
+    // could not be parsed.
+    throw config::ConfigError(file, "", 0,
+                              "participant profile " + (profile.empty() ? "(default)" : profile) +
+                                  ": expected <useBuiltinTransports>false</useBuiltinTransports> "
+                                  "and transports of its own (the built-in ones use every "
+                                  "interface)");
+  }
+  for (const auto& t : q.transport().user_transports) {
+    const auto* udp =
+        dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(t.get());
+    if (udp != nullptr && udp->interfaceWhiteList.empty()) {
+      throw config::ConfigError(file, "", 0,
+                                "participant profile " + (profile.empty() ? "(default)" : profile) +
+                                    ": a UDPv4 transport without <interfaceWhiteList> would use "
+                                    "every interface; expected the addresses it may use");
+    }
+  }
   q.name(name);
   participant_ = f->create_participant(static_cast<fdds::DomainId_t>(domain), q);
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create a participant on domain " + std::to_string(domain) +
-                             " from " + file);
+                             " from " + file +
+                             (profile.empty() ? "" : " (profile " + profile + ")"));
   }
   // Writers filter for readers that subscribe through a filtered topic (sample_filter.hpp).
   register_sample_filters(participant_);
@@ -103,7 +144,8 @@ Participant::Participant(int domain, const std::string& name) {
   if (publisher_ == nullptr || subscriber_ == nullptr) {
     throw std::runtime_error("cannot create publisher/subscriber");
   }
-  spdlog::debug("participant '{}' on domain {} (profiles {})", name, domain, file);
+  spdlog::debug("participant '{}' on domain {} (profiles {}, participant profile {})", name, domain,
+                file, profile.empty() ? "default" : profile);
 }
 
 Participant::~Participant() {
@@ -136,8 +178,8 @@ fdds::Topic* Participant::topic(const std::string& name, fdds::TypeSupport type)
 fdds::DataWriterQos Participant::writer_qos(const std::string& profile) const {
   fdds::DataWriterQos q;
   if (publisher_->get_datawriter_qos_from_profile(profile, q) != ReturnCode_t::RETCODE_OK) {
-    throw std::runtime_error("no <data_writer profile_name=\"" + profile + "\"> in " +
-                             profiles_file());
+    throw config::ConfigError(profiles_file(), "", 0,
+                              "no <data_writer profile_name=\"" + profile + "\">");
   }
   return q;
 }
@@ -145,8 +187,8 @@ fdds::DataWriterQos Participant::writer_qos(const std::string& profile) const {
 fdds::DataReaderQos Participant::reader_qos(const std::string& profile) const {
   fdds::DataReaderQos q;
   if (subscriber_->get_datareader_qos_from_profile(profile, q) != ReturnCode_t::RETCODE_OK) {
-    throw std::runtime_error("no <data_reader profile_name=\"" + profile + "\"> in " +
-                             profiles_file());
+    throw config::ConfigError(profiles_file(), "", 0,
+                              "no <data_reader profile_name=\"" + profile + "\">");
   }
   return q;
 }

@@ -101,9 +101,11 @@ class DataHandler : public fdds::DataReaderListener {
 
 class Participant {
  public:
-  // From the default participant profile of FASTRTPS_DEFAULT_PROFILES_FILE. Refuses to start
-  // without one (throws): the built-in transports would bind every interface and multicast out
-  // of the machine.
+  // From the participant profile of FASTRTPS_DEFAULT_PROFILES_FILE named by the environment's
+  // GUSTGUARD_PARTICIPANT_PROFILE, else from the file's default profile. Refuses (throws
+  // config::ConfigError) without a file, with a file Fast DDS cannot parse, with a profile that
+  // is not there, and with a profile on the built-in transports: those would bind every
+  // interface and multicast out of the machine.
   Participant(int domain, const std::string& name);
   ~Participant();
   Participant(const Participant&) = delete;

@@ -11,8 +11,28 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(GUSTGUARD_BUILD_TESTS "Build the tests and benchmarks" ON)
+option(GUSTGUARD_WERROR "Treat compiler warnings as errors" OFF)
+set(GUSTGUARD_SANITIZE "" CACHE STRING
+    "Sanitizers to build with: address,undefined (ASan+UBSan), thread (TSan), or empty")
+set_property(CACHE GUSTGUARD_SANITIZE PROPERTY STRINGS "" "address,undefined" "thread")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(GUSTGUARD_WERROR)
+  add_compile_options(-Werror)
+endif()
+# Sanitizer builds (docs/architecture.md, "Sanitizer builds"): every target of the project, not
+# the Debian libraries it links (Fast DDS, Ipopt), which deploy/sanitizers/*.supp account for.
+if(GUSTGUARD_SANITIZE)
+  if(GUSTGUARD_SANITIZE STREQUAL "address,undefined" OR GUSTGUARD_SANITIZE STREQUAL "thread")
+    # A report ends the process (exit code of the sanitizer), so a test cannot pass over one.
+    add_compile_options(-fsanitize=${GUSTGUARD_SANITIZE} -fno-sanitize-recover=all
+                        -fno-omit-frame-pointer -g)
+    add_link_options(-fsanitize=${GUSTGUARD_SANITIZE})
+  else()
+    message(FATAL_ERROR "GUSTGUARD_SANITIZE='${GUSTGUARD_SANITIZE}': expected address,undefined, "
+                        "thread or empty")
+  endif()
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)

@@ -2,12 +2,8 @@
 # test case takes a domain of its own (system_helpers.hpp) and stops what it starts. The
 # executables they run must be built: they depend on them.
 find_package(SQLite3 REQUIRED)
-set(gg_system_targets gustguard-sim gustguard-plant gustguard-logger gustguard-linkem)
-foreach(t gustguard-indi gustguard-nmpc gustguard-bound gustguard-top)
-  if(TARGET ${t})
-    list(APPEND gg_system_targets ${t})
-  endif()
-endforeach()
+set(gg_system_targets gustguard-sim gustguard-plant gustguard-logger gustguard-indi gustguard-nmpc
+    gustguard-bound gustguard-top gustguard-linkem)
 
 gg_add_test(test_distributed system SOURCES test_distributed.cpp system_helpers.cpp
             LIBS nlohmann_json::nlohmann_json SQLite::SQLite3 TIMEOUT 600)

@@ -1,7 +1,7 @@
 // The measurements behind the INDI filter default and the sensor-noise section of docs/indi.md.
 // Not a test: it asserts nothing, it prints tables. Run:
-//   build-indi/tests/indi_filter_study filters [duration_s]   (parts A-C, about a second)
-//   build-indi/tests/indi_filter_study closed [duration_s]    (part D, with the NMPC: minutes)
+//   build/bin/indi_filter_study filters [duration_s]   (parts A-C, about a second)
+//   build/bin/indi_filter_study closed [duration_s]    (part D, with the NMPC: minutes)
 //
 // A. Per candidate filter (order, cutoff, damping):
 //    - k_u max: the largest tracking gain for which INDI's inner loop (60 rad/s actuator, command

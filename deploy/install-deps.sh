@@ -3,9 +3,12 @@
 # quiet when everything is present; uses sudo when not root; waits while another process holds
 # the dpkg lock.
 set -euo pipefail
+# A command that fails unexpectedly is named on the way out (deliberate exits say why themselves).
+trap 'failed="$BASH_COMMAND (line $LINENO)"' ERR
+trap 'rc=$?; if [ $rc != 0 ] && [ -n "${failed:-}" ]; then echo "install-deps.sh: failed: $failed" >&2; fi' EXIT
 
 PACKAGES=(
-  build-essential cmake pkg-config git
+  build-essential cmake pkg-config git clang-format
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   coinor-libipopt-dev libeigen3-dev
   libspdlog-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev

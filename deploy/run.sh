@@ -7,11 +7,17 @@
 # and prints the result tables and where everything is.
 #   deploy/run.sh [--out DIR] [--quick] [--clock lockstep|realtime]
 set -euo pipefail
+# A command that fails unexpectedly is named on the way out (deliberate exits say why themselves).
+trap 'failed="$BASH_COMMAND (line $LINENO)"' ERR
+trap 'rc=$?; if [ $rc != 0 ] && [ -n "${failed:-}" ]; then echo "run.sh: failed: $failed" >&2; fi' EXIT
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 out="$root/runs/$(date -u +%Y%m%dT%H%M%SZ)"
 quick=()
 clock=lockstep
 while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --out|--clock) [[ $# -ge 2 ]] || { echo "run.sh: $1 needs a value" >&2; exit 2; } ;;
+  esac
   case "$1" in
     --out) out="$2"; shift 2 ;;
     --quick) quick=(--quick); shift ;;
@@ -20,6 +26,7 @@ while [[ $# -gt 0 ]]; do
     *) echo "run.sh: unknown argument '$1' (expected --out DIR, --quick, --clock lockstep|realtime)" >&2; exit 2 ;;
   esac
 done
+case "$clock" in lockstep|realtime) ;; *) echo "run.sh: --clock lockstep|realtime, not '$clock'" >&2; exit 2 ;; esac
 "$root/deploy/install-deps.sh"
 "$root/deploy/build.sh"
 bin="${GUSTGUARD_BUILD_DIR:-$root/build}/bin"

@@ -2,6 +2,9 @@
 # The test command: installs what is missing, builds, runs the whole test suite (CTest).
 # Extra arguments go to ctest (e.g. deploy/test.sh -L unit, or -R '^closedloop\.').
 set -euo pipefail
+# A command that fails unexpectedly is named on the way out (deliberate exits say why themselves).
+trap 'failed="$BASH_COMMAND (line $LINENO)"' ERR
+trap 'rc=$?; if [ $rc != 0 ] && [ -n "${failed:-}" ]; then echo "test.sh: failed: $failed" >&2; fi' EXIT
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/deploy/install-deps.sh"
 "$root/deploy/build.sh"

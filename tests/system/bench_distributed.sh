@@ -9,6 +9,9 @@
 #     KEEP_AWAKE=1: the realtime run with launch.sh --keep-awake (a busy loop per CPU).
 #   tests/system/bench_distributed.sh BUILD_DIR [REPEAT=3] [REALTIME_S=60] [KEEP_AWAKE=0]
 set -euo pipefail
+# A command that fails unexpectedly is named on the way out (deliberate exits say why themselves).
+trap 'failed="$BASH_COMMAND (line $LINENO)"' ERR
+trap 'rc=$?; if [ $rc != 0 ] && [ -n "${failed:-}" ]; then echo "bench_distributed.sh: failed: $failed" >&2; fi' EXIT
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=$(cd "${1:?build dir}" && pwd)
 repeat=${2:-3}

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "gustguard/model/rk4.hpp"
 #include "gustguard/model/wing_model.hpp"
 #include "gustguard/nmpc/from_scenario.hpp"
 #include "gustguard/nmpc/solver.hpp"

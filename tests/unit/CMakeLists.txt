@@ -1,4 +1,4 @@
-gg_add_test(test_model unit SOURCES test_model.cpp test_gust.cpp LIBS gg_model)
+gg_add_test(test_model unit SOURCES test_model.cpp test_gust.cpp test_rk4.cpp LIBS gg_model)
 gg_add_test(test_config unit SOURCES test_validation.cpp LIBS gg_scenario)
 add_subdirectory(nmpc)
 add_subdirectory(indi)

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "gustguard/model/params.hpp"
+#include "gustguard/model/rk4.hpp"
 #include "gustguard/model/wing_model.hpp"
 
 using namespace gustguard::model;

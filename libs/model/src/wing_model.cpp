@@ -84,14 +84,4 @@ Eigen::Vector2d WingModel::accel(const State& x, double gust_mps) const {
   return Eigen::Vector2d(dx[kHdot], dx[kAlphadot]);
 }
 
-State rk4_step(const WingModel& m, const State& x, double beta_c, double t, double dt,
-               const Gust& gust) {
-  const double g0 = gust.velocity(t), g1 = gust.velocity(t + 0.5 * dt), g2 = gust.velocity(t + dt);
-  const State k1 = m.derivative(x, beta_c, g0);
-  const State k2 = m.derivative(x + 0.5 * dt * k1, beta_c, g1);
-  const State k3 = m.derivative(x + 0.5 * dt * k2, beta_c, g1);
-  const State k4 = m.derivative(x + dt * k3, beta_c, g2);
-  return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-}
-
 }  // namespace gustguard::model

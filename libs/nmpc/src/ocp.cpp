@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gustguard/model/rk4.hpp"
+
 namespace gustguard::nmpc {
 
 using model::kNx;
@@ -104,45 +106,7 @@ void Ocp::constraint_bounds(double* gl, double* gu) const {
 
 void Ocp::shoot_n(int ns, const State& x, double u, State* xn, model::StateJacobian* A,
                   model::InputJacobian* B) const {
-  const double h = c_.step_s / ns;
-  State xs = x;
-  model::StateJacobian Phi = model::StateJacobian::Identity();
-  model::InputJacobian Gam = model::InputJacobian::Zero();
-  const bool jac = (A != nullptr || B != nullptr);
-  for (int s = 0; s < ns; ++s) {
-    if (!jac) {
-      const State k1 = model_.derivative(xs, u);
-      const State k2 = model_.derivative(xs + 0.5 * h * k1, u);
-      const State k3 = model_.derivative(xs + 0.5 * h * k2, u);
-      const State k4 = model_.derivative(xs + h * k3, u);
-      xs += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-      continue;
-    }
-    // Chain rule through the four stages: dk_j = A_j (I dx + c h dk_{j-1}) + B du.
-    model::StateJacobian A1, A2, A3, A4;
-    model::InputJacobian B1, B2, B3, B4;
-    const State k1 = model_.derivative(xs, u, 0.0, &A1, &B1);
-    const State k2 = model_.derivative(xs + 0.5 * h * k1, u, 0.0, &A2, &B2);
-    const State k3 = model_.derivative(xs + 0.5 * h * k2, u, 0.0, &A3, &B3);
-    const State k4 = model_.derivative(xs + h * k3, u, 0.0, &A4, &B4);
-    const model::StateJacobian I = model::StateJacobian::Identity();
-    const model::StateJacobian K1x = A1;
-    const model::StateJacobian K2x = A2 * (I + 0.5 * h * K1x);
-    const model::StateJacobian K3x = A3 * (I + 0.5 * h * K2x);
-    const model::StateJacobian K4x = A4 * (I + h * K3x);
-    const model::InputJacobian K1u = B1;
-    const model::InputJacobian K2u = A2 * (0.5 * h * K1u) + B2;
-    const model::InputJacobian K3u = A3 * (0.5 * h * K2u) + B3;
-    const model::InputJacobian K4u = A4 * (h * K3u) + B4;
-    const model::StateJacobian Px = I + (h / 6.0) * (K1x + 2.0 * K2x + 2.0 * K3x + K4x);
-    const model::InputJacobian Pu = (h / 6.0) * (K1u + 2.0 * K2u + 2.0 * K3u + K4u);
-    xs += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    Gam = Px * Gam + Pu;
-    Phi = Px * Phi;
-  }
-  *xn = xs;
-  if (A != nullptr) *A = Phi;
-  if (B != nullptr) *B = Gam;
+  *xn = model::rk4_steps(model_, x, u, c_.step_s / ns, ns, nullptr, A, B);
 }
 
 void Ocp::stage(const double* zs, State* c, Stage* J, int substeps) const {

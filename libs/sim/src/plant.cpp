@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gustguard/model/rk4.hpp"
 #include "gustguard/scheme/command_hold.hpp"
 
 namespace gustguard::sim {

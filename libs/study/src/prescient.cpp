@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "gustguard/model/rk4.hpp"
 #include "gustguard/model/wing_model.hpp"
 
 namespace gustguard::study {
@@ -157,27 +158,14 @@ class PrescientNlp final : public Ipopt::TNLP {
       const int j = std::min(M_ - 1, k / per_control_);
       const double uj = u[j];
       const double t = k * kDt;
-      const double g0 = gust_.velocity(t), g1 = gust_.velocity(t + 0.5 * kDt),
-                   g2 = gust_.velocity(t + kDt);
       if (with_sens) {
-        StateJacobian A1, A2, A3, A4;
-        InputJacobian B1, B2, B3, B4;
-        const State k1 = m_.derivative(x, uj, g0, &A1, &B1);
-        const State k2 = m_.derivative(x + 0.5 * kDt * k1, uj, g1, &A2, &B2);
-        const State k3 = m_.derivative(x + 0.5 * kDt * k2, uj, g1, &A3, &B3);
-        const State k4 = m_.derivative(x + kDt * k3, uj, g2, &A4, &B4);
-        const StateJacobian I = StateJacobian::Identity();
-        const StateJacobian K1 = A1, K2 = A2 * (I + 0.5 * kDt * K1), K3 = A3 * (I + 0.5 * kDt * K2),
-                            K4 = A4 * (I + kDt * K3);
-        const InputJacobian U1 = B1, U2 = A2 * (0.5 * kDt * U1) + B2,
-                            U3 = A3 * (0.5 * kDt * U2) + B3, U4 = A4 * (kDt * U3) + B4;
-        const StateJacobian Phi = I + (kDt / 6.0) * (K1 + 2 * K2 + 2 * K3 + K4);
-        const InputJacobian Gam = (kDt / 6.0) * (U1 + 2 * U2 + 2 * U3 + U4);
+        StateJacobian Phi;
+        InputJacobian Gam;
+        x = model::rk4_step(m_, x, uj, kDt, model::StepForcing::of(gust_, t, kDt), &Phi, &Gam);
         const int na = j + 1;
         S_next_.leftCols(na).noalias() = Phi * S_.leftCols(na);
         S_next_.col(j) += Gam;
         S_.swap(S_next_);
-        x = x + (kDt / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4);
       } else {
         x = model::rk4_step(m_, x, uj, t, kDt, gust_);
       }

@@ -1,11 +1,12 @@
 #pragma once
-// The wing integrated as the plant does (classic RK4 at 1 ms, flap command held over the step),
-// with an extra, known term added to the accelerations: the disturbance the tests inject and INDI
-// must find. Written here rather than taken from libs/sim so that the injected term is exact.
+// The wing integrated as the plant does (the model's RK4 at 1 ms, flap command held over the
+// step), with an extra, known term added to the accelerations: the disturbance the tests inject
+// and INDI must find. Not libs/sim's plant, so that the injected term is exact and the only one.
 #include <Eigen/Dense>
 #include <functional>
 
 #include "gustguard/model/params.hpp"
+#include "gustguard/model/rk4.hpp"
 #include "gustguard/model/wing_model.hpp"
 
 namespace gustguard::test {
@@ -22,18 +23,10 @@ class WingPlant {
   const model::WingModel& model() const { return model_; }
 
   void step(double beta_c, double dt = 1e-3) {
-    const auto f = [&](const model::State& x, double t) {
-      model::State dx = model_.derivative(x, beta_c, 0.0);
-      const Eigen::Vector2d d = d_(t);
-      dx[model::kHdot] += d[0];
-      dx[model::kAlphadot] += d[1];
-      return dx;
-    };
-    const model::State k1 = f(x_, t_);
-    const model::State k2 = f(x_ + 0.5 * dt * k1, t_ + 0.5 * dt);
-    const model::State k3 = f(x_ + 0.5 * dt * k2, t_ + 0.5 * dt);
-    const model::State k4 = f(x_ + dt * k3, t_ + dt);
-    x_ += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    model::StepForcing f;
+    f.accel = {d_(t_), d_(t_ + 0.5 * dt), d_(t_ + dt)};
+    f.has_accel = true;
+    x_ = model::rk4_step(model_, x_, beta_c, dt, f);
     t_ += dt;
   }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "gustguard/model/params.hpp"
+#include "gustguard/model/rk4.hpp"
 #include "gustguard/model/wing_model.hpp"
 #include "gustguard/nmpc/ipopt_clock.hpp"
 #include "gustguard/nmpc/ocp.hpp"
@@ -38,12 +39,10 @@ std::vector<State> open_loop_states(double end_s, int every_ms) {
   return out;
 }
 
-// The shooting map re-computed independently of the Ocp: rk4_step of the model with no gust.
+// The shooting map from a plan's own state and input, outside the Ocp and its scaling: the
+// model's integrator with no gust over one 10 ms interval.
 State shoot(const model::WingModel& m, const State& x, double u, int substeps) {
-  State xs = x;
-  const double h = 0.01 / substeps;
-  for (int s = 0; s < substeps; ++s) xs = model::rk4_step(m, xs, u, 0.0, h, model::Gust{});
-  return xs;
+  return model::rk4_steps(m, x, u, 0.01 / substeps, substeps, nullptr);
 }
 
 // Checks everything a usable plan promises. Returns the largest scaled defect.

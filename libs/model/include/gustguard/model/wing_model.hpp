@@ -41,8 +41,4 @@ class WingModel {
   double ra_ = 0.0;  // (1/2 - a_e) b / U [s]: pitch-rate term in the effective angle
 };
 
-// One classic RK4 step of length dt [s] from time t, beta_c held, gust at t, t+dt/2, t+dt.
-State rk4_step(const WingModel& m, const State& x, double beta_c, double t, double dt,
-               const Gust& gust);
-
 }  // namespace gustguard::model

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "gustguard/model/rk4.hpp"
 
@@ -19,15 +20,10 @@ constexpr double kFdStep = 1.0e-8;
 }  // namespace
 
 const char* to_string(HessianMode m) {
-  switch (m) {
-    case HessianMode::kExact:
-      return "exact";
-    case HessianMode::kGaussNewton:
-      return "gauss_newton";
-    case HessianMode::kQuasiNewton:
-      return "quasi_newton";
-  }
-  return "unknown";
+  // By the enum's value.
+  static constexpr const char* kNames[] = {"exact", "gauss_newton", "quasi_newton"};
+  const auto i = static_cast<size_t>(m);
+  return i < std::size(kNames) ? kNames[i] : "unknown";
 }
 
 const char* to_string(Formulation f) {

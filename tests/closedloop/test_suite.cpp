@@ -168,3 +168,25 @@ TEST(suite, SmallGustMapRunsAndIndiHoldsAtLeastOpenLoop) {
     EXPECT_GE(indi, ol) << "f = " << f;
   }
 }
+
+// The paper's published figures are data (deploy/reference/zhang_wang_2024.yaml), validated on
+// load: a bad value stops the suite before any run with the file, the key and what was expected.
+TEST(suite, BadPublishedFiguresAreRefusedWithFileAndKey) {
+  TempDir tmp("suite_published");
+  std::string text = gg_test::read_file(source_path("deploy/reference/zhang_wang_2024.yaml"));
+  const std::string good = "nmpc_100hz: 1200";
+  ASSERT_NE(text.find(good), std::string::npos);
+  text.replace(text.find(good), good.size(), "nmpc_100hz: -1200");
+  const fs::path file = tmp.path() / "zhang_wang_2024.yaml";
+  std::ofstream(file) << text;
+  ::setenv("GUSTGUARD_REFERENCE_DIR", tmp.path().c_str(), 1);
+  std::string out;
+  const int rc = run("--suite paper --quick --no-figures --workers 1 --log-level warn --out '" +
+                         (tmp.path() / "paper").string() + "'",
+                     &out);
+  ::unsetenv("GUSTGUARD_REFERENCE_DIR");
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find(file.string()), std::string::npos) << out;
+  EXPECT_NE(out.find("wbar.nmpc_100hz"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(tmp.path() / "paper" / "runs" / "open_loop")) << "ran before the check";
+}

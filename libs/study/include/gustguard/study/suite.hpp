@@ -20,6 +20,9 @@ struct SuiteOptions {
   std::vector<double> identification_gusts = {1.0, 2.0, 3.0, 4.0};  // [m/s]
   double gust_mps = 4.0;                                            // the comparison gust
   bool prescient = true;
+  // The paper's published figures the reports set beside ours ("": the project's
+  // deploy/reference/zhang_wang_2024.yaml).
+  std::string published_figures;
   // gustmap
   std::vector<double> map_amplitudes = {0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0};  // [m/s]
   std::vector<double> map_frequencies = {0.5, 1.0, 2.0, 3.0, 4.0, 5.0};           // [Hz]

@@ -24,8 +24,10 @@
 # Waits for the plant to finish, lets the others finish (they exit on the end of the run) and
 # stops what is left, then writes DIR/manifest.json (the logger's, plus each service's host,
 # command line, exit code and log). DIR holds log.db, trajectory.csv, summary.json and logs/.
-# Exits 0 if every service did; otherwise non-zero, naming the services that failed. Leaves no
-# process and no /dev/shm file of its own behind, also when it fails or is interrupted.
+# Exit codes: 0 every service ran to the end; 1 a service failed (each is named); 2 bad options,
+# scenario or QoS profile (each service checks its own with --check-config before anything
+# starts: nothing runs, nothing is written outside DIR); 130 interrupted. Leaves no process and
+# no /dev/shm file of its own behind, also when it fails or is interrupted.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/.." && pwd)
@@ -34,8 +36,13 @@ scenario="" out="" clock=lockstep domain="" log_level=info rt=1
 bin="${GUSTGUARD_BIN:-$root/build/bin}"
 services="logger,bound,nmpc,indi,plant"
 qos_of="" netns_of="" keep_awake=0 worker_prio=50 pin=auto
-usage() { sed -n '2,28p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
+die() { echo "launch.sh: $*" >&2; exit 2; }
 while [ $# -gt 0 ]; do
+  case "$1" in
+    --scenario|--out|--clock|--domain|--bin|--services|--log-level|--worker-priority|--qos-of|--netns-of)
+      [ $# -ge 2 ] || die "$1 needs a value (--help lists the options)" ;;
+  esac
   case "$1" in
     --scenario) scenario=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
@@ -51,89 +58,147 @@ while [ $# -gt 0 ]; do
     --no-pin) pin=0; shift ;;
     --qos-of) qos_of=$2; shift 2 ;;
     --netns-of) netns_of=$2; shift 2 ;;
-    -h|--help) usage ;;
-    *) echo "launch.sh: unknown argument '$1'" >&2; usage ;;
+    -h|--help) usage; exit 0 ;;
+    *) usage >&2; die "unknown argument '$1'" ;;
   esac
 done
-[ -n "$scenario" ] && [ -n "$out" ] || usage
-[ -f "$scenario" ] || { echo "launch.sh: no scenario file $scenario" >&2; exit 2; }
-case "$clock" in lockstep|realtime) ;; *) echo "launch.sh: --clock lockstep|realtime" >&2; exit 2 ;; esac
-case "$worker_prio" in ''|*[!0-9]*) echo "launch.sh: --worker-priority takes 0..99, not '$worker_prio'" >&2; exit 2 ;; esac
-[ "$worker_prio" -le 99 ] || { echo "launch.sh: --worker-priority takes 0..99, not '$worker_prio'" >&2; exit 2; }
+[ -n "$scenario" ] || die "--scenario FILE is required (--help lists the options)"
+[ -n "$out" ] || die "--out DIR is required (--help lists the options)"
+[ -e "$scenario" ] || die "--scenario $scenario: no such file"
+[ -f "$scenario" ] || die "--scenario $scenario: not a file (a directory?)"
+[ -r "$scenario" ] || die "--scenario $scenario: not readable"
+case "$clock" in lockstep|realtime) ;; *) die "--clock takes lockstep or realtime, not '$clock'" ;; esac
+# A DDS domain id: the RTPS ports 7400 + 250 d + 0..249 must be below 65536.
+[[ $domain =~ ^[0-9]{0,3}$ ]] && { [ -z "$domain" ] || [ "$domain" -le 232 ]; } ||
+  die "--domain takes a DDS domain id 0..232, not '$domain'"
+[ -z "$domain" ] || domain=$((10#$domain))
+case "$log_level" in trace|debug|info|warn|error|critical|off) ;;
+  *) die "--log-level takes trace, debug, info, warn, error, critical or off, not '$log_level'" ;; esac
+[[ $worker_prio =~ ^[0-9]{1,2}$ ]] || die "--worker-priority takes 0..99, not '$worker_prio'"
 if [ $keep_awake = 1 ] && [ "$clock" != realtime ]; then
-  echo "launch.sh: --keep-awake is for --clock realtime (in lockstep the loops only slowed the run)" >&2; exit 2
+  die "--keep-awake is for --clock realtime (in lockstep the loops only slowed the run)"
 fi
 if [ $pin = 1 ] && [ "$clock" != realtime ]; then
-  echo "launch.sh: --pin is for --clock realtime (lockstep was slower pinned: docs/architecture.md)" >&2; exit 2
+  die "--pin is for --clock realtime (lockstep was slower pinned: docs/architecture.md)"
 fi
+# The services: known names, each once.
+known_services=" logger bound nmpc indi plant "
+IFS=, read -r -a svc_list <<< "$services"
+[ ${#svc_list[@]} -gt 0 ] || die "--services lists none of: $known_services"
+declare -A seen=()
+for s in "${svc_list[@]}"; do
+  [[ $known_services == *" $s "* ]] || die "--services: '$s' is not one of:$known_services"
+  [ -z "${seen[$s]:-}" ] || die "--services: '$s' given twice"
+  seen[$s]=1
+done
+[ -d "$bin" ] || die "--bin $bin: not a directory (build first, or --bin DIR)"
+for s in "${svc_list[@]}"; do
+  [ -x "$bin/gustguard-$s" ] || die "no executable $bin/gustguard-$s (build first, or --bin DIR)"
+done
 # Pinning: --pin needs two CPUs; by default a realtime run with SCHED_FIFO pins when it can.
 pin_asked=$pin
-[ $pin = auto ] && { [ "$clock" = realtime ] && [ $rt = 1 ] && pin=1 || pin=0; }
+if [ $pin = auto ]; then
+  if [ "$clock" = realtime ] && [ $rt = 1 ]; then pin=1; else pin=0; fi
+fi
 declare -A svc_cpu=()
 if [ $pin = 1 ]; then
   read -r cpu_control cpu_worker < <(python3 -c 'import os; c = sorted(os.sched_getaffinity(0)); print(*c[:2])')
   if [ -n "${cpu_worker:-}" ]; then
     svc_cpu=([plant]=$cpu_control [indi]=$cpu_control [bound]=$cpu_control [nmpc]=$cpu_worker)
   elif [ "$pin_asked" = 1 ]; then
-    echo "launch.sh: --pin needs two CPUs; this process may use only CPU ${cpu_control:-?}" >&2; exit 2
+    die "--pin needs two CPUs; this process may use only CPU ${cpu_control:-?}"
   else
     echo "launch.sh: one CPU only: the services are not pinned" >&2; pin=0
   fi
 fi
 scenario=$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")
-IFS=, read -r -a svc_list <<< "$services"
-for s in "${svc_list[@]}"; do
-  [ -x "$bin/gustguard-$s" ] || { echo "launch.sh: no executable $bin/gustguard-$s (build first, or --bin DIR)" >&2; exit 2; }
-done
 export FASTRTPS_DEFAULT_PROFILES_FILE="${FASTRTPS_DEFAULT_PROFILES_FILE:-$root/deploy/qos/loopback.xml}"
+[ -f "$FASTRTPS_DEFAULT_PROFILES_FILE" ] ||
+  die "FASTRTPS_DEFAULT_PROFILES_FILE=$FASTRTPS_DEFAULT_PROFILES_FILE: not a file (deploy/qos/loopback.xml is one)"
 # Per-service profile and network namespace: "svc=VALUE,svc=VALUE".
-declare -A svc_qos svc_netns
+declare -A svc_qos=() svc_netns=()
 parse_map() {  # parse_map OPTION LIST ARRAY
   local item k v items
   local -n map=$3
   IFS=, read -r -a items <<< "$2"
   for item in "${items[@]}"; do
     k=${item%%=*} v=${item#*=}
-    if [ "$k" = "$item" ] || [ -z "$k" ] || [ -z "$v" ]; then echo "launch.sh: $1 svc=VALUE[,svc=VALUE], not '$item'" >&2; exit 2; fi
-    [[ ",$services," == *",$k,"* ]] || { echo "launch.sh: $1 $k: not one of --services $services" >&2; exit 2; }
+    if [ "$k" = "$item" ] || [ -z "$k" ] || [ -z "$v" ]; then die "$1 svc=VALUE[,svc=VALUE], not '$item'"; fi
+    [ -n "${seen[$k]:-}" ] || die "$1 $k: not one of --services $services"
     map[$k]=$v
   done
 }
-[ -n "$qos_of" ] && parse_map --qos-of "$qos_of" svc_qos
-[ -n "$netns_of" ] && parse_map --netns-of "$netns_of" svc_netns
+if [ -n "$qos_of" ]; then parse_map --qos-of "$qos_of" svc_qos; fi
+if [ -n "$netns_of" ]; then parse_map --netns-of "$netns_of" svc_netns; fi
 for s in "${!svc_qos[@]}"; do
-  [ -f "${svc_qos[$s]}" ] || { echo "launch.sh: --qos-of $s: no file ${svc_qos[$s]}" >&2; exit 2; }
+  [ -f "${svc_qos[$s]}" ] || die "--qos-of $s: no file ${svc_qos[$s]}"
   svc_qos[$s]=$(cd "$(dirname "${svc_qos[$s]}")" && pwd)/$(basename "${svc_qos[$s]}")
 done
 if [ -n "$netns_of" ]; then
-  [ "$(id -u)" = 0 ] || { echo "launch.sh: --netns-of needs root (ip netns exec)" >&2; exit 2; }
+  [ "$(id -u)" = 0 ] || die "--netns-of needs root (ip netns exec)"
   for s in "${!svc_netns[@]}"; do
-    [ -e "/run/netns/${svc_netns[$s]}" ] || { echo "launch.sh: --netns-of $s: no network namespace ${svc_netns[$s]} (ip netns add)" >&2; exit 2; }
+    [ -e "/run/netns/${svc_netns[$s]}" ] || die "--netns-of $s: no network namespace ${svc_netns[$s]} (ip netns add)"
   done
 fi
+
+# Each service's command line, profile file and participant profile.
+declare -A svc_profiles=() svc_participant=()
+for s in "${svc_list[@]}"; do
+  profiles=$FASTRTPS_DEFAULT_PROFILES_FILE
+  participant=""
+  # Realtime with SCHED_FIFO: the worker and the logger talk over UDP, not shared memory
+  # (deploy/qos/loopback.xml, profile gg.participant.loopback.udp, says why).
+  if [ "$clock" = realtime ] && [ $rt = 1 ] && [ "$profiles" = "$root/deploy/qos/loopback.xml" ]; then
+    case "$s" in nmpc|logger) participant=gg.participant.loopback.udp ;; esac
+  fi
+  if [ -n "${svc_qos[$s]:-}" ]; then profiles=${svc_qos[$s]}; participant=""; fi
+  svc_profiles[$s]=$profiles
+  svc_participant[$s]=$participant
+done
+
+# Nothing runs on a configuration a service would refuse: each service checks its options, the
+# scenario and its QoS profile (--check-config: no DDS entity, exit 2 with the reason).
+check_config() {  # check_config SVC: the service's verdict on its own command line
+  local s=$1 msg code=0
+  local -a env=(FASTRTPS_DEFAULT_PROFILES_FILE="${svc_profiles[$s]}")
+  if [ -n "${svc_participant[$s]}" ]; then env+=(GUSTGUARD_PARTICIPANT_PROFILE="${svc_participant[$s]}"); fi
+  msg=$(env "${env[@]}" "$bin/gustguard-$s" --scenario "$scenario" --clock "$clock" \
+        --log-level warn --check-config 2>&1) || code=$?
+  if [ $code != 0 ]; then
+    echo "$msg" >&2
+    die "gustguard-$s refuses this configuration (exit $code); nothing was started"
+  fi
+}
+for s in "${svc_list[@]}"; do check_config "$s"; done
+
+# --out: a directory this script can write, made here; nothing is written anywhere else.
+if [ -e "$out" ] && [ ! -d "$out" ]; then die "--out $out: exists and is not a directory"; fi
+mkdir_err=$(mkdir -p -- "$out/logs" 2>&1) || die "--out $out: cannot make the run directory (${mkdir_err#mkdir: })"
+out=$(cd -- "$out" && pwd -P) || die "--out: cannot enter the run directory"
+[ -w "$out" ] && [ -w "$out/logs" ] || die "--out $out: not writable"
+if ! : 2> /dev/null > "$out/services.txt"; then die "--out $out: cannot write $out/services.txt"; fi
 
 # A fresh domain: one whose RTPS ports (7400 + 250 d + 0..249) nobody has bound.
 domain_in_use() {
   local lo=$((7400 + 250 * $1)) hi=$((7400 + 250 * $1 + 249))
   ss -Huan 2>/dev/null | awk -v lo=$lo -v hi=$hi '{ n = split($4, a, ":"); p = a[n] + 0; if (p >= lo && p <= hi) f = 1 } END { exit !f }'
 }
+# Picked from 180..232: the tests take theirs below 180 (tests/system/system_helpers.cpp).
 if [ -z "$domain" ]; then
-  for try in $(seq 0 99); do
-    d=$(( ( $$ + try * 37 ) % 100 + 100 ))
+  for try in $(seq 0 52); do
+    d=$(( ( $$ + try * 37 ) % 53 + 180 ))
     if ! domain_in_use $d; then domain=$d; break; fi
   done
-  [ -n "$domain" ] || { echo "launch.sh: no free domain in 100..199" >&2; exit 1; }
+  [ -n "$domain" ] || { echo "launch.sh: no free domain in 180..232" >&2; exit 1; }
 elif domain_in_use "$domain"; then
   echo "launch.sh: domain $domain is in use by another run" >&2; exit 1
 fi
 
-mkdir -p "$out/logs"
-out=$(cd "$out" && pwd)
-rm -f "$out/log.db" "$out/log.db-wal" "$out/log.db-shm" "$out/summary.json" "$out/trajectory.csv" "$out/manifest.json"
-shm_before=$(mktemp)
-ls -1 /dev/shm > "$shm_before" 2>/dev/null
+rm -f -- "$out/log.db" "$out/log.db-wal" "$out/log.db-shm" "$out/summary.json" "$out/trajectory.csv" "$out/manifest.json"
+shm_before=$(ls -1 /dev/shm 2>/dev/null || true)
+shm_listed=1
 
-declare -A pid=() cmd=() rc=() svc_profiles=() svc_participant=()
+declare -A pid=() cmd=() rc=()
 cleanup_shm() {
   # Files Fast DDS made during this run that no live process uses any more (a service that
   # was killed leaves its segments behind).
@@ -144,22 +209,21 @@ cleanup_shm() {
   # one) would let others take the segment for dead.
   local f p lo=$((7400 + 250 * domain)) hi=$((7400 + 250 * domain + 249))
   local files in_use
-  [ -n "$shm_before" ] || return 0
+  [ $shm_listed = 1 ] || return 0
   files=$(ls -1 /dev/shm 2>/dev/null | grep -E '^(fastrtps_|fast_datasharing_|sem\.fastrtps_)' || true)
   # Listed before the snapshot of what is in use: a file made in between is in use when seen.
   in_use=$({ find /proc/[0-9]*/fd -maxdepth 1 -lname '/dev/shm/*' -printf '%l\n' 2>/dev/null
              cat /proc/[0-9]*/maps 2>/dev/null | grep -o '/dev/shm/.*' || true; } | sort -u)
   for f in $files; do
-    if echo "$f" | grep -qE '^(sem\.)?fastrtps_port[0-9]+'; then
-      p=$(echo "$f" | sed -E 's/^(sem\.)?fastrtps_port([0-9]+).*/\2/')
+    if [[ $f =~ ^(sem\.)?fastrtps_port([0-9]+) ]]; then
+      p=${BASH_REMATCH[2]}
       { [ "$p" -ge $lo ] && [ "$p" -le $hi ]; } || continue
-    elif grep -qxF "$f" "$shm_before"; then
+    elif grep -qxF "$f" <<<"$shm_before"; then
       continue
     fi
     if ! grep -qxF "/dev/shm/$f" <<<"$in_use"; then rm -f "/dev/shm/$f"; fi
   done
-  rm -f "$shm_before"
-  shm_before=""
+  shm_listed=0
 }
 # reap SVC: if SVC's process has ended, records its exit code in rc[SVC]; fails while it runs.
 reap() {
@@ -222,7 +286,6 @@ trap 'echo "launch.sh: interrupted, stopping the services" >&2; exit 130' INT TE
 if [ $keep_awake = 1 ]; then start_spinners; fi
 start=$(date +%s.%N)
 echo "launch.sh: $(basename "$scenario") on domain $domain, $clock clock, services ${services}; logs in $out/logs" >&2
-: > "$out/services.txt"
 for s in "${svc_list[@]}"; do
   args=("$bin/gustguard-$s" --scenario "$scenario" --domain "$domain" --clock "$clock" --log-level "$log_level")
   # The logger is off the control path: at nice 19 it takes a core only when the controllers
@@ -231,26 +294,13 @@ for s in "${svc_list[@]}"; do
   if [ "$clock" = realtime ] && [ $rt = 1 ]; then
     case "$s" in plant) args+=(--rt-priority 80) ;; indi) args+=(--rt-priority 70) ;; bound) args+=(--rt-priority 60) ;; nmpc) if [ "$worker_prio" -gt 0 ]; then args+=(--rt-priority "$worker_prio"); else args+=(--lock-memory); fi ;; esac
   fi
-  profiles=$FASTRTPS_DEFAULT_PROFILES_FILE
-  participant=""
-  # Realtime with SCHED_FIFO: the worker and the logger talk over UDP, not shared memory
-  # (deploy/qos/loopback.xml, profile gg.participant.loopback.udp, says why).
-  if [ "$clock" = realtime ] && [ $rt = 1 ] && [ "$profiles" = "$root/deploy/qos/loopback.xml" ]; then
-    case "$s" in nmpc|logger) participant=gg.participant.loopback.udp ;; esac
-  fi
-  if [ -n "${svc_qos[$s]:-}" ]; then profiles=${svc_qos[$s]}; participant=""; fi
   # ip netns exec execs the service (same pid): signals and exit codes are the service's.
   if [ -n "${svc_netns[$s]:-}" ]; then args=(ip netns exec "${svc_netns[$s]}" "${args[@]}"); fi
   # taskset execs as well: affinity and pid carry over to the service.
   if [ -n "${svc_cpu[$s]:-}" ]; then args=(taskset -c "${svc_cpu[$s]}" "${args[@]}"); fi
-  svc_profiles[$s]=$profiles
-  svc_participant[$s]=$participant
-  if [ -n "$participant" ]; then
-    FASTRTPS_DEFAULT_PROFILES_FILE=$profiles GUSTGUARD_PARTICIPANT_PROFILE=$participant \
-      "${args[@]}" > "$out/logs/$s.log" 2>&1 &
-  else
-    FASTRTPS_DEFAULT_PROFILES_FILE=$profiles "${args[@]}" > "$out/logs/$s.log" 2>&1 &
-  fi
+  env=(FASTRTPS_DEFAULT_PROFILES_FILE="${svc_profiles[$s]}")
+  if [ -n "${svc_participant[$s]}" ]; then env+=(GUSTGUARD_PARTICIPANT_PROFILE="${svc_participant[$s]}"); fi
+  env "${env[@]}" "${args[@]}" > "$out/logs/$s.log" 2>&1 &
   pid[$s]=$!
   cmd[$s]="${args[*]}"
   echo "$s ${pid[$s]} ${cmd[$s]}" >> "$out/services.txt"
@@ -318,7 +368,7 @@ m["launcher"] = {"script": "deploy/launch.sh", "domain": domain, "clock": clock,
                  "keep_awake_loops": keep_awake, "pinned": sys.argv[7] == "1"}
 json.dump(m, open(path + ".tmp", "w"), indent=2); open(path + ".tmp", "a").write("\n")
 import os; os.replace(path + ".tmp", path)
-' "$manifest_in" "$domain" "$clock" "$(echo "$end - $start" | bc 2>/dev/null || python3 -c "print($end-$start)")" "$FASTRTPS_DEFAULT_PROFILES_FILE" "$([ $keep_awake = 1 ] && nproc || echo 0)" "$pin"
+' "$manifest_in" "$domain" "$clock" "$(python3 -c "print($end-$start)")" "$FASTRTPS_DEFAULT_PROFILES_FILE" "$([ $keep_awake = 1 ] && nproc || echo 0)" "$pin"
 
 cleanup_shm
 if [ ${#failed[@]} -gt 0 ]; then

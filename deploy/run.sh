@@ -27,10 +27,11 @@ while [[ $# -gt 0 ]]; do
   esac
 done
 case "$clock" in lockstep|realtime) ;; *) echo "run.sh: --clock lockstep|realtime, not '$clock'" >&2; exit 2 ;; esac
+if [[ -e "$out" && ! -d "$out" ]]; then echo "run.sh: --out $out: exists and is not a directory" >&2; exit 2; fi
+mkdir -p -- "$out" 2>/dev/null || { echo "run.sh: --out $out: cannot make the directory" >&2; exit 2; }
 "$root/deploy/install-deps.sh"
 "$root/deploy/build.sh"
 bin="${GUSTGUARD_BUILD_DIR:-$root/build}/bin"
-mkdir -p "$out"
 
 echo "== 1. distributed headline run ($clock)"
 GUSTGUARD_BIN="$bin" "$root/deploy/launch.sh" \

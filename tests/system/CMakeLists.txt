@@ -13,6 +13,10 @@ gg_add_test(test_samples system SOURCES test_samples.cpp system_helpers.cpp
             LIBS gg_dds nlohmann_json::nlohmann_json TIMEOUT 300)
 # The participant profiles of deploy/qos/loopback.xml (no process started).
 gg_add_test(test_qos system SOURCES test_qos.cpp system_helpers.cpp LIBS gg_dds TIMEOUT 120)
+# Bad scenarios, QoS files and launch.sh options: refused with exit code 2, nothing started.
+gg_add_test(test_bad_input system SOURCES test_bad_input.cpp system_helpers.cpp
+            LIBS nlohmann_json::nlohmann_json TIMEOUT 300)
+add_dependencies(test_bad_input ${gg_system_targets})
 # trace_report.py on a made-up trace (Python 3 only; no DDS).
 gg_add_test(test_trace_report system SOURCES test_trace_report.cpp system_helpers.cpp
             LIBS nlohmann_json::nlohmann_json TIMEOUT 120)

@@ -2,12 +2,16 @@
 // the file, the key, its line and what was expected; gustguard-sim exits 2 on them.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <yaml-cpp/yaml.h>
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "gustguard/config/reader.hpp"
 #include "gustguard/scenario/scenario.hpp"
@@ -200,5 +204,108 @@ TEST_F(Validation, SimulatorExitsTwoWithTheMessage) {
     EXPECT_EQ(WEXITSTATUS(status), 2) << out;
     EXPECT_NE(out.find(path), std::string::npos) << out;
     EXPECT_FALSE(fs::exists(dir_ / "out")) << "nothing may run on a bad file";
+  }
+}
+
+TEST_F(Validation, DirectoryIsRefused) {
+  for (const std::string& path : {dir_.string(), std::string("/dev/null")}) {
+    try {
+      load_scenario(path);
+      FAIL() << path << " accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.file(), path);
+      EXPECT_NE(std::string(e.what()).find("expected a YAML file"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST_F(Validation, KeyGivenTwiceIsRefused) {
+  expect_refused(kGood + "duration_s: 2.0\n", "duration_s", 7, "given twice (first at line 1)");
+  expect_refused(replace(kGood, "  frequency_hz: 2\n", "  frequency_hz: 2\n  frequency_hz: 3\n"),
+                 "gust.frequency_hz", 5, "given twice (first at line 4)");
+  // The parameter file too.
+  const std::string params = write(
+      "twice.yaml", paper_params_text() + "U:        {value: 16, unit: m/s, source: twice}\n");
+  try {
+    load_scenario(write("s.yaml", kGood + "parameters: " + params + "\n"));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), params) << e.what();
+    EXPECT_EQ(e.key(), "U") << e.what();
+    EXPECT_NE(std::string(e.what()).find("given twice"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(Validation, HorizonBeyondThePlanSampleIsRefused) {
+  // A plan sample holds at most 32 steps; 33 was once clamped while the manifest said 33.
+  expect_refused(kGood + "  horizon_steps: 33\n", "controller.horizon_steps", 7, "[1, 32]");
+  EXPECT_EQ(
+      load_scenario(write("h.yaml", kGood + "  horizon_steps: 32\n")).controller.nmpc.horizon_steps,
+      32);
+}
+
+TEST_F(Validation, StaleCommandRuleCannotBeSwitchedOff) {
+  // 1e300 ms of hold would never zero a stale command.
+  expect_refused(kGood + "realtime:\n  command_hold_ms: 1e300\n", "realtime.command_hold_ms", 8,
+                 "(0, 1000]");
+}
+
+namespace {
+// Every numeric leaf of the scenario as the manifest records it ("a.b.c"), lists as one key.
+void numeric_keys(const nlohmann::json& j, const std::string& prefix,
+                  std::vector<std::pair<std::string, size_t>>* out) {
+  for (const auto& [k, v] : j.items()) {
+    const std::string key = prefix.empty() ? k : prefix + "." + k;
+    if (v.is_object()) {
+      numeric_keys(v, key, out);
+    } else if (v.is_number()) {
+      out->emplace_back(key, 0);
+    } else if (v.is_array() && !v.empty() && v[0].is_number()) {
+      out->emplace_back(key, v.size());
+    }
+  }
+}
+}  // namespace
+
+TEST_F(Validation, EveryNumberHasABoundedRange) {
+  // Each scheme, so that its own keys are there too.
+  for (const std::string& scheme : gustguard::scenario::known_schemes()) {
+    const std::string base = replace(kGood, "scheme: open_loop", "scheme: " + scheme);
+    const auto s = load_scenario(write("base.yaml", base));
+    std::vector<std::pair<std::string, size_t>> keys;
+    numeric_keys(gustguard::scenario::to_json(s), "", &keys);
+    ASSERT_GT(keys.size(), 30u);
+    for (const auto& [key, size] : keys) {
+      if (key == "dt_s") continue;  // fixed (1 kHz), not a key of the file
+      for (const char* huge : {"1e300", "-1e300"}) {
+        YAML::Node n = YAML::Load(base);
+        std::vector<std::string> parts;
+        std::stringstream ks(key);
+        for (std::string p; std::getline(ks, p, '.');) parts.push_back(p);
+        YAML::Node leaf;
+        leaf.reset(n);
+        for (size_t i = 0; i + 1 < parts.size(); ++i) {
+          YAML::Node next = leaf[parts[i]];
+          leaf.reset(next);
+        }
+        if (size == 0) {
+          leaf[parts.back()] = huge;
+        } else {
+          std::vector<std::string> v(size, "0");
+          v[size - 1] = huge;
+          leaf[parts.back()] = v;
+        }
+        YAML::Emitter e;
+        e << n;
+        const std::string path = write("huge.yaml", e.c_str());
+        try {
+          load_scenario(path);
+          ADD_FAILURE() << scheme << ": " << key << ": " << huge << " accepted";
+        } catch (const ConfigError& err) {
+          EXPECT_EQ(err.key().substr(0, key.size()), key) << scheme << ": " << err.what();
+          EXPECT_EQ(std::string(err.what()).find("unknown key"), std::string::npos) << err.what();
+        }
+      }
+    }
   }
 }

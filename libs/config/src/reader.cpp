@@ -1,7 +1,11 @@
 #include "gustguard/config/reader.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <sstream>
 
 namespace gustguard::config {
@@ -71,16 +75,28 @@ bool Range::contains(double v) const {
 }
 
 ConfigReader::ConfigReader(const std::string& path) : file_(path) {
-  if (!std::filesystem::exists(path)) {
-    throw ConfigError(path, "", 0, "file not found");
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(st)) throw ConfigError(path, "", 0, "file not found");
+  if (!std::filesystem::is_regular_file(st)) {
+    throw ConfigError(path, "", 0,
+                      std::filesystem::is_directory(st)
+                          ? "a directory, expected a YAML file"
+                          : "not a regular file, expected a YAML file");
   }
+  std::ifstream in(path);
+  if (!in)
+    throw ConfigError(path, "", 0, "cannot be read (" + std::string(std::strerror(errno)) + ")");
   try {
-    root_ = YAML::LoadFile(path);
+    root_ = YAML::Load(in);
   } catch (const YAML::Exception& e) {
     throw ConfigError(path, "", e.mark.line + 1, "not valid YAML: " + e.msg);
+  } catch (const std::exception& e) {
+    throw ConfigError(path, "", 0, std::string("cannot be read: ") + e.what());
   }
   if (root_.IsNull()) root_ = YAML::Node(YAML::NodeType::Map);
   if (!root_.IsMap()) throw ConfigError(path, "", 1, "expected a map of keys at the top level");
+  check_keys(root_, "");
 }
 
 ConfigReader::ConfigReader(const std::string& text, const std::string& origin, bool)
@@ -92,6 +108,33 @@ ConfigReader::ConfigReader(const std::string& text, const std::string& origin, b
   }
   if (root_.IsNull()) root_ = YAML::Node(YAML::NodeType::Map);
   if (!root_.IsMap()) throw ConfigError(origin, "", 1, "expected a map of keys at the top level");
+  check_keys(root_, "");
+}
+
+void ConfigReader::check_keys(const YAML::Node& n, const std::string& prefix) const {
+  // yaml-cpp keeps every pair of a map, and a lookup finds the first of two equal keys: a
+  // repeated key would silently lose its second value.
+  if (n.IsSequence()) {
+    for (size_t i = 0; i < n.size(); ++i) check_keys(n[i], prefix + "[" + std::to_string(i) + "]");
+    return;
+  }
+  if (!n.IsMap()) return;
+  std::map<std::string, int> seen;  // key -> its line (1-based)
+  for (const auto& kv : n) {
+    const int line = kv.first.Mark().line + 1;
+    if (!kv.first.IsScalar()) {
+      throw ConfigError(file_, prefix, line, "expected a name as key, got " + shown(kv.first));
+    }
+    const std::string k = kv.first.Scalar();
+    const std::string path = prefix.empty() ? k : prefix + "." + k;
+    if (const auto it = seen.find(k); it != seen.end()) {
+      throw ConfigError(
+          file_, path, line,
+          "given twice (first at line " + std::to_string(it->second) + "); expected each key once");
+    }
+    seen.emplace(k, line);
+    check_keys(kv.second, path);
+  }
 }
 
 YAML::Node ConfigReader::find(const std::string& key) const {

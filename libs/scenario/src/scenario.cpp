@@ -1,10 +1,13 @@
 #include "gustguard/scenario/scenario.hpp"
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
 #include "gustguard/config/reader.hpp"
+#include "gustguard/nmpc/plan.hpp"
 
 namespace gustguard::scenario {
 
@@ -26,9 +29,9 @@ void no_keys(ConfigReader&, Scenario&) {}
 // pitch_damper: beta_c = -(k_alpha alpha + k_alphadot alphadot), clamped (libs/scheme).
 void pitch_damper_keys(ConfigReader& r, Scenario& s) {
   s.scheme_params["k_alpha"] =
-      r.number("controller.pitch_damper.k_alpha", 0.5, Range::non_negative());
+      r.number("controller.pitch_damper.k_alpha", 0.5, Range::closed(0.0, 100.0));
   s.scheme_params["k_alphadot"] =
-      r.number("controller.pitch_damper.k_alphadot", 0.05, Range::non_negative());
+      r.number("controller.pitch_damper.k_alphadot", 0.05, Range::closed(0.0, 100.0));
 }
 
 const std::vector<SchemeEntry>& scheme_table() {
@@ -68,17 +71,27 @@ Scenario load_scenario(const std::string& path) {
 
   s.gust.amplitude_mps = r.number("gust.amplitude_mps", 0.0, Range::closed(0.0, 50.0));
   s.gust.frequency_hz = r.number("gust.frequency_hz", 2.0, {0.0, 100.0, true, false});
-  s.gust.start_s = r.number("gust.start_s", 0.0, Range::non_negative());
+  s.gust.start_s = r.number("gust.start_s", 0.0, Range::closed(0.0, 3600.0));
 
   s.parameters = r.string("parameters", std::string("paper"));
   for (const std::string& k : r.keys("parameter_overrides")) {
+    // Each parameter's own range is checked by model::apply_overrides.
     s.parameter_overrides[k] = r.number("parameter_overrides." + k, std::nullopt);
   }
   const std::vector<double> x0 =
       r.numbers("initial_state", std::vector<double>(model::kNx, 0.0), model::kNx);
   for (int i = 0; i < model::kNx; ++i) s.initial_state[i] = x0[i];
-  if (std::fabs(s.initial_state[model::kAlpha]) > 1.0) {
-    r.fail("initial_state", "expected |alpha| (second entry) <= 1 rad");
+  // [m, rad, m/s, rad/s, rad]: a wing section that starts inside what it could be in.
+  static constexpr std::array<double, model::kNx> kInitialLimit = {1.0, 1.0, 10.0, 100.0, 1.0};
+  static constexpr std::array<const char*, model::kNx> kInitialName = {"h", "alpha", "hdot",
+                                                                       "alphadot", "beta"};
+  for (int i = 0; i < model::kNx; ++i) {
+    if (std::fabs(s.initial_state[i]) > kInitialLimit[i]) {
+      char limit[32];
+      std::snprintf(limit, sizeof limit, "%g", kInitialLimit[i]);
+      r.fail("initial_state", "expected |" + std::string(kInitialName[i]) + "| (entry " +
+                                  std::to_string(i + 1) + ") <= " + limit);
+    }
   }
 
   ControllerConfig& c = s.controller;
@@ -92,13 +105,14 @@ Scenario load_scenario(const std::string& path) {
       r.number_or_word("controller.wbar", 0.0, &c.wbar, {"online"}, Range::closed(0.0, 1.0e6));
   c.wbar_online = (w == "online");
   NmpcConfig& n = c.nmpc;
+  // The plan sample holds at most nmpc::kMaxHorizon steps (idl/gustguard_topics.idl).
   n.horizon_steps = static_cast<int>(
-      r.integer("controller.horizon_steps", n.horizon_steps, Range::closed(1, 100)));
+      r.integer("controller.horizon_steps", n.horizon_steps, Range::closed(1, nmpc::kMaxHorizon)));
   n.rk4_substeps =
       static_cast<int>(r.integer("controller.rk4_substeps", n.rk4_substeps, Range::closed(1, 100)));
-  n.Q_u = r.number("controller.Q_u", n.Q_u, Range::non_negative());
-  n.slack_l1 = r.number("controller.slack_l1", n.slack_l1, Range::non_negative());
-  n.slack_l2 = r.number("controller.slack_l2", n.slack_l2, Range::non_negative());
+  n.Q_u = r.number("controller.Q_u", n.Q_u, Range::closed(0.0, 1.0e6));
+  n.slack_l1 = r.number("controller.slack_l1", n.slack_l1, Range::closed(0.0, 1.0e9));
+  n.slack_l2 = r.number("controller.slack_l2", n.slack_l2, Range::closed(0.0, 1.0e9));
   n.max_iterations = static_cast<int>(
       r.integer("controller.max_iterations", n.max_iterations, Range::closed(1, 10000)));
   n.tolerance = r.number("controller.tolerance", n.tolerance, {0.0, 1.0, true, false});
@@ -107,7 +121,7 @@ Scenario load_scenario(const std::string& path) {
   n.single_shooting = r.string("controller.formulation", std::string("single_shooting"),
                                {"multiple_shooting", "single_shooting"}) == "single_shooting";
   TighteningConfig& t = c.tightening;
-  t.lipschitz = r.number("controller.lipschitz", t.lipschitz, Range::positive());
+  t.lipschitz = r.number("controller.lipschitz", t.lipschitz, {0.0, 1.0e4, true, false});
   t.limit_deg = r.number("controller.limit_deg", t.limit_deg, {0.0, 90.0, true, false});
   t.margin_deg = r.number("controller.margin_deg", t.margin_deg, Range::closed(0.0, 90.0));
   if (t.margin_deg > t.limit_deg)
@@ -125,30 +139,36 @@ Scenario load_scenario(const std::string& path) {
       r.number("indi.filter_cutoff_hz", s.indi.filter_cutoff_hz, {0.0, 500.0, true, true});
   s.indi.filter_damping =
       r.number("indi.filter_damping", s.indi.filter_damping, {0.0, 10.0, true, false});
-  s.indi.k_u = r.number("indi.k_u", s.indi.k_u, Range::positive());
+  s.indi.k_u = r.number("indi.k_u", s.indi.k_u, {0.0, 100.0, true, false});
 
   s.bound.window_s = r.number("bound.window_s", s.bound.window_s, {0.0, 10.0, true, false});
   s.bound.initial_wbar =
       r.number("bound.initial_wbar", s.bound.initial_wbar, Range::closed(0.0, 1.0e6));
 
-  const std::vector<double> ns = r.numbers(
-      "sensors.noise_std", std::vector<double>(model::kNx, 0.0), model::kNx, Range::non_negative());
+  const std::vector<double> ns =
+      r.numbers("sensors.noise_std", std::vector<double>(model::kNx, 0.0), model::kNx,
+                Range::closed(0.0, 10.0));
   for (int i = 0; i < model::kNx; ++i) s.sensors.noise_std[i] = ns[i];
   s.sensors.delay_ms = r.number("sensors.delay_ms", 0.0, Range::closed(0.0, 1000.0));
   if (s.sensors.delay_ms != std::floor(s.sensors.delay_ms)) {
     r.fail("sensors.delay_ms", "expected a whole number of milliseconds (1 kHz samples)");
   }
-  s.sensors.seed = static_cast<unsigned long>(r.integer("sensors.seed", 1, Range::non_negative()));
+  s.sensors.seed =
+      static_cast<unsigned long>(r.integer("sensors.seed", 1, Range::closed(0.0, 4294967295.0)));
 
   RealtimeConfig& rt = s.realtime;
   rt.plan_deadline_periods = r.number("realtime.plan_deadline_periods", rt.plan_deadline_periods,
                                       {1.0, 100.0, true, false});
-  rt.command_hold_ms = r.number("realtime.command_hold_ms", rt.command_hold_ms, Range::positive());
-  rt.plan_max_age_ms = r.number("realtime.plan_max_age_ms", rt.plan_max_age_ms, Range::positive());
+  // A second without a fresh command or plan is a lost controller, not a late one: beyond it
+  // the stale-command rule and the plan fallback would never act.
+  rt.command_hold_ms =
+      r.number("realtime.command_hold_ms", rt.command_hold_ms, {0.0, 1000.0, true, false});
+  rt.plan_max_age_ms =
+      r.number("realtime.plan_max_age_ms", rt.plan_max_age_ms, {0.0, 1000.0, true, false});
   rt.solve_budget_ms =
-      r.number("realtime.solve_budget_ms", rt.solve_budget_ms, Range::non_negative());
-  rt.plan_publish_phase_ms =
-      r.number("realtime.plan_publish_phase_ms", rt.plan_publish_phase_ms, Range::non_negative());
+      r.number("realtime.solve_budget_ms", rt.solve_budget_ms, Range::closed(0.0, 1000.0));
+  rt.plan_publish_phase_ms = r.number("realtime.plan_publish_phase_ms", rt.plan_publish_phase_ms,
+                                      Range::closed(0.0, 1000.0));
 
   r.finish();
 

@@ -1,6 +1,9 @@
 #include "gustguard/dds/node.hpp"
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/attributes/PublisherAttributes.h>
+#include <fastrtps/attributes/SubscriberAttributes.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -96,12 +99,17 @@ std::string participant_profile_name() {
 }
 }  // namespace
 
-Participant::Participant(int domain, const std::string& name) {
+fdds::DomainParticipantQos checked_participant_qos() {
   const std::string file = profiles_file();
   auto* f = fdds::DomainParticipantFactory::get_instance();
-  if (f->load_profiles() != ReturnCode_t::RETCODE_OK) {
-    throw config::ConfigError(file, "", 0,
-                              "not a valid Fast DDS profiles file (its parser's message is above)");
+  // load_profiles() reports success even when it could not parse the file (it then leaves Fast
+  // DDS's defaults in place): parse it here first. A file parsed before is not parsed again.
+  if (f->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK ||
+      f->load_profiles() != ReturnCode_t::RETCODE_OK) {
+    throw config::ConfigError(
+        file, "", 0,
+        "expected a Fast DDS XML profiles file (the parser's message is above; "
+        "deploy/qos/loopback.xml is one)");
   }
   fdds::DomainParticipantQos q = f->get_default_participant_qos();
   const std::string profile = participant_profile_name();
@@ -111,11 +119,11 @@ Participant::Participant(int domain, const std::string& name) {
         file, "", 0,
         "no <participant profile_name=\"" + profile + "\"> (GUSTGUARD_PARTICIPANT_PROFILE)");
   }
+  const std::string shown = profile.empty() ? "(default)" : profile;
   if (q.transport().use_builtin_transports) {
-    // Also what Fast DDS falls back to when the file has no default participant profile, or
-    // could not be parsed.
+    // Also what Fast DDS falls back to when the file has no default participant profile.
     throw config::ConfigError(file, "", 0,
-                              "participant profile " + (profile.empty() ? "(default)" : profile) +
+                              "participant profile " + shown +
                                   ": expected <useBuiltinTransports>false</useBuiltinTransports> "
                                   "and transports of its own (the built-in ones use every "
                                   "interface)");
@@ -125,11 +133,37 @@ Participant::Participant(int domain, const std::string& name) {
         dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(t.get());
     if (udp != nullptr && udp->interfaceWhiteList.empty()) {
       throw config::ConfigError(file, "", 0,
-                                "participant profile " + (profile.empty() ? "(default)" : profile) +
+                                "participant profile " + shown +
                                     ": a UDPv4 transport without <interfaceWhiteList> would use "
                                     "every interface; expected the addresses it may use");
     }
   }
+  // The data profiles the services ask for by name (node.hpp).
+  eprosima::fastrtps::PublisherAttributes pub;
+  eprosima::fastrtps::SubscriberAttributes sub;
+  using eprosima::fastrtps::xmlparser::XMLP_ret;
+  using eprosima::fastrtps::xmlparser::XMLProfileManager;
+  for (const std::string& w : {data_profile(Clock::kLockstep), data_profile(Clock::kRealtime),
+                               std::string(kStatusProfile)}) {
+    if (XMLProfileManager::fillPublisherAttributes(w, pub, false) != XMLP_ret::XML_OK) {
+      throw config::ConfigError(file, "", 0, "no <data_writer profile_name=\"" + w + "\">");
+    }
+  }
+  for (const std::string& r : {data_profile(Clock::kLockstep), data_profile(Clock::kRealtime),
+                               control_profile(Clock::kRealtime), std::string(kLoggerProfile),
+                               std::string(kStatusProfile), std::string(kMonitorProfile)}) {
+    if (XMLProfileManager::fillSubscriberAttributes(r, sub, false) != XMLP_ret::XML_OK) {
+      throw config::ConfigError(file, "", 0, "no <data_reader profile_name=\"" + r + "\">");
+    }
+  }
+  return q;
+}
+
+Participant::Participant(int domain, const std::string& name) {
+  const std::string file = profiles_file();
+  const std::string profile = participant_profile_name();
+  fdds::DomainParticipantQos q = checked_participant_qos();
+  auto* f = fdds::DomainParticipantFactory::get_instance();
   q.name(name);
   participant_ = f->create_participant(static_cast<fdds::DomainId_t>(domain), q);
   if (participant_ == nullptr) {

@@ -97,6 +97,10 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app, 
       ->check(CLI::Range(-20, 19));
   app.add_flag("--lock-memory", opt.lock_memory,
                "mlockall: no page faults mid-run (implied by --rt-priority)");
+  bool check_only = false;
+  app.add_flag("--check-config", check_only,
+               "check the options, the scenario and the QoS profile this service would use, "
+               "then exit (0: it would run, 2: it would refuse; no DDS entity is made)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -126,7 +130,20 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app, 
     } catch (const config::ConfigError& e) {
       std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
       return 2;
+    } catch (const std::exception& e) {
+      // Not a ConfigError: still this file's fault, never a crash.
+      std::fprintf(stderr, "%s: %s: %s\n", name.c_str(), opt.scenario_path.c_str(), e.what());
+      return 2;
     }
+  }
+  if (check_only) {
+    try {
+      checked_participant_qos();
+    } catch (const config::ConfigError& e) {
+      std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
+      return 2;
+    }
+    return 0;
   }
 
   if (opt.nice != 0) {

@@ -41,7 +41,8 @@ struct Range {
 
 class ConfigReader {
  public:
-  // Parses `path`; a missing or unparsable file is a ConfigError naming the path.
+  // Parses `path`; a missing, unreadable or unparsable file (or a directory), a key given twice
+  // in one map and a key that is not a name are ConfigErrors naming the path.
   explicit ConfigReader(const std::string& path);
   // Reads from text (for tests and overrides); `origin` stands in for the file name.
   ConfigReader(const std::string& text, const std::string& origin, bool from_text);
@@ -72,6 +73,8 @@ class ConfigReader {
 
  private:
   YAML::Node find(const std::string& key) const;
+  // Refuses a key given twice in one map and a key that is not a plain name.
+  void check_keys(const YAML::Node& n, const std::string& prefix) const;
   void mark(const std::string& key);
   void collect(const YAML::Node& n, const std::string& prefix,
                std::vector<std::pair<std::string, int>>* out) const;

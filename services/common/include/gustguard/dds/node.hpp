@@ -99,13 +99,17 @@ class DataHandler : public fdds::DataReaderListener {
   std::function<void()> f_;
 };
 
+// The participant QoS a Participant would be made from, after every check it makes (below);
+// also what `--check-config` checks (service_main.hpp). Throws config::ConfigError.
+fdds::DomainParticipantQos checked_participant_qos();
+
 class Participant {
  public:
   // From the participant profile of FASTRTPS_DEFAULT_PROFILES_FILE named by the environment's
   // GUSTGUARD_PARTICIPANT_PROFILE, else from the file's default profile. Refuses (throws
   // config::ConfigError) without a file, with a file Fast DDS cannot parse, with a profile that
-  // is not there, and with a profile on the built-in transports: those would bind every
-  // interface and multicast out of the machine.
+  // is not there, with a data profile the services use missing, and with a profile on the
+  // built-in transports or with UDP on every interface: those would leave the machine.
   Participant(int domain, const std::string& name);
   ~Participant();
   Participant(const Participant&) = delete;

@@ -5,7 +5,7 @@
 #   deploy/launch.sh --scenario FILE --out DIR [--clock lockstep|realtime] [--domain N]
 #                    [--bin DIR] [--services plant,logger,...] [--log-level LEVEL] [--no-rt]
 #                    [--qos-of svc=FILE[,svc=FILE]] [--netns-of svc=NS[,svc=NS]] [--keep-awake]
-#                    [--worker-priority P] [--pin|--no-pin]
+#                    [--worker-priority P] [--pin|--no-pin] [--restart LIST] [--restart-delay-s S]
 #
 # --qos-of gives a service a profile of its own (default: FASTRTPS_DEFAULT_PROFILES_FILE, else
 # deploy/qos/loopback.xml); --netns-of starts it with `ip netns exec NS` (root; see
@@ -21,13 +21,24 @@
 # plant, indi and bound on the first CPU this script may use, the worker on the second, the
 # logger anywhere. indi is then woken on the plant's CPU, not through another CPU's interrupt,
 # and the worker has a CPU of its own (docs/architecture.md, "Pinning").
-# Waits for the plant to finish, lets the others finish (they exit on the end of the run) and
-# stops what is left, then writes DIR/manifest.json (the logger's, plus each service's host,
-# command line, exit code and log). DIR holds log.db, trajectory.csv, summary.json and logs/.
-# Exit codes: 0 every service ran to the end; 1 a service failed (each is named); 2 bad options,
-# scenario or QoS profile (each service checks its own with --check-config before anything
-# starts: nothing runs, nothing is written outside DIR); 130 interrupted. Leaves no process and
-# no /dev/shm file of its own behind, also when it fails or is interrupted.
+# Supervision: the run lasts as long as the plant. A service that dies before the plant ended (a
+# non-zero exit or a signal) is an event of the run, logged with its time: with --restart LIST
+# (e.g. nmpc,logger; not plant) it is started again after --restart-delay-s S (default 0.5; a
+# restarted logger continues log.db with --append), otherwise it stays lost. Every service gets
+# GUSTGUARD_PARENT_PID (this script) and stops on its own when this script is gone.
+# Waits for the plant to finish, lets the others finish (they exit on the end of the run; the
+# logger, which writes the outputs, up to 120 s, the others 15 s), then writes DIR/manifest.json
+# (the logger's, plus each service's host, command line, exit code, starts and log),
+# DIR/supervision.json (every death and restart with its time, what was lost) and merges the
+# latter into summary.json as "supervision". DIR holds log.db, trajectory.csv, summary.json and
+# logs/ (a restarted service appends to its log).
+# Exit codes: 0 every service ran to the end; 1 the run failed (the plant failed, or the logger
+# had not written the outputs 120 s after the run and was stopped; each is named); 2 bad
+# options, scenario or QoS profile (each service checks its own with --check-config before
+# anything starts: nothing runs, nothing is written outside DIR); 3 the plant ran to the end but
+# a service died during the run (restarted or not: summary.json "supervision" says which, when,
+# and what was lost); 130 interrupted. Leaves no process and no /dev/shm file of its own
+# behind, also when it fails or is interrupted.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/.." && pwd)
@@ -35,12 +46,12 @@ root=$(cd "$here/.." && pwd)
 scenario="" out="" clock=lockstep domain="" log_level=info rt=1
 bin="${GUSTGUARD_BIN:-$root/build/bin}"
 services="logger,bound,nmpc,indi,plant"
-qos_of="" netns_of="" keep_awake=0 worker_prio=50 pin=auto
+qos_of="" netns_of="" keep_awake=0 worker_prio=50 pin=auto restart="" restart_delay=0.5
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 die() { echo "launch.sh: $*" >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
-    --scenario|--out|--clock|--domain|--bin|--services|--log-level|--worker-priority|--qos-of|--netns-of)
+    --scenario|--out|--clock|--domain|--bin|--services|--log-level|--worker-priority|--qos-of|--netns-of|--restart|--restart-delay-s)
       [ $# -ge 2 ] || die "$1 needs a value (--help lists the options)" ;;
   esac
   case "$1" in
@@ -58,6 +69,8 @@ while [ $# -gt 0 ]; do
     --no-pin) pin=0; shift ;;
     --qos-of) qos_of=$2; shift 2 ;;
     --netns-of) netns_of=$2; shift 2 ;;
+    --restart) restart=$2; shift 2 ;;
+    --restart-delay-s) restart_delay=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) usage >&2; die "unknown argument '$1'" ;;
   esac
@@ -91,6 +104,23 @@ for s in "${svc_list[@]}"; do
   [ -z "${seen[$s]:-}" ] || die "--services: '$s' given twice"
   seen[$s]=1
 done
+# --restart: services of this run, not the plant (the run is the plant's).
+declare -A restartable=()
+if [ -n "$restart" ]; then
+  IFS=, read -r -a restart_list <<< "$restart"
+  for s in "${restart_list[@]}"; do
+    [ -n "${seen[$s]:-}" ] || die "--restart: '$s' is not one of --services $services"
+    [ "$s" != plant ] || die "--restart: plant cannot be restarted (the run ends with it)"
+    restartable[$s]=1
+  done
+fi
+[[ $restart_delay =~ ^[0-9]{1,2}(\.[0-9]{1,3})?$ ]] ||
+  die "--restart-delay-s takes seconds 0..99 (at most 3 decimals), not '$restart_delay'"
+restart_delay_ms=$((10#${restart_delay%.*} * 1000))
+if [[ $restart_delay == *.* ]]; then
+  frac=${restart_delay#*.}000
+  restart_delay_ms=$((restart_delay_ms + 10#${frac:0:3}))
+fi
 [ -d "$bin" ] || die "--bin $bin: not a directory (build first, or --bin DIR)"
 for s in "${svc_list[@]}"; do
   [ -x "$bin/gustguard-$s" ] || die "no executable $bin/gustguard-$s (build first, or --bin DIR)"
@@ -286,11 +316,25 @@ trap 'echo "launch.sh: interrupted, stopping the services" >&2; exit 130' INT TE
 if [ $keep_awake = 1 ]; then start_spinners; fi
 start=$(date +%s.%N)
 echo "launch.sh: $(basename "$scenario") on domain $domain, $clock clock, services ${services}; logs in $out/logs" >&2
-for s in "${svc_list[@]}"; do
+# A restarted logger continues the run's log.db (--append), once the logger has the option.
+logger_appends=0
+if [ -n "${restartable[logger]:-}" ]; then
+  if "$bin/gustguard-logger" --help 2>/dev/null | grep -q -- '--append'; then
+    logger_appends=1
+  else
+    echo "launch.sh: this gustguard-logger has no --append: a restarted logger starts log.db anew" >&2
+  fi
+fi
+declare -A starts=()
+# start_service SVC: starts SVC (again), its output to DIR/logs/SVC.log (appended on a restart).
+start_service() {
+  local s=$1 n=${starts[$1]:-0}
+  local -a args env
   args=("$bin/gustguard-$s" --scenario "$scenario" --domain "$domain" --clock "$clock" --log-level "$log_level")
   # The logger is off the control path: at nice 19 it takes a core only when the controllers
   # leave one (its backlog waits in the reliable keep-all histories; docs/benchmarks.md).
   if [ "$s" = logger ]; then args+=(--out "$out" --nice 19); fi
+  if [ "$s" = logger ] && [ "$n" -gt 0 ] && [ $logger_appends = 1 ]; then args+=(--append); fi
   if [ "$clock" = realtime ] && [ $rt = 1 ]; then
     case "$s" in plant) args+=(--rt-priority 80) ;; indi) args+=(--rt-priority 70) ;; bound) args+=(--rt-priority 60) ;; nmpc) if [ "$worker_prio" -gt 0 ]; then args+=(--rt-priority "$worker_prio"); else args+=(--lock-memory); fi ;; esac
   fi
@@ -298,51 +342,157 @@ for s in "${svc_list[@]}"; do
   if [ -n "${svc_netns[$s]:-}" ]; then args=(ip netns exec "${svc_netns[$s]}" "${args[@]}"); fi
   # taskset execs as well: affinity and pid carry over to the service.
   if [ -n "${svc_cpu[$s]:-}" ]; then args=(taskset -c "${svc_cpu[$s]}" "${args[@]}"); fi
-  env=(FASTRTPS_DEFAULT_PROFILES_FILE="${svc_profiles[$s]}")
+  env=(FASTRTPS_DEFAULT_PROFILES_FILE="${svc_profiles[$s]}" GUSTGUARD_PARENT_PID=$$)
   if [ -n "${svc_participant[$s]}" ]; then env+=(GUSTGUARD_PARTICIPANT_PROFILE="${svc_participant[$s]}"); fi
-  env "${env[@]}" "${args[@]}" > "$out/logs/$s.log" 2>&1 &
+  if [ "$n" = 0 ]; then
+    env "${env[@]}" "${args[@]}" > "$out/logs/$s.log" 2>&1 &
+  else
+    echo "=== launch.sh: restart $n at t = $(since_start) s" >> "$out/logs/$s.log"
+    env "${env[@]}" "${args[@]}" >> "$out/logs/$s.log" 2>&1 &
+  fi
   pid[$s]=$!
+  unset 'rc[$s]'
+  starts[$s]=$((n + 1))
   cmd[$s]="${args[*]}"
   echo "$s ${pid[$s]} ${cmd[$s]}" >> "$out/services.txt"
-done
+}
+now_ms() { local t=${EPOCHREALTIME/[.,]/}; echo $((t / 1000)); }
+since_start() {  # [s] since the services were started, to the ms
+  local ms=$(($(now_ms) - start_ms))
+  printf '%d.%03d' $((ms / 1000)) $((ms % 1000))
+}
+describe_exit() {  # describe_exit CODE
+  if [ "$1" -gt 128 ] && [ "$1" -lt 160 ]; then
+    echo "killed by signal $(($1 - 128)) (SIG$(kill -l $(($1 - 128)) 2>/dev/null || echo '?'))"
+  else
+    echo "exit $1"
+  fi
+}
+start_ms=$(now_ms)
+for s in "${svc_list[@]}"; do start_service "$s"; done
 
-# Wait for the plant; a service that dies first ends the run.
-failed=()
+# Supervision until the plant ends (or, without a plant, until every service has): a death is
+# an event (TAB-separated: t_s, service, event, exit code, what follows), then a restart or a
+# loss. Restarts per service are capped: a service that cannot start would otherwise be started
+# for ever.
+max_restarts=10
+events=() lost=()
+declare -A restart_due=() restarts=() deaths=()
 has_plant=0
 for s in "${svc_list[@]}"; do if [ "$s" = plant ]; then has_plant=1; fi; done
+record() {  # record SERVICE EVENT CODE DETAIL
+  local t
+  t=$(since_start)
+  events+=("$t"$'\t'"$(date -u +%Y-%m-%dT%H:%M:%S.%3NZ)"$'\t'"$1"$'\t'"$2"$'\t'"$3"$'\t'"$4")
+  echo "launch.sh: t = $t s: $1 $2${4:+: $4}" >&2
+}
 while :; do
-  for s in "${!pid[@]}"; do
-    if [ -z "${rc[$s]:-}" ] && reap "$s" && [ "${rc[$s]}" != 0 ]; then failed+=("$s"); fi
+  for s in "${svc_list[@]}"; do
+    [ -z "${rc[$s]:-}" ] || continue
+    reap "$s" || continue
+    # The plant's end is the run's end (below); an exit 0 is a service's own end of the run.
+    if [ "$s" = plant ] || [ "${rc[$s]}" = 0 ]; then continue; fi
+    deaths[$s]=$((${deaths[$s]:-0} + 1))
+    if [ -n "${restartable[$s]:-}" ] && [ "${restarts[$s]:-0}" -lt $max_restarts ]; then
+      restart_due[$s]=$(($(now_ms) + restart_delay_ms))
+      record "$s" died "${rc[$s]}" "$(describe_exit "${rc[$s]}"); restarting in $restart_delay s"
+    else
+      lost+=("$s")
+      record "$s" died "${rc[$s]}" "$(describe_exit "${rc[$s]}"); not restarted, lost for the rest of the run"
+    fi
   done
-  [ ${#failed[@]} -gt 0 ] && break
-  if [ $has_plant = 1 ]; then
-    [ -n "${rc[plant]:-}" ] && break
-  else
+  if [ $has_plant = 1 ] && [ -n "${rc[plant]:-}" ]; then break; fi
+  for s in "${!restart_due[@]}"; do
+    if [ "$(now_ms)" -ge "${restart_due[$s]}" ]; then
+      unset 'restart_due[$s]'
+      start_service "$s"
+      restarts[$s]=$((${restarts[$s]:-0} + 1))
+      record "$s" restarted "" "pid ${pid[$s]}, start ${starts[$s]}"
+    fi
+  done
+  if [ $has_plant = 0 ] && [ ${#restart_due[@]} = 0 ]; then
     alive=0
-    for s in "${!pid[@]}"; do if [ -z "${rc[$s]:-}" ]; then alive=1; fi; done
+    for s in "${svc_list[@]}"; do if [ -z "${rc[$s]:-}" ]; then alive=1; fi; done
     [ $alive = 0 ] && break
   fi
   sleep 0.1
 done
+# A restart still waiting when the run ended does not happen.
+for s in "${!restart_due[@]}"; do
+  lost+=("$s")
+  record "$s" "not restarted" "" "the run ended first"
+done
+restart_due=()
 
-if [ ${#failed[@]} -gt 0 ]; then
-  echo "launch.sh: ${failed[*]} failed (exit ${rc[${failed[0]}]}); stopping the rest" >&2
+stopped=()
+if [ $has_plant = 1 ] && [ "${rc[plant]}" != 0 ]; then
+  echo "launch.sh: the plant failed ($(describe_exit "${rc[plant]}")); stopping the rest" >&2
 else
-  # The others exit on the end of the run; the logger after it has every last sample.
-  for _ in $(seq 1 150); do
+  # The others exit on the end of the run; the logger after it has every last sample and has
+  # written the outputs (a loaded machine leaves it, at nice 19, little CPU to do that in).
+  for i in $(seq 1 1200); do
     alive=0
-    for s in "${!pid[@]}"; do
-      if [ -z "${rc[$s]:-}" ] && ! reap "$s"; then alive=1; fi
+    for s in "${svc_list[@]}"; do
+      if [ -n "${rc[$s]:-}" ] || reap "$s"; then continue; fi
+      # Past the plant the others only wait for its end; the outputs are the logger's.
+      if [ "$s" != logger ] && [ "$i" -gt 150 ]; then
+        record "$s" stopped "" "still running 15 s after the end of the run"
+        kill -TERM "${pid[$s]}" 2>/dev/null || true
+        rc[$s]=stopping
+        continue
+      fi
+      alive=1
     done
     [ $alive = 0 ] && break
     sleep 0.1
   done
+  if [ -z "${rc[logger]:-}" ] && [ -n "${seen[logger]:-}" ]; then
+    stopped+=(logger)
+    record logger stopped "" "still running 120 s after the end of the run: its outputs may be partial"
+  fi
 fi
+for s in "${svc_list[@]}"; do if [ "${rc[$s]:-}" = stopping ]; then unset 'rc[$s]'; fi; done
 stop_all
 stop_spinners
 failed=()
-for s in "${svc_list[@]}"; do if [ "${rc[$s]}" != 0 ]; then failed+=("$s"); fi; done
+if [ $has_plant = 1 ] && [ "${rc[plant]}" != 0 ]; then failed+=(plant); fi
+for s in "${stopped[@]}"; do failed+=("$s"); done
+if [ $has_plant = 1 ] && [ "${rc[plant]}" != 0 ]; then
+  # The run failed: every service that did not end well is named.
+  for s in "${svc_list[@]}"; do
+    if [ "$s" != plant ] && [ "${rc[$s]}" != 0 ]; then failed+=("$s"); fi
+  done
+fi
 end=$(date +%s.%N)
+
+# supervision.json: what happened to the services during the run.
+printf '%s\n' "${events[@]}" | python3 -c '
+import json, sys
+path, names, lost = sys.argv[1], sys.argv[2].split(","), [s for s in sys.argv[3].split(",") if s]
+starts = dict(kv.split("=") for kv in sys.argv[4].split(",") if kv)
+events = []
+for line in sys.stdin:
+    line = line.rstrip("\n")
+    if not line:
+        continue
+    t, utc, svc, ev, code, detail = line.split("\t", 5)
+    e = {"t_s": float(t), "utc": utc, "service": svc, "event": ev}
+    if code:
+        e["exit_code"] = int(code)
+    if detail:
+        e["detail"] = detail
+    events.append(e)
+sup = {"time_base": "s since launch.sh started the services",
+       "restart": [s for s in sys.argv[5].split(",") if s], "restart_delay_s": float(sys.argv[6]),
+       "lost": sorted(set(lost)),
+       "services": {s: {"starts": int(starts.get(s, 0)),
+                        "deaths": sum(1 for e in events if e["service"] == s and e["event"] == "died")}
+                    for s in names},
+       "events": events}
+json.dump(sup, open(path, "w"), indent=2); open(path, "a").write("\n")
+' "$out/supervision.json" "$services" "$(IFS=,; echo "${lost[*]}")" \
+  "$(for s in "${svc_list[@]}"; do printf '%s=%s,' "$s" "${starts[$s]:-0}"; done)" \
+  "$restart" "$restart_delay"
 
 # manifest.json: the logger's, plus what only the launcher knows.
 manifest_in="$out/manifest.json"
@@ -355,25 +505,44 @@ path, domain, clock, wall, host = sys.argv[1], int(sys.argv[2]), sys.argv[3], fl
 keep_awake = int(sys.argv[6])
 m = json.load(open(path))
 svcs = m.setdefault("services", {})
+sup = json.load(open(sys.argv[8]))
 for line in sys.stdin:
     name, pid, rc, qos, participant, cpu, cmd = line.rstrip("\n").split("\t", 6)
     e = svcs.setdefault(name, {})
     e.update({"host": e.get("host", host), "pid": int(pid), "exit_code": int(rc),
               "command_line": cmd, "log": "logs/%s.log" % name, "qos_profiles": qos,
               "participant_profile": participant})
+    e.update(sup["services"].get(name, {}))
     if int(cpu) >= 0:
         e["cpu"] = int(cpu)
 m["launcher"] = {"script": "deploy/launch.sh", "domain": domain, "clock": clock,
                  "wall_time_s": wall, "qos_profiles": sys.argv[5],
                  "keep_awake_loops": keep_awake, "pinned": sys.argv[7] == "1"}
+m["supervision"] = sup
 json.dump(m, open(path + ".tmp", "w"), indent=2); open(path + ".tmp", "a").write("\n")
 import os; os.replace(path + ".tmp", path)
-' "$manifest_in" "$domain" "$clock" "$(python3 -c "print($end-$start)")" "$FASTRTPS_DEFAULT_PROFILES_FILE" "$([ $keep_awake = 1 ] && nproc || echo 0)" "$pin"
+# summary.json (the logger wrote it): what the run lost, beside its figures.
+summary = os.path.join(os.path.dirname(path), "summary.json")
+if os.path.exists(summary):
+    sm = json.load(open(summary))
+    sm["supervision"] = sup
+    json.dump(sm, open(summary + ".tmp", "w"), indent=2); open(summary + ".tmp", "a").write("\n")
+    os.replace(summary + ".tmp", summary)
+' "$manifest_in" "$domain" "$clock" "$(python3 -c "print($end-$start)")" "$FASTRTPS_DEFAULT_PROFILES_FILE" "$([ $keep_awake = 1 ] && nproc || echo 0)" "$pin" "$out/supervision.json"
 
 cleanup_shm
 if [ ${#failed[@]} -gt 0 ]; then
-  for s in "${failed[@]}"; do echo "launch.sh: FAILED: $s (exit ${rc[$s]}), see $out/logs/$s.log" >&2; done
+  for s in "${failed[@]}"; do echo "launch.sh: FAILED: $s ($(describe_exit "${rc[$s]}")), see $out/logs/$s.log" >&2; done
   exit 1
+fi
+if [ ${#deaths[@]} -gt 0 ]; then
+  for s in "${svc_list[@]}"; do
+    if [ "${deaths[$s]:-0}" -gt 0 ]; then
+      if [[ " ${lost[*]} " == *" $s "* ]]; then what="lost"; else what="restarted ${restarts[$s]:-0} time(s)"; fi
+      echo "launch.sh: LOST: $s died ${deaths[$s]} time(s) during the run, $what; see $out/supervision.json" >&2
+    fi
+  done
+  exit 3
 fi
 echo "launch.sh: done; $out/{log.db,trajectory.csv,summary.json,manifest.json}" >&2
 exit 0

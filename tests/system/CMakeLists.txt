@@ -27,6 +27,11 @@ gg_add_test(test_multihost system SOURCES test_multihost.cpp system_helpers.cpp 
 # UDP datagrams and with a realtime run whose worker is across the link (root; skipped otherwise).
 gg_add_test(test_linkem fault SOURCES test_linkem.cpp test_link_faults.cpp system_helpers.cpp
             netns.cpp LIBS nlohmann_json::nlohmann_json SERIAL TIMEOUT 300)
+# Supervision (tier and label `fault`): launch.sh with a service killed, stalled or restarted
+# mid-run, and launch.sh itself killed.
+gg_add_test(test_supervision fault SOURCES test_supervision.cpp system_helpers.cpp
+            LIBS nlohmann_json::nlohmann_json SERIAL TIMEOUT 300)
+add_dependencies(test_supervision ${gg_system_targets})
 add_dependencies(test_distributed ${gg_system_targets})
 add_dependencies(test_realtime ${gg_system_targets})
 add_dependencies(test_samples ${gg_system_targets})

@@ -104,6 +104,9 @@ TEST(BadInput, LaunchOptionsAreChecked) {
   expect_refused(launch(scenario, "--log-level loud" + out), {"--log-level", "loud"});
   expect_refused(launch(scenario, "--services plant,pilot" + out), {"--services", "pilot"});
   expect_refused(launch(scenario, "--services plant,plant" + out), {"--services", "twice"});
+  expect_refused(launch(scenario, "--restart plant" + out), {"--restart", "plant"});
+  expect_refused(launch(scenario, "--restart top" + out), {"--restart", "top"});
+  expect_refused(launch(scenario, "--restart-delay-s soon" + out), {"--restart-delay-s", "soon"});
   expect_refused(launch(scenario, "--worker-priority 100" + out), {"--worker-priority"});
   expect_refused(launch(scenario, "--bin " + q(tmp.path() / "nobin") + out), {"nobin"});
   expect_refused(launch(scenario, out + " --domain"), {"--domain needs a value"});

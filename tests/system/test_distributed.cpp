@@ -199,12 +199,13 @@ TEST(Logger, HoldsEverySeqPlanAndCommand) {
   EXPECT_TRUE(fs::exists(tmp.path() / "csv" / "plan.csv"));
 }
 
-// A service that dies makes launch.sh fail and name it, and nothing is left behind.
-TEST(Launch, DeadServiceFailsAndIsNamed) {
+// A service that dies is named, the run goes on to the plant's end (exit 3: a service was lost),
+// and nothing is left behind.
+TEST(Launch, DeadServiceIsNamedAndTheRunGoesOn) {
   if (!have("gustguard-indi")) GTEST_SKIP() << "gustguard-indi is not built yet";
   TempDir tmp("launch-dead");
   // Open loop: indi only idles until the plant is done, so it is alive whenever we kill it.
-  const fs::path scenario = write_scenario(tmp.path(), "dead", "open_loop", 120.0);
+  const fs::path scenario = write_scenario(tmp.path(), "dead", "open_loop", 5.0);
   const auto shm_before = shm_files();
   const int domain = test_domain(6);
   Child launch({"/bin/bash", source_path("deploy/launch.sh"), "--scenario", scenario.string(),
@@ -229,10 +230,13 @@ TEST(Launch, DeadServiceFailsAndIsNamed) {
   ASSERT_GT(indi, 0) << read_file(tmp.path() / "launch.log");
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(kill(indi, SIGKILL), 0);
-  const int rc = launch.wait(120.0);
+  const int rc = launch.wait(240.0);
   const std::string log = read_file(tmp.path() / "launch.log");
-  EXPECT_NE(rc, 0) << log;
-  EXPECT_NE(log.find("FAILED: indi"), std::string::npos) << log;
+  EXPECT_EQ(rc, 3) << log;
+  EXPECT_NE(log.find("LOST: indi"), std::string::npos) << log;
+  const auto sup = read_json(tmp.path() / "dds" / "supervision.json");
+  EXPECT_EQ(sup["lost"], nlohmann::json::array({"indi"})) << sup.dump(2);
+  EXPECT_EQ(read_json(tmp.path() / "dds" / "summary.json")["supervision"], sup);
   for (pid_t p : pids) EXPECT_NE(kill(p, 0), 0) << "process " << p << " left running";
   // launch.sh removed what the killed service left.
   // Other tests running beside this one create and remove participant segments all the time;

@@ -27,17 +27,71 @@ std::mutex g_mutex;
 std::function<void()> g_stop;
 std::atomic<bool> g_signalled{false};
 
+// The launcher (GUSTGUARD_PARENT_PID): when it is gone, nobody supervises this service any more
+// and it stops as on SIGTERM. 0: no launcher to watch.
+pid_t g_parent = 0;
+bool g_parent_is_ppid = false;  // started by the launcher itself (exec chains keep the pid)
+
+void watch_parent() {
+  const char* v = std::getenv("GUSTGUARD_PARENT_PID");
+  if (v == nullptr || *v == '\0') return;
+  char* end = nullptr;
+  const long p = std::strtol(v, &end, 10);
+  if (*end != '\0' || p <= 1) {
+    spdlog::warn("GUSTGUARD_PARENT_PID='{}' is not a process id: not watched", v);
+    return;
+  }
+  g_parent = static_cast<pid_t>(p);
+  g_parent_is_ppid = getppid() == g_parent;
+}
+
+bool parent_gone() {
+  if (g_parent == 0) return false;
+  // A child of the launcher is re-parented when it dies; otherwise the pid itself is asked (a
+  // reused pid would go unnoticed, which only costs the watch).
+  if (g_parent_is_ppid) return getppid() != g_parent;
+  return kill(g_parent, 0) != 0 && errno == ESRCH;
+}
+
+void request_stop() {
+  g_signalled.store(true);
+  std::lock_guard<std::mutex> l(g_mutex);
+  if (g_stop) g_stop();
+}
+
 // SIGINT/SIGTERM are blocked in every thread (set before any DDS thread exists, so they inherit
-// the mask) and taken here with sigwait: the stop request then runs in a normal thread context.
+// the mask) and taken here: the stop request then runs in a normal thread context. The launcher
+// is looked at between signals, every 100 ms. Once it is gone the service has kLauncherGoneLimit
+// to stop cleanly and is then ended: nobody supervises it, and a starved process (the logger at
+// nice 19 on a loaded machine) could otherwise fly on for seconds. log.db stays consistent
+// (SQLite commits atomically); the outputs can be rebuilt from it.
+constexpr auto kLauncherGoneLimit = std::chrono::milliseconds(700);
+
 void signal_thread(sigset_t set) {
+  const timespec poll{0, 100'000'000};  // [s, ns]
+  std::chrono::steady_clock::time_point gone_at{};
+  bool gone = false;
   for (;;) {
-    int sig = 0;
-    if (sigwait(&set, &sig) != 0) continue;
+    const int sig = g_parent != 0 ? sigtimedwait(&set, nullptr, &poll) : sigwaitinfo(&set, nullptr);
+    if (sig < 0) {
+      if (!gone && parent_gone()) {
+        gone = true;
+        gone_at = std::chrono::steady_clock::now();
+        spdlog::warn("the launcher (pid {}) is gone: stopping", g_parent);
+        request_stop();
+      } else if (gone && std::chrono::steady_clock::now() - gone_at > kLauncherGoneLimit) {
+        spdlog::error(
+            "still running {} ms after the launcher went: exiting now",
+            std::chrono::duration_cast<std::chrono::milliseconds>(kLauncherGoneLimit).count());
+        spdlog::default_logger()->flush();
+        std::fflush(nullptr);
+        _exit(1);
+      }
+      continue;
+    }
     if (sig == SIGUSR2) return;  // our own wake-up at exit
-    g_signalled.store(true);
     spdlog::info("signal {}: stopping", sig);
-    std::lock_guard<std::mutex> l(g_mutex);
-    if (g_stop) g_stop();
+    request_stop();
   }
 }
 }  // namespace
@@ -193,6 +247,7 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app, 
   sigaddset(&set, SIGTERM);
   sigaddset(&set, SIGUSR2);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  watch_parent();
   std::thread sig(signal_thread, set);
 
   int rc = 0;

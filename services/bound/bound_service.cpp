@@ -46,7 +46,8 @@ void BoundService::publish_status() {
 void BoundService::take_inputs() {
   msg::Residue m;
   while (residue_r_.take(m)) {
-    if (!rejections_.accept(dds::topic::kResidue, m.hdr().seq(), dds::check(m))) continue;
+    if (!rejections_.accept(dds::topic::kResidue, m.hdr().seq(), dds::check(m, envelope_)))
+      continue;
     if (m.hdr().flags() & msg::kFlagEndOfRun) end_ = true;
     if (!closed_loop_) continue;
     if (m.hdr().tick() <= last_tick_) continue;  // the window moves forward only

@@ -3,6 +3,7 @@
 #include <mutex>
 
 #include "gustguard/dds/convert.hpp"
+#include "gustguard/dds/envelope.hpp"
 #include "gustguard/dds/node.hpp"
 #include "gustguard/dds/service_main.hpp"
 #include "gustguard/dds/status_board.hpp"
@@ -22,6 +23,8 @@ class BoundService {
   void publish_status();
 
   const scenario::Scenario& s_;
+  // What a sample of this run may say (dds::check; docs/architecture.md, "Validation").
+  const dds::Envelope envelope_ = dds::envelope_of(s_);
   dds::Clock clock_;
   bool closed_loop_;
   std::unique_ptr<scheme::BoundStage> stage_;

@@ -91,7 +91,8 @@ bool IndiService::writers_matched() const {
 void IndiService::take_states() {
   msg::State sm;
   while (state_r_.take(sm)) {
-    if (!rejections_.accept(dds::topic::kState, sm.hdr().seq(), dds::check(sm))) continue;
+    if (!rejections_.accept(dds::topic::kState, sm.hdr().seq(), dds::check(sm, envelope_)))
+      continue;
     states_.push_back(sm);
   }
 }
@@ -99,7 +100,7 @@ void IndiService::take_states() {
 void IndiService::take_plans() {
   msg::Plan pm;
   while (plan_r_.take(pm)) {
-    if (!rejections_.accept(dds::topic::kPlan, pm.hdr().seq(), dds::check(pm))) continue;
+    if (!rejections_.accept(dds::topic::kPlan, pm.hdr().seq(), dds::check(pm, envelope_))) continue;
     const nmpc::Plan p = dds::to_plan(pm);
     switch (plans_.offer(p, 0)) {
       case scheme::PlanOffer::kAccepted:

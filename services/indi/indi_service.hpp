@@ -4,6 +4,7 @@
 #include <mutex>
 
 #include "gustguard/dds/convert.hpp"
+#include "gustguard/dds/envelope.hpp"
 #include "gustguard/dds/node.hpp"
 #include "gustguard/dds/service_main.hpp"
 #include "gustguard/dds/status_board.hpp"
@@ -31,6 +32,8 @@ class IndiService {
   bool writers_matched() const;
 
   const scenario::Scenario& s_;
+  // What a sample of this run may say (dds::check; docs/architecture.md, "Validation").
+  const dds::Envelope envelope_ = dds::envelope_of(s_);
   dds::Clock clock_;
   bool closed_loop_;
   scheme::TickOrder order_;

@@ -89,7 +89,7 @@ void LoggerService::publish_status() {
   auto& h = node_.health();
   h.samples_in = state_r_.taken() + truth_r_.taken() + plan_r_.taken() + cmd_r_.taken() +
                  residue_r_.taken() + bound_r_.taken();
-  h.rejected = rejections_.count();
+  h.rejected = rejections_.count() + board_->rejected();
   h.last_seq = log_.newest_seq();
   node_.fill(st.health());
   std::uint64_t rows = 0;
@@ -106,7 +106,8 @@ void LoggerService::drain_topic(R& reader, logger::Table& table, Keep keep) {
   Msg m;
   std::uint64_t rx = 0;
   while (reader.take(m, &rx)) {
-    const bool ok = rejections_.accept(reader.topic_name(), m.hdr().seq(), dds::check(m));
+    const bool ok =
+        rejections_.accept(reader.topic_name(), m.hdr().seq(), dds::check(m, envelope_));
     table.insert(m, rx, !ok);
     if (ok) keep(m);
   }
@@ -190,6 +191,24 @@ int LoggerService::run() {
   return 0;
 }
 
+namespace {
+// Samples that could not be decoded, by topic: {"state": n, ...}.
+nlohmann::json undecodable(const dds::Participant& p) {
+  nlohmann::json j = nlohmann::json::object();
+  for (int k = 0; k < dds::kTopicKinds; ++k) {
+    const auto kind = static_cast<dds::TopicKind>(k);
+    j[dds::to_string(kind)] = p.undecodable(kind);
+  }
+  return j;
+}
+nlohmann::json undecodable(const msg::ServiceHealth& h) {
+  return {{"state", h.undecodable_state()},     {"truth", h.undecodable_truth()},
+          {"plan", h.undecodable_plan()},       {"command", h.undecodable_command()},
+          {"residue", h.undecodable_residue()}, {"bound", h.undecodable_bound()},
+          {"status", h.undecodable_status()}};
+}
+}  // namespace
+
 void LoggerService::write_outputs(const std::string& start_iso) {
   const std::string dir = lo_.out_dir;
   // The trajectory and figures exactly as the in-process runner writes them.
@@ -199,6 +218,8 @@ void LoggerService::write_outputs(const std::string& start_iso) {
   nlohmann::json dist = log_.completeness();
   dist["clock"] = dds::to_string(opt_.clock);
   dist["rejected"] = rejections_.count();
+  dist["rejected_statuses"] = board_->rejected();
+  dist["undecodable"] = undecodable(node_.participant());
   if (log_.states() >= 2) dist["run_wall_s"] = log_.run_wall_s();
   // Counters from each service's last status.
   nlohmann::json services = nlohmann::json::object();
@@ -214,6 +235,7 @@ void LoggerService::write_outputs(const std::string& start_iso) {
                        {"rejected", h->rejected()},
                        {"deadline_misses", h->deadline_misses()},
                        {"fallbacks", h->fallbacks()},
+                       {"undecodable", undecodable(*h)},
                        {"status", last_status_[svc]}};
     }
   }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gustguard/dds/convert.hpp"
+#include "gustguard/dds/envelope.hpp"
 #include "gustguard/dds/node.hpp"
 #include "gustguard/dds/service_main.hpp"
 #include "gustguard/dds/status_board.hpp"
@@ -39,6 +40,8 @@ class LoggerService {
 
   const dds::ServiceOptions& opt_;
   const scenario::Scenario& s_;
+  // What a sample of this run may say (dds::check; docs/architecture.md, "Validation").
+  const dds::Envelope envelope_ = dds::envelope_of(s_);
   Options lo_;
   std::unique_ptr<logger::Db> db_;
   dds::Node node_;

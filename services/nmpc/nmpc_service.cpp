@@ -98,7 +98,8 @@ void NmpcService::publish_status() {
 void NmpcService::take_states() {
   msg::State sm;
   while (state_r_.take(sm)) {
-    if (!rejections_.accept(dds::topic::kState, sm.hdr().seq(), dds::check(sm))) continue;
+    if (!rejections_.accept(dds::topic::kState, sm.hdr().seq(), dds::check(sm, envelope_)))
+      continue;
     if (sm.hdr().flags() & msg::kFlagEndOfRun) end_ = true;
     if (!closed_loop_) continue;
     // Only the samples of the worker's own ticks matter.
@@ -112,7 +113,8 @@ void NmpcService::take_states() {
 void NmpcService::take_bounds() {
   msg::Bound bm;
   while (bound_r_.take(bm)) {
-    if (!rejections_.accept(dds::topic::kBound, bm.hdr().seq(), dds::check(bm))) continue;
+    if (!rejections_.accept(dds::topic::kBound, bm.hdr().seq(), dds::check(bm, envelope_)))
+      continue;
     bounds_.offer(bm.hdr().tick(), bm.wbar());
   }
 }

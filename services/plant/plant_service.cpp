@@ -125,7 +125,8 @@ bool PlantService::start_barrier() {
 void PlantService::take_commands() {
   std::uint64_t rx = 0;
   while (cmd_r_.take(cmd_msg_, &rx)) {
-    if (!rejections_.accept(dds::topic::kCommand, cmd_msg_.hdr().seq(), dds::check(cmd_msg_))) {
+    if (!rejections_.accept(dds::topic::kCommand, cmd_msg_.hdr().seq(),
+                            dds::check(cmd_msg_, envelope_))) {
       continue;
     }
     hold_.offer(cmd_msg_.hdr().tick(), cmd_msg_.beta_c(), rx);

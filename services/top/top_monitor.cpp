@@ -73,8 +73,9 @@ void TopMonitor::print(double window_s) {
                 s.window / window_s, static_cast<unsigned long long>(s.total), age, s.last_seq);
     t->st.window = 0;
   }
-  std::printf("%-8s %-9s %-12s %7s %9s %10s %10s %8s %9s %9s %9s\n", "service", "state", "host",
-              "pid", "last seq", "in", "out", "rejected", "deadline", "fallback", "status[s]");
+  std::printf("%-8s %-9s %-12s %7s %9s %10s %10s %8s %8s %9s %9s %9s\n", "service", "state", "host",
+              "pid", "last seq", "in", "out", "rejected", "undecod", "deadline", "fallback",
+              "status[s]");
   for (const auto& svc : dds::service_names()) {
     const auto h = board_.latest(svc);
     if (!h) {
@@ -83,12 +84,17 @@ void TopMonitor::print(double window_s) {
     }
     std::string host(h->host().data(), h->host().size());
     host = host.substr(0, host.find('\0'));
-    std::printf("%-8s %-9s %-12s %7u %9lld %10llu %10llu %8llu %9llu %9llu %9.1f\n", svc.c_str(),
-                dds::to_string(static_cast<ServiceState>(h->service_state())), host.c_str(),
-                h->pid(), static_cast<long long>(h->last_seq()),
+    const std::uint64_t undecodable = h->undecodable_state() + h->undecodable_truth() +
+                                      h->undecodable_plan() + h->undecodable_command() +
+                                      h->undecodable_residue() + h->undecodable_bound() +
+                                      h->undecodable_status();
+    std::printf("%-8s %-9s %-12s %7u %9lld %10llu %10llu %8llu %8llu %9llu %9llu %9.1f\n",
+                svc.c_str(), dds::to_string(static_cast<ServiceState>(h->service_state())),
+                host.c_str(), h->pid(), static_cast<long long>(h->last_seq()),
                 static_cast<unsigned long long>(h->samples_in()),
                 static_cast<unsigned long long>(h->samples_out()),
                 static_cast<unsigned long long>(h->rejected()),
+                static_cast<unsigned long long>(undecodable),
                 static_cast<unsigned long long>(h->deadline_misses()),
                 static_cast<unsigned long long>(h->fallbacks()),
                 (static_cast<double>(now) - h->publish_ns()) * 1e-9);

@@ -1,16 +1,14 @@
 #include "gustguard/dds/convert.hpp"
 
-#include <fmt/format.h>
-#include <spdlog/spdlog.h>
-
 #include <cmath>
 
 #include "gustguard/dds/fields.hpp"
 
 namespace gustguard::dds {
 
-// The members each check and conversion below handles, against the IDL (fields.hpp): a member
-// added to a type, or removed, fails the build here until the code below handles it.
+// The members each conversion below (and each check in validation.cpp) handles, against the IDL
+// (fields.hpp): a member added to a type, or removed, fails the build here until the code below
+// handles it.
 static_assert(fields::members_are<msg::Header>({"version", "seq", "tick", "sim_time_s",
                                                 "publish_ns", "flags"}),
               "msg::Header changed in the IDL: update check(Header) and the to_* conversions");
@@ -44,104 +42,6 @@ static_assert(fields::extent<decltype(msg::Plan().x())> ==
               std::tuple_size_v<decltype(nmpc::Plan::x)>);
 static_assert(fields::extent<decltype(msg::Plan().x()[0])> == model::kNx);
 static_assert(msg::kMaxHorizon == nmpc::kMaxHorizon && msg::kNx == model::kNx);
-
-namespace {
-// Physical envelopes far outside anything the wing can do: a value beyond them is a corrupt
-// sample, not a state. [m, rad, m/s, rad/s, rad]
-constexpr double kStateLimit[model::kNx] = {100.0, 10.0, 1.0e3, 1.0e4, 10.0};
-constexpr double kAngleLimit = 10.0;   // [rad] commands, plan inputs
-constexpr double kAccelLimit = 1.0e7;  // [m/s^2 or rad/s^2] disturbance estimates and bounds
-
-bool finite(double v) { return std::isfinite(v); }
-
-std::string check_x(const std::array<double, model::kNx>& x, const char* what) {
-  static const char* names[model::kNx] = {"h", "alpha", "hdot", "alphadot", "beta"};
-  for (int i = 0; i < model::kNx; ++i) {
-    if (!finite(x[i])) return fmt::format("{}.{} is not finite", what, names[i]);
-    if (std::fabs(x[i]) > kStateLimit[i]) {
-      return fmt::format("{}.{} = {} outside +-{}", what, names[i], x[i], kStateLimit[i]);
-    }
-  }
-  return {};
-}
-std::string check_value(double v, double limit, const char* what) {
-  if (!finite(v)) return fmt::format("{} is not finite", what);
-  if (std::fabs(v) > limit) return fmt::format("{} = {} outside +-{}", what, v, limit);
-  return {};
-}
-#define GG_CHECK(expr)              \
-  do {                              \
-    std::string why_ = (expr);      \
-    if (!why_.empty()) return why_; \
-  } while (0)
-}  // namespace
-
-std::string check(const msg::Header& h) {
-  if (h.version() != msg::kIdlVersion) {
-    return fmt::format("IDL version {} (this build speaks {})", h.version(), msg::kIdlVersion);
-  }
-  if (h.seq() < 0) return fmt::format("seq {} < 0", h.seq());
-  if (!finite(h.sim_time_s()) || h.sim_time_s() < 0.0) return "sim_time_s not finite or < 0";
-  return {};
-}
-
-std::string check(const msg::State& m) {
-  GG_CHECK(check(m.hdr()));
-  return check_x(m.x(), "x");
-}
-
-std::string check(const msg::Truth& m) {
-  GG_CHECK(check(m.hdr()));
-  GG_CHECK(check_x(m.x(), "x"));
-  GG_CHECK(check_value(m.gust_mps(), 1.0e3, "gust_mps"));
-  return check_value(m.beta_c(), kAngleLimit, "beta_c");
-}
-
-std::string check(const msg::Plan& m) {
-  GG_CHECK(check(m.hdr()));
-  if (m.horizon() < 1 || m.horizon() > msg::kMaxHorizon) {
-    return fmt::format("horizon {} outside 1..{}", m.horizon(), msg::kMaxHorizon);
-  }
-  if (m.status() > static_cast<uint16_t>(nmpc::kLastSolveStatus)) {
-    return fmt::format("status {} unknown", m.status());
-  }
-  GG_CHECK(check_value(m.step_s(), 1.0, "step_s"));
-  if (m.step_s() <= 0.0) return "step_s <= 0";
-  GG_CHECK(check_value(m.wbar(), kAccelLimit, "wbar"));
-  // A failed solve's numbers are not used; a usable one's must all be sound.
-  const nmpc::SolveStatus st = static_cast<nmpc::SolveStatus>(m.status());
-  if (st == nmpc::SolveStatus::kSuccess || st == nmpc::SolveStatus::kAcceptable) {
-    for (int i = 0; i < m.horizon(); ++i) {
-      GG_CHECK(check_value(m.u()[i], kAngleLimit, "u"));
-      GG_CHECK(check_x(m.x()[i + 1], "x*"));
-    }
-    GG_CHECK(check_x(m.x()[0], "x*"));
-  }
-  return {};
-}
-
-std::string check(const msg::Command& m) {
-  GG_CHECK(check(m.hdr()));
-  GG_CHECK(check_value(m.beta_c(), kAngleLimit, "beta_c"));
-  if (m.plan_age() < 0) return "plan_age < 0";
-  return {};
-}
-
-std::string check(const msg::Residue& m) {
-  GG_CHECK(check(m.hdr()));
-  if (!m.valid()) return {};  // an unsettled estimate's numbers are not used
-  GG_CHECK(check_value(m.w_h(), kAccelLimit, "w_h"));
-  GG_CHECK(check_value(m.w_alpha(), kAccelLimit, "w_alpha"));
-  GG_CHECK(check_value(m.w_res_h(), kAccelLimit, "w_res_h"));
-  return check_value(m.w_res_alpha(), kAccelLimit, "w_res_alpha");
-}
-
-std::string check(const msg::Bound& m) {
-  GG_CHECK(check(m.hdr()));
-  GG_CHECK(check_value(m.wbar(), kAccelLimit, "wbar"));
-  if (m.wbar() < 0.0) return "wbar < 0";
-  return {};
-}
 
 model::State to_state(const msg::State& m) {
   model::State x;
@@ -258,16 +158,6 @@ scheme::BoundSample to_bound(const msg::Bound& m) {
 void from_bound(const scheme::BoundSample& b, msg::Bound* m) {
   m->wbar(b.wbar);
   m->window_fill(b.window_fill);
-}
-
-bool Rejections::accept(const std::string& topic_name, long long seq, const std::string& why) {
-  if (why.empty()) return true;
-  ++count_;
-  if (count_ <= 10 || count_ % 1000 == 0) {
-    spdlog::warn("{}: rejected {} sample seq {}: {} ({} rejected so far)", service_, topic_name,
-                 seq, why, count_);
-  }
-  return false;
 }
 
 }  // namespace gustguard::dds

@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
@@ -15,6 +16,7 @@
 #include <filesystem>
 
 #include "gustguard/config/reader.hpp"
+#include "gustguard/dds/fields.hpp"
 
 namespace gustguard::dds {
 
@@ -206,7 +208,23 @@ fdds::Topic* Participant::topic(const std::string& name, fdds::TypeSupport type)
   }
   fdds::Topic* t = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
   if (t == nullptr) throw std::runtime_error("cannot create topic " + name);
+  if (const DecodeCounter* c = decode_counter(t)) {
+    if (std::find(counters_.begin(), counters_.end(), c) == counters_.end()) counters_.push_back(c);
+  }
   return t;
+}
+
+const DecodeCounter* Participant::decode_counter(fdds::Topic* topic) const {
+  const fdds::TypeSupport type = participant_->find_type(topic->get_type_name());
+  return dynamic_cast<const DecodeCounter*>(type.get());
+}
+
+std::uint64_t Participant::undecodable(TopicKind kind) const {
+  std::uint64_t n = 0;
+  for (const DecodeCounter* c : counters_) {
+    if (c->kind() == kind) n += c->count();
+  }
+  return n;
 }
 
 fdds::DataWriterQos Participant::writer_qos(const std::string& profile) const {
@@ -277,6 +295,28 @@ double Node::uptime_s() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
+static_assert(fields::members_are<msg::ServiceHealth>({"version",
+                                                       "publish_ns",
+                                                       "service_state",
+                                                       "clock",
+                                                       "pid",
+                                                       "host",
+                                                       "last_seq",
+                                                       "samples_in",
+                                                       "samples_out",
+                                                       "rejected",
+                                                       "deadline_misses",
+                                                       "fallbacks",
+                                                       "uptime_s",
+                                                       "undecodable_state",
+                                                       "undecodable_truth",
+                                                       "undecodable_plan",
+                                                       "undecodable_command",
+                                                       "undecodable_residue",
+                                                       "undecodable_bound",
+                                                       "undecodable_status"}),
+              "msg::ServiceHealth changed in the IDL: update Node::fill");
+
 void Node::fill(msg::ServiceHealth& h) const {
   h.version(msg::kIdlVersion);
   h.publish_ns(wall_ns());
@@ -293,6 +333,14 @@ void Node::fill(msg::ServiceHealth& h) const {
   h.deadline_misses(health_.deadline_misses);
   h.fallbacks(health_.fallbacks);
   h.uptime_s(uptime_s());
+  const Participant& p = *participant_;
+  h.undecodable_state(p.undecodable(TopicKind::kState));
+  h.undecodable_truth(p.undecodable(TopicKind::kTruth));
+  h.undecodable_plan(p.undecodable(TopicKind::kPlan));
+  h.undecodable_command(p.undecodable(TopicKind::kCommand));
+  h.undecodable_residue(p.undecodable(TopicKind::kResidue));
+  h.undecodable_bound(p.undecodable(TopicKind::kBound));
+  h.undecodable_status(p.undecodable(TopicKind::kStatus));
 }
 
 }  // namespace gustguard::dds

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "gustguard/dds/fields.hpp"
+#include "gustguard/dds/validation.hpp"
 
 namespace gustguard::dds {
 
@@ -91,6 +92,16 @@ int StatusBoard::poll(const OnSample& on_sample) {
     std::function<void(const FieldSink&)> visit;
     while (e->take(&h, &visit)) {
       ++n;
+      const std::string why = check(h);
+      if (!why.empty()) {
+        // A status that fails validation moves no barrier and is not recorded.
+        ++rejected_;
+        if (rejected_ <= 10 || rejected_ % 1000 == 0) {
+          spdlog::warn("rejected a status of {}: {} ({} rejected so far)", e->service, why,
+                       rejected_);
+        }
+        continue;
+      }
       const auto it = latest_.find(e->service);
       if (it == latest_.end() || it->second.service_state() != h.service_state()) {
         spdlog::debug("status: {} is {}", e->service,

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "gustguard/dds/deadline.hpp"
+#include "gustguard/dds/guarded_type.hpp"
 #include "gustguard/dds/sample_filter.hpp"
 #include "gustguard_topics.h"
 #include "gustguard_topicsPubSubTypes.h"
@@ -120,6 +121,11 @@ class Participant {
   fdds::Subscriber* subscriber() const { return subscriber_; }
   // Registers the type on first use and creates (or finds) the topic.
   fdds::Topic* topic(const std::string& name, fdds::TypeSupport type);
+  // Samples of the topics of `kind` the readers of this participant could not decode
+  // (guarded_type.hpp).
+  std::uint64_t undecodable(TopicKind kind) const;
+  // The counter of the type registered for `topic` (nullptr if that type is not a GuardedType).
+  const DecodeCounter* decode_counter(fdds::Topic* topic) const;
 
   fdds::DataWriterQos writer_qos(const std::string& profile) const;  // throws if absent
   fdds::DataReaderQos reader_qos(const std::string& profile) const;
@@ -129,6 +135,7 @@ class Participant {
  private:
   fdds::DomainParticipant* participant_ = nullptr;
   std::vector<std::unique_ptr<DataHandler>> handlers_;
+  std::vector<const DecodeCounter*> counters_;  // of the GuardedTypes registered here
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
 };
@@ -146,7 +153,7 @@ class Writer {
     fdds::DataWriterQos q = p.writer_qos(profile);
     if (deadline.declare && deadline.period_s > 0.0)
       q.deadline().period = to_duration(deadline.period_s);
-    fdds::Topic* t = p.topic(topic_name, fdds::TypeSupport(new PubSub()));
+    fdds::Topic* t = p.topic(topic_name, fdds::TypeSupport(new GuardedType<PubSub, Msg>()));
     writer_ = p.publisher()->create_datawriter(t, q);
     if (writer_ == nullptr) throw std::runtime_error("cannot create writer on " + topic_name);
   }
@@ -210,9 +217,16 @@ class Reader {
          Deadline deadline = {}, long every_nth = 1)
       : participant_(&p), topic_name_(topic_name), deadline_(deadline.period_s) {
     fdds::DataReaderQos q = p.reader_qos(profile);
+    // Every payload, whatever its length, must reach the guard to be counted (guarded_type.hpp):
+    // Fast DDS 2.9.1's reader history refuses a payload longer than the type, uncounted, under
+    // both preallocated policies (an XML profile's default is PREALLOCATED; with_realloc too,
+    // measured), and takes it under a dynamic one. Reusable: payloads are allocated while the
+    // history fills, then reused.
+    q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
     if (deadline.declare && deadline.period_s > 0.0)
       q.deadline().period = to_duration(deadline.period_s);
-    fdds::Topic* t = p.topic(topic_name, fdds::TypeSupport(new PubSub()));
+    fdds::Topic* t = p.topic(topic_name, fdds::TypeSupport(new GuardedType<PubSub, Msg>()));
+    decode_ = p.decode_counter(t);
     fdds::TopicDescription* d = t;
     if (every_nth > 1) d = every_nth_topic(p.get(), t, every_nth);
     reader_ = p.subscriber()->create_datareader(d, q);
@@ -268,10 +282,14 @@ class Reader {
   // As Writer::end_deadline_count.
   void end_deadline_count() { deadline_.end(); }
   std::uint64_t taken() const { return taken_.load(std::memory_order_relaxed); }
+  // Samples of this reader's topic type that the participant could not decode (dropped by Fast
+  // DDS, never taken).
+  std::uint64_t undecodable() const { return decode_ != nullptr ? decode_->count() : 0; }
   fdds::DataReader* get() const { return reader_; }
 
  private:
   Participant* participant_;
+  const DecodeCounter* decode_ = nullptr;
   std::string topic_name_;
   fdds::DataReader* reader_ = nullptr;
   DataHandler* handler_ = nullptr;

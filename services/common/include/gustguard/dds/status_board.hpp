@@ -35,12 +35,15 @@ class StatusBoard {
   bool at_least(const std::string& service, ServiceState s) const;
   // How many writers each status reader has matched (a live service has one).
   int matched(const std::string& service) const;
+  // Status samples that failed validation (check(ServiceHealth)): logged, otherwise ignored.
+  std::uint64_t rejected() const { return rejected_; }
 
   struct Entry;
 
  private:
   std::vector<std::unique_ptr<Entry>> entries_;
   std::map<std::string, msg::ServiceHealth> latest_;
+  std::uint64_t rejected_ = 0;
 };
 
 }  // namespace gustguard::dds

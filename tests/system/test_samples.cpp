@@ -160,7 +160,7 @@ TEST(Samples, UndecodablePayloadsOnEveryTopicAreCountedAndChangeNothing) {
                 &out),
             0)
       << out;
-  const int domain = test_domain(19);
+  const int domain = test_domain(34);
   const std::string data = ggdds::data_profile(ggdds::Clock::kLockstep);
   std::vector<Injection> inj = {
       {ggdds::topic::kState, "gustguard::msg::State", "state", 3,

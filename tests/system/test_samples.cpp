@@ -301,12 +301,32 @@ TEST(Samples, FilteredStateReaderGetsEveryNthAndTheEndOfRun) {
     }
     ASSERT_TRUE(w.wait_acked(std::chrono::milliseconds(3000)));
     msg::State m;
+    ggdds::WriterId from{};
     for (int i = 0; i < 100 && all.size() < 24; ++i) {
       while (every10.take(m)) filtered.push_back(m.hdr().seq());
-      while (every1.take(m)) all.push_back(m.hdr().seq());
+      while (every1.take(m, nullptr, &from)) all.push_back(m.hdr().seq());
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     while (every10.take(m)) filtered.push_back(m.hdr().seq());
+    // The readers know the writer they matched, as the samples name it.
+    ASSERT_EQ(every1.matched_writers().size(), 1u);
+    EXPECT_EQ(every1.matched_writers()[0], from);
+    EXPECT_EQ(every10.matched_writers(), every1.matched_writers());
+    EXPECT_EQ(every1.writers_lost(), 0u);
+    // A second writer's participant comes and goes (a process that ends): matched, then counted
+    // as lost.
+    {
+      ggdds::Participant p2(domain, "system-test-filter-writer-2");
+      ggdds::StateWriter w2(p2, ggdds::topic::kState, prof);
+      for (int i = 0; i < 500 && every1.matched_writers().size() < 2; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      EXPECT_EQ(every1.matched_writers().size(), 2u);
+    }
+    for (int i = 0; i < 500 && every1.writers_lost() < 1; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    EXPECT_EQ(every1.writers_lost(), 1u);
+    ASSERT_EQ(every1.matched_writers().size(), 1u);
+    EXPECT_EQ(every1.matched_writers()[0], from);
   }
   EXPECT_EQ(filtered, (std::vector<long long>{0, 10, 20, 23}));
   EXPECT_EQ(all.size(), 24u);

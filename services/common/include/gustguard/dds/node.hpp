@@ -6,6 +6,8 @@
 // Readers are drained either from the waitset loop on the service's own thread, or (Reader::
 // on_data) inline on Fast DDS's receive thread by a handler that never waits: it takes, computes
 // and writes to writers whose history cannot fill (architecture.md, "Inline handlers").
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -81,9 +83,20 @@ enum class ServiceState : std::uint16_t {
 };
 const char* to_string(ServiceState s);
 
-// The listener behind Reader::on_data: runs a handler on Fast DDS's receive thread. Owned by the
-// Participant, so that it outlives every DataReader that may still call it; set(nullptr) waits
-// for a handler that is running and no handler runs after it.
+// A writer's identity as a reader sees it: its GUID (SampleInfo::publication_handle and
+// SubscriptionMatchedStatus::last_publication_handle hold the same 16 bytes).
+using WriterId = std::array<std::uint8_t, 16>;
+inline WriterId writer_id(const eprosima::fastrtps::rtps::InstanceHandle_t& h) {
+  WriterId id{};
+  const auto& v = h.value;  // const: the non-const operator[] marks the handle as set
+  for (std::size_t i = 0; i < id.size(); ++i) id[i] = v[i];
+  return id;
+}
+
+// The listener of one Reader: runs Reader::on_data's handler on Fast DDS's receive thread, and
+// keeps the writers the reader has matched (Fast DDS 2.9's get_matched_publications is
+// RETCODE_UNSUPPORTED). Owned by the Participant, so that it outlives every DataReader that may
+// still call it; set(nullptr) waits for a handler that is running and no handler runs after it.
 class DataHandler : public fdds::DataReaderListener {
  public:
   void set(std::function<void()> f) {
@@ -94,10 +107,32 @@ class DataHandler : public fdds::DataReaderListener {
     std::lock_guard<std::mutex> l(m_);
     if (f_) f_();
   }
+  void on_subscription_matched(fdds::DataReader*,
+                               const fdds::SubscriptionMatchedStatus& s) override {
+    const WriterId id = writer_id(s.last_publication_handle);
+    std::lock_guard<std::mutex> l(writers_m_);
+    const auto it = std::find(writers_.begin(), writers_.end(), id);
+    if (s.current_count_change > 0 && it == writers_.end()) writers_.push_back(id);
+    if (s.current_count_change < 0) {
+      if (it != writers_.end()) writers_.erase(it);
+      ++lost_;
+    }
+  }
+  std::vector<WriterId> writers() const {
+    std::lock_guard<std::mutex> l(writers_m_);
+    return writers_;
+  }
+  std::uint64_t lost() const {
+    std::lock_guard<std::mutex> l(writers_m_);
+    return lost_;
+  }
 
  private:
   std::mutex m_;
   std::function<void()> f_;
+  mutable std::mutex writers_m_;  // a lock of its own: matching runs on Fast DDS's threads
+  std::vector<WriterId> writers_;
+  std::uint64_t lost_ = 0;
 };
 
 // The participant QoS a Participant would be made from, after every check it makes (below);
@@ -229,7 +264,10 @@ class Reader {
     decode_ = p.decode_counter(t);
     fdds::TopicDescription* d = t;
     if (every_nth > 1) d = every_nth_topic(p.get(), t, every_nth);
-    reader_ = p.subscriber()->create_datareader(d, q);
+    // The listener from the start, so that no match is missed; data only once on_data() asks.
+    handler_ = participant_->make_handler();
+    reader_ =
+        p.subscriber()->create_datareader(d, q, handler_, fdds::StatusMask::subscription_matched());
     if (reader_ == nullptr) throw std::runtime_error("cannot create reader on " + topic_name);
     // Data only: Fast DDS's own deadline status is not used (deadline.hpp), so it never wakes
     // the waitset.
@@ -246,21 +284,22 @@ class Reader {
   // Fast DDS holds the reader's lock while `f` runs, so a lock `f` takes must never be held by a
   // thread while it calls into this reader (take, matched).
   void on_data(std::function<void()> f) {
-    if (handler_ == nullptr) handler_ = participant_->make_handler();
     handler_->set(std::move(f));
-    reader_->set_listener(handler_, fdds::StatusMask::data_available());
+    fdds::StatusMask mask = fdds::StatusMask::data_available();
+    mask << fdds::StatusMask::subscription_matched();
+    reader_->set_listener(handler_, mask);
   }
   // Waits for a running handler; none runs after (the service's members it uses may go next).
-  void stop_handler() {
-    if (handler_ != nullptr) handler_->set(nullptr);
-  }
+  void stop_handler() { handler_->set(nullptr); }
   // Takes the next sample with valid data; false when none is left. Call until false on every
   // wake-up: the data-available status is reset by a take, not by the last one.
-  bool take(Msg& out, std::uint64_t* receipt_ns = nullptr) {
+  // `from`: the writer of the sample taken (WriterId).
+  bool take(Msg& out, std::uint64_t* receipt_ns = nullptr, WriterId* from = nullptr) {
     fdds::SampleInfo info;
     while (reader_->take_next_sample(&out, &info) ==
            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (from != nullptr) *from = writer_id(info.publication_handle);
       taken_.fetch_add(1, std::memory_order_relaxed);
       if (receipt_ns != nullptr) *receipt_ns = wall_ns();
       if (deadline_.enabled()) {
@@ -277,6 +316,9 @@ class Reader {
     reader_->get_subscription_matched_status(s);
     return s.current_count;
   }
+  // The writers matched now (thread-safe), and how many matched writers went away so far.
+  std::vector<WriterId> matched_writers() const { return handler_->writers(); }
+  std::uint64_t writers_lost() const { return handler_->lost(); }
   // Requested-deadline misses so far: periods between the samples taken, and since the last.
   std::uint64_t deadline_misses() const { return deadline_.misses(wall_ns()); }
   // As Writer::end_deadline_count.

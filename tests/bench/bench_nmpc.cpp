@@ -17,6 +17,9 @@
 #include <string>
 #include <vector>
 
+#include "disturbance_laws.hpp"
+#include "gustguard/indi/disturbance_estimator.hpp"
+#include "gustguard/indi/sensor_filter.hpp"
 #include "gustguard/model/rk4.hpp"
 #include "gustguard/model/wing_model.hpp"
 #include "gustguard/nmpc/from_scenario.hpp"
@@ -56,6 +59,14 @@ struct Stats {
     const size_t k = static_cast<size_t>(std::ceil(q * v.size()));
     return v[std::clamp<size_t>(k, 1, v.size()) - 1];
   }
+  // Nearest-rank percentile of the iteration counts.
+  int iter_pct(double q) const {
+    std::vector<int> v = iters;
+    std::sort(v.begin(), v.end());
+    if (v.empty()) return 0;
+    const size_t k = static_cast<size_t>(std::ceil(q * v.size()));
+    return v[std::clamp<size_t>(k, 1, v.size()) - 1];
+  }
   double mean_iters() const {
     double s = 0.0;
     for (int i : iters) s += i;
@@ -74,8 +85,9 @@ nmpc::HessianMode parse_hessian(const std::string& s) {
 int main(int argc, char** argv) {
   CLI::App cli{"NMPC solve-time benchmark along a closed-loop G = 4 m/s run"};
   double duration = 5.0, gust = 4.0, q_u = -1.0, wbar = 0.0, l1 = -1.0, l2 = -1.0;
-  int substeps = 0, full_warm = -100, hess_sub = 0;
-  std::string hessian = "default", trace, formulation = "default";
+  int substeps = 0, full_warm = -100, hess_sub = 0, horizon = 0;
+  std::string hessian = "default", trace, formulation = "default", law = "none";
+  double decay_s = 0.05;
   std::vector<std::string> opts;
   bool no_baseline = false, rollout = false, cold = false, malloc_tuning = false;
   bool kernel_clock = false, no_clock_pass = false;
@@ -88,9 +100,16 @@ int main(int argc, char** argv) {
   cli.add_option("--slack-l2", l2, "quadratic slack penalty [1/rad^2] (default: configuration)");
   cli.add_option("--wbar", wbar, "residue bound for the tightening [rad/s^2]");
   cli.add_option("--substeps", substeps, "RK4 substeps per interval (default: configuration)");
+  cli.add_option("--horizon", horizon, "horizon N in 10 ms steps (default: configuration)")
+      ->check(CLI::Range(1, nmpc::kMaxHorizon));
   cli.add_option("--hessian", hessian, "exact | gauss_newton | quasi_newton");
   cli.add_option("--hessian-substeps", hess_sub, "RK4 substeps of the exact Hessian's curvature");
   cli.add_option("--formulation", formulation, "multiple_shooting | single_shooting");
+  cli.add_option("--disturbance", law,
+                 "what the prediction carries: none | hold | decay (INDI's estimate from the "
+                 "loop's states) | gust_preview (the true gust over the horizon)")
+      ->check(CLI::IsMember({"none", "hold", "decay", "gust_preview"}));
+  cli.add_option("--decay-s", decay_s, "time constant of --disturbance decay [s]");
   cli.add_flag("--malloc-tuning", malloc_tuning, "mallopt trim/mmap thresholds at construction");
   cli.add_option("--opt", opts, "extra Ipopt option 'name value' for the tuned solver");
   std::vector<std::string> primal_opts;
@@ -113,6 +132,14 @@ int main(int argc, char** argv) {
   if (l1 >= 0.0) tuned.ocp.slack_l1 = l1;
   if (l2 >= 0.0) tuned.ocp.slack_l2 = l2;
   if (substeps > 0) tuned.ocp.rk4_substeps = substeps;
+  if (horizon > 0) tuned.ocp.horizon = horizon;
+  const model::Gust g{gust, 2.0, 0.0};
+  tuned.ocp.disturbance.law = law == "hold"           ? nmpc::DisturbanceLaw::kHold
+                              : law == "decay"        ? nmpc::DisturbanceLaw::kDecay
+                              : law == "gust_preview" ? nmpc::DisturbanceLaw::kGustPreview
+                                                      : nmpc::DisturbanceLaw::kNone;
+  tuned.ocp.disturbance.decay_s = decay_s;
+  tuned.ocp.disturbance.gust = g;
   if (hessian != "default") tuned.hessian = parse_hessian(hessian);
   if (formulation != "default") {
     tuned.ocp.formulation = formulation == "single_shooting" ? nmpc::Formulation::kSingleShooting
@@ -136,42 +163,61 @@ int main(int argc, char** argv) {
   base.malloc_tuning = false;
   base.ipopt_options.clear();
   base.primal_options.clear();
+  base.ocp.disturbance = {};  // the baseline predicts with the nominal model
+  // and at the configuration's horizon, so that every --horizon run has the same reference.
+  base.ocp.horizon = nmpc::solver_options(cc).ocp.horizon;
 
   const model::Params params = model::load_params("paper");
   const model::WingModel plant(params);
-  const model::Gust g{gust, 2.0, 0.0};
   const double dt = 0.001;
   const int per_tick = 10;
   const int ticks = static_cast<int>(std::lround(duration / (per_tick * dt)));
 
-  // 1. Closed loop.
+  // 1. Closed loop. INDI's filter and estimator run on every 1 ms state, as the indi stage
+  //    runs them, and the solve is given their estimate (used under a disturbance law).
   std::vector<State> states;
+  std::vector<nmpc::DisturbanceInput> inputs;
   std::vector<double> alpha_trace;
+  bench::LawRecord laws;  // the estimate per tick and the true disturbance per sample
   Stats loop;
   {
     nmpc::Solver solver(params, tuned);
+    const gustguard::scenario::IndiConfig ic;
+    gustguard::indi::SensorFilter filter(
+        {ic.filter_order, ic.filter_cutoff_hz, ic.filter_damping, dt});
+    const gustguard::indi::DisturbanceEstimator estimator(params);
     State x = State::Zero();
+    filter.update(x);
+    laws.add_sample(plant, x, g.velocity(0.0));
     FILE* tf = trace.empty() ? nullptr : std::fopen(trace.c_str(), "w");
-    if (tf) std::fprintf(tf, "t,alpha_deg,h_mm,beta_c_deg,status,iterations,solve_ms,mismatch\n");
+    if (tf)
+      std::fprintf(tf, "t,alpha_deg,h_mm,beta_c_deg,status,iterations,solve_ms,mismatch,w_alpha\n");
     State predicted = State::Zero();  // the previous plan's x*_1
     for (int k = 0; k < ticks; ++k) {
       states.push_back(x);
+      nmpc::DisturbanceInput d;
+      d.w = estimator.estimate(filter.x(), filter.xdot());
+      d.t_s = k * per_tick * dt;
+      inputs.push_back(d);
+      laws.add_estimate(d.w);
       double mismatch = 0.0;  // [scaled] how far the plant went from the last prediction
       for (int j = 0; j < model::kNx; ++j) {
         mismatch = std::max(mismatch, std::fabs(x[j] - predicted[j]) / nmpc::Ocp::kWx[j]);
       }
-      const nmpc::Plan& p = solver.solve(x, wbar);
+      const nmpc::Plan& p = solver.solve(x, wbar, d);
       predicted = p.x[1];
       loop.add(p);
       const double u = p.usable() ? p.u[0] : 0.0;
       if (tf) {
-        std::fprintf(tf, "%.3f,%.6f,%.6f,%.6f,%s,%d,%.4f,%.3g\n", k * per_tick * dt,
+        std::fprintf(tf, "%.3f,%.6f,%.6f,%.6f,%s,%d,%.4f,%.3g,%.6g\n", k * per_tick * dt,
                      model::rad2deg(x[model::kAlpha]), 1e3 * x[model::kH], model::rad2deg(u),
-                     nmpc::to_string(p.status), p.iterations, p.solve_ms, mismatch);
+                     nmpc::to_string(p.status), p.iterations, p.solve_ms, mismatch, d.w[1]);
       }
       for (int j = 0; j < per_tick; ++j) {
         const double t = (k * per_tick + j) * dt;
         x = model::rk4_step(plant, x, u, t, dt, g);
+        filter.update(x);
+        laws.add_sample(plant, x, g.velocity(t + dt));
         alpha_trace.push_back(x[model::kAlpha]);
       }
     }
@@ -198,9 +244,9 @@ int main(int argc, char** argv) {
   auto solve_all = [&](const nmpc::SolverOptions& o) {
     Stats st;
     nmpc::Solver solver(params, o);
-    for (const State& x : states) {
+    for (size_t k = 0; k < states.size(); ++k) {
       const double c0 = thread_cpu_ms();
-      const nmpc::Plan& p = solver.solve(x, wbar);
+      const nmpc::Plan& p = solver.solve(states[k], wbar, inputs[k]);
       st.add(p, thread_cpu_ms() - c0);
     }
     return st;
@@ -220,14 +266,10 @@ int main(int argc, char** argv) {
   auto dump = [](const char* name, const Stats& s) {
     std::cerr << name << ":";
     for (const auto& [k, v] : s.statuses) std::cerr << " " << k << "=" << v;
-    std::vector<int> it = s.iters;
-    std::sort(it.begin(), it.end());
-    const int mx = it.empty() ? 0 : it.back();
-    const int p99 = it.empty() ? 0 : it[std::min(it.size() - 1, (99 * it.size() + 99) / 100 - 1)];
-    std::cerr << ", iterations mean " << s.mean_iters() << " p99 " << p99 << " max " << mx
-              << ", ms median " << s.pct(0.5) << " p99 " << s.pct(0.99) << " max " << s.pct(1.0)
-              << "; thread CPU ms median " << s.pct(0.5, true) << " p99 " << s.pct(0.99, true)
-              << " max " << s.pct(1.0, true);
+    std::cerr << ", iterations mean " << s.mean_iters() << " p99 " << s.iter_pct(0.99) << " max "
+              << s.iter_pct(1.0) << ", ms median " << s.pct(0.5) << " p99 " << s.pct(0.99)
+              << " max " << s.pct(1.0) << "; thread CPU ms median " << s.pct(0.5, true) << " p99 "
+              << s.pct(0.99, true) << " max " << s.pct(1.0, true);
     // Least-squares fit of thread CPU time against iterations: fixed cost + cost per iteration.
     double n = 0, si = 0, sc = 0, sii = 0, sic = 0;
     for (size_t k = 0; k < s.iters.size(); ++k) {
@@ -250,10 +292,33 @@ int main(int argc, char** argv) {
   }
   if (!no_baseline) dump("baseline", bl);
 
-  nlohmann::json j = {{"solves", best.ms.size()}, {"median_ms", best.pct(0.5)},
-                      {"p90_ms", best.pct(0.9)},  {"p99_ms", best.pct(0.99)},
-                      {"max_ms", best.pct(1.0)},  {"mean_iterations", best.mean_iters()},
-                      {"failures", best.failures}};
+  nlohmann::json j = {{"solves", best.ms.size()},
+                      {"horizon", tuned.ocp.horizon},
+                      {"median_ms", best.pct(0.5)},
+                      {"p90_ms", best.pct(0.9)},
+                      {"p99_ms", best.pct(0.99)},
+                      {"max_ms", best.pct(1.0)},
+                      {"cpu_median_ms", best.pct(0.5, true)},
+                      {"cpu_p99_ms", best.pct(0.99, true)},
+                      {"mean_iterations", best.mean_iters()},
+                      {"p99_iterations", best.iter_pct(0.99)},
+                      {"max_iterations", best.iter_pct(1.0)},
+                      {"failures", best.failures},
+                      {"loop_peak_alpha_deg", model::rad2deg(peak)},
+                      {"loop_lco_alpha_deg", model::rad2deg(0.5 * (hi - lo))},
+                      {"disturbance", nmpc::to_string(tuned.ocp.disturbance.law)}};
+  // How well each law would have foreseen this run's disturbance (disturbance_laws.hpp).
+  j["law_errors"] = laws.errors(per_tick, tuned.ocp.horizon, g.end_s() + 0.1);
+  if (!no_baseline) {
+    // The reference measured in this run (first-implementation solver, configuration's N).
+    j["baseline"] = {{"horizon", base.ocp.horizon},
+                     {"median_ms", bl.pct(0.5)},
+                     {"p99_ms", bl.pct(0.99)},
+                     {"cpu_median_ms", bl.pct(0.5, true)},
+                     {"cpu_p99_ms", bl.pct(0.99, true)}};
+    j["median_ratio_to_baseline"] = best.pct(0.5) / bl.pct(0.5);
+    j["p99_ratio_to_baseline"] = best.pct(0.99) / bl.pct(0.99);
+  }
   if (!no_clock_pass) {
     const char* tag = tuned.quiet_ipopt_clock ? "kernel_clock" : "quiet_clock";
     j[std::string(tag) + "_median_ms"] = other.pct(0.5);

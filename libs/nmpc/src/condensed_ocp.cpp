@@ -64,13 +64,13 @@ void CondensedOcp::ensure(const double* w, bool jac) {
     for (int j = 0; j < kNx; ++j) zs[j] = X_[i][j] / W[j];
     zs[kNx] = w[iu(i)];
     if (!jac) {
-      ms_.shoot(X_[i], Ocp::kWu * w[iu(i)], &X_[i + 1], nullptr, nullptr);
+      ms_.shoot(i, X_[i], Ocp::kWu * w[iu(i)], &X_[i + 1], nullptr, nullptr);
       continue;
     }
     // The same call as without Jacobians, so that both give the same states.
     model::StateJacobian A;
     model::InputJacobian B;
-    ms_.shoot(X_[i], Ocp::kWu * w[iu(i)], &X_[i + 1], &A, &B);
+    ms_.shoot(i, X_[i], Ocp::kWu * w[iu(i)], &X_[i + 1], &A, &B);
     for (int r = 0; r < kNx; ++r) {
       for (int j = 0; j < kNx; ++j) J_[i](r, j) = A(r, j) * W[j] / W[r];
       J_[i](r, kNx) = B[r] * Ocp::kWu / W[r];
@@ -191,7 +191,7 @@ void CondensedOcp::hessian(HessianMode mode, const double* w, double sigma, cons
   H_.setZero();
   for (int i = 0; i < N_; ++i) {
     Ocp::StageHessian Hi = Ocp::StageHessian::Zero();
-    if (exact) ms_.stage_curvature(zs_.data() + Ocp::kStage * i, J_[i], lam_[i].data(), &Hi);
+    if (exact) ms_.stage_curvature(i, zs_.data() + Ocp::kStage * i, J_[i], lam_[i].data(), &Hi);
     for (int j = 0; j < 2; ++j) Hi(j, j) += sigma * 2.0 * Ocp::kQx[j];
     Hi(kNx, kNx) += sigma * 2.0 * c.Q_u;
     const int cols = i + 1;  // Z_i is zero beyond column i

@@ -44,10 +44,10 @@ void parse_check(const std::string& log, DerivativeCheck* r) {
 }  // namespace
 
 DerivativeCheck Solver::check_derivatives(const model::State& x0, double wbar, bool second_order,
-                                          double tolerance) {
+                                          double tolerance, const DisturbanceInput& d) {
   DerivativeCheck r;
   detail::TnlpBase& nlp = *impl_->tnlp;
-  if (!nlp.ocp().set_problem(x0, wbar)) return r;
+  if (!nlp.ocp().set_problem(x0, wbar, d)) return r;
   nlp.prepare_cold();
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Initialize("");

@@ -62,12 +62,25 @@ int Ocp::nnz_hessian(HessianMode mode) const {
   return 0;
 }
 
-bool Ocp::set_problem(const State& x0, double wbar) {
-  if (!x0.allFinite() || !std::isfinite(wbar)) return false;
+bool Ocp::set_problem(const State& x0, double wbar, const DisturbanceInput& d) {
+  if (!x0.allFinite() || !std::isfinite(wbar) || !d.w.allFinite() || !std::isfinite(d.t_s)) {
+    return false;
+  }
   x0_ = x0;
   bounds_.update(wbar);
+  disturbance_ = d;
+  forced_ = horizon_forcing(c_.disturbance, d, N_, c_.step_s, c_.rk4_substeps, &forcing_);
+  horizon_forcing(c_.disturbance, d, N_, c_.step_s, c_.hessian_substeps, &forcing_h_);
   cached_ = false;
   return true;
+}
+
+const model::StepForcing* Ocp::forcing(int i, int ns) const {
+  if (!forced_) return nullptr;
+  if (ns == c_.rk4_substeps) return forcing_.data() + i * ns;
+  if (ns == c_.hessian_substeps) return forcing_h_.data() + i * ns;
+  horizon_forcing(c_.disturbance, disturbance_, N_, c_.step_s, ns, &forcing_other_);
+  return forcing_other_.data() + i * ns;
 }
 
 void Ocp::variable_bounds(double* zl, double* zu) const {
@@ -100,23 +113,23 @@ void Ocp::constraint_bounds(double* gl, double* gu) const {
   }
 }
 
-void Ocp::shoot_n(int ns, const State& x, double u, State* xn, model::StateJacobian* A,
+void Ocp::shoot_n(int i, int ns, const State& x, double u, State* xn, model::StateJacobian* A,
                   model::InputJacobian* B) const {
-  *xn = model::rk4_steps(model_, x, u, c_.step_s / ns, ns, nullptr, A, B);
+  *xn = model::rk4_steps(model_, x, u, c_.step_s / ns, ns, forcing(i, ns), A, B);
 }
 
-void Ocp::stage(const double* zs, State* c, Stage* J, int substeps) const {
+void Ocp::stage(int i, const double* zs, State* c, Stage* J, int substeps) const {
   const int ns = substeps > 0 ? substeps : c_.rk4_substeps;
   State x;
   for (int j = 0; j < kNx; ++j) x[j] = kWx[j] * zs[j];
   const double u = kWu * zs[kNx];
   State xn;
   if (J == nullptr) {
-    shoot_n(ns, x, u, &xn, nullptr, nullptr);
+    shoot_n(i, ns, x, u, &xn, nullptr, nullptr);
   } else {
     model::StateJacobian A;
     model::InputJacobian B;
-    shoot_n(ns, x, u, &xn, &A, &B);
+    shoot_n(i, ns, x, u, &xn, &A, &B);
     for (int r = 0; r < kNx; ++r) {
       for (int j = 0; j < kNx; ++j) (*J)(r, j) = A(r, j) * kWx[j] / kWx[r];
       (*J)(r, kNx) = B[r] * kWu / kWx[r];
@@ -129,7 +142,7 @@ void Ocp::ensure(const double* z) {
   // Ipopt's new_x flag is not enough: its derivative checker evaluates perturbed points without
   // it. Comparing the point costs 110 doubles.
   if (cached_ && std::equal(z, z + n_, zc_.begin())) return;
-  for (int i = 0; i < N_; ++i) stage(z + ix(i), &F_[i], &J_[i]);
+  for (int i = 0; i < N_; ++i) stage(i, z + ix(i), &F_[i], &J_[i]);
   std::copy(z, z + n_, zc_.begin());
   cached_ = true;
 }
@@ -249,10 +262,10 @@ void Ocp::hessian(HessianMode mode, const double* z, double sigma, const double*
       J0 = J_[i];
     } else {
       State c;
-      stage(z + ix(i), &c, &J0);
+      stage(i, z + ix(i), &c, &J0);
     }
     StageHessian H;
-    stage_curvature(z + ix(i), J0, lambda + kNx * i, &H);
+    stage_curvature(i, z + ix(i), J0, lambda + kNx * i, &H);
     for (int a = 0; a < kStage; ++a) {
       for (int b = 0; b <= a; ++b) {
         v[k++] = H(a, b) + (a == b ? sigma * cost[a] : 0.0);
@@ -263,7 +276,7 @@ void Ocp::hessian(HessianMode mode, const double* z, double sigma, const double*
   for (int i = 1; i <= N_; ++i) v[k++] = sigma * 2.0 * c_.slack_l2;
 }
 
-void Ocp::stage_curvature(const double* z, const StageJacobian& J0, const double* lambda,
+void Ocp::stage_curvature(int i, const double* z, const StageJacobian& J0, const double* lambda,
                           StageHessian* H) const {
   // The derivative of the analytic gradient J' lambda by forward differences in each of the
   // stage's six scaled variables.
@@ -274,14 +287,14 @@ void Ocp::stage_curvature(const double* z, const StageJacobian& J0, const double
   const int hs = c_.hessian_substeps;
   State c;
   StageJacobian Jh;
-  if (hs != c_.rk4_substeps) stage(zs, &c, &Jh, hs);
+  if (hs != c_.rk4_substeps) stage(i, zs, &c, &Jh, hs);
   const StageJacobian& Jb = hs != c_.rk4_substeps ? Jh : J0;
   const Eigen::Matrix<double, kStage, 1> g0 = Jb.transpose() * lam;
   for (int d = 0; d < kStage; ++d) {
     StageJacobian Jp;
     const double z0 = zs[d];
     zs[d] = z0 + kFdStep;
-    stage(zs, &c, &Jp, hs);
+    stage(i, zs, &c, &Jp, hs);
     zs[d] = z0;
     H->col(d) = (Jp.transpose() * lam - g0) / kFdStep;
   }
@@ -305,7 +318,7 @@ void Ocp::initial_guess(double* z) const {
     }
     if (i < N_) {
       State xn;
-      shoot(x, 0.0, &xn, nullptr, nullptr);
+      shoot(i, x, 0.0, &xn, nullptr, nullptr);
       x = xn;
     }
   }
@@ -315,7 +328,7 @@ double Ocp::max_defect(const double* z) const {
   double d = 0.0;
   for (int i = 0; i < N_; ++i) {
     State c;
-    stage(z + ix(i), &c, nullptr);
+    stage(i, z + ix(i), &c, nullptr);
     for (int r = 0; r < kNx; ++r) d = std::max(d, std::fabs(c[r] - z[ix(i + 1) + r]));
   }
   return d;

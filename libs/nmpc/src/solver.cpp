@@ -64,18 +64,22 @@ bool Solver::next_is_warm() const { return impl_->warm_next; }
 
 double Solver::last_defect() const { return impl_->tnlp->max_defect(); }
 
-const Plan& Solver::solve(const model::State& x0, double wbar) {
+const Plan& Solver::solve(const model::State& x0, double wbar, const DisturbanceInput& d) {
   const auto t0 = std::chrono::steady_clock::now();
   Impl& s = *impl_;
   detail::TnlpBase& nlp = *s.tnlp;
   Ocp& ocp = nlp.ocp();
   Plan& P = plan_;
   P.wbar = wbar;
+  const bool carried = options_.ocp.disturbance.law == DisturbanceLaw::kHold ||
+                       options_.ocp.disturbance.law == DisturbanceLaw::kDecay;
+  P.w_h = carried ? d.w[0] : 0.0;
+  P.w_alpha = carried ? d.w[1] : 0.0;
   P.iterations = 0;
   nlp.clear_result();
   Ipopt::ApplicationReturnStatus rs = Ipopt::Internal_Error;
   bool ran = false;
-  if (ocp.set_problem(x0, wbar)) {
+  if (ocp.set_problem(x0, wbar, d)) {
     const bool warm = options_.warm_start && s.warm_next;
     if (warm) {
       nlp.prepare_warm();

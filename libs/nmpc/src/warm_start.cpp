@@ -34,7 +34,9 @@ void shift_solution(const Ocp& ocp, const PrimalDual& sol, PrimalDual* start, bo
   std::copy(sol.x.begin() + S * N, sol.x.begin() + S * N + kNx, start->x.begin() + S * (N - 1));
   start->x[ocp.iu(N - 1)] = sol.x[ocp.iu(N - 1)];
   model::State xn;
-  ocp.shoot(ocp.state(sol.x.data(), N), ocp.input(sol.x.data(), N - 1), &xn, nullptr, nullptr);
+  // The old last interval becomes the new interval N-1.
+  ocp.shoot(N - 1, ocp.state(sol.x.data(), N), ocp.input(sol.x.data(), N - 1), &xn, nullptr,
+            nullptr);
   for (int j = 0; j < kNx; ++j) start->x[ocp.ix(N) + j] = xn[j] / Ocp::kWx[j];
   shift_slacks(ocp, sol.x, &start->x);
   if (rollout) {
@@ -43,7 +45,7 @@ void shift_solution(const Ocp& ocp, const PrimalDual& sol, PrimalDual* start, bo
     model::State x = ocp.x0();
     for (int i = 0; i < N; ++i) {
       model::State xn;
-      ocp.shoot(x, ocp.input(start->x.data(), i), &xn, nullptr, nullptr);
+      ocp.shoot(i, x, ocp.input(start->x.data(), i), &xn, nullptr, nullptr);
       x = xn;
       for (int j = 0; j < kNx; ++j) start->x[ocp.ix(i + 1) + j] = x[j] / Ocp::kWx[j];
       const double a = x[model::kAlpha];

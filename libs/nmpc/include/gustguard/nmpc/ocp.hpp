@@ -8,12 +8,15 @@
 //   rows 5i .. 5i+4 (i < N):  F(x_i, u_i) ./ W_x - x~_{i+1} = 0      (multiple shooting)
 //   row 5N + 2(i-1)     :     alpha_i - s_i <= hi_i                   (tightened pitch, soft)
 //   row 5N + 2(i-1) + 1 :     alpha_i + s_i >= lo_i
-// F is RK4 on the nominal model (gust 0) with rk4_substeps steps per interval.
+// F is RK4 on the nominal model (gust 0) with rk4_substeps steps per interval; with a
+// disturbance law (OcpConfig::disturbance) interval i's F carries the disturbance the law
+// extrapolates from the solve's estimate (disturbance.hpp), so F depends on i.
 #include <array>
 #include <vector>
 
 #include "gustguard/model/types.hpp"
 #include "gustguard/model/wing_model.hpp"
+#include "gustguard/nmpc/disturbance.hpp"
 #include "gustguard/nmpc/plan.hpp"
 #include "gustguard/nmpc/tightened_bounds.hpp"
 
@@ -49,6 +52,8 @@ struct OcpConfig {
   // rk4_substeps.
   int hessian_substeps = 0;
   Formulation formulation = Formulation::kSingleShooting;  // the benchmark's choice
+  // The disturbance the prediction carries (kNone: the nominal model).
+  DisturbanceConfig disturbance;
 };
 
 class Ocp {
@@ -77,8 +82,9 @@ class Ocp {
   int iu(int i) const { return kStage * i + model::kNx; }           // u~_i, i = 0..N-1
   int is(int i) const { return kStage * N_ + model::kNx + i - 1; }  // s_i, i = 1..N
 
-  // The measured state and the residue bound of this solve. False if either is not finite.
-  bool set_problem(const model::State& x0, double wbar);
+  // The measured state, the residue bound and the disturbance estimate of this solve. False if
+  // any is not finite.
+  bool set_problem(const model::State& x0, double wbar, const DisturbanceInput& d = {});
   const model::State& x0() const { return x0_; }
   const TightenedBounds& bounds() const { return bounds_; }
 
@@ -99,12 +105,13 @@ class Ocp {
   void hessian(HessianMode mode, const double* z, double obj_factor, const double* lambda,
                double* values) const;
 
-  // The shooting map in SI units and its Jacobians (A = dF/dx, B = dF/du; may be null).
-  void shoot(const model::State& x, double u, model::State* xn, model::StateJacobian* A,
+  // Interval i's shooting map in SI units and its Jacobians (A = dF/dx, B = dF/du; may be
+  // null), with rk4_substeps or `substeps` RK4 steps.
+  void shoot(int i, const model::State& x, double u, model::State* xn, model::StateJacobian* A,
              model::InputJacobian* B) const {
-    shoot_n(c_.rk4_substeps, x, u, xn, A, B);
+    shoot_n(i, c_.rk4_substeps, x, u, xn, A, B);
   }
-  void shoot_n(int substeps, const model::State& x, double u, model::State* xn,
+  void shoot_n(int i, int substeps, const model::State& x, double u, model::State* xn,
                model::StateJacobian* A, model::InputJacobian* B) const;
 
   // Cold initial guess: u = 0 and the states simulated from x0, slack = the violation.
@@ -113,12 +120,12 @@ class Ocp {
   // Largest |shooting defect| of z in scaled units.
   double max_defect(const double* z) const;
 
-  // Scaled shooting map at zs = (x~, u~): c = F(x, u) ./ W_x and its scaled 5x6 Jacobian (J may
-  // be null).
-  void stage(const double* zs, model::State* c, StageJacobian* J, int substeps = 0) const;
-  // Hessian of lam' F~ at zs in (x~, u~), symmetrised: forward differences of the analytic
+  // Interval i's scaled shooting map at zs = (x~, u~): c = F(x, u) ./ W_x and its scaled 5x6
+  // Jacobian (J may be null).
+  void stage(int i, const double* zs, model::State* c, StageJacobian* J, int substeps = 0) const;
+  // Hessian of lam' F~_i at zs in (x~, u~), symmetrised: forward differences of the analytic
   // gradient J' lam, J0 the Jacobian at zs.
-  void stage_curvature(const double* zs, const StageJacobian& J0, const double* lam,
+  void stage_curvature(int i, const double* zs, const StageJacobian& J0, const double* lam,
                        StageHessian* H) const;
 
   // Unscaling helpers.
@@ -127,6 +134,8 @@ class Ocp {
 
  private:
   void ensure(const double* z);
+  // Interval i's RK4 steps' forcing with `substeps` steps, nullptr without a disturbance law.
+  const model::StepForcing* forcing(int i, int substeps) const;
 
   model::WingModel model_;
   OcpConfig c_;
@@ -138,7 +147,13 @@ class Ocp {
   bool cached_ = false;
   std::vector<model::State> F_;  // scaled F(x_i, u_i) ./ W_x, per stage
   std::vector<Eigen::Matrix<double, model::kNx, kStage>> J_;  // its Jacobian in scaled variables
-  std::vector<double> zc_;  // the point F_ and J_ were computed at
+  std::vector<double> zc_;        // the point F_ and J_ were computed at
+  DisturbanceInput disturbance_;  // this solve's estimate
+  bool forced_ = false;           // a disturbance law is on
+  // The forcing of every RK4 step over the horizon with rk4_substeps and with hessian_substeps
+  // per interval (horizon_forcing), recomputed by set_problem.
+  std::vector<model::StepForcing> forcing_, forcing_h_;
+  mutable std::vector<model::StepForcing> forcing_other_;  // any other substep count (tests)
 };
 
 }  // namespace gustguard::nmpc

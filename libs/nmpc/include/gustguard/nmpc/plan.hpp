@@ -26,14 +26,18 @@ struct Plan {
   Plan() {
     for (auto& xi : x) xi.setZero();
   }
-  long seq = -1;                                  // plant sample the plan was solved from
-  long tick = -1;                                 // control tick k of that sample
-  double t = 0.0;                                 // [s] simulated time of that sample
-  int horizon = 0;                                // N
-  double step_s = 0.01;                           // [s] T / N
-  double wbar = 0.0;                              // [rad/s^2] residue bound the tightening used
-  std::array<double, kMaxHorizon> u{};            // [rad] u*_0 .. u*_{N-1}
-  std::array<model::State, kMaxHorizon + 1> x{};  // x*_0 .. x*_N (SI, rad)
+  long seq = -1;         // plant sample the plan was solved from
+  long tick = -1;        // control tick k of that sample
+  double t = 0.0;        // [s] simulated time of that sample
+  int horizon = 0;       // N
+  double step_s = 0.01;  // [s] T / N
+  double wbar = 0.0;     // [rad/s^2] residue bound the tightening used
+  // The disturbance estimate the prediction carried at tau = 0 [m/s^2, rad/s^2] (zero without a
+  // disturbance law, nmpc/disturbance.hpp): indi extrapolates it by the same law to tell the
+  // part of its own estimate the plan did not foresee.
+  double w_h = 0.0, w_alpha = 0.0;
+  std::array<double, kMaxHorizon> u{};                     // [rad] u*_0 .. u*_{N-1}
+  std::array<model::State, kMaxHorizon + 1> x{};           // x*_0 .. x*_N (SI, rad)
   std::array<double, kMaxHorizon> alpha_lo{}, alpha_hi{};  // [rad] bounds at steps 1..N (index i-1)
   std::array<double, kMaxHorizon> slack{};  // [rad] pitch slack at steps 1..N (index i-1)
   SolveStatus status = SolveStatus::kNotSolved;

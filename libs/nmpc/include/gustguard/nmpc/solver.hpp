@@ -65,9 +65,10 @@ class Solver {
   Solver(const Solver&) = delete;
   Solver& operator=(const Solver&) = delete;
 
-  // Solves from the measured state x0 with residue bound wbar [rad/s^2] (0: nominal bounds).
-  // The returned plan stays valid until the next call; seq, tick and t are left to the caller.
-  const Plan& solve(const model::State& x0, double wbar);
+  // Solves from the measured state x0 with residue bound wbar [rad/s^2] (0: nominal bounds) and,
+  // under a disturbance law (OcpConfig::disturbance), the disturbance estimate d. The returned
+  // plan stays valid until the next call; seq, tick and t are left to the caller.
+  const Plan& solve(const model::State& x0, double wbar, const DisturbanceInput& d = {});
   const Plan& plan() const { return plan_; }
   // The next solve starts cold.
   void reset();
@@ -82,7 +83,7 @@ class Solver {
   // order unless the Hessian is quasi-Newton), with point_perturbation_radius = 0. Uses its own
   // Ipopt application; for tests.
   DerivativeCheck check_derivatives(const model::State& x0, double wbar, bool second_order,
-                                    double tolerance = 1.0e-4);
+                                    double tolerance = 1.0e-4, const DisturbanceInput& d = {});
 
  private:
   struct Impl;

@@ -1,12 +1,13 @@
 #!/usr/bin/python3
 """Figures for a gustguard suite directory (written by `gustguard-sim --suite NAME --out DIR`).
 
-    tools/plot_suite.py --suite paper|authority|gustmap DIR
+    tools/plot_suite.py --suite paper|authority|gustmap|bounds DIR
 
 paper: the paper's figures 1-8 (deviations and their bounds, phase portraits, time histories,
 tightened constraint tubes, online against offline bound); authority: reductions against flap
 effectiveness; gustmap: heat maps of peak pitch and of constraint violation, and the largest
-amplitude kept within the limit per frequency.
+amplitude kept within the limit per frequency; bounds: online against offline bound per
+variant, and the step-1 bounds of the pair that parts most.
 """
 import argparse
 import csv
@@ -216,7 +217,8 @@ def authority(d):
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for key, lab in (("nmpc", "nominal NMPC"), ("robust_nmpc", "robust NMPC"),
                      ("indi_robust_nmpc", "INDI-coupled robust NMPC"),
-                     ("indi_robust_nmpc_online", "INDI-coupled, online"), ("prescient", "prescient bound")):
+                     ("indi_robust_nmpc_online", "INDI-coupled, online"),
+                     ("disturbance_aware_nmpc", "disturbance-aware NMPC"), ("prescient", "prescient bound")):
         if all(key in r for r in rows):
             ax.plot(k, [r[key]["pitch_reduction_pct"] for r in rows], "o-", label=lab)
     for v, lab in ((6.54, "paper: nominal"), (19.72, "paper: robust"), (33.70, "paper: INDI-coupled")):
@@ -271,14 +273,48 @@ def gustmap(d):
     save(fig, d, "gustmap_largest_amplitude.png")
 
 
+def bounds(d):
+    s = json.load(open(os.path.join(d, "summary.json")))
+    rows = s["rows"]
+    names = [r["variant"] for r in rows]
+    fig, ax = plt.subplots(figsize=(9, 4))
+    y = range(len(rows))
+    ax.barh(y, [abs(r["trajectories"]["max_pitch_difference_deg"]) + 1e-12 for r in rows], color="C0")
+    ax.set_xscale("log")
+    ax.set_yticks(list(y))
+    ax.set_yticklabels(names, fontsize=7)
+    ax.set_xlabel("max |pitch online - pitch offline| [deg] (1e-12 = equal)")
+    ax.grid(alpha=0.3, axis="x")
+    ax.set_title("Online against offline bound, per variant")
+    save(fig, d, "bounds_pitch_difference.png")
+    worst = max(rows, key=lambda r: r["trajectories"]["max_pitch_difference_deg"])
+    off, on = run(d, "offline_" + worst["variant"]), run(d, "online_" + worst["variant"])
+    if off is None or on is None:
+        return
+    fig, ax = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    for r, lab, st in ((off, "offline", "r-"), (on, "online", "b--")):
+        ax[0].plot(r["t"], r["alpha"] * DEG, st, lw=0.9, label="pitch, " + lab)
+        ax[1].plot(r["t"], r["alpha_hi_1"] * DEG, st, lw=0.9, label="step-1 upper bound, " + lab)
+        ax[1].plot(r["t"], r["alpha_pred_1"] * DEG, st, lw=0.5, alpha=0.5, label="predicted pitch, " + lab)
+    ax[0].set_ylabel("pitch [deg]")
+    ax[1].set_ylabel("[deg]")
+    ax[1].set_xlabel("time [s]")
+    ax[1].set_xlim(0, 2.0)
+    for a in ax:
+        a.grid(alpha=0.3)
+        a.legend(fontsize=7)
+    ax[0].set_title("Largest online/offline difference: " + worst["what"])
+    save(fig, d, "bounds_worst_pair.png")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--suite", required=True, choices=["paper", "authority", "gustmap"])
+    ap.add_argument("--suite", required=True, choices=["paper", "authority", "gustmap", "bounds"])
     ap.add_argument("dir")
     a = ap.parse_args()
     if not os.path.exists(os.path.join(a.dir, "summary.json")):
         sys.exit("plot_suite: %s: no summary.json" % a.dir)
-    {"paper": paper, "authority": authority, "gustmap": gustmap}[a.suite](a.dir)
+    {"paper": paper, "authority": authority, "gustmap": gustmap, "bounds": bounds}[a.suite](a.dir)
 
 
 if __name__ == "__main__":

@@ -18,8 +18,9 @@ int main(int argc, char** argv) {
   int workers = gustguard::study::default_workers();
   bool quick = false, no_figures = false;
   auto* scen = app.add_option("--scenario", scenario_path, "scenario YAML file");
-  auto* su = app.add_option("--suite", suite, "run a study instead: paper, authority, gustmap")
-                 ->check(CLI::IsMember({"paper", "authority", "gustmap"}));
+  auto* su =
+      app.add_option("--suite", suite, "run a study instead: paper, authority, gustmap, bounds")
+          ->check(CLI::IsMember({"paper", "authority", "gustmap", "bounds"}));
   scen->excludes(su);
   app.add_option("--out", out_dir, "run directory to write")->required();
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
@@ -56,6 +57,7 @@ int main(int argc, char** argv) {
       if (suite == "paper") gustguard::study::run_paper_suite(o, log);
       if (suite == "authority") gustguard::study::run_authority_suite(o, log);
       if (suite == "gustmap") gustguard::study::run_gustmap_suite(o, log);
+      if (suite == "bounds") gustguard::study::run_bounds_suite(o, log);
       spdlog::info("wrote {}/report.md, summary.json, manifest.json", o.out_dir);
     } catch (const gustguard::config::ConfigError& e) {
       std::fprintf(stderr, "gustguard-sim: %s\n", e.what());

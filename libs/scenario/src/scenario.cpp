@@ -34,11 +34,24 @@ void pitch_damper_keys(ConfigReader& r, Scenario& s) {
       r.number("controller.pitch_damper.k_alphadot", 0.05, Range::closed(0.0, 100.0));
 }
 
+// disturbance_aware_nmpc: the INDI-coupled scheme whose NMPC predicts with INDI's estimate,
+// extrapolated by a law (docs/nmpc.md "Disturbance-aware prediction"). gust_preview: the
+// prediction sees the scenario's true gust instead, a study's reference that no controller can
+// realise.
+void disturbance_aware_keys(ConfigReader& r, Scenario& s) {
+  NmpcConfig& n = s.controller.nmpc;
+  n.disturbance_law = r.string("controller.disturbance_aware_nmpc.law", std::string("hold"),
+                               {"hold", "decay", "gust_preview"});
+  n.disturbance_decay_s = r.number("controller.disturbance_aware_nmpc.decay_s",
+                                   n.disturbance_decay_s, {0.0, 10.0, true, false});
+}
+
 const std::vector<SchemeEntry>& scheme_table() {
   static const std::vector<SchemeEntry> t = {{"open_loop", no_keys},
                                              {"nmpc", no_keys},
                                              {"robust_nmpc", no_keys},
                                              {"indi_robust_nmpc", no_keys},
+                                             {"disturbance_aware_nmpc", disturbance_aware_keys},
                                              {"pitch_damper", pitch_damper_keys}};
   return t;
 }
@@ -129,9 +142,10 @@ Scenario load_scenario(const std::string& path) {
   if (!c.wbar_online && c.wbar > 0.0 && c.scheme == "nmpc") {
     r.fail("controller.wbar", "nominal nmpc uses no bound: expected 0 or use robust_nmpc");
   }
-  if (c.wbar_online && c.scheme != "indi_robust_nmpc") {
+  if (c.wbar_online && c.scheme != "indi_robust_nmpc" && c.scheme != "disturbance_aware_nmpc") {
     r.fail("controller.wbar",
-           "'online' needs scheme indi_robust_nmpc (the residue comes from INDI)");
+           "'online' needs scheme indi_robust_nmpc or disturbance_aware_nmpc (the residue comes "
+           "from INDI)");
   }
 
   s.indi.filter_order = static_cast<int>(r.integer("indi.filter_order", 2, Range::closed(1, 2)));
@@ -233,6 +247,10 @@ nlohmann::json to_json(const Scenario& s) {
   }
   std::vector<double> x0(s.initial_state.data(), s.initial_state.data() + model::kNx);
   for (const auto& [k, v] : s.scheme_params) controller[c.scheme][k] = v;
+  if (c.nmpc.disturbance_law != "none") {
+    controller[c.scheme]["law"] = c.nmpc.disturbance_law;
+    controller[c.scheme]["decay_s"] = c.nmpc.disturbance_decay_s;
+  }
   return {{"name", s.name},
           {"file", s.file},
           {"duration_s", s.duration_s},

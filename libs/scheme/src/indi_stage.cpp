@@ -6,6 +6,8 @@
 #include "gustguard/indi/command_law.hpp"
 #include "gustguard/indi/disturbance_estimator.hpp"
 #include "gustguard/indi/sensor_filter.hpp"
+#include "gustguard/model/wing_model.hpp"
+#include "gustguard/nmpc/from_scenario.hpp"
 #include "gustguard/scheme/stages.hpp"
 
 namespace gustguard::scheme {
@@ -20,7 +22,13 @@ class IndiStageImpl final : public IndiStage {
       : filter_(indi::FilterConfig{s.indi.filter_order, s.indi.filter_cutoff_hz,
                                    s.indi.filter_damping, s.dt_s}),
         estimator_(s.params),
-        compensate_(s.controller.scheme == "indi_robust_nmpc"),
+        // The gust preview's plan knows the disturbance exactly: INDI's lagging estimate would
+        // only fight it, so the plan's input is commanded as it is.
+        compensate_(s.controller.scheme == "indi_robust_nmpc" ||
+                    (s.controller.scheme == "disturbance_aware_nmpc" &&
+                     s.controller.nmpc.disturbance_law != "gust_preview")),
+        law_(nmpc::solver_options(s.controller, s.gust).ocp.disturbance),
+        model_(s.params),
         k_u_(s.indi.k_u),
         limit_(s.params.beta_max),
         period_ms_(1e3 * s.controller.control_period_s),
@@ -30,6 +38,17 @@ class IndiStageImpl final : public IndiStage {
 
   void on_sample(long /*seq*/, double /*t*/, const model::State& measured) override {
     filter_.update(measured);
+  }
+
+  EstimateSample estimate(long tick, long seq) const override {
+    EstimateSample e;
+    e.seq = seq;
+    e.tick = tick;
+    const Eigen::Vector2d w = current();
+    e.w_h = w[0];
+    e.w_alpha = w[1];
+    e.valid = settled() && w.allFinite();
+    return e;
   }
 
   CommandSample command(long tick, long seq, const nmpc::Plan* plan, int plan_age,
@@ -51,11 +70,22 @@ class IndiStageImpl final : public IndiStage {
     c.u0 = usable ? plan->u_at(plan_age) : 0.0;
     c.beta_ref = usable ? plan->beta_at(plan_age) : 0.0;
 
-    const Eigen::Vector2d w = filter_.started() ? estimator_.estimate(filter_.x(), filter_.xdot())
-                                                : Eigen::Vector2d::Zero();  // [m/s^2, rad/s^2]
+    const Eigen::Vector2d w = current();  // [m/s^2, rad/s^2]
+    // What INDI acts on: the estimate less what the plan's prediction already carries at this
+    // age (zero for the nominal prediction and without a plan), so that a disturbance the plan
+    // foresaw is not rejected twice. What the residue measures: the estimate less what the plan
+    // in use over the last period foresaw for now, the error of that prediction (a fresh plan
+    // solved from this very estimate foresees it exactly; its error shows only from here on).
+    const bool aware = law_.law != nmpc::DisturbanceLaw::kNone;
+    const Eigen::Vector2d unforeseen =
+        w - (usable && aware ? foreseen(*plan, plan_age) : Eigen::Vector2d::Zero());
+    const Eigen::Vector2d mispredicted =
+        w - (last_ ? last_foreseen_next_ : Eigen::Vector2d::Zero());
+    last_ = usable && aware;
+    if (last_) last_foreseen_next_ = foreseen(*plan, plan_age + 1);
     indi::Command cmd;
     if (compensate_) {
-      c.beta_d = indi::desired_deflection(estimator_.g(), c.beta_ref, w);
+      c.beta_d = indi::desired_deflection(estimator_.g(), c.beta_ref, unforeseen);
       cmd = indi::bounded_command(c.u0, c.beta_d, c.beta_f, k_u_, limit_);
     } else {
       c.beta_d = c.beta_ref;
@@ -66,7 +96,7 @@ class IndiStageImpl final : public IndiStage {
     c.nonfinite = cmd.nonfinite;
 
     if (residue != nullptr) {
-      const Eigen::Vector2d r = indi::residue(w, estimator_.g(), c.beta_f, c.beta_ref);
+      const Eigen::Vector2d r = indi::residue(mispredicted, estimator_.g(), c.beta_f, c.beta_ref);
       residue->seq = seq;
       residue->tick = tick;
       residue->w_h = w[0];
@@ -76,16 +106,37 @@ class IndiStageImpl final : public IndiStage {
       // Valid once the filter has run for its settling time from its first sample and the
       // numbers are finite; in every scheme this stage runs (the residue of a compensation-off
       // scheme is its total disturbance against the plan, reported beside INDI's).
-      residue->valid = filter_.started() && filter_.samples() >= settle_samples_ && r.allFinite() &&
-                       w.allFinite();
+      residue->valid = settled() && r.allFinite() && w.allFinite();
     }
     return c;
   }
 
  private:
+  // [m/s^2, rad/s^2] The disturbance plan p's prediction carries `age` periods after its solve
+  // (the gust preview: the true gust's acceleration then, at the filtered state).
+  Eigen::Vector2d foreseen(const nmpc::Plan& p, int age) const {
+    if (law_.law == nmpc::DisturbanceLaw::kGustPreview) {
+      const double t = p.t + age * p.step_s;  // [s]
+      return model_.accel(filter_.x(), law_.gust.velocity(t)) - model_.accel(filter_.x(), 0.0);
+    }
+    nmpc::DisturbanceInput d;
+    d.w = {p.w_h, p.w_alpha};
+    return nmpc::extrapolate(law_, d, age * p.step_s);
+  }
+  Eigen::Vector2d current() const {
+    return filter_.started() ? estimator_.estimate(filter_.x(), filter_.xdot())
+                             : Eigen::Vector2d::Zero();
+  }
+  bool settled() const { return filter_.started() && filter_.samples() >= settle_samples_; }
+
   indi::SensorFilter filter_;
   indi::DisturbanceEstimator estimator_;
   bool compensate_;
+  nmpc::DisturbanceConfig law_;  // the worker's: how far a plan foresaw the disturbance
+  model::WingModel model_;       // the gust preview's acceleration
+  // What the plan applied at the last tick foresaw for this tick (last_: there was one).
+  bool last_ = false;
+  Eigen::Vector2d last_foreseen_next_ = Eigen::Vector2d::Zero();
   double k_u_;         // [-]
   double limit_;       // [rad]
   double period_ms_;   // [ms] control period

@@ -18,19 +18,22 @@ class NmpcStageImpl final : public NmpcStage {
       : order_(s), solver_(s.params, options(s, time_limit_ms)) {}
 
   static nmpc::SolverOptions options(const scenario::Scenario& s, double time_limit_ms) {
-    nmpc::SolverOptions o = nmpc::solver_options(s.controller);
+    nmpc::SolverOptions o = nmpc::solver_options(s.controller, s.gust);
     o.time_limit_ms = time_limit_ms;
     return o;
   }
 
   bool solves_at(long tick) const override { return order_.worker_solves_at(tick); }
 
-  const nmpc::Plan& solve(long tick, long seq, double t, const model::State& x,
-                          double wbar) override {
+  const nmpc::Plan& solve(long tick, long seq, double t, const model::State& x, double wbar,
+                          const EstimateSample& estimate) override {
     // Solver::solve reports failures as a status; the guard keeps any other surprise (e.g. an
     // allocation failure) out of the control loop as well.
     try {
-      plan_ = solver_.solve(x, wbar);
+      nmpc::DisturbanceInput d;
+      if (estimate.valid) d.w = {estimate.w_h, estimate.w_alpha};
+      d.t_s = t;
+      plan_ = solver_.solve(x, wbar, d);
     } catch (...) {
       plan_ = solver_.plan();
       plan_.status = nmpc::SolveStatus::kFailed;

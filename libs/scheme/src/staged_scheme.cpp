@@ -32,7 +32,8 @@ TickOutput StagedScheme::on_tick(long k, long seq, double t) {
   // 2. The worker solves from state 10k with bound k-1 (online) or the offline value.
   const nmpc::Plan* solved = nullptr;
   if (order_.worker_solves_at(k)) {
-    const nmpc::Plan& p = nmpc_->solve(k, seq, t, latest_, bounds_.for_solve(k));
+    const nmpc::Plan& p =
+        nmpc_->solve(k, seq, t, latest_, bounds_.for_solve(k), indi_->estimate(k, seq));
     solved = &p;
     record_solve(p, &rec);
     // A plan that failed is treated as stale: indi keeps shifting the last usable one.

@@ -58,6 +58,10 @@ nlohmann::json run_authority_suite(const SuiteOptions& o, const Log& log) {
     Scenario n = scaled(variant(base.indi_robust_nmpc, "indi_robust_nmpc_" + ks, G, D), k);
     n.controller.wbar = wbar.back();
     b.push_back({"indi_robust_nmpc_" + ks, n, false, false});
+    Scenario d =
+        scaled(variant(base.disturbance_aware_nmpc, "disturbance_aware_nmpc_" + ks, G, D), k);
+    d.controller.wbar = wbar.back();
+    b.push_back({"disturbance_aware_nmpc_" + ks, d, false, false});
   }
   const std::vector<json> rb = run_cases(b, o, runs, log, "authority, robust");
   json rows = json::array();
@@ -68,8 +72,9 @@ nlohmann::json run_authority_suite(const SuiteOptions& o, const Log& log) {
                 {"wbar", wbar[i]},
                 {"open_loop", scheme_row(ols, ols)},
                 {"nmpc", scheme_row(ra[3 * i + 1]["summary"], ols)},
-                {"robust_nmpc", scheme_row(rb[2 * i]["summary"], ols)},
-                {"indi_robust_nmpc", scheme_row(rb[2 * i + 1]["summary"], ols)},
+                {"robust_nmpc", scheme_row(rb[3 * i]["summary"], ols)},
+                {"indi_robust_nmpc", scheme_row(rb[3 * i + 1]["summary"], ols)},
+                {"disturbance_aware_nmpc", scheme_row(rb[3 * i + 2]["summary"], ols)},
                 {"indi_robust_nmpc_online", scheme_row(ra[3 * i + 2]["summary"], ols)}};
     if (o.prescient) {
       row["prescient"] =

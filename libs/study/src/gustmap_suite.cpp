@@ -20,7 +20,8 @@ nlohmann::json run_gustmap_suite(const SuiteOptions& o, const Log& log) {
                                           {"nmpc", b.nmpc_100hz},
                                           {"robust_nmpc", b.robust_nmpc},
                                           {"indi_robust_nmpc", b.indi_robust_nmpc},
-                                          {"indi_robust_nmpc_online", b.indi_robust_nmpc_online}};
+                                          {"indi_robust_nmpc_online", b.indi_robust_nmpc_online},
+                                          {"disturbance_aware_nmpc", b.disturbance_aware_nmpc}};
   const double limit = base["open_loop"].controller.tightening.limit_deg;
   // Long enough for the gust and the peak that follows it.
   auto make = [&](const std::string& scheme, double A, double f) {

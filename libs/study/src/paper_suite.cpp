@@ -105,7 +105,11 @@ nlohmann::json run_paper_suite(const SuiteOptions& o, const Log& log) {
   Scenario ri = variant(base.indi_robust_nmpc, "indi_robust_nmpc_identified_bound", G, D);
   ri.controller.wbar = id_indi.wbar;
   c.push_back({"indi_robust_nmpc_identified_bound", ri, true, true});
-  const std::vector<json> rc = run_cases(c, o, runs, log, "INDI offline bounds");
+  // 4. Beyond the paper: the disturbance-aware NMPC with the INDI-coupled scheme's bound.
+  Scenario da = variant(base.disturbance_aware_nmpc, "disturbance_aware_nmpc", G, D);
+  da.controller.wbar = id100.wbar;
+  c.push_back({"disturbance_aware_nmpc", da, true, true});
+  const std::vector<json> rc = run_cases(c, o, runs, log, "INDI offline bounds, disturbance-aware");
   for (size_t i = 0; i < c.size(); ++i) by_label[c[i].label] = rc[i];
 
   // Summary.
@@ -115,7 +119,8 @@ nlohmann::json run_paper_suite(const SuiteOptions& o, const Log& log) {
   schemes["nmpc"] = scheme_row(by_label["nmpc_100hz_g" + gs4]["summary"], ols);
   schemes["nmpc_6p67hz"] = scheme_row(by_label["nmpc_6p67hz_g" + gs4]["summary"], ols);
   for (const char* k : {"robust_nmpc", "indi_robust_nmpc", "indi_robust_nmpc_online",
-                        "indi_robust_nmpc_residue_bound", "indi_robust_nmpc_identified_bound"}) {
+                        "indi_robust_nmpc_residue_bound", "indi_robust_nmpc_identified_bound",
+                        "disturbance_aware_nmpc"}) {
     schemes[k] = scheme_row(by_label[k]["summary"], ols);
   }
   json summary = {{"suite", "paper"},

@@ -73,6 +73,9 @@ std::string paper_report(const json& summary, const SuiteOptions& o, double gust
       fmt("INDI-coupled robust NMPC (wbar = residue sup %.0f)", residue_sup));
   row("indi_robust_nmpc_identified_bound",
       fmt("INDI-coupled robust NMPC (wbar = INDI-identified %.0f)", wi));
+  if (summary["schemes"].contains("disturbance_aware_nmpc")) {
+    row("disturbance_aware_nmpc", fmt("disturbance-aware NMPC (wbar = %.0f)", w100));
+  }
   if (summary.contains("prescient")) {
     const json& p = summary["prescient"];
     md << "| prescient bound (gust known, best of " << p["starts"] << " starts) | "
@@ -139,7 +142,9 @@ std::string paper_report(const json& summary, const SuiteOptions& o, double gust
 
   md << "## Solver\n\n| scheme | solves | failures | mean iterations | median (ms) | p99 (ms) | "
         "max (ms) |\n|---|---|---|---|---|---|---|\n";
-  for (const char* k : {"nmpc", "robust_nmpc", "indi_robust_nmpc", "indi_robust_nmpc_online"}) {
+  for (const char* k : {"nmpc", "robust_nmpc", "indi_robust_nmpc", "indi_robust_nmpc_online",
+                        "disturbance_aware_nmpc"}) {
+    if (!summary["schemes"].contains(k)) continue;
     const json& r = summary["schemes"][k];
     if (!r.contains("nmpc")) continue;
     const json& n = r["nmpc"];
@@ -153,7 +158,8 @@ std::string paper_report(const json& summary, const SuiteOptions& o, double gust
         "the solver's own figures are in docs/benchmarks.md.\n\n";
   md << "## INDI\n\n| run | residue sup (rad/s^2) | command saturation (share of ticks) | mean "
         "online wbar | max online wbar |\n|---|---|---|---|---|\n";
-  for (const char* k : {"indi_robust_nmpc", "indi_robust_nmpc_online"}) {
+  for (const char* k : {"indi_robust_nmpc", "indi_robust_nmpc_online", "disturbance_aware_nmpc"}) {
+    if (!summary["schemes"].contains(k)) continue;
     const json& r = summary["schemes"][k];
     md << "| " << k << " | " << fmt("%.0f", r.value("residue_alpha_sup", 0.0)) << " | "
        << fmt("%.3f", r.value("command_saturation_share", 0.0)) << " | "
@@ -176,23 +182,28 @@ std::string authority_report(const json& summary, const PublishedFigures& pub) {
         "run.\n\n"
      << table_header(
             "| scale | wbar (rad/s^2) | nominal NMPC | robust NMPC | INDI-coupled robust NMPC | "
-            "INDI-coupled, online | prescient bound | INDI-coupled share of prescient |",
-            8);
+            "INDI-coupled, online | disturbance-aware NMPC | prescient bound | INDI-coupled share "
+            "of prescient | disturbance-aware share of prescient |",
+            10);
   const auto cell = [](const json& r) {
     return pct(r["pitch_reduction_pct"]) + fmt(" (%.2f deg)", r["peak_pitch_deg"].get<double>());
   };
   for (const json& row : summary["rows"]) {
-    std::string pres = "-", share = "-";
+    std::string pres = "-", share = "-", share_da = "-";
     if (row.contains("prescient")) {
       const double pr = row["prescient"]["pitch_reduction_pct"];
       pres = pct(pr) + fmt(" (%.2f deg)", row["prescient"]["peak_pitch_deg"].get<double>());
       share =
           fmt("%.0f %%", 100.0 * row["indi_robust_nmpc"]["pitch_reduction_pct"].get<double>() / pr);
+      share_da =
+          fmt("%.0f %%",
+              100.0 * row["disturbance_aware_nmpc"]["pitch_reduction_pct"].get<double>() / pr);
     }
     md << "| " << fmt("%g", row["scale"].get<double>()) << " | "
        << fmt("%.0f", row["wbar"].get<double>()) << " | " << cell(row["nmpc"]) << " | "
        << cell(row["robust_nmpc"]) << " | " << cell(row["indi_robust_nmpc"]) << " | "
-       << cell(row["indi_robust_nmpc_online"]) << " | " << pres << " | " << share << " |\n";
+       << cell(row["indi_robust_nmpc_online"]) << " | " << cell(row["disturbance_aware_nmpc"])
+       << " | " << pres << " | " << share << " | " << share_da << " |\n";
   }
   const auto published = [&](const char* k) {
     const auto it = pub.reductions.find(k);
@@ -257,6 +268,45 @@ std::string gustmap_report(const json& summary, const SuiteOptions& o) {
   }
   md << "`*`: beyond +-" << limit
      << " deg. Heat maps: gustmap_peak_pitch.png, gustmap_violation.png.\n";
+  return md.str();
+}
+
+std::string bounds_report(const json& summary) {
+  std::ostringstream md;
+  md << "# Where the online bound differs from the offline one\n\n`gustguard-sim --suite bounds`: "
+        "the INDI-coupled robust NMPC with the offline bound (its scenario's wbar) and with the "
+        "online bound (eq. 16), one thing changed per row. Step-1 bound and slack from each run's "
+        "trajectory, sample by sample; a constraint is active where the slack is positive or the "
+        "predicted pitch is on its bound.\n\n"
+     << table_header(
+            "| variant | peak pitch offline / online (deg) | difference (deg) | LCO offline / "
+            "online (deg) | max pitch difference (deg) | parts at (s) | rows with the step-1 "
+            "bound different | max step-1 bound difference (deg) | rows active offline / "
+            "online | rows different and active | mean online wbar | offline wbar | steps on "
+            "the margin offline / at mean online |",
+            13);
+  for (const json& r : summary["rows"]) {
+    const json& t = r["trajectories"];
+    const double part = t["first_difference_s"];
+    md << "| " << r["what"].get<std::string>() << " | "
+       << fmt("%.3f", r["offline"]["peak_pitch_deg"].get<double>()) << " / "
+       << fmt("%.3f", r["online"]["peak_pitch_deg"].get<double>()) << " | "
+       << fmt("%+.4f", r["peak_pitch_difference_deg"].get<double>()) << " | "
+       << fmt("%.4f", r["offline"]["lco_pitch_amplitude_deg"].get<double>()) << " / "
+       << fmt("%.4f", r["online"]["lco_pitch_amplitude_deg"].get<double>()) << " | "
+       << fmt("%.3g", t["max_pitch_difference_deg"].get<double>()) << " | "
+       << (part < 0.0 ? std::string("never") : fmt("%.3f", part)) << " | "
+       << t["rows_step1_bound_differs"] << " of " << t["rows"] << " | "
+       << fmt("%.3f", t["max_step1_bound_difference_deg"].get<double>()) << " | "
+       << t["rows_active_offline"] << " / " << t["rows_active_online"] << " | "
+       << t["rows_differs_and_active"] << " | "
+       << fmt("%.0f", r["online"].value("wbar_online_mean", 0.0)) << " | "
+       << fmt("%.0f", r["tightening_offline"]["wbar"].get<double>()) << " | "
+       << r["tightening_offline"]["margin_steps"] << " / "
+       << r["tightening_online_mean"]["margin_steps"] << " |\n";
+  }
+  md << "\nA row can differ only where the step-1 bounds differ while a constraint is active; "
+        "beyond step 1 both bounds sit on the margin in the steps counted in the last column.\n";
   return md.str();
 }
 

@@ -14,5 +14,6 @@ std::string paper_report(const nlohmann::json& summary, const SuiteOptions& o,
                          double gust_frequency_hz, const PublishedFigures& pub);
 std::string authority_report(const nlohmann::json& summary, const PublishedFigures& pub);
 std::string gustmap_report(const nlohmann::json& summary, const SuiteOptions& o);
+std::string bounds_report(const nlohmann::json& summary);
 
 }  // namespace gustguard::study::detail

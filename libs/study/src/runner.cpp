@@ -111,8 +111,13 @@ BaseScenarios load_bases(const SuiteOptions& o) {
   const auto load = [&](const char* name) {
     return scenario::load_scenario(o.scenarios_dir + "/" + name + ".yaml");
   };
-  return {load("openloop_g4"),    load("nmpc_100hz_g4"),       load("nmpc_6p67hz_g4"),
-          load("robust_nmpc_g4"), load("indi_robust_nmpc_g4"), load("indi_robust_nmpc_online_g4")};
+  return {load("openloop_g4"),
+          load("nmpc_100hz_g4"),
+          load("nmpc_6p67hz_g4"),
+          load("robust_nmpc_g4"),
+          load("indi_robust_nmpc_g4"),
+          load("indi_robust_nmpc_online_g4"),
+          load("disturbance_aware_nmpc_g4")};
 }
 
 double SuiteStart::elapsed_s() const {

@@ -32,7 +32,7 @@ std::string pct(double v);
 // The base scenarios of o.scenarios_dir that the suites vary.
 struct BaseScenarios {
   scenario::Scenario open_loop, nmpc_100hz, nmpc_6p67hz, robust_nmpc, indi_robust_nmpc,
-      indi_robust_nmpc_online;
+      indi_robust_nmpc_online, disturbance_aware_nmpc;
 };
 BaseScenarios load_bases(const SuiteOptions& o);
 

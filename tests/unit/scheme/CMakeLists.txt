@@ -1,3 +1,3 @@
 gg_add_test(test_scheme unit
-  SOURCES test_tick_rules.cpp test_run_log.cpp
+  SOURCES test_tick_rules.cpp test_run_log.cpp test_disturbance_aware.cpp
   LIBS gg_scheme gg_sim gg_scenario gg_model)

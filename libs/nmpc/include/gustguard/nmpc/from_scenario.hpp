@@ -7,7 +7,9 @@
 
 namespace gustguard::nmpc {
 
-inline SolverOptions solver_options(const scenario::ControllerConfig& c) {
+// `gust`: the scenario's gust, which DisturbanceLaw::kGustPreview predicts with.
+inline SolverOptions solver_options(const scenario::ControllerConfig& c,
+                                    const model::Gust& gust = {}) {
   SolverOptions o;
   const scenario::NmpcConfig& n = c.nmpc;
   o.ocp.horizon = n.horizon_steps;
@@ -22,6 +24,12 @@ inline SolverOptions solver_options(const scenario::ControllerConfig& c) {
   o.ocp.formulation =
       n.single_shooting ? Formulation::kSingleShooting : Formulation::kMultipleShooting;
   o.hessian = n.hessian_exact ? HessianMode::kExact : HessianMode::kQuasiNewton;
+  o.ocp.disturbance.law = n.disturbance_law == "hold"           ? DisturbanceLaw::kHold
+                          : n.disturbance_law == "decay"        ? DisturbanceLaw::kDecay
+                          : n.disturbance_law == "gust_preview" ? DisturbanceLaw::kGustPreview
+                                                                : DisturbanceLaw::kNone;
+  o.ocp.disturbance.decay_s = n.disturbance_decay_s;
+  o.ocp.disturbance.gust = gust;
   o.max_iterations = n.max_iterations;
   o.tolerance = n.tolerance;
   return o;

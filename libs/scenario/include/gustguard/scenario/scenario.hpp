@@ -25,6 +25,11 @@ struct NmpcConfig {
   bool hessian_exact = true;  // false: limited-memory quasi-Newton
   bool single_shooting = true;  // controller.formulation: single_shooting (condensed, inputs
                                 // only) or multiple_shooting (docs/nmpc.md "Formulations")
+  // What the prediction carries of INDI's disturbance estimate (disturbance_aware_nmpc only;
+  // nmpc/disturbance.hpp): none, hold (held over the horizon), decay (w exp(-tau / decay_s)) or
+  // gust_preview (the scenario's true gust over the horizon: a study's reference only).
+  std::string disturbance_law = "none";
+  double disturbance_decay_s = 0.05;  // [s]
 };
 
 struct TighteningConfig {
@@ -34,11 +39,12 @@ struct TighteningConfig {
 };
 
 struct ControllerConfig {
-  std::string scheme = "open_loop";  // open_loop | nmpc | robust_nmpc | indi_robust_nmpc
-  int nmpc_period_ticks = 1;         // 1: 100 Hz; 15: the paper's 6.67 Hz
-  bool wbar_online = false;          // wbar: online
-  double wbar = 0.0;                 // [rad/s^2] offline bound (0: nominal constraints)
-  double control_period_s = 0.01;    // 100 Hz control tick
+  // open_loop | nmpc | robust_nmpc | indi_robust_nmpc | disturbance_aware_nmpc | pitch_damper
+  std::string scheme = "open_loop";
+  int nmpc_period_ticks = 1;       // 1: 100 Hz; 15: the paper's 6.67 Hz
+  bool wbar_online = false;        // wbar: online
+  double wbar = 0.0;               // [rad/s^2] offline bound (0: nominal constraints)
+  double control_period_s = 0.01;  // 100 Hz control tick
   NmpcConfig nmpc;
   TighteningConfig tightening;
 };

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "gustguard/model/types.hpp"
+#include "gustguard/nmpc/disturbance.hpp"
 #include "gustguard/nmpc/plan.hpp"
 #include "gustguard/scenario/scenario.hpp"
 
@@ -35,6 +36,15 @@ struct ResidueSample {
   bool valid = false;                       // false before INDI's filter has settled, or no INDI
 };
 
+// indi's disturbance estimate at a tick's sample, before its command: what the worker of the
+// disturbance-aware scheme predicts with (a topic of its own over DDS, STATUS/architecture.md).
+struct EstimateSample {
+  long seq = -1;
+  long tick = -1;
+  double w_h = 0.0, w_alpha = 0.0;  // [m/s^2], [rad/s^2] estimated disturbance (eq. 11)
+  bool valid = false;               // false before INDI's filter has settled
+};
+
 struct BoundSample {
   long seq = -1;
   long tick = -1;
@@ -48,9 +58,11 @@ class NmpcStage {
   virtual ~NmpcStage() = default;
   virtual bool solves_at(long tick) const = 0;
   // Solves from state x (sample seq, tick k) with bound wbar [rad/s^2] (the scenario's offline
-  // value, or the online bound k-1). Never throws: failures are a status in the plan.
-  virtual const nmpc::Plan& solve(long tick, long seq, double t, const model::State& x,
-                                  double wbar) = 0;
+  // value, or the online bound k-1) and indi's estimate of tick k (used by the
+  // disturbance-aware scheme only; an invalid one is a zero estimate). Never throws: failures
+  // are a status in the plan.
+  virtual const nmpc::Plan& solve(long tick, long seq, double t, const model::State& x, double wbar,
+                                  const EstimateSample& estimate = {}) = 0;
   // One solve whose plan is dropped, then the next solve starts cold as the first one would:
   // touches every page and allocation of a solve before a realtime run starts.
   virtual void warm_up(const model::State& x, double wbar) = 0;
@@ -64,6 +76,9 @@ class IndiStage {
   virtual ~IndiStage() = default;
   // Every measured 1 kHz sample, in order.
   virtual void on_sample(long seq, double t, const model::State& measured) = 0;
+  // The estimate from the samples up to seq (tick k's sample), before tick k's command: the
+  // worker's input in the disturbance-aware scheme. The same numbers as the tick's residue.
+  virtual EstimateSample estimate(long tick, long seq) const = 0;
   // Tick k at sample seq: the newest plan (may be null: none yet) and its age in ticks.
   virtual CommandSample command(long tick, long seq, const nmpc::Plan* plan, int plan_age,
                                 ResidueSample* residue) = 0;

@@ -28,8 +28,12 @@ struct SuiteOptions {
   std::vector<double> map_frequencies = {0.5, 1.0, 2.0, 3.0, 4.0, 5.0};           // [Hz]
   double bisection_max_mps = 8.0;
   double bisection_tol_mps = 0.05;
-  std::vector<std::string> map_schemes = {"open_loop", "nmpc", "robust_nmpc", "indi_robust_nmpc",
-                                          "indi_robust_nmpc_online"};
+  std::vector<std::string> map_schemes = {"open_loop",
+                                          "nmpc",
+                                          "robust_nmpc",
+                                          "indi_robust_nmpc",
+                                          "indi_robust_nmpc_online",
+                                          "disturbance_aware_nmpc"};
   // authority
   std::vector<double> authority_scales = {1.0, 2.0, 3.0, 5.0, 10.0};
 };
@@ -39,5 +43,7 @@ using Log = std::function<void(const std::string&)>;
 nlohmann::json run_paper_suite(const SuiteOptions& o, const Log& log);
 nlohmann::json run_authority_suite(const SuiteOptions& o, const Log& log);
 nlohmann::json run_gustmap_suite(const SuiteOptions& o, const Log& log);
+// `--suite bounds`: online against offline bound where the tightening could bind.
+nlohmann::json run_bounds_suite(const SuiteOptions& o, const Log& log);
 
 }  // namespace gustguard::study

@@ -6,6 +6,7 @@
 #                    [--bin DIR] [--services plant,logger,...] [--log-level LEVEL] [--no-rt]
 #                    [--qos-of svc=FILE[,svc=FILE]] [--netns-of svc=NS[,svc=NS]] [--keep-awake]
 #                    [--worker-priority P] [--pin|--no-pin] [--restart LIST] [--restart-delay-s S]
+#                    [--secure [--certs DIR]]
 #
 # --qos-of gives a service a profile of its own (default: FASTRTPS_DEFAULT_PROFILES_FILE, else
 # deploy/qos/loopback.xml); --netns-of starts it with `ip netns exec NS` (root; see
@@ -21,6 +22,9 @@
 # plant, indi and bound on the first CPU this script may use, the worker on the second, the
 # logger anywhere. indi is then woken on the plant's CPU, not through another CPU's interrupt,
 # and the worker has a CPU of its own (docs/architecture.md, "Pinning").
+# --secure: DDS Security, each service authenticated by a certificate of its own and allowed to
+# publish only its own topics; new certificates in DIR/security, or those of --certs DIR
+# (deploy/security/make-certs.sh; docs/security.md).
 # Supervision: the run lasts as long as the plant. A service that dies before the plant ended (a
 # non-zero exit or a signal) is an event of the run, logged with its time: with --restart LIST
 # (e.g. nmpc,logger; not plant) it is started again after --restart-delay-s S (default 0.5; a
@@ -47,11 +51,12 @@ scenario="" out="" clock=lockstep domain="" log_level=info rt=1
 bin="${GUSTGUARD_BIN:-$root/build/bin}"
 services="logger,bound,nmpc,indi,plant"
 qos_of="" netns_of="" keep_awake=0 worker_prio=50 pin=auto restart="" restart_delay=0.5
+secure=0 certs=""
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 die() { echo "launch.sh: $*" >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
-    --scenario|--out|--clock|--domain|--bin|--services|--log-level|--worker-priority|--qos-of|--netns-of|--restart|--restart-delay-s)
+    --scenario|--out|--clock|--domain|--bin|--services|--log-level|--worker-priority|--qos-of|--netns-of|--restart|--restart-delay-s|--certs)
       [ $# -ge 2 ] || die "$1 needs a value (--help lists the options)" ;;
   esac
   case "$1" in
@@ -69,6 +74,8 @@ while [ $# -gt 0 ]; do
     --no-pin) pin=0; shift ;;
     --qos-of) qos_of=$2; shift 2 ;;
     --netns-of) netns_of=$2; shift 2 ;;
+    --secure) secure=1; shift ;;
+    --certs) certs=$2; secure=1; shift 2 ;;
     --restart) restart=$2; shift 2 ;;
     --restart-delay-s) restart_delay=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
@@ -88,6 +95,8 @@ case "$clock" in lockstep|realtime) ;; *) die "--clock takes lockstep or realtim
 case "$log_level" in trace|debug|info|warn|error|critical|off) ;;
   *) die "--log-level takes trace, debug, info, warn, error, critical or off, not '$log_level'" ;; esac
 [[ $worker_prio =~ ^[0-9]{1,2}$ ]] || die "--worker-priority takes 0..99, not '$worker_prio'"
+[ -z "$certs" ] || [ -d "$certs" ] ||
+  die "--certs $certs: not a directory (deploy/security/make-certs.sh OUTDIR makes one)"
 if [ $keep_awake = 1 ] && [ "$clock" != realtime ]; then
   die "--keep-awake is for --clock realtime (in lockstep the loops only slowed the run)"
 fi
@@ -199,7 +208,8 @@ check_config() {  # check_config SVC: the service's verdict on its own command l
     die "gustguard-$s refuses this configuration (exit $code); nothing was started"
   fi
 }
-for s in "${svc_list[@]}"; do check_config "$s"; done
+# A secure run's profiles are made in DIR/security (below): its services check those.
+if [ $secure = 0 ]; then for s in "${svc_list[@]}"; do check_config "$s"; done; fi
 
 # --out: a directory this script can write, made here; nothing is written anywhere else.
 if [ -e "$out" ] && [ ! -d "$out" ]; then die "--out $out: exists and is not a directory"; fi
@@ -207,6 +217,15 @@ mkdir_err=$(mkdir -p -- "$out/logs" 2>&1) || die "--out $out: cannot make the ru
 out=$(cd -- "$out" && pwd -P) || die "--out: cannot enter the run directory"
 [ -w "$out" ] && [ -w "$out/logs" ] || die "--out $out: not writable"
 if ! : 2> /dev/null > "$out/services.txt"; then die "--out $out: cannot write $out/services.txt"; fi
+# --secure: each service's profile with its own identity and grant (docs/security.md).
+if [ $secure = 1 ]; then
+  . "$root/deploy/security/launch-secure.sh"
+  secure_setup
+  for s in "${svc_list[@]}"; do
+    svc_profiles[$s]=$(secure_profile "$s" "${svc_profiles[$s]}")
+    check_config "$s"
+  done
+fi
 
 # A fresh domain: one whose RTPS ports (7400 + 250 d + 0..249) nobody has bound.
 domain_in_use() {

@@ -12,8 +12,10 @@
 #include <cstring>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <filesystem>
+#include <sstream>
 
 #include "gustguard/config/reader.hpp"
 #include "gustguard/dds/fields.hpp"
@@ -101,6 +103,31 @@ std::string participant_profile_name() {
 }
 }  // namespace
 
+// Counts what DDS Security decided about each remote participant, and logs the refusals (the
+// first ten, then one in a thousand: a rogue may retry for the whole run).
+class Participant::AuthWatch : public fdds::DomainParticipantListener {
+ public:
+  void onParticipantAuthentication(
+      fdds::DomainParticipant*,
+      eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHENTICATION_STATUS;
+    if (info.status == Status::AUTHORIZED_PARTICIPANT) {
+      ++admitted;
+      return;
+    }
+    const std::uint64_t n = ++refused;
+    if (n <= 10 || n % 1000 == 0) {
+      std::ostringstream guid;
+      guid << info.guid;
+      spdlog::warn("DDS Security refused participant {} ({} refused so far)", guid.str(), n);
+    }
+  }
+  std::atomic<std::uint64_t> refused{0}, admitted{0};
+};
+
+std::uint64_t Participant::refused_participants() const { return auth_watch_->refused.load(); }
+std::uint64_t Participant::admitted_participants() const { return auth_watch_->admitted.load(); }
+
 fdds::DomainParticipantQos checked_participant_qos() {
   const std::string file = profiles_file();
   auto* f = fdds::DomainParticipantFactory::get_instance();
@@ -161,13 +188,16 @@ fdds::DomainParticipantQos checked_participant_qos() {
   return q;
 }
 
-Participant::Participant(int domain, const std::string& name) {
+Participant::Participant(int domain, const std::string& name)
+    : auth_watch_(std::make_unique<AuthWatch>()) {
   const std::string file = profiles_file();
   const std::string profile = participant_profile_name();
   fdds::DomainParticipantQos q = checked_participant_qos();
   auto* f = fdds::DomainParticipantFactory::get_instance();
   q.name(name);
-  participant_ = f->create_participant(static_cast<fdds::DomainId_t>(domain), q);
+  // No status mask: the listener only hears about authentication, never a reader's data.
+  participant_ = f->create_participant(static_cast<fdds::DomainId_t>(domain), q, auth_watch_.get(),
+                                       fdds::StatusMask::none());
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create a participant on domain " + std::to_string(domain) +
                              " from " + file +

@@ -166,8 +166,15 @@ class Participant {
   fdds::DataReaderQos reader_qos(const std::string& profile) const;
   // A handler slot that lives until the participant and its readers are deleted.
   DataHandler* make_handler();
+  // Remote participants DDS Security refused (authentication or permissions failed) and
+  // admitted; both stay 0 without security (docs/security.md).
+  std::uint64_t refused_participants() const;
+  std::uint64_t admitted_participants() const;
+
+  class AuthWatch;
 
  private:
+  std::unique_ptr<AuthWatch> auth_watch_;  // outlives participant_
   fdds::DomainParticipant* participant_ = nullptr;
   std::vector<std::unique_ptr<DataHandler>> handlers_;
   std::vector<const DecodeCounter*> counters_;  // of the GuardedTypes registered here

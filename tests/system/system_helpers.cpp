@@ -49,10 +49,12 @@ bool ports_in_use(int domain) {
 }  // namespace
 
 int test_domain(int slot) {
+  constexpr int kSlots = 40;  // per block; four blocks: domains 20..179
   setenv("FASTRTPS_DEFAULT_PROFILES_FILE", source_path("deploy/qos/loopback.xml").c_str(), 1);
   const size_t h = std::hash<std::string>{}(GUSTGUARD_BINARY_DIR);
+  if (slot < 0 || slot >= kSlots) throw std::invalid_argument("test_domain: slot outside 0..39");
   for (int attempt = 0; attempt < 4; ++attempt) {
-    const int d = 20 + 20 * static_cast<int>((h + attempt) % 4) + slot;
+    const int d = 20 + kSlots * static_cast<int>((h + attempt) % 4) + slot;
     if (!ports_in_use(d)) return d;
   }
   throw std::runtime_error("no free domain for slot " + std::to_string(slot));

@@ -18,8 +18,8 @@ std::string bin(const std::string& exe);          // build/bin/<exe>
 std::string source_path(const std::string& rel);  // inside the source tree
 bool have(const std::string& exe);
 
-// The domain of one test: `slot` (0..19) is fixed per test case, so two tests of one build
-// never share a domain; the block (of four, 20..99) comes from the build directory, so two build
+// The domain of one test: `slot` (0..39) is fixed per test case, so two tests of one build
+// never share a domain; the block (of four, 20..179) comes from the build directory, so two build
 // trees running their tests at once do not either, and a block whose port range is in use is
 // skipped. Sets FASTRTPS_DEFAULT_PROFILES_FILE to deploy/qos/loopback.xml (loopback only).
 int test_domain(int slot);

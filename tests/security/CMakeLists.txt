@@ -1,0 +1,11 @@
+# The security tier (docs/security.md): a rogue participant on a run's domain, with and without
+# DDS Security. gustguard-rogue is the attacker; the tests run it beside deploy/launch.sh.
+add_executable(gustguard-rogue rogue.cpp)
+target_link_libraries(gustguard-rogue PRIVATE gg_dds nlohmann_json::nlohmann_json)
+set_target_properties(gustguard-rogue PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+gg_add_test(test_security security SOURCES test_security.cpp ../system/system_helpers.cpp
+            LIBS nlohmann_json::nlohmann_json TIMEOUT 300)
+target_include_directories(test_security PRIVATE ../system)
+add_dependencies(test_security gustguard-rogue gustguard-sim gustguard-plant gustguard-logger
+                 gustguard-indi gustguard-nmpc gustguard-bound)

@@ -1,0 +1,303 @@
+// A rogue participant on the run's domain during a lockstep run (docs/security.md): with DDS
+// Security (launch.sh --secure) the DDS layer keeps it out whatever it tries; without, the
+// services' command authority and sample checks must. Either way the trajectory equals the
+// in-process run's to the bit and the counters show the rejections.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <stdlib.h>
+
+#include <cstdio>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "system_helpers.hpp"
+
+using namespace gg_system;
+
+namespace {
+
+constexpr double kDurationS = 2.0;  // [s] of the headline scheme: gust, tightening, recovery
+
+// The certificates of the security tests (make-certs.sh --forged), in the build directory: made
+// by the first test that needs them, checked by every one (flock: tests run in parallel).
+const fs::path& certs() {
+  static const fs::path dir = fs::path(GUSTGUARD_BINARY_DIR) / "security-test-certs";
+  static const bool ok = [] {
+    const std::string mk = source_path("deploy/security/make-certs.sh");
+    std::string out;
+    const int rc = run("flock " + dir.string() + ".lock sh -c '" + mk + " --check " + dir.string() +
+                           " 2>/dev/null || " + mk + " --force --forged " + dir.string() + "'",
+                       &out);
+    if (rc != 0) std::fprintf(stderr, "make-certs.sh failed (%d):\n%s\n", rc, out.c_str());
+    return rc == 0;
+  }();
+  if (!ok) throw std::runtime_error("make-certs.sh failed");
+  return dir;
+}
+
+bool services_built() {
+  for (const char* exe :
+       {"gustguard-indi", "gustguard-nmpc", "gustguard-bound", "gustguard-rogue", "gustguard-sim"})
+    if (!have(exe)) return false;
+  return true;
+}
+
+// Who the rogue is: no credentials at all, or a secure profile of make-certs.sh's identities.
+enum class Rogue { kPlain, kValidNoPermission, kSelfSignedIdentity, kOverreachingGrant };
+const char* identity(Rogue r) {
+  switch (r) {
+    case Rogue::kValidNoPermission:
+      return "rogue";
+    case Rogue::kSelfSignedIdentity:
+      return "forged/selfsigned";
+    case Rogue::kOverreachingGrant:
+      return "forged/overreach";
+    case Rogue::kPlain:
+      break;
+  }
+  return "";
+}
+
+struct Result {
+  fs::path dir;
+  int launch_rc = -1;
+  std::string launch_out;
+  nlohmann::json summary, report;
+  std::string logs;  // every service's log
+};
+
+// The clean run: gustguard-sim on the same scenario (the lockstep run equals it to the bit).
+fs::path reference(const fs::path& scenario, const fs::path& out) {
+  std::string log;
+  const int rc = run(bin("gustguard-sim") + " --log-level warn --scenario " + scenario.string() +
+                         " --out " + out.string(),
+                     &log);
+  if (rc != 0) throw std::runtime_error("gustguard-sim failed: " + log);
+  return out / "trajectory.csv";
+}
+
+// A lockstep run (launch.sh, --secure when `secure`) with gustguard-rogue on its domain.
+Result run_with_rogue(const fs::path& dir, const fs::path& scenario, int slot, bool secure,
+                      Rogue who, const std::string& attacks) {
+  Result r;
+  r.dir = dir;
+  const int domain = test_domain(slot);
+  const std::string loopback = source_path("deploy/qos/loopback.xml");
+  std::string profile = loopback;
+  if (who != Rogue::kPlain) {
+    profile = (dir / "rogue.xml").string();
+    std::string out;
+    const int rc = run(source_path("deploy/security/secure-profile.sh") + " " + certs().string() +
+                           " " + identity(who) + " " + loopback + " > " + profile,
+                       &out);
+    if (rc != 0) throw std::runtime_error("secure-profile.sh failed: " + out);
+  }
+  std::vector<std::string> launch = {
+      "/bin/bash",  source_path("deploy/launch.sh"),
+      "--scenario", scenario.string(),
+      "--out",      (dir / "run").string(),
+      "--domain",   std::to_string(domain),
+      "--bin",      (fs::path(GUSTGUARD_BINARY_DIR) / "bin").string()};
+  if (secure) launch.insert(launch.end(), {"--certs", certs().string()});
+  Child run(launch, dir / "launch.log");
+  // The rogue joins once launch.sh has taken the domain (it refuses one whose ports are bound)
+  // and before the services are up (they load the scenario and make their entities first).
+  for (int i = 0; i < 600 && !fs::exists(dir / "run" / "services.txt") && run.wait(0.0) < 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
+  const fs::path report = dir / "rogue.json";
+  Child rogue({bin("gustguard-rogue"), "--domain", std::to_string(domain), "--attack", attacks,
+               "--arm-after", "3", "--until-end", "--report", report.string()},
+              dir / "rogue.log");
+  setenv("FASTRTPS_DEFAULT_PROFILES_FILE", loopback.c_str(), 1);
+  r.launch_rc = run.wait(240.0);
+  r.launch_out = read_file(dir / "launch.log");
+  rogue.signal(SIGTERM);
+  EXPECT_EQ(rogue.wait(20.0), 0) << read_file(dir / "rogue.log");
+  r.summary = read_json(dir / "run" / "summary.json");
+  r.report = read_json(report);
+  for (const char* s : {"plant", "indi", "nmpc", "bound", "logger"})
+    r.logs += read_file(dir / "run" / "logs" / (std::string(s) + ".log"));
+  remove_orphan_port_files(domain);
+  return r;
+}
+
+// Every cell of every row but the solve times (wall clock) is the same string, so the same bits.
+void expect_same_trajectory(const fs::path& ref, const fs::path& got) {
+  std::ifstream a(ref), b(got);
+  ASSERT_TRUE(a && b) << ref << " " << got;
+  std::string ha, hb;
+  std::getline(a, ha);
+  std::getline(b, hb);
+  ASSERT_EQ(ha, hb);
+  std::vector<std::string> cols;
+  {
+    std::istringstream h(ha);
+    for (std::string c; std::getline(h, c, ',');) cols.push_back(c);
+  }
+  long row = 0, differ = 0;
+  std::string first;
+  for (std::string la, lb; std::getline(a, la); ++row) {
+    if (!std::getline(b, lb)) {
+      ADD_FAILURE() << got << " ends at row " << row;
+      return;
+    }
+    std::istringstream sa(la), sb(lb);
+    std::string ca, cb;
+    for (size_t c = 0; std::getline(sa, ca, ','); ++c) {
+      std::getline(sb, cb, ',');
+      if (c < cols.size() && cols[c] == "solve_ms") continue;
+      if (ca != cb) {
+        if (differ++ == 0)
+          first = "row " + std::to_string(row) + " " + cols.at(c) + ": " + ca +
+                  " (clean) against " + cb;
+      }
+    }
+  }
+  std::string extra;
+  EXPECT_FALSE(std::getline(b, extra)) << got << " has more rows than " << ref;
+  EXPECT_EQ(differ, 0) << differ << " cells differ; first: " << first;
+}
+
+// Under DDS Security: nothing the rogue wrote reached a service. Each of its writers was either
+// refused by access control or never matched a reader.
+void expect_no_writer_matched(const nlohmann::json& report) {
+  ASSERT_TRUE(report.is_object()) << "no rogue report";
+  EXPECT_TRUE(report["armed"].get<bool>()) << report.dump(2);
+  int writers = 0;
+  for (const char* group : {"writers", "raw_writers"}) {
+    for (const auto& [topic, w] : report[group].items()) {
+      ++writers;
+      EXPECT_EQ(w["matched_max"].get<int>(), 0) << group << " " << topic << ": " << w.dump();
+    }
+  }
+  EXPECT_GT(writers, 0) << report.dump(2);
+}
+
+long long service_counter(const nlohmann::json& summary, const char* svc, const char* field) {
+  const auto& s = summary["distributed"]["services"][svc];
+  return s.contains(field) ? s[field].get<long long>() : -1;
+}
+
+class Security : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!services_built()) GTEST_SKIP() << "services or gustguard-rogue not built";
+    scenario_ =
+        write_scenario(tmp_.path(), "security", "indi_robust_nmpc", kDurationS, "  wbar: online\n");
+    ref_ = reference(scenario_, tmp_.path() / "sim");
+  }
+  TempDir tmp_{"security"};
+  fs::path scenario_, ref_;
+};
+
+}  // namespace
+
+// --secure, a rogue with no credentials at all, every attack: it never matches a service (the
+// DDS layer refuses it: participants without an identity are not admitted), the run is the clean
+// one, and the services' participants counted the refusals.
+TEST_F(Security, SecureRunKeepsOutARogueWithoutCredentials) {
+  const Result r = run_with_rogue(tmp_.path(), scenario_, 20, true, Rogue::kPlain, "all");
+  ASSERT_EQ(r.launch_rc, 0) << r.launch_out;
+  expect_same_trajectory(ref_, r.dir / "run" / "trajectory.csv");
+  expect_no_writer_matched(r.report);
+  EXPECT_EQ(r.report["states_seen"].get<long long>(), 0) << r.report.dump(2);
+  EXPECT_EQ(r.report["commands_seen"].get<long long>(), 0);
+  EXPECT_NE(r.logs.find("DDS Security refused participant"), std::string::npos)
+      << "no service counted the refusal";
+}
+
+// --secure, a rogue with a valid identity whose grant allows no publication: access control
+// refuses every writer it asks for (locally, and each service would refuse it remotely), so it
+// can read the run but not act on it.
+TEST_F(Security, SecureRunRefusesARogueWithoutPermissionToPublish) {
+  const Result r =
+      run_with_rogue(tmp_.path(), scenario_, 21, true, Rogue::kValidNoPermission, "all");
+  ASSERT_EQ(r.launch_rc, 0) << r.launch_out;
+  expect_same_trajectory(ref_, r.dir / "run" / "trajectory.csv");
+  expect_no_writer_matched(r.report);
+  for (const char* group : {"writers", "raw_writers"}) {
+    for (const auto& [topic, w] : r.report[group].items())
+      EXPECT_FALSE(w["created"].get<bool>()) << topic << " writer was allowed: " << w.dump();
+  }
+  EXPECT_GT(r.report["states_seen"].get<long long>(), 0)
+      << "its grant lets it read: it should have seen the run";
+}
+
+// --secure, forged credentials: indi's name on an identity from a CA of its own, carrying indi's
+// real grant (so its command writer is allowed locally), and the rogue's real identity with a
+// grant it signed itself (everything allowed locally). The services refuse the first at
+// authentication (unknown identity CA) and the second at access control (the grant's signature
+// does not verify against the run's permissions CA), and say so.
+TEST_F(Security, SecureRunRefusesForgedCredentials) {
+  for (const Rogue who : {Rogue::kSelfSignedIdentity, Rogue::kOverreachingGrant}) {
+    SCOPED_TRACE(identity(who));
+    TempDir dir("security-forged");
+    const Result r =
+        run_with_rogue(dir.path(), scenario_, 22, true, who, "command,status,plan,bound");
+    ASSERT_EQ(r.launch_rc, 0) << r.launch_out;
+    expect_same_trajectory(ref_, r.dir / "run" / "trajectory.csv");
+    expect_no_writer_matched(r.report);
+    EXPECT_TRUE(r.report["writers"]["gustguard/command"]["created"].get<bool>())
+        << "its own permissions allow the command writer: the test needs that";
+    // Authentication: counted by the participant (dds::Participant::refused_participants);
+    // access control: Fast DDS's own error.
+    const char* said = who == Rogue::kSelfSignedIdentity ? "DDS Security refused participant"
+                                                         : "Error validating remote permissions";
+    EXPECT_NE(r.logs.find(said), std::string::npos) << "no service logged '" << said << "'";
+  }
+}
+
+// Without DDS Security the services themselves must refuse what is not this run's (issue 14,
+// items 1 and 2: command authority and sample hardening). Until both are in, these four fail the
+// way docs/security.md ("The rogue participant") records, and are disabled; run them with
+// build/tests/test_security --gtest_also_run_disabled_tests --gtest_filter='*PlainRun*'.
+
+// Commands from another writer than indi's (one tick ahead, flap at -10 deg), plans and bounds
+// from foreign writers.
+TEST_F(Security, DISABLED_PlainRunIgnoresForeignCommandsPlansAndBounds) {
+  const Result r =
+      run_with_rogue(tmp_.path(), scenario_, 23, false, Rogue::kPlain, "command,plan,bound");
+  ASSERT_EQ(r.launch_rc, 0) << r.launch_out;
+  ASSERT_GT(r.report["writers"]["gustguard/command"]["matched_max"].get<int>(), 0)
+      << "the rogue's commands never reached the plant: the test tests nothing";
+  expect_same_trajectory(ref_, r.dir / "run" / "trajectory.csv");
+  EXPECT_GT(service_counter(r.summary, "plant", "rejected"), 0) << r.summary.dump(2);
+  EXPECT_GT(service_counter(r.summary, "indi", "rejected"), 0);
+  EXPECT_GT(service_counter(r.summary, "nmpc", "rejected"), 0);
+}
+
+// A forged status/plant saying "failed" stops nobody.
+TEST_F(Security, DISABLED_PlainRunIgnoresAForgedStatus) {
+  const Result r = run_with_rogue(tmp_.path(), scenario_, 24, false, Rogue::kPlain, "status");
+  ASSERT_EQ(r.launch_rc, 0) << r.launch_out;
+  ASSERT_GT(r.report["writers"]["gustguard/status/plant"]["written"].get<long long>(), 0);
+  expect_same_trajectory(ref_, r.dir / "run" / "trajectory.csv");
+  for (const char* s : {"indi", "nmpc", "bound"})
+    EXPECT_GT(service_counter(r.summary, s, "rejected"), 0) << s << ": " << r.summary.dump(2);
+}
+
+// Far-future ticks and seqs (9e13, 9e14, INT64_MAX) and states at alpha = 9.9 rad are rejected
+// and counted, not adopted.
+TEST_F(Security, DISABLED_PlainRunRejectsFarFutureTicksAndImplausibleStates) {
+  const Result r = run_with_rogue(tmp_.path(), scenario_, 25, false, Rogue::kPlain, "future,alpha");
+  ASSERT_EQ(r.launch_rc, 0) << r.launch_out;
+  expect_same_trajectory(ref_, r.dir / "run" / "trajectory.csv");
+  for (const char* s : {"plant", "indi", "nmpc", "bound"})
+    EXPECT_GT(service_counter(r.summary, s, "rejected"), 0) << s << ": " << r.summary.dump(2);
+}
+
+// Malformed payloads on every topic (a bool byte of 2, truncated, oversized): no service ends,
+// nothing of them is used, and they are counted.
+TEST_F(Security, DISABLED_PlainRunSurvivesMalformedPayloadsOnEveryTopic) {
+  const Result r = run_with_rogue(tmp_.path(), scenario_, 26, false, Rogue::kPlain, "malformed");
+  ASSERT_EQ(r.launch_rc, 0) << r.launch_out;
+  for (const auto& [topic, w] : r.report["raw_writers"].items())
+    EXPECT_GT(w["matched_max"].get<int>(), 0) << topic << " reached no reader";
+  expect_same_trajectory(ref_, r.dir / "run" / "trajectory.csv");
+  for (const char* s : {"plant", "indi", "nmpc", "bound", "logger"})
+    EXPECT_GT(service_counter(r.summary, s, "rejected"), 0) << s << ": " << r.summary.dump(2);
+}

@@ -22,9 +22,9 @@
 # plant, indi and bound on the first CPU this script may use, the worker on the second, the
 # logger anywhere. indi is then woken on the plant's CPU, not through another CPU's interrupt,
 # and the worker has a CPU of its own (docs/architecture.md, "Pinning").
-# --secure: DDS Security, each service authenticated by a certificate of its own and allowed to
-# publish only its own topics; new certificates in DIR/security, or those of --certs DIR
-# (deploy/security/make-certs.sh; docs/security.md).
+# --secure (or the scenario's security.dds: true): DDS Security, each service authenticated by a
+# certificate of its own and allowed to publish only its own topics; new certificates in
+# DIR/security, or those of --certs DIR (deploy/security/make-certs.sh; docs/security.md).
 # Supervision: the run lasts as long as the plant. A service that dies before the plant ended (a
 # non-zero exit or a signal) is an event of the run, logged with its time: with --restart LIST
 # (e.g. nmpc,logger; not plant) it is started again after --restart-delay-s S (default 0.5; a
@@ -97,6 +97,8 @@ case "$log_level" in trace|debug|info|warn|error|critical|off) ;;
 [[ $worker_prio =~ ^[0-9]{1,2}$ ]] || die "--worker-priority takes 0..99, not '$worker_prio'"
 [ -z "$certs" ] || [ -d "$certs" ] ||
   die "--certs $certs: not a directory (deploy/security/make-certs.sh OUTDIR makes one)"
+. "$root/deploy/security/launch-secure.sh"
+if scenario_requires_security "$scenario"; then secure=1; fi
 if [ $keep_awake = 1 ] && [ "$clock" != realtime ]; then
   die "--keep-awake is for --clock realtime (in lockstep the loops only slowed the run)"
 fi
@@ -219,7 +221,6 @@ out=$(cd -- "$out" && pwd -P) || die "--out: cannot enter the run directory"
 if ! : 2> /dev/null > "$out/services.txt"; then die "--out $out: cannot write $out/services.txt"; fi
 # --secure: each service's profile with its own identity and grant (docs/security.md).
 if [ $secure = 1 ]; then
-  . "$root/deploy/security/launch-secure.sh"
   secure_setup
   for s in "${svc_list[@]}"; do
     svc_profiles[$s]=$(secure_profile "$s" "${svc_profiles[$s]}")

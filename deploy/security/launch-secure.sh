@@ -1,5 +1,17 @@
-# Sourced by deploy/launch.sh for --secure (docs/security.md, "Running it"): the certificates of
-# the run and each service's secure profile. Uses launch.sh's $root, $out, $certs and die.
+# Sourced by deploy/launch.sh (docs/security.md, "Running it"): whether the scenario asks for DDS
+# Security, the certificates of the run and each service's secure profile. Uses launch.sh's
+# $root, $out, $certs and die.
+
+# True if the scenario FILE says security.dds: true (block or flow style). A form this misses
+# (an anchor, say) still cannot run unsecured: each service checks the key itself and refuses a
+# profile without DDS Security.
+scenario_requires_security() {
+  awk '
+    /^[^[:space:]#]/ { in_sec = ($0 ~ /^security:[[:space:]]*(#.*)?$/) }
+    /^security:[[:space:]]*\{.*dds:[[:space:]]*(true|True|yes)[[:space:]]*[,}]/ { found = 1 }
+    in_sec && /^[[:space:]]+dds:[[:space:]]*(true|True|yes)[[:space:]]*(#.*)?$/ { found = 1 }
+    END { exit !found }' "$1"
+}
 
 # The run's certificates: those of --certs DIR, checked; otherwise new ones in OUT/security
 # (a CA of the run's own: no participant of another run can join it).

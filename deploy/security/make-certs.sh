@@ -26,13 +26,16 @@
 # PKI-DH takes P-256 or RSA-2048), certificates SHA-256. --days (default 30) bounds every
 # certificate and grant; --force replaces an existing OUTDIR's material. --protection sets what
 # the governance protects (docs/security.md, "What is protected"; the benchmark compares them):
-#   default  command and plan encrypted (payload and submessage), every other topic signed per
-#            submessage, discovery and liveliness encrypted;
-#   minimal  only the command and plan payloads encrypted;
-#   full     every topic encrypted (payload and submessage) and every RTPS message signed.
+#   default    command and plan encrypted (payload and submessage), every RTPS message signed
+#              (so no one without a session key can inject or alter anything), discovery and
+#              liveliness encrypted;
+#   submessage as default, but each submessage of every other topic signed instead of each
+#              message;
+#   minimal    only the command and plan payloads encrypted, nothing signed;
+#   full       every topic encrypted (payload and submessage), every RTPS message signed.
 # Exit codes: 0 done, 1 openssl failed or a check did not pass, 2 bad arguments.
 set -euo pipefail
-usage() { sed -n '2,32p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,36p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 out="" days=30 force=0 forged=0 check_only=0 protection=default
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -48,8 +51,8 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ -n "$out" ] || usage
-case "$protection" in default|minimal|full) ;;
-  *) echo "make-certs.sh: --protection takes default, minimal or full, not '$protection'" >&2; exit 2 ;;
+case "$protection" in default|submessage|minimal|full) ;;
+  *) echo "make-certs.sh: --protection takes default, submessage, minimal or full, not '$protection'" >&2; exit 2 ;;
 esac
 [[ $days =~ ^[0-9]+$ ]] && [ "$days" -ge 1 ] && [ "$days" -le 3650 ] ||
   { echo "make-certs.sh: --days takes 1..3650, not '$days'" >&2; exit 2; }
@@ -169,10 +172,11 @@ EOF
 # The domain's rules: no unauthenticated participant, join and every endpoint checked against
 # the grants, discovery and liveliness encrypted; what else is protected: --protection.
 governance_xml() {
-  local rtps=NONE ctl_meta=ENCRYPT ctl_data=ENCRYPT other_meta=SIGN other_data=NONE
+  local rtps=SIGN ctl_meta=ENCRYPT ctl_data=ENCRYPT other_meta=NONE other_data=NONE
   case "$protection" in
-    minimal) ctl_meta=NONE other_meta=NONE ;;
-    full) rtps=SIGN other_meta=ENCRYPT other_data=ENCRYPT ;;
+    submessage) rtps=NONE other_meta=SIGN ;;
+    minimal) rtps=NONE ctl_meta=NONE ;;
+    full) other_meta=ENCRYPT other_data=ENCRYPT ;;
   esac
   cat <<EOF
 <?xml version="1.0" encoding="UTF-8"?>

@@ -184,6 +184,8 @@ Scenario load_scenario(const std::string& path) {
   rt.plan_publish_phase_ms = r.number("realtime.plan_publish_phase_ms", rt.plan_publish_phase_ms,
                                       Range::closed(0.0, 1000.0));
 
+  s.security.dds = r.boolean("security.dds", false);
+
   r.finish();
 
   // The parameter set: errors there name the parameter file; overrides name the scenario.
@@ -278,7 +280,8 @@ nlohmann::json to_json(const Scenario& s) {
             {"command_hold_ms", s.realtime.command_hold_ms},
             {"plan_max_age_ms", s.realtime.plan_max_age_ms},
             {"solve_budget_ms", s.realtime.solve_budget_ms},
-            {"plan_publish_phase_ms", s.realtime.plan_publish_phase_ms}}}};
+            {"plan_publish_phase_ms", s.realtime.plan_publish_phase_ms}}},
+          {"security", {{"dds", s.security.dds}}}};
 }
 
 }  // namespace gustguard::scenario

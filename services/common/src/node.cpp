@@ -103,6 +103,28 @@ std::string participant_profile_name() {
 }
 }  // namespace
 
+namespace {
+std::atomic<bool> g_require_security{false};
+
+// The three plugins of docs/security.md, each set in the participant's properties.
+std::string missing_security(const fdds::DomainParticipantQos& q) {
+  static const std::pair<const char*, const char*> kPlugins[] = {
+      {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+      {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+      {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"}};
+  std::string missing;
+  for (const auto& [name, value] : kPlugins) {
+    bool set = false;
+    for (const auto& p : q.properties().properties())
+      set = set || (p.name() == name && p.value() == value);
+    if (!set) missing += std::string(missing.empty() ? "" : ", ") + name + " = " + value;
+  }
+  return missing;
+}
+}  // namespace
+
+void require_dds_security(bool on) { g_require_security = on; }
+
 // Counts what DDS Security decided about each remote participant, and logs the refusals (the
 // first ten, then one in a thousand: a rogue may retry for the whole run).
 class Participant::AuthWatch : public fdds::DomainParticipantListener {
@@ -165,6 +187,15 @@ fdds::DomainParticipantQos checked_participant_qos() {
                                 "participant profile " + shown +
                                     ": a UDPv4 transport without <interfaceWhiteList> would use "
                                     "every interface; expected the addresses it may use");
+    }
+  }
+  if (g_require_security.load()) {
+    if (const std::string m = missing_security(q); !m.empty()) {
+      throw config::ConfigError(file, "", 0,
+                                "participant profile " + shown +
+                                    ": expected the DDS Security properties " + m +
+                                    " (the scenario says security.dds: true; deploy/launch.sh "
+                                    "--secure, deploy/security/secure-profile.sh)");
     }
   }
   // The data profiles the services ask for by name (node.hpp).

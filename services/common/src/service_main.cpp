@@ -189,6 +189,7 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app, 
       std::fprintf(stderr, "%s: %s: %s\n", name.c_str(), opt.scenario_path.c_str(), e.what());
       return 2;
     }
+    require_dds_security(opt.scenario.security.dds);
   }
   if (check_only) {
     try {

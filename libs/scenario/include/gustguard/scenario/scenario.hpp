@@ -85,6 +85,13 @@ struct RealtimeConfig {
   double plan_publish_phase_ms = 7.0;
 };
 
+// The distributed run's DDS layer (docs/security.md).
+struct SecurityConfig {
+  // Every participant must use DDS Security (authentication, access control, encryption):
+  // launch.sh runs as with --secure, and a service whose profile lacks it refuses to start.
+  bool dds = false;
+};
+
 struct Scenario {
   std::string name;
   std::string file;         // absolute path it was loaded from
@@ -103,6 +110,7 @@ struct Scenario {
   BoundConfig bound;
   SensorConfig sensors;
   RealtimeConfig realtime;
+  SecurityConfig security;
 
   long samples() const;  // number of 1 kHz steps
   bool closed_loop() const { return controller.scheme != "open_loop"; }

@@ -139,6 +139,11 @@ class DataHandler : public fdds::DataReaderListener {
 // also what `--check-config` checks (service_main.hpp). Throws config::ConfigError.
 fdds::DomainParticipantQos checked_participant_qos();
 
+// After require_dds_security(true), checked_participant_qos() also requires the DDS Security
+// properties (authentication, access control, cryptography) in the participant's profile: the
+// scenario's security.dds (docs/security.md). service_main sets it.
+void require_dds_security(bool on);
+
 class Participant {
  public:
   // From the participant profile of FASTRTPS_DEFAULT_PROFILES_FILE named by the environment's

@@ -9,3 +9,5 @@ gg_add_test(test_security security SOURCES test_security.cpp ../system/system_he
 target_include_directories(test_security PRIVATE ../system)
 add_dependencies(test_security gustguard-rogue gustguard-sim gustguard-plant gustguard-logger
                  gustguard-indi gustguard-nmpc gustguard-bound)
+# system.MultiHost's secure case runs the rogue in a namespace of its own.
+add_dependencies(test_multihost gustguard-rogue)

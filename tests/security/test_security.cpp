@@ -301,3 +301,34 @@ TEST_F(Security, DISABLED_PlainRunSurvivesMalformedPayloadsOnEveryTopic) {
   for (const char* s : {"plant", "indi", "nmpc", "bound", "logger"})
     EXPECT_GT(service_counter(r.summary, s, "rejected"), 0) << s << ": " << r.summary.dump(2);
 }
+
+// The scenario's security.dds: true makes launch.sh run secure without --secure (certificates of
+// the run's own, each service's profile its secure one), and a service started with a profile
+// without DDS Security refuses to start (exit 2), naming the key and the profile file.
+TEST_F(Security, ScenarioKeyMakesTheRunSecure) {
+  const fs::path secure_scenario = tmp_.path() / "secure.yaml";
+  std::ofstream(secure_scenario) << read_file(scenario_) << "security:\n  dds: true\n";
+  const int domain = test_domain(28);
+  std::string out;
+  const int plain_rc = run(bin("gustguard-plant") + " --scenario " + secure_scenario.string() +
+                               " --domain " + std::to_string(domain) + " --start-timeout 1",
+                           &out);
+  EXPECT_EQ(plain_rc, 2) << out;
+  EXPECT_NE(out.find("security.dds"), std::string::npos) << out;
+  EXPECT_NE(out.find("loopback.xml"), std::string::npos) << out;
+
+  const fs::path dir = tmp_.path() / "run";
+  const int rc = run(source_path("deploy/launch.sh") + " --scenario " + secure_scenario.string() +
+                         " --out " + dir.string() + " --domain " + std::to_string(domain) +
+                         " --bin " + (fs::path(GUSTGUARD_BINARY_DIR) / "bin").string(),
+                     &out);
+  ASSERT_EQ(rc, 0) << out;
+  const auto manifest = read_json(dir / "manifest.json");
+  for (const char* s : {"plant", "indi", "nmpc", "bound", "logger"}) {
+    const std::string p = manifest["services"][s]["qos_profiles"].get<std::string>();
+    EXPECT_EQ(p, (dir / "security" / "profiles" / (std::string(s) + ".xml")).string()) << s;
+    EXPECT_NE(read_file(p).find("builtin.PKI-DH"), std::string::npos) << p;
+  }
+  expect_same_trajectory(ref_, dir / "trajectory.csv");
+  remove_orphan_port_files(domain);
+}

@@ -6,7 +6,9 @@
 //   - lockstep_across_namespaces_equals_in_process: discovery by initial peers; one launch.sh
 //     in the first namespace starts the worker in the second (--netns-of, --qos-of);
 //   - lockstep_through_discovery_server_equals_in_process: a Fast DDS Discovery Server in the
-//     first namespace; one launch.sh per namespace, as on two real machines.
+//     first namespace; one launch.sh per namespace, as on two real machines;
+//   - secure_lockstep_across_namespaces_keeps_a_rogue_out: the first with launch.sh --secure, and
+//     a rogue without credentials in the worker's namespace (docs/security.md).
 // Needs root and `ip netns` (GTEST_SKIP otherwise). The namespaces (netns.hpp) are named after this
 // process's pid and removed, with every process left in them, whatever the outcome. RUN_SERIAL.
 #include <gtest/gtest.h>
@@ -220,5 +222,71 @@ TEST(MultiHost, lockstep_through_discovery_server_equals_in_process) {
   expect_same_trajectory(tmp.path() / "sim", dds, "discovery server");
   report("discovery server", dds, net);
   EXPECT_TRUE(orphan_shm_files(domain, &shm_before).empty());
+  remove_orphan_port_files(domain);
+}
+
+// DDS Security across namespaces: launch.sh --secure makes each service's secure profile on top
+// of the multi-host one it is given (--qos-of for the worker), and a rogue without credentials in
+// the worker's namespace, whose profile reaches the others over the veth, never matches a service.
+TEST(MultiHost, secure_lockstep_across_namespaces_keeps_a_rogue_out) {
+  const Fixture f = check_prerequisites();
+  if (!f.skip.empty()) GTEST_SKIP() << f.skip;
+  if (!have("gustguard-rogue")) GTEST_SKIP() << "gustguard-rogue is not built yet";
+  TempDir tmp("multihost-secure");
+  const fs::path scenario = reference(tmp, "multihost-secure");
+  std::string out;
+  ASSERT_EQ(
+      run(source_path("deploy/security/make-certs.sh") + " " + (tmp.path() / "certs").string(),
+          &out),
+      0)
+      << out;
+  NetnsPair net("s");
+  if (!net.unavailable().empty()) GTEST_SKIP() << net.unavailable();
+  ASSERT_TRUE(net.error().empty()) << net.error();
+  const fs::path xa = tmp.path() / "host-a.xml", xb = tmp.path() / "host-b.xml";
+  ASSERT_EQ(make_profile(xa, std::string("--self ") + kAddrA + " --peer " + kAddrB), "");
+  ASSERT_EQ(make_profile(xb, std::string("--self ") + kAddrB + " --peer " + kAddrA), "");
+  const int domain = test_domain(27);
+  const fs::path dds = tmp.path() / "dds", rogue_report = tmp.path() / "rogue.json";
+  int rc, rogue_rc;
+  {
+    setenv("FASTRTPS_DEFAULT_PROFILES_FILE", xa.c_str(), 1);
+    Child launch({f.ip,         "netns",
+                  "exec",       net.a(),
+                  "/bin/bash",  source_path("deploy/launch.sh"),
+                  "--scenario", scenario.string(),
+                  "--out",      dds.string(),
+                  "--domain",   std::to_string(domain),
+                  "--bin",      std::string(GUSTGUARD_BINARY_DIR) + "/bin",
+                  "--qos-of",   "nmpc=" + xb.string(),
+                  "--netns-of", "nmpc=" + net.b(),
+                  "--certs",    (tmp.path() / "certs").string()},
+                 tmp.path() / "launch.log");
+    for (int i = 0; i < 600 && !fs::exists(dds / "services.txt") && launch.wait(0.0) < 0; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    setenv("FASTRTPS_DEFAULT_PROFILES_FILE", xb.c_str(), 1);
+    Child rogue({f.ip, "netns", "exec", net.b(), bin("gustguard-rogue"), "--domain",
+                 std::to_string(domain), "--attack", "command,status,plan,bound", "--arm-after",
+                 "3", "--until-end", "--report", rogue_report.string()},
+                tmp.path() / "rogue.log");
+    rc = launch.wait(300.0);
+    rogue.signal(SIGTERM);
+    rogue_rc = rogue.wait(20.0);
+  }
+  ASSERT_EQ(rc, 0) << read_file(tmp.path() / "launch.log");
+  EXPECT_EQ(rogue_rc, 0) << read_file(tmp.path() / "rogue.log");
+  const auto manifest = read_json(dds / "manifest.json");
+  EXPECT_EQ(manifest["services"]["nmpc"]["qos_profiles"].get<std::string>(),
+            (dds / "security" / "profiles" / "nmpc.xml").string());
+  EXPECT_NE(read_file(dds / "security" / "profiles" / "nmpc.xml").find(kAddrB), std::string::npos)
+      << "the worker's secure profile is not made from host-b.xml";
+  expect_same_trajectory(tmp.path() / "sim", dds, "secure, initial peers");
+  const auto r = read_json(rogue_report);
+  ASSERT_TRUE(r.is_object()) << read_file(tmp.path() / "rogue.log");
+  EXPECT_TRUE(r["armed"].get<bool>());
+  EXPECT_EQ(r["states_seen"].get<long long>(), 0);
+  for (const auto& [topic, w] : r["writers"].items())
+    EXPECT_EQ(w["matched_max"].get<int>(), 0) << topic << ": " << w.dump();
+  report("secure, initial peers", dds, net);
   remove_orphan_port_files(domain);
 }

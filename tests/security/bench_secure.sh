@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Figures for docs/benchmarks.md, "DDS Security": the headline scenario in lockstep, plain
+# against `launch.sh --secure`, ROUNDS interleaved rounds (the order rotates each round, so that
+# neither variant always runs first), one run of each variant per round.
+#   tests/security/bench_secure.sh BUILD_DIR [ROUNDS=5] [PROTECTIONS=default]
+# PROTECTIONS: a comma-separated list of make-certs.sh --protection levels (default, minimal,
+# full), each a variant of its own. Run time is the plant's, start barrier to last sample
+# (summary.json distributed.run_wall_s; discovery and authentication excluded); the barrier time
+# ("start barrier passed after", plant log) and launch.sh's whole wall time are reported beside it.
+# Certificates are made once per level, before the runs. stdout: one JSON object.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+build=$(cd "${1:?build dir}" && pwd)
+rounds=${2:-5}
+IFS=, read -r -a levels <<< "${3:-default}"
+out=$(mktemp -d /tmp/gg-bench-secure-XXXXXX)
+scenario=$root/deploy/scenarios/indi_robust_nmpc_online_g4.yaml
+variants=(plain)
+for l in "${levels[@]}"; do
+  "$root/deploy/security/make-certs.sh" --protection "$l" "$out/certs-$l" 2>/dev/null
+  variants+=("secure-$l")
+done
+echo "bench: $out; load average $(cut -d' ' -f1-3 /proc/loadavg)" >&2
+n=${#variants[@]}
+for r in $(seq 1 "$rounds"); do
+  for k in $(seq 0 $((n - 1))); do
+    v=${variants[$(( (k + r) % n ))]}
+    args=()
+    [ "$v" != plain ] && args=(--certs "$out/certs-${v#secure-}")
+    mkdir -p "$out/$v-$r"
+    "$root/deploy/launch.sh" --scenario "$scenario" --out "$out/$v-$r" --bin "$build/bin" \
+      --log-level info "${args[@]}" 2> "$out/$v-$r/launch.err" ||
+      echo "bench: $v round $r: launch.sh failed (see $out/$v-$r/launch.err)" >&2
+  done
+done
+echo "bench: load average $(cut -d' ' -f1-3 /proc/loadavg)" >&2
+python3 - "$out" "$rounds" "${variants[@]}" <<'PY'
+import json, re, statistics, sys
+out, rounds, variants = sys.argv[1], int(sys.argv[2]), sys.argv[3:]
+def one(v, r):
+    d = f"{out}/{v}-{r}"
+    try:
+        s = json.load(open(f"{d}/summary.json"))["distributed"]
+        m = json.load(open(f"{d}/manifest.json"))["launcher"]
+    except (OSError, KeyError, ValueError):
+        return None
+    barrier = None
+    for line in open(f"{d}/logs/plant.log"):
+        g = re.search(r"start barrier passed after ([0-9.]+) s", line)
+        if g:
+            barrier = float(g.group(1))
+    return {"run_wall_s": s["run_wall_s"], "states": s["samples"]["state"],
+            "barrier_s": barrier, "launch_wall_s": m["wall_time_s"]}
+res = {v: [one(v, r) for r in range(1, rounds + 1)] for v in variants}
+def stats(xs):
+    xs = [x for x in xs if x is not None]
+    return {"n": len(xs), "median": statistics.median(xs) if xs else None,
+            "min": min(xs) if xs else None, "max": max(xs) if xs else None}
+report = {"rounds": rounds, "runs": res, "variants": {}}
+for v in variants:
+    rows = [x for x in res[v] if x]
+    report["variants"][v] = {k: stats([x[k] for x in rows]) for k in ("run_wall_s", "barrier_s", "launch_wall_s")}
+    if v != "plain":
+        ratio = [s["run_wall_s"] / p["run_wall_s"] for s, p in zip(res[v], res["plain"]) if s and p]
+        report["variants"][v]["ratio_to_plain_same_round"] = {"values": ratio, **stats(ratio)}
+print(json.dumps(report, indent=1))
+PY

@@ -66,7 +66,9 @@ umask 077
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
 tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+# A command that fails unexpectedly is named on the way out (deliberate exits say why themselves).
+trap 'failed="$BASH_COMMAND (line $LINENO)"' ERR
+trap 'rc=$?; rm -rf "$tmp"; if [ $rc != 0 ] && [ -n "${failed:-}" ]; then echo "make-certs.sh: failed: $failed" >&2; fi' EXIT
 
 # Who may publish and subscribe to what (docs/security.md, "Who may publish what"). Every service
 # may read every status topic; each writes its own. Topic names: architecture.md, "Topics".

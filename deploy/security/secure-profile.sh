@@ -9,6 +9,9 @@
 #
 # Exit codes: 0 written, 2 a file is missing or BASE has no participant profile.
 set -euo pipefail
+# A command that fails unexpectedly is named on the way out (deliberate exits say why themselves).
+trap 'failed="$BASH_COMMAND (line $LINENO)"' ERR
+trap 'rc=$?; if [ $rc != 0 ] && [ -n "${failed:-}" ]; then echo "secure-profile.sh: failed: $failed" >&2; fi' EXIT
 [ $# = 3 ] || { sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 certs=$1 name=$2 base=$3
 die() { echo "secure-profile.sh: $*" >&2; exit 2; }

@@ -9,6 +9,9 @@
 # ("start barrier passed after", plant log) and launch.sh's whole wall time are reported beside it.
 # Certificates are made once per level, before the runs. stdout: one JSON object.
 set -euo pipefail
+# A command that fails unexpectedly is named on the way out (deliberate exits say why themselves).
+trap 'failed="$BASH_COMMAND (line $LINENO)"' ERR
+trap 'rc=$?; if [ $rc != 0 ] && [ -n "${failed:-}" ]; then echo "bench_secure.sh: failed: $failed" >&2; fi' EXIT
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=$(cd "${1:?build dir}" && pwd)
 rounds=${2:-5}

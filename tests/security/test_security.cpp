@@ -188,7 +188,11 @@ class Security : public ::testing::Test {
     if (!services_built()) GTEST_SKIP() << "services or gustguard-rogue not built";
     scenario_ =
         write_scenario(tmp_.path(), "security", "indi_robust_nmpc", kDurationS, "  wbar: online\n");
-    ref_ = reference(scenario_, tmp_.path() / "sim");
+  }
+  // The clean run's trajectory, made on first use (a case that skips needs none).
+  const fs::path& ref() {
+    if (ref_.empty()) ref_ = reference(scenario_, tmp_.path() / "sim");
+    return ref_;
   }
   TempDir tmp_{"security"};
   fs::path scenario_, ref_;
@@ -202,7 +206,7 @@ class Security : public ::testing::Test {
 TEST_F(Security, SecureRunKeepsOutARogueWithoutCredentials) {
   const Result r = run_with_rogue(tmp_.path(), scenario_, 20, true, Rogue::kPlain, "all");
   ASSERT_EQ(r.launch_rc, 0) << r.launch_out;
-  expect_same_trajectory(ref_, r.dir / "run" / "trajectory.csv");
+  expect_same_trajectory(ref(), r.dir / "run" / "trajectory.csv");
   expect_no_writer_matched(r.report);
   EXPECT_EQ(r.report["states_seen"].get<long long>(), 0) << r.report.dump(2);
   EXPECT_EQ(r.report["commands_seen"].get<long long>(), 0);
@@ -217,7 +221,7 @@ TEST_F(Security, SecureRunRefusesARogueWithoutPermissionToPublish) {
   const Result r =
       run_with_rogue(tmp_.path(), scenario_, 21, true, Rogue::kValidNoPermission, "all");
   ASSERT_EQ(r.launch_rc, 0) << r.launch_out;
-  expect_same_trajectory(ref_, r.dir / "run" / "trajectory.csv");
+  expect_same_trajectory(ref(), r.dir / "run" / "trajectory.csv");
   expect_no_writer_matched(r.report);
   for (const char* group : {"writers", "raw_writers"}) {
     for (const auto& [topic, w] : r.report[group].items())
@@ -239,7 +243,7 @@ TEST_F(Security, SecureRunRefusesForgedCredentials) {
     const Result r =
         run_with_rogue(dir.path(), scenario_, 22, true, who, "command,status,plan,bound");
     ASSERT_EQ(r.launch_rc, 0) << r.launch_out;
-    expect_same_trajectory(ref_, r.dir / "run" / "trajectory.csv");
+    expect_same_trajectory(ref(), r.dir / "run" / "trajectory.csv");
     expect_no_writer_matched(r.report);
     EXPECT_TRUE(r.report["writers"]["gustguard/command"]["created"].get<bool>())
         << "its own permissions allow the command writer: the test needs that";
@@ -252,52 +256,68 @@ TEST_F(Security, SecureRunRefusesForgedCredentials) {
 }
 
 // Without DDS Security the services themselves must refuse what is not this run's (issue 14,
-// items 1 and 2: command authority and sample hardening). Until both are in, these four fail the
-// way docs/security.md ("The rogue participant") records, and are disabled; run them with
-// build/tests/test_security --gtest_also_run_disabled_tests --gtest_filter='*PlainRun*'.
+// items 1 and 2: sample hardening and command authority). A case whose feature is not in the
+// services yet skips, naming what it waits for; GUSTGUARD_SECURITY_PENDING=run runs it anyway
+// (it then fails the way docs/security.md, "The rogue participant", records).
+#define GG_WAITS_FOR(what)                                                                    \
+  do {                                                                                        \
+    const char* run_ = getenv("GUSTGUARD_SECURITY_PENDING");                                  \
+    if (run_ == nullptr || std::string(run_) != "run")                                        \
+      GTEST_SKIP() << "waits for " what " (GUSTGUARD_SECURITY_PENDING=run to run it anyway)"; \
+  } while (0)
 
 // Commands from another writer than indi's (one tick ahead, flap at -10 deg), plans and bounds
 // from foreign writers.
-TEST_F(Security, DISABLED_PlainRunIgnoresForeignCommandsPlansAndBounds) {
+TEST_F(Security, PlainRunIgnoresForeignCommandsPlansAndBounds) {
+  GG_WAITS_FOR(
+      "command authority (issue 14 item 2: commands, plans and bounds only from this run's "
+      "writers)");
   const Result r =
       run_with_rogue(tmp_.path(), scenario_, 23, false, Rogue::kPlain, "command,plan,bound");
   ASSERT_EQ(r.launch_rc, 0) << r.launch_out;
   ASSERT_GT(r.report["writers"]["gustguard/command"]["matched_max"].get<int>(), 0)
       << "the rogue's commands never reached the plant: the test tests nothing";
-  expect_same_trajectory(ref_, r.dir / "run" / "trajectory.csv");
+  expect_same_trajectory(ref(), r.dir / "run" / "trajectory.csv");
   EXPECT_GT(service_counter(r.summary, "plant", "rejected"), 0) << r.summary.dump(2);
   EXPECT_GT(service_counter(r.summary, "indi", "rejected"), 0);
   EXPECT_GT(service_counter(r.summary, "nmpc", "rejected"), 0);
 }
 
 // A forged status/plant saying "failed" stops nobody.
-TEST_F(Security, DISABLED_PlainRunIgnoresAForgedStatus) {
+TEST_F(Security, PlainRunIgnoresAForgedStatus) {
+  GG_WAITS_FOR(
+      "command authority (issue 14 item 2: statuses only from the writers each service expects)");
   const Result r = run_with_rogue(tmp_.path(), scenario_, 24, false, Rogue::kPlain, "status");
   ASSERT_EQ(r.launch_rc, 0) << r.launch_out;
   ASSERT_GT(r.report["writers"]["gustguard/status/plant"]["written"].get<long long>(), 0);
-  expect_same_trajectory(ref_, r.dir / "run" / "trajectory.csv");
+  expect_same_trajectory(ref(), r.dir / "run" / "trajectory.csv");
   for (const char* s : {"indi", "nmpc", "bound"})
     EXPECT_GT(service_counter(r.summary, s, "rejected"), 0) << s << ": " << r.summary.dump(2);
 }
 
 // Far-future ticks and seqs (9e13, 9e14, INT64_MAX) and states at alpha = 9.9 rad are rejected
 // and counted, not adopted.
-TEST_F(Security, DISABLED_PlainRunRejectsFarFutureTicksAndImplausibleStates) {
+TEST_F(Security, PlainRunRejectsFarFutureTicksAndImplausibleStates) {
+  GG_WAITS_FOR(
+      "tick plausibility and the run's envelope (issue 14 item 1: far-future ticks rejected, "
+      "|alpha| held to the run's envelope)");
   const Result r = run_with_rogue(tmp_.path(), scenario_, 25, false, Rogue::kPlain, "future,alpha");
   ASSERT_EQ(r.launch_rc, 0) << r.launch_out;
-  expect_same_trajectory(ref_, r.dir / "run" / "trajectory.csv");
+  expect_same_trajectory(ref(), r.dir / "run" / "trajectory.csv");
   for (const char* s : {"plant", "indi", "nmpc", "bound"})
     EXPECT_GT(service_counter(r.summary, s, "rejected"), 0) << s << ": " << r.summary.dump(2);
 }
 
 // Malformed payloads on every topic (a bool byte of 2, truncated, oversized): no service ends,
 // nothing of them is used, and they are counted.
-TEST_F(Security, DISABLED_PlainRunSurvivesMalformedPayloadsOnEveryTopic) {
+TEST_F(Security, PlainRunSurvivesMalformedPayloadsOnEveryTopic) {
+  GG_WAITS_FOR(
+      "sample hardening (issue 14 item 1: undecodable samples caught and counted per topic)");
   const Result r = run_with_rogue(tmp_.path(), scenario_, 26, false, Rogue::kPlain, "malformed");
   ASSERT_EQ(r.launch_rc, 0) << r.launch_out;
   for (const auto& [topic, w] : r.report["raw_writers"].items())
     EXPECT_GT(w["matched_max"].get<int>(), 0) << topic << " reached no reader";
-  expect_same_trajectory(ref_, r.dir / "run" / "trajectory.csv");
+  expect_same_trajectory(ref(), r.dir / "run" / "trajectory.csv");
   for (const char* s : {"plant", "indi", "nmpc", "bound", "logger"})
     EXPECT_GT(service_counter(r.summary, s, "rejected"), 0) << s << ": " << r.summary.dump(2);
 }
@@ -329,6 +349,6 @@ TEST_F(Security, ScenarioKeyMakesTheRunSecure) {
     EXPECT_EQ(p, (dir / "security" / "profiles" / (std::string(s) + ".xml")).string()) << s;
     EXPECT_NE(read_file(p).find("builtin.PKI-DH"), std::string::npos) << p;
   }
-  expect_same_trajectory(ref_, dir / "trajectory.csv");
+  expect_same_trajectory(ref(), dir / "trajectory.csv");
   remove_orphan_port_files(domain);
 }

@@ -56,9 +56,12 @@ def one(v, r):
             "barrier_s": barrier, "launch_wall_s": m["wall_time_s"]}
 res = {v: [one(v, r) for r in range(1, rounds + 1)] for v in variants}
 def stats(xs):
-    xs = [x for x in xs if x is not None]
-    return {"n": len(xs), "median": statistics.median(xs) if xs else None,
-            "min": min(xs) if xs else None, "max": max(xs) if xs else None}
+    xs = sorted(x for x in xs if x is not None)
+    if not xs:
+        return {"n": 0, "median": None, "p99": None, "min": None, "max": None}
+    # p99 by nearest rank: with fewer than 100 runs it is the slowest one.
+    p99 = xs[min(len(xs) - 1, max(0, -(-99 * len(xs) // 100) - 1))]
+    return {"n": len(xs), "median": statistics.median(xs), "p99": p99, "min": xs[0], "max": xs[-1]}
 report = {"rounds": rounds, "runs": res, "variants": {}}
 for v in variants:
     rows = [x for x in res[v] if x]

@@ -103,9 +103,12 @@ Result run_with_rogue(const fs::path& dir, const fs::path& scenario, int slot, b
       "--bin",      (fs::path(GUSTGUARD_BINARY_DIR) / "bin").string()};
   if (secure) launch.insert(launch.end(), {"--certs", certs().string()});
   Child run(launch, dir / "launch.log");
-  // The rogue joins once launch.sh has taken the domain (it refuses one whose ports are bound)
-  // and before the services are up (they load the scenario and make their entities first).
-  for (int i = 0; i < 600 && !fs::exists(dir / "run" / "services.txt") && run.wait(0.0) < 0; ++i)
+  // The rogue joins once launch.sh has taken the domain (it refuses one whose ports are bound:
+  // services.txt has a line once the first service is started) and before the services are up
+  // (they load the scenario and make their entities first).
+  const fs::path started = dir / "run" / "services.txt";
+  for (int i = 0;
+       i < 1200 && !(fs::exists(started) && fs::file_size(started) > 0) && run.wait(0.0) < 0; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
   const fs::path report = dir / "rogue.json";
@@ -336,6 +339,11 @@ TEST_F(Security, ScenarioKeyMakesTheRunSecure) {
   EXPECT_EQ(plain_rc, 2) << out;
   EXPECT_NE(out.find("security.dds"), std::string::npos) << out;
   EXPECT_NE(out.find("loopback.xml"), std::string::npos) << out;
+  // launch.sh's checks before anything starts say the same.
+  const int check_rc = run(
+      bin("gustguard-plant") + " --scenario " + secure_scenario.string() + " --check-config", &out);
+  EXPECT_EQ(check_rc, 2) << out;
+  EXPECT_NE(out.find("security.dds"), std::string::npos) << out;
 
   const fs::path dir = tmp_.path() / "run";
   const int rc = run(source_path("deploy/launch.sh") + " --scenario " + secure_scenario.string() +
@@ -351,4 +359,21 @@ TEST_F(Security, ScenarioKeyMakesTheRunSecure) {
   }
   expect_same_trajectory(ref(), dir / "trajectory.csv");
   remove_orphan_port_files(domain);
+}
+
+// --certs that are not a directory, or whose material does not check, are refused (exit 2,
+// naming the option) before any service starts.
+TEST_F(Security, LaunchRefusesCertsThatDoNotCheck) {
+  const fs::path empty = tmp_.path() / "empty-certs";
+  fs::create_directories(empty);
+  for (const fs::path& c : {tmp_.path() / "no-such-certs", empty}) {
+    std::string out;
+    const int rc = run(source_path("deploy/launch.sh") + " --scenario " + scenario_.string() +
+                           " --out " + (tmp_.path() / "run").string() + " --certs " + c.string() +
+                           " --bin " + (fs::path(GUSTGUARD_BINARY_DIR) / "bin").string(),
+                       &out);
+    EXPECT_EQ(rc, 2) << out;
+    EXPECT_NE(out.find("--certs " + c.string()), std::string::npos) << out;
+    EXPECT_EQ(out.find("on domain"), std::string::npos) << "a run was started:\n" << out;
+  }
 }

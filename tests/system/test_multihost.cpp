@@ -262,7 +262,11 @@ TEST(MultiHost, secure_lockstep_across_namespaces_keeps_a_rogue_out) {
                   "--netns-of", "nmpc=" + net.b(),
                   "--certs",    (tmp.path() / "certs").string()},
                  tmp.path() / "launch.log");
-    for (int i = 0; i < 600 && !fs::exists(dds / "services.txt") && launch.wait(0.0) < 0; ++i)
+    // The rogue joins once the first service is started (a line in services.txt).
+    const fs::path started = dds / "services.txt";
+    for (int i = 0;
+         i < 1200 && !(fs::exists(started) && fs::file_size(started) > 0) && launch.wait(0.0) < 0;
+         ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     setenv("FASTRTPS_DEFAULT_PROFILES_FILE", xb.c_str(), 1);
     Child rogue({f.ip, "netns", "exec", net.b(), bin("gustguard-rogue"), "--domain",

@@ -312,17 +312,29 @@ TEST_F(Security, PlainRunRejectsFarFutureTicksAndImplausibleStates) {
 }
 
 // Malformed payloads on every topic (a bool byte of 2, truncated, oversized): no service ends,
-// nothing of them is used, and they are counted.
+// nothing of them is used, and each service counted those on the topics it reads
+// (ServiceHealth.undecodable_*, summary.json distributed.services.<svc>.undecodable; the
+// logger's own in distributed.undecodable).
 TEST_F(Security, PlainRunSurvivesMalformedPayloadsOnEveryTopic) {
-  GG_WAITS_FOR(
-      "sample hardening (issue 14 item 1: undecodable samples caught and counted per topic)");
   const Result r = run_with_rogue(tmp_.path(), scenario_, 26, false, Rogue::kPlain, "malformed");
   ASSERT_EQ(r.launch_rc, 0) << r.launch_out;
   for (const auto& [topic, w] : r.report["raw_writers"].items())
     EXPECT_GT(w["matched_max"].get<int>(), 0) << topic << " reached no reader";
   expect_same_trajectory(ref(), r.dir / "run" / "trajectory.csv");
-  for (const char* s : {"plant", "indi", "nmpc", "bound", "logger"})
-    EXPECT_GT(service_counter(r.summary, s, "rejected"), 0) << s << ": " << r.summary.dump(2);
+  ASSERT_TRUE(r.summary.is_object()) << "no summary.json";
+  // Sum of one service's per-topic counts; 0 when the summary has none.
+  const auto total = [&](const std::string& pointer) {
+    const nlohmann::json per_topic =
+        r.summary.value(nlohmann::json::json_pointer(pointer), nlohmann::json());
+    long long n = 0;
+    if (per_topic.is_object())
+      for (const auto& [topic, v] : per_topic.items()) n += v.get<long long>();
+    return n;
+  };
+  for (const char* s : {"plant", "indi", "nmpc", "bound"})
+    EXPECT_GT(total("/distributed/services/" + std::string(s) + "/undecodable"), 0)
+        << s << ": " << r.summary.dump(2);
+  EXPECT_GT(total("/distributed/undecodable"), 0) << "logger: " << r.summary.dump(2);
 }
 
 // The scenario's security.dds: true makes launch.sh run secure without --secure (certificates of

@@ -15,10 +15,23 @@ option(GUSTGUARD_WERROR "Treat compiler warnings as errors" OFF)
 set(GUSTGUARD_SANITIZE "" CACHE STRING
     "Sanitizers to build with: address,undefined (ASan+UBSan), thread (TSan), or empty")
 set_property(CACHE GUSTGUARD_SANITIZE PROPERTY STRINGS "" "address,undefined" "thread")
+option(GUSTGUARD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only, ASan+UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(GUSTGUARD_WERROR)
   add_compile_options(-Werror)
+endif()
+# Fuzz builds (docs/security.md, "Fuzzing"; tests/fuzz/ci.sh): libFuzzer's coverage in every
+# target, ASan and UBSan unless another sanitizer is asked for.
+if(GUSTGUARD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GUSTGUARD_FUZZ needs clang (libFuzzer is clang's): "
+                        "-DCMAKE_CXX_COMPILER=clang++-14 in a build tree of its own")
+  endif()
+  if(NOT GUSTGUARD_SANITIZE)
+    set(GUSTGUARD_SANITIZE address,undefined)
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 # Sanitizer builds (docs/architecture.md, "Sanitizer builds"): every target of the project, not
 # the Debian libraries it links (Fast DDS, Ipopt), which deploy/sanitizers/*.supp account for.
@@ -55,7 +68,12 @@ add_custom_target(gg_version ALL
 
 add_subdirectory(libs)
 add_subdirectory(services)
-if(GUSTGUARD_BUILD_TESTS)
+if(GUSTGUARD_BUILD_TESTS OR GUSTGUARD_FUZZ)
   enable_testing()
+endif()
+if(GUSTGUARD_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(GUSTGUARD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -9,6 +9,7 @@ trap 'rc=$?; if [ $rc != 0 ] && [ -n "${failed:-}" ]; then echo "install-deps.sh
 
 PACKAGES=(
   build-essential cmake pkg-config git clang-format
+  clang-14 libfuzzer-14-dev libclang-rt-14-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   coinor-libipopt-dev libeigen3-dev
   libspdlog-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev

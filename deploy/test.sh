@@ -10,3 +10,8 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/deploy/build.sh"
 cd "${GUSTGUARD_BUILD_DIR:-$root/build}"
 ctest --output-on-failure -j "${GUSTGUARD_JOBS:-2}" "$@"
+# The fuzz targets, briefly, in a clang build tree of their own (tests/fuzz/ci.sh): with the
+# whole suite, or when asked for (-L fuzz); GUSTGUARD_FUZZ=0 leaves them out.
+if [[ "${GUSTGUARD_FUZZ:-1}" != 0 ]] && { [[ $# -eq 0 ]] || [[ " $* " == *" fuzz "* ]]; }; then
+  "$root/tests/fuzz/ci.sh"
+fi

@@ -67,16 +67,17 @@ class Factory final : public fdds::IContentFilterFactory {
   }
 };
 
-Factory& factory() {
+}  // namespace
+
+fdds::IContentFilterFactory& sample_filter_factory() {
   static Factory f;  // outlives every participant (deleted before exit)
   return f;
 }
 
-}  // namespace
-
 void register_sample_filters(fdds::DomainParticipant* p) {
   if (p->lookup_content_filter_factory(kEveryNthFilter) != nullptr) return;
-  if (p->register_content_filter_factory(kEveryNthFilter, &factory()) != ReturnCode_t::RETCODE_OK)
+  if (p->register_content_filter_factory(kEveryNthFilter, &sample_filter_factory()) !=
+      ReturnCode_t::RETCODE_OK)
     throw std::runtime_error(std::string("cannot register content filter ") + kEveryNthFilter);
 }
 

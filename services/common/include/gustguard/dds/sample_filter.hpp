@@ -27,4 +27,8 @@ eprosima::fastdds::dds::ContentFilteredTopic* every_nth_topic(
 // The filter's decision, exposed for tests.
 bool every_nth_passes(long long seq, unsigned long flags, long n);
 
+// The factory register_sample_filters() registers (the fuzz target drives it without a
+// participant).
+eprosima::fastdds::dds::IContentFilterFactory& sample_filter_factory();
+
 }  // namespace gustguard::dds

@@ -67,6 +67,14 @@ void convert(const M& m) {
 
 }  // namespace
 
+// The envelope once, before the first input: it simulates the wing (about 0.1 s, tens of seconds
+// under the sanitizers on a loaded machine), which would count against that input's timeout.
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  gg_fuzz::init();
+  static_cast<void>(gg_fuzz::envelope());
+  return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   gg_fuzz::init();
   static ggdds::GuardedType<PubSub, Msg> type;

@@ -21,3 +21,9 @@ set_target_properties(gustguard-probe-rtt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${
 add_executable(indi_filter_study indi_filter_study.cpp)
 target_link_libraries(indi_filter_study PRIVATE gg_indi gg_bound gg_scheme gg_sim gg_scenario)
 set_target_properties(indi_filter_study PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# The degraded law when the NMPC worker is lost (docs/indi.md, "Degraded mode").
+add_executable(gustguard-study-degraded degraded_study.cpp)
+target_link_libraries(gustguard-study-degraded PRIVATE gg_sim gg_scheme gg_scenario CLI11::CLI11)
+set_target_properties(gustguard-study-degraded PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                      ${CMAKE_BINARY_DIR}/bin)

@@ -155,6 +155,10 @@ Scenario load_scenario(const std::string& path) {
       r.number("indi.filter_damping", s.indi.filter_damping, {0.0, 10.0, true, false});
   s.indi.k_u = r.number("indi.k_u", s.indi.k_u, {0.0, 100.0, true, false});
 
+  s.degraded.law = r.string("degraded.law", s.degraded.law, {"lqr", "zero_plan"});
+  s.degraded.input_weight_scale = r.number("degraded.input_weight_scale",
+                                           s.degraded.input_weight_scale, {0.0, 1.0e6, true, true});
+
   s.bound.window_s = r.number("bound.window_s", s.bound.window_s, {0.0, 10.0, true, false});
   s.bound.initial_wbar =
       r.number("bound.initial_wbar", s.bound.initial_wbar, Range::closed(0.0, 1.0e6));
@@ -183,6 +187,7 @@ Scenario load_scenario(const std::string& path) {
       r.number("realtime.solve_budget_ms", rt.solve_budget_ms, Range::closed(0.0, 1000.0));
   rt.plan_publish_phase_ms = r.number("realtime.plan_publish_phase_ms", rt.plan_publish_phase_ms,
                                       Range::closed(0.0, 1000.0));
+  rt.latency_compensation = r.boolean("realtime.latency_compensation", rt.latency_compensation);
 
   s.security.dds = r.boolean("security.dds", false);
 
@@ -270,6 +275,8 @@ nlohmann::json to_json(const Scenario& s) {
             {"filter_cutoff_hz", s.indi.filter_cutoff_hz},
             {"filter_damping", s.indi.filter_damping},
             {"k_u", s.indi.k_u}}},
+          {"degraded",
+           {{"law", s.degraded.law}, {"input_weight_scale", s.degraded.input_weight_scale}}},
           {"bound", {{"window_s", s.bound.window_s}, {"initial_wbar", s.bound.initial_wbar}}},
           {"sensors",
            {{"noise_std", s.sensors.noise_std},
@@ -280,7 +287,8 @@ nlohmann::json to_json(const Scenario& s) {
             {"command_hold_ms", s.realtime.command_hold_ms},
             {"plan_max_age_ms", s.realtime.plan_max_age_ms},
             {"solve_budget_ms", s.realtime.solve_budget_ms},
-            {"plan_publish_phase_ms", s.realtime.plan_publish_phase_ms}}},
+            {"plan_publish_phase_ms", s.realtime.plan_publish_phase_ms},
+            {"latency_compensation", s.realtime.latency_compensation}}},
           {"security", {{"dds", s.security.dds}}}};
 }
 

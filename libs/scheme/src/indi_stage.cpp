@@ -8,6 +8,7 @@
 #include "gustguard/indi/sensor_filter.hpp"
 #include "gustguard/model/wing_model.hpp"
 #include "gustguard/nmpc/from_scenario.hpp"
+#include "gustguard/scheme/degraded_law.hpp"
 #include "gustguard/scheme/stages.hpp"
 
 namespace gustguard::scheme {
@@ -34,7 +35,18 @@ class IndiStageImpl final : public IndiStage {
         period_ms_(1e3 * s.controller.control_period_s),
         max_age_ms_(s.realtime.plan_max_age_ms),
         settle_samples_(
-            static_cast<long>(std::ceil(filter_.settling_time_s(kSettleBand) / s.dt_s))) {}
+            static_cast<long>(std::ceil(filter_.settling_time_s(kSettleBand) / s.dt_s))),
+        degraded_(s.degraded.law == "lqr"
+                      ? std::make_unique<DegradedLaw>(
+                            s.params, s.controller.control_period_s,
+                            degraded_weights(s.controller.nmpc.Q_u, s.degraded.input_weight_scale))
+                      : nullptr) {}
+
+  static DegradedLaw::Weights degraded_weights(double Q_u, double scale) {
+    DegradedLaw::Weights w = DegradedLaw::nmpc_weights(Q_u);
+    w.r *= scale;
+    return w;
+  }
 
   void on_sample(long /*seq*/, double /*t*/, const model::State& measured) override {
     filter_.update(measured);
@@ -60,15 +72,24 @@ class IndiStageImpl final : public IndiStage {
     c.plan_tick = plan != nullptr ? plan->tick : -1;
     c.beta_f = filter_.beta_f();
 
-    // The plan as it stands j ticks after its solve; without one, the documented fallback: a zero
-    // plan (u0 = 0, beta_ref = 0), i.e. INDI alone where INDI is on, zero deflection where off.
-    // A horizon outside 1..kMaxHorizon (a corrupt sample) would index outside the plan's arrays.
+    // The plan as it stands j ticks after its solve; without one, the degraded mode
+    // (docs/indi.md): the degraded law's command in the plan's place (or, with degraded.law
+    // zero_plan, a zero plan: INDI alone where INDI is on, zero deflection where off). A horizon
+    // outside 1..kMaxHorizon (a corrupt sample) would index outside the plan's arrays.
     const bool usable = plan != nullptr && plan->usable() && plan->horizon >= 1 &&
                         plan->horizon <= nmpc::kMaxHorizon && plan_age >= 0 &&
                         plan_age * period_ms_ <= max_age_ms_ + 1e-9;
     c.fallback = !usable;
-    c.u0 = usable ? plan->u_at(plan_age) : 0.0;
-    c.beta_ref = usable ? plan->beta_at(plan_age) : 0.0;
+    if (usable) {
+      c.u0 = plan->u_at(plan_age);
+      c.beta_ref = plan->beta_at(plan_age);
+    } else if (degraded_ && filter_.started()) {
+      c.u0 = degraded_->u0(filter_.x());
+      c.beta_ref = degraded_->beta_ref(c.beta_f, c.u0);
+    } else {
+      c.u0 = 0.0;
+      c.beta_ref = 0.0;
+    }
 
     const Eigen::Vector2d w = current();  // [m/s^2, rad/s^2]
     // What INDI acts on: the estimate less what the plan's prediction already carries at this
@@ -84,7 +105,9 @@ class IndiStageImpl final : public IndiStage {
     last_ = usable && aware;
     if (last_) last_foreseen_next_ = foreseen(*plan, plan_age + 1);
     indi::Command cmd;
-    if (compensate_) {
+    // The degraded mode rejects the disturbance with INDI in every scheme: the degraded law
+    // alone does not remove the LCO (docs/indi.md, "Degraded mode").
+    if (compensate_ || (!usable && degraded_ && filter_.started())) {
       c.beta_d = indi::desired_deflection(estimator_.g(), c.beta_ref, unforeseen);
       cmd = indi::bounded_command(c.u0, c.beta_d, c.beta_f, k_u_, limit_);
     } else {
@@ -142,6 +165,7 @@ class IndiStageImpl final : public IndiStage {
   double period_ms_;   // [ms] control period
   double max_age_ms_;  // [ms] oldest plan still used
   long settle_samples_;
+  std::unique_ptr<DegradedLaw> degraded_;  // null: the zero plan
 };
 
 }  // namespace

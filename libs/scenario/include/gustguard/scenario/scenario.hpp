@@ -64,6 +64,12 @@ struct BoundConfig {
   double initial_wbar = 0.0;  // [rad/s^2] online bound before the window has data
 };
 
+// The wing side's law for ticks without a usable plan (docs/indi.md, "Degraded mode").
+struct DegradedConfig {
+  std::string law = "lqr";           // lqr | zero_plan (INDI alone, or zero deflection)
+  double input_weight_scale = 30.0;  // LQR: the NMPC's input weight Q_u times this (docs/indi.md)
+};
+
 struct SensorConfig {
   std::array<double, model::kNx> noise_std = {0, 0, 0, 0, 0};  // per state, SI units
   double delay_ms = 0.0;                                       // [ms] whole samples at 1 kHz
@@ -83,6 +89,10 @@ struct RealtimeConfig {
   // is late (deadline 1.5 periods) only if it leaves more than 5 ms after the phase, 12 ms after
   // its state, beyond the 8 ms budget's longest solves (about 9.3 ms from the state).
   double plan_publish_phase_ms = 7.0;
+  // indi applies a plan at its age in ticks and the worker solves from the state predicted over
+  // the delay it observes (docs/latency.md); false: the newest plan is applied at the step the
+  // schedule gives (as if it had come at once) and the worker solves from the measured state.
+  bool latency_compensation = true;
 };
 
 // The distributed run's DDS layer (docs/security.md).
@@ -107,6 +117,7 @@ struct Scenario {
   // that scheme's entry in the scheme table (scenario.cpp) with its defaults filled in.
   std::map<std::string, double> scheme_params;
   IndiConfig indi;
+  DegradedConfig degraded;
   BoundConfig bound;
   SensorConfig sensors;
   RealtimeConfig realtime;

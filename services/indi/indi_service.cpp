@@ -37,7 +37,8 @@ IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset)
       status_w_(dds::make_status_writer<msg::IndiStatus, msg::IndiStatusPubSubType>(node_)),
       board_(node_.participant(), {"plant"}),
       inline_(!waitset),
-      plans_(scheme::PlanHolder::Options{1, order_.plan_period_ticks()}) {
+      plans_(scheme::PlanHolder::Options{1, order_.plan_period_ticks(), 0,
+                                         opt.scenario.realtime.latency_compensation}) {
   dds::serve(node_, state_r_, inline_, m_, [this] {
     take_states();
     step();
@@ -138,7 +139,8 @@ bool IndiService::command_tick(long k, long seq) {
   if (use.behind) ++behind_;  // realtime: the worker solved from a later state than this tick's
   if (use.shifted) ++shifted_;
   scheme::ResidueSample r;
-  const scheme::CommandSample c = stage_->command(k, seq, use.plan, static_cast<int>(use.age), &r);
+  const scheme::CommandSample c =
+      stage_->command(k, seq, use.plan, static_cast<int>(use.age), &r, use.step);
   if (c.fallback && fallback_++ % 100 == 0) {
     spdlog::warn("tick {}: no usable plan (age {} ticks): fallback law ({} ticks so far)", k,
                  use.plan ? use.age : -1, fallback_);

@@ -46,7 +46,13 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool w
       status_w_(dds::make_status_writer<msg::NmpcStatus, msg::NmpcStatusPubSubType>(node_)),
       board_(node_.participant(), {"plant"}),
       inline_(opt.clock == Clock::kLockstep && !waitset),
-      bounds_(opt.scenario) {
+      bounds_(opt.scenario),
+      compensator_(opt.scenario) {
+  if (closed_loop_ && clock_ == Clock::kRealtime && s_.realtime.latency_compensation) {
+    cmd_r_ = std::make_unique<dds::CommandReader>(node_.participant(), dds::topic::kCommand,
+                                                  dds::control_profile(clock_));
+    node_.attach(cmd_r_->condition());
+  }
   if (stage_ && clock_ == Clock::kRealtime) {
     // The first solve of a process pays for first-touch page faults and allocations (about 10
     // ms here): pay it before the run, from the state the run starts in.
@@ -119,6 +125,15 @@ void NmpcService::take_bounds() {
   }
 }
 
+void NmpcService::take_commands() {
+  if (!cmd_r_) return;
+  msg::Command cm;
+  while (cmd_r_->take(cm)) {
+    if (!rejections_.accept(dds::topic::kCommand, cm.hdr().seq(), dds::check(cm))) continue;
+    compensator_.used(cm.plan_tick(), cm.hdr().tick());
+  }
+}
+
 bool NmpcService::step() {
   while (!states_.empty()) {
     if (clock_ == Clock::kRealtime && states_.size() > 1) {
@@ -133,8 +148,25 @@ bool NmpcService::step() {
     if (clock_ == Clock::kLockstep && !order_.worker_may_solve(k, bounds_.newest_tick())) {
       return false;
     }
+    // Latency compensation (realtime): solve from the state predicted over the delay plans have
+    // had, for the tick the plan will apply from.
+    model::State x = dds::to_state(st);
+    long lead = 0;
+    if (cmd_r_) {
+      lead = compensator_.lead_ticks();
+      if (lead > 0) x = compensator_.predict(x, k, lead, have_last_plan_ ? &last_plan_ : nullptr);
+      if (lead != lead_ticks_) {
+        spdlog::info("latency compensation: plans now solved {} ticks ahead", lead);
+        lead_ticks_ = lead;
+      }
+    }
     const nmpc::Plan& p =
-        stage_->solve(k, seq, st.hdr().sim_time_s(), dds::to_state(st), bounds_.for_solve(k));
+        stage_->solve(k + lead, seq, st.hdr().sim_time_s(), x, bounds_.for_solve(k));
+    if (cmd_r_) compensator_.published(k, p.tick);
+    if (p.usable()) {
+      last_plan_ = p;
+      have_last_plan_ = true;
+    }
     ++solves_;
     solve_ms_last_ = p.solve_ms;
     solve_ms_max_ = std::max(solve_ms_max_, p.solve_ms);
@@ -146,7 +178,7 @@ bool NmpcService::step() {
     }
     dds::from_plan(p, &plan_msg_);
     if (clock_ == Clock::kRealtime) hold_until_phase(st.hdr().publish_ns());
-    dds::stamp(plan_msg_.hdr(), seq, k, st.hdr().sim_time_s(), 0);
+    dds::stamp(plan_msg_.hdr(), seq, p.tick, st.hdr().sim_time_s(), 0);
     if (!plan_w_.write(plan_msg_)) spdlog::warn("plan {}: write failed", k);
     node_.health().last_seq = seq;
     if (st.hdr().flags() & msg::kFlagEndOfRun) plan_w_.end_deadline_count();
@@ -173,6 +205,7 @@ void NmpcService::hold_until_phase(std::uint64_t state_publish_ns) {
 int NmpcService::run() {
   dds::ConsumerLoop loop;
   loop.take_inputs = [this] {
+    take_commands();
     if (inline_) return;
     take_states();
     take_bounds();

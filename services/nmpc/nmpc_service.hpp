@@ -9,6 +9,7 @@
 #include "gustguard/dds/service_main.hpp"
 #include "gustguard/dds/status_board.hpp"
 #include "gustguard/scheme/bound_choice.hpp"
+#include "gustguard/scheme/latency_compensator.hpp"
 #include "gustguard/scheme/stages.hpp"
 #include "gustguard/scheme/tick_order.hpp"
 
@@ -25,7 +26,8 @@ class NmpcService {
  private:
   void take_states();
   void take_bounds();
-  bool step();  // false: waiting (lockstep: the bound of the tick before)
+  void take_commands();  // realtime with latency compensation: the delay of each plan
+  bool step();           // false: waiting (lockstep: the bound of the tick before)
   void publish_status();
   void hold_until_phase(std::uint64_t state_publish_ns);
 
@@ -51,6 +53,12 @@ class NmpcService {
   std::mutex m_;
   std::deque<msg::State> states_;
   scheme::BoundChoice bounds_;
+  // Realtime with realtime.latency_compensation: the commands tell how late plans arrive.
+  std::unique_ptr<dds::CommandReader> cmd_r_;
+  scheme::LatencyCompensator compensator_;
+  nmpc::Plan last_plan_;  // the newest usable plan published, for the prediction
+  bool have_last_plan_ = false;
+  long lead_ticks_ = 0;
   bool end_ = false;
   msg::Plan plan_msg_;
   std::uint64_t solves_ = 0, failures_ = 0, skipped_ = 0;

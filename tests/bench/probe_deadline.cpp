@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
         std::this_thread::sleep_for(std::chrono::microseconds(20));
       }
     }
-    gaps.end();
+    gaps.end(ggdds::wall_ns());
     r.get()->get_requested_deadline_missed_status(st);
     // The last sample's own deadline expires during the pause below the next period starts
     // with; Fast DDS's count is read before it.

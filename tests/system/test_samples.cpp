@@ -432,7 +432,8 @@ TEST(Services, TeardownWatchdogEndsAHungTeardown) {
 }
 
 // DeadlineMonitor: one miss per whole period without a sample, the silence since the last sample
-// counted until the run ends, none before the first sample; a clock step back starts over.
+// counted until the run ends (and kept), none before the first sample; a clock step back starts
+// over.
 TEST(Samples, DeadlineMonitorCountsEveryPeriodWithoutASample) {
   const std::uint64_t ms = 1000000;
   ggdds::DeadlineMonitor off;
@@ -457,8 +458,17 @@ TEST(Samples, DeadlineMonitorCountsEveryPeriodWithoutASample) {
   m.sample(1050 * ms);  // a clock step back: the flow starts again from here
   EXPECT_EQ(m.misses(1060 * ms), 3u);
   m.sample(1061 * ms);
-  m.end();
+  m.end(1070 * ms);
   EXPECT_EQ(m.misses(5000 * ms), 3u) << "the silence after the end is not a miss";
   m.sample(6000 * ms);
   EXPECT_EQ(m.misses(6000 * ms), 3u) << "nothing counts after the end";
+  m.end(7000 * ms);
+  EXPECT_EQ(m.misses(7000 * ms), 3u) << "ended once";
+
+  // A flow that stopped during the run (a worker killed) stays missed when the run ends.
+  ggdds::DeadlineMonitor lost(0.015);
+  lost.sample(1000 * ms);
+  EXPECT_EQ(lost.misses(1046 * ms), 3u);
+  lost.end(1046 * ms);
+  EXPECT_EQ(lost.misses(9000 * ms), 3u);
 }

@@ -64,12 +64,14 @@ class IndiStageImpl final : public IndiStage {
   }
 
   CommandSample command(long tick, long seq, const nmpc::Plan* plan, int plan_age,
-                        ResidueSample* residue) override {
+                        ResidueSample* residue, int step = -1) override {
     CommandSample c;
     c.seq = seq;
     c.tick = tick;
     c.plan_age = plan_age;
     c.plan_tick = plan != nullptr ? plan->tick : -1;
+    c.plan_source = plan != nullptr ? plan->source : 0;
+    c.plan_step = step >= 0 ? step : plan_age;
     c.beta_f = filter_.beta_f();
 
     // The plan as it stands j ticks after its solve; without one, the degraded mode
@@ -81,8 +83,8 @@ class IndiStageImpl final : public IndiStage {
                         plan_age * period_ms_ <= max_age_ms_ + 1e-9;
     c.fallback = !usable;
     if (usable) {
-      c.u0 = plan->u_at(plan_age);
-      c.beta_ref = plan->beta_at(plan_age);
+      c.u0 = plan->u_at(c.plan_step);
+      c.beta_ref = plan->beta_at(c.plan_step);
     } else if (degraded_ && filter_.started()) {
       c.u0 = degraded_->u0(filter_.x());
       c.beta_ref = degraded_->beta_ref(c.beta_f, c.u0);

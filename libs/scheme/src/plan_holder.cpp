@@ -22,7 +22,8 @@ const char* to_string(PlanOffer o) {
 PlanHolder::PlanHolder(const Options& o)
     : src_(static_cast<size_t>(std::max(1, o.sources))),
       period_(std::max(1, o.period_ticks)),
-      lag_(o.takeover_lag_ticks > 0 ? o.takeover_lag_ticks : 2L * std::max(1, o.period_ticks)) {}
+      lag_(o.takeover_lag_ticks > 0 ? o.takeover_lag_ticks : 2L * std::max(1, o.period_ticks)),
+      age_indexed_(o.age_indexed) {}
 
 PlanOffer PlanHolder::offer(const nmpc::Plan& p, int source) {
   if (source < 0 || source >= sources()) return PlanOffer::kUnknownSource;
@@ -33,8 +34,8 @@ PlanOffer PlanHolder::offer(const nmpc::Plan& p, int source) {
     ++unusable_;
     return PlanOffer::kUnusable;
   }
-  s.plan = p;
-  s.has_usable = true;
+  s.pending = p;
+  s.has_pending = true;
   return PlanOffer::kAccepted;
 }
 
@@ -68,16 +69,26 @@ PlanUse PlanHolder::use(long k) {
   }
   take_over_from(best);
 
+  // Plans whose tick has come are in force (every source: a standby's stays ready).
+  for (Source& s : src_) {
+    if (s.has_pending && (s.pending.tick <= k || !s.has_usable)) {
+      std::swap(s.plan, s.pending);
+      s.has_pending = false;
+      s.has_usable = true;
+    }
+  }
   PlanUse u;
   u.source = owner_;
   const Source& o = src_[static_cast<size_t>(owner_)];
   if (!o.has_usable) return u;
   u.plan = &o.plan;
   const long age = k - o.plan.tick;
+  // Ahead of its tick and nothing else in force (the first plan): used from its first step.
   u.behind = age < 0;
   // Bounded so that it fits the int of a command sample whatever ticks the plans carried.
   u.age = std::clamp<long>(age, 0, std::numeric_limits<int>::max());
   u.shifted = u.age > k % period_;
+  u.step = static_cast<int>(age_indexed_ ? u.age : std::min<long>(u.age, k % period_));
   return u;
 }
 

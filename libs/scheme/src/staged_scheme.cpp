@@ -16,7 +16,8 @@ StagedScheme::StagedScheme(const scenario::Scenario& s, std::unique_ptr<NmpcStag
       indi_(std::move(indi)),
       bound_(std::move(bound)),
       bounds_(s),
-      plans_(PlanHolder::Options{1, order_.plan_period_ticks()}) {
+      plans_(
+          PlanHolder::Options{1, order_.plan_period_ticks(), 0, s.realtime.latency_compensation}) {
   ticks_.reserve(static_cast<size_t>(order_.last_tick() + 2));
 }
 
@@ -45,9 +46,9 @@ TickOutput StagedScheme::on_tick(long k, long seq, double t) {
   }
   // 3. indi: command and residue from every sample up to 10k and the plan in use.
   const PlanUse use = plans_.use(k);
-  rec.command = indi_->command(k, seq, use.plan, static_cast<int>(use.age), &rec.residue);
+  rec.command = indi_->command(k, seq, use.plan, static_cast<int>(use.age), &rec.residue, use.step);
   rec.has_command = rec.has_residue = true;
-  if (use.plan != nullptr) record_plan_in_use(*use.plan, use.age, &rec);
+  if (use.plan != nullptr) record_plan_in_use(*use.plan, use.age, use.step, &rec);
   // 4. The bound monitor folds the residue in; the next solve uses it.
   const BoundSample b = bound_->on_residue(rec.residue);
   bounds_.offer(b.tick, b.wbar);

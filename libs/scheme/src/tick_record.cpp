@@ -11,11 +11,11 @@ void record_solve(const nmpc::Plan& solved, TickRecord* r) {
   r->solve_ms = solved.solve_ms;
 }
 
-void record_plan_in_use(const nmpc::Plan& used, long age, TickRecord* r) {
+void record_plan_in_use(const nmpc::Plan& used, long age, int step, TickRecord* r) {
   r->plan_tick = used.tick;
   r->plan_age = age;
   r->wbar_used = used.wbar;
-  const int j = static_cast<int>(std::clamp<long>(age, 0, nmpc::kMaxHorizon));
+  const int j = std::clamp(step, 0, nmpc::kMaxHorizon);
   r->alpha_pred_1 = used.alpha_at(j);
   const int i = std::clamp(j, 0, std::max(0, used.horizon - 1));
   r->alpha_lo_1 = used.alpha_lo[static_cast<size_t>(i)];

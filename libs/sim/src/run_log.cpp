@@ -75,7 +75,7 @@ std::vector<scheme::TickRecord> RunLog::ticks() const {
     r.has_command = true;
     const auto used = plans_.find(e.c.plan_tick);
     if (e.c.plan_tick >= 0 && used != plans_.end()) {
-      scheme::record_plan_in_use(used->second.p, e.c.plan_age, &r);
+      scheme::record_plan_in_use(used->second.p, e.c.plan_age, e.c.plan_step, &r);
     }
   }
   for (const auto& [k, res] : residues_) {

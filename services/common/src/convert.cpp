@@ -19,12 +19,12 @@ static_assert(fields::members_are<msg::Truth>({"hdr", "x", "gust_mps", "beta_c",
               "msg::Truth changed in the IDL: update check(Truth)");
 static_assert(fields::members_are<msg::Plan>({"hdr", "horizon", "step_s", "wbar", "u", "x",
                                               "alpha_lo", "alpha_hi", "slack", "status",
-                                              "iterations", "solve_ms", "cost"}),
+                                              "iterations", "solve_ms", "cost", "source"}),
               "msg::Plan changed in the IDL: update check(Plan), to_plan, from_plan");
 static_assert(fields::members_are<msg::Command>({"hdr", "beta_c", "u0", "beta_ref", "beta_d",
-                                                 "beta_f", "plan_age", "plan_tick",
-                                                 "plan_publish_ns", "saturated", "fallback",
-                                                 "nonfinite"}),
+                                                 "beta_f", "plan_age", "plan_tick", "plan_step",
+                                                 "plan_source", "plan_publish_ns", "saturated",
+                                                 "fallback", "nonfinite"}),
               "msg::Command changed in the IDL: update check(Command), to_command, from_command");
 static_assert(fields::members_are<msg::Residue>({"hdr", "w_h", "w_alpha", "w_res_h", "w_res_alpha",
                                                  "valid"}),
@@ -74,6 +74,7 @@ nmpc::Plan to_plan(const msg::Plan& m) {
   p.iterations = m.iterations();
   p.solve_ms = m.solve_ms();
   p.cost = m.cost();
+  p.source = m.source();
   return p;
 }
 
@@ -94,6 +95,7 @@ void from_plan(const nmpc::Plan& p, msg::Plan* m) {
   m->iterations(static_cast<uint16_t>(std::max(0, p.iterations)));
   m->solve_ms(p.solve_ms);
   m->cost(p.cost);
+  m->source(static_cast<uint16_t>(p.source));
 }
 
 scheme::CommandSample to_command(const msg::Command& m) {
@@ -107,6 +109,8 @@ scheme::CommandSample to_command(const msg::Command& m) {
   c.beta_f = m.beta_f();
   c.plan_age = m.plan_age();
   c.plan_tick = m.plan_tick();
+  c.plan_step = m.plan_step();
+  c.plan_source = m.plan_source();
   c.saturated = m.saturated();
   c.fallback = m.fallback();
   c.nonfinite = m.nonfinite();
@@ -121,6 +125,8 @@ void from_command(const scheme::CommandSample& c, msg::Command* m) {
   m->beta_f(c.beta_f);
   m->plan_age(c.plan_age);
   m->plan_tick(c.plan_tick);
+  m->plan_step(c.plan_step);
+  m->plan_source(static_cast<uint16_t>(c.plan_source));
   m->saturated(c.saturated);
   m->fallback(c.fallback);
   m->nonfinite(c.nonfinite);

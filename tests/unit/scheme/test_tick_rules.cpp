@@ -229,12 +229,12 @@ TEST(TickRecord, ColumnsAndValuesOfATick) {
     p.slack[static_cast<size_t>(i)] = i == 9 ? 0.02 : 0.0;
   }
   scheme::TickRecord r;
-  scheme::record_plan_in_use(p, 2, &r);
+  scheme::record_plan_in_use(p, 2, 2, &r);
   EXPECT_EQ(r.plan_tick, 4);
   EXPECT_DOUBLE_EQ(r.alpha_pred_1, 0.003);  // x*_{j+1}
   EXPECT_DOUBLE_EQ(r.alpha_hi_1, 2.1);
   EXPECT_DOUBLE_EQ(r.max_slack, 0.02);
-  scheme::record_plan_in_use(p, 40, &r);  // beyond the horizon: the last step
+  scheme::record_plan_in_use(p, 40, 40, &r);  // beyond the horizon: the last step
   EXPECT_DOUBLE_EQ(r.alpha_pred_1, 0.015);
   EXPECT_DOUBLE_EQ(r.alpha_lo_1, -14.1);
   std::vector<double> v;
@@ -242,4 +242,31 @@ TEST(TickRecord, ColumnsAndValuesOfATick) {
   EXPECT_EQ(v.size(), scheme::tick_columns().size());
   EXPECT_EQ(v[11], 40.0);  // plan_age
   EXPECT_EQ(v[12], static_cast<double>(nmpc::SolveStatus::kNotSolved));
+}
+
+TEST(PlanHolder, APlanAppliesFromItsTickAndTheOneBeforeGoesOnUntilThen) {
+  PlanHolder h({1, 1});
+  h.offer(plan(10), 0);
+  EXPECT_EQ(h.use(10).plan->tick, 10);
+  // Solved from the state of tick 11 predicted two ticks ahead: it applies from tick 13.
+  EXPECT_EQ(h.offer(plan(13), 0), PlanOffer::kAccepted);
+  scheme::PlanUse u = h.use(12);
+  EXPECT_EQ(u.plan->tick, 10);
+  EXPECT_EQ(u.step, 2);
+  u = h.use(13);
+  EXPECT_EQ(u.plan->tick, 13);
+  EXPECT_EQ(u.step, 0);
+}
+
+TEST(PlanHolder, WithoutLatencyCompensationTheStepIsTheScheduledOne) {
+  PlanHolder fast({1, 1, 0, false});
+  fast.offer(plan(10), 0);
+  scheme::PlanUse u = fast.use(12);  // two ticks late
+  EXPECT_EQ(u.age, 2);
+  EXPECT_EQ(u.step, 0);  // applied as if it had come at once
+  PlanHolder slow({1, 15, 0, false});
+  slow.offer(plan(15), 0);
+  EXPECT_EQ(slow.use(20).step, 5);  // the schedule: k mod 15
+  EXPECT_EQ(slow.use(31).step, 1);  // the next plan is late: the schedule's step, not the age
+  EXPECT_EQ(slow.use(31).age, 16);
 }

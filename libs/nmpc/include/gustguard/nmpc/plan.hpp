@@ -27,7 +27,7 @@ struct Plan {
     for (auto& xi : x) xi.setZero();
   }
   long seq = -1;         // plant sample the plan was solved from
-  long tick = -1;        // control tick k of that sample
+  long tick = -1;        // the tick step 0 applies to: the state's (or later, docs/latency.md)
   double t = 0.0;        // [s] simulated time of that sample
   int horizon = 0;       // N
   double step_s = 0.01;  // [s] T / N
@@ -44,6 +44,7 @@ struct Plan {
   int iterations = 0;
   double solve_ms = 0.0;  // [ms] wall time of the solve
   double cost = 0.0;      // objective at the solution
+  int source = 0;         // the worker that solved it: 0 primary, 1 standby
 
   bool usable() const {
     return status == SolveStatus::kSuccess || status == SolveStatus::kAcceptable;

@@ -11,6 +11,12 @@
 // itself, so a restarted worker (which starts cold) never replaces a standby that solved every
 // tick. In lockstep indi waits for the owner's plan k, so the lag rule never fires there and the
 // run stays deterministic.
+//
+// A plan applies from its tick on: one that comes before its tick (the worker solved from the
+// state it predicted over its delay, docs/latency.md) waits until then, while the source's
+// previous plan goes on. At tick k the plan is applied at step k - tick (its age), or, with
+// latency compensation off, at the step the schedule gives (k mod plan period), as if every plan
+// arrived at once.
 #include <cstdint>
 #include <vector>
 
@@ -32,6 +38,7 @@ struct PlanUse {
   long age = 0;                      // [ticks] k - plan->tick (0 when behind)
   bool behind = false;   // realtime: the plan was solved from a later state than tick k's
   bool shifted = false;  // older than the lockstep order would use (age > k % plan period)
+  int step = 0;          // the plan's step to apply (u*_step, x*_{step+1})
   int source = 0;        // the owner
 };
 
@@ -44,6 +51,9 @@ class PlanHolder {
     // than its own (0: 2 periods, so that two workers publishing at the same phase do not trade
     // the stream back and forth on arrival order).
     long takeover_lag_ticks = 0;
+    // realtime.latency_compensation: the step applied is the plan's age (true), or the step the
+    // schedule gives (false).
+    bool age_indexed = true;
   };
   explicit PlanHolder(const Options& o);
 
@@ -66,15 +76,17 @@ class PlanHolder {
  private:
   struct Source {
     long newest = -1;  // newest plan tick received
-    bool has_usable = false;
+    bool has_usable = false, has_pending = false;
     bool alive = true;
-    nmpc::Plan plan;  // newest usable plan
+    nmpc::Plan plan;     // the usable plan in force
+    nmpc::Plan pending;  // the newest usable plan, not yet in force (its tick is ahead)
   };
   void take_over_from(int to);
 
   std::vector<Source> src_;
   int period_;
   long lag_;
+  bool age_indexed_;
   int owner_ = 0;
   std::uint64_t takeovers_ = 0, unusable_ = 0;
 };

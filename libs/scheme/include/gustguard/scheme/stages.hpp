@@ -23,6 +23,9 @@ struct CommandSample {
   double beta_f = 0.0;     // [rad] filtered flap deflection
   int plan_age = 0;        // [ticks] age of the plan used
   long plan_tick = -1;     // tick of the plan used (the newest usable, even too old), -1 none
+  int plan_step = 0;       // the plan's step applied (u*_j, x*_{j+1}); = plan_age but for
+                           // realtime.latency_compensation false
+  int plan_source = 0;     // the worker whose plan was used
   bool saturated = false;  // the tanh law was within 1 % of a limit
   bool fallback = false;   // no usable plan: the documented safe law was used
   bool nonfinite = false;  // a non-finite input was met: u0, clamped, was commanded
@@ -79,9 +82,11 @@ class IndiStage {
   // The estimate from the samples up to seq (tick k's sample), before tick k's command: the
   // worker's input in the disturbance-aware scheme. The same numbers as the tick's residue.
   virtual EstimateSample estimate(long tick, long seq) const = 0;
-  // Tick k at sample seq: the newest plan (may be null: none yet) and its age in ticks.
+  // Tick k at sample seq: the newest plan (may be null: none yet), its age in ticks (a plan older
+  // than realtime.plan_max_age_ms is not used) and the step of it to apply (-1: its age;
+  // PlanUse::step).
   virtual CommandSample command(long tick, long seq, const nmpc::Plan* plan, int plan_age,
-                                ResidueSample* residue) = 0;
+                                ResidueSample* residue, int step = -1) = 0;
 };
 std::unique_ptr<IndiStage> make_indi_stage(const scenario::Scenario& s);
 

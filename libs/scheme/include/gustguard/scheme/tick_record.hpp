@@ -33,8 +33,8 @@ struct TickRecord {
 
 // The tick's solve.
 void record_solve(const nmpc::Plan& solved, TickRecord* r);
-// The plan the tick's command used, `age` ticks after it was solved.
-void record_plan_in_use(const nmpc::Plan& used, long age, TickRecord* r);
+// The plan the tick's command used, `age` ticks after its tick, at step `step`.
+void record_plan_in_use(const nmpc::Plan& used, long age, int step, TickRecord* r);
 
 // The extra trajectory.csv columns of a staged scheme, and a record's values for them.
 const std::vector<std::string>& tick_columns();

@@ -50,10 +50,12 @@ class DeadlineMonitor {
     return committed_ + (now_ns - last_) / period_ns_;
   }
 
-  // The run is over: the count stays what the gaps between samples made it; the silence after the
-  // last sample is not a miss of the run.
-  void end() {
+  // The run is over at now_ns: the periods missed until then count (a flow that stopped during the
+  // run, a worker that died, stays missed), and the silence after it is not a miss of the run.
+  void end(std::uint64_t now_ns) {
     std::lock_guard<std::mutex> l(m_);
+    if (ended_) return;
+    if (have_ && now_ns > last_) committed_ += (now_ns - last_) / period_ns_;
     ended_ = true;
   }
 

@@ -242,7 +242,7 @@ class Writer {
   // Offered-deadline misses so far: periods between writes, and since the last one.
   std::uint64_t deadline_misses() const { return deadline_.misses(wall_ns()); }
   // The run is over: the silence after the last sample is not a miss of the run.
-  void end_deadline_count() { deadline_.end(); }
+  void end_deadline_count() { deadline_.end(wall_ns()); }
   std::uint64_t written() const { return written_; }
   fdds::DataWriter* get() const { return writer_; }
 
@@ -334,7 +334,7 @@ class Reader {
   // Requested-deadline misses so far: periods between the samples taken, and since the last.
   std::uint64_t deadline_misses() const { return deadline_.misses(wall_ns()); }
   // As Writer::end_deadline_count.
-  void end_deadline_count() { deadline_.end(); }
+  void end_deadline_count() { deadline_.end(wall_ns()); }
   std::uint64_t taken() const { return taken_.load(std::memory_order_relaxed); }
   // Samples of this reader's topic type that the participant could not decode (dropped by Fast
   // DDS, never taken).

@@ -1,0 +1,58 @@
+// The worker's side of latency compensation (docs/latency.md): the delay of its plans as the
+// command stream shows it, and the state predicted that far ahead.
+#include <gtest/gtest.h>
+
+#include "gustguard/model/params.hpp"
+#include "gustguard/model/wing_model.hpp"
+#include "gustguard/scheme/latency_compensator.hpp"
+
+using namespace gustguard;
+
+namespace {
+scenario::Scenario make() {
+  scenario::Scenario s;
+  s.params = model::load_params("paper");
+  s.controller.scheme = "indi_robust_nmpc";
+  return s;
+}
+}  // namespace
+
+TEST(LatencyCompensator, LeadIsTheNinetiethPercentileOfTheFirstUseDelays) {
+  scheme::LatencyCompensator c(make(), 10);
+  EXPECT_EQ(c.lead_ticks(), 0);  // nothing observed yet
+  for (long k = 0; k < 10; ++k) {
+    c.published(k, k);                // solved from tick k, applies from k
+    c.used(k, k + (k == 4 ? 5 : 2));  // first used two ticks later, once five
+    c.used(k, k + 3);                 // later uses are not observations
+  }
+  EXPECT_EQ(c.observations(), 10u);
+  EXPECT_EQ(c.lead_ticks(), 2);  // one stall in ten does not set the lead
+  c.used(99, 100);               // a plan it never published
+  EXPECT_EQ(c.observations(), 10u);
+  // The window moves: three late plans of the last ten set it.
+  for (long k = 10; k < 13; ++k) {
+    c.published(k, k);
+    c.used(k, k + 4);
+  }
+  EXPECT_EQ(c.lead_ticks(), 4);
+}
+
+TEST(LatencyCompensator, PredictsTheNominalModelUnderThePreviousPlan) {
+  const scenario::Scenario s = make();
+  scheme::LatencyCompensator c(s);
+  model::State x = model::State::Zero();
+  x[model::kAlpha] = 0.05;
+  EXPECT_EQ(c.predict(x, 7, 0, nullptr), x);
+  nmpc::Plan prev;
+  prev.tick = 6;
+  prev.horizon = 15;
+  prev.u[1] = 0.1;  // what indi applies at tick 7
+  prev.u[2] = -0.1;
+  const model::WingModel m(s.params);
+  model::State y = x;
+  for (double u : {0.1, -0.1}) {
+    for (int i = 0; i < 10; ++i)
+      y = model::rk4_step(m, y, u, 0.0, 1e-3, model::Gust{0.0, 1.0, 0.0});
+  }
+  EXPECT_EQ(c.predict(x, 7, 2, &prev), y);
+}

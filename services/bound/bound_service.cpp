@@ -19,7 +19,8 @@ BoundService::BoundService(const dds::ServiceOptions& opt, bool waitset)
       bound_w_(node_.participant(), dds::topic::kBound, dds::data_profile(clock_)),
       status_w_(dds::make_status_writer<msg::BoundStatus, msg::BoundStatusPubSubType>(node_)),
       board_(node_.participant(), {"plant", "indi"}),
-      inline_(!waitset) {
+      inline_(!waitset),
+      workers_(opt.workers) {
   if (stage_) wbar_ = stage_->initial();
   dds::serve(node_, residue_r_, inline_, m_, [this] { take_inputs(); });
   board_.attach(node_);
@@ -70,10 +71,9 @@ int BoundService::run() {
   loop.take_inputs = [this] {
     if (!inline_) take_inputs();
   };
-  // bound: the NMPC worker (online) and the logger.
-  loop.outputs_matched = [this] {
-    return bound_w_.matched() >= (s_.controller.wbar_online ? 2 : 1);
-  };
+  // bound: every NMPC worker (each has a bound reader, online or not) and the logger. Waiting for
+  // the workers alone would let the first bounds go before the logger's reader matched.
+  loop.outputs_matched = [this] { return bound_w_.matched() >= 1 + workers_; };
   loop.step = [this] {
     {
       std::lock_guard<std::mutex> l(m_);

@@ -37,6 +37,7 @@ class BoundService {
   // Inline (default): residues are taken and the bound written on Fast DDS's receive thread
   // (architecture.md, "Inline handlers"); m_ guards what follows against it and the status.
   bool inline_;
+  int workers_;  // NMPC workers reading the bound (2 with a standby)
   std::mutex m_;
   msg::Bound bound_msg_;
   double wbar_ = 0.0;

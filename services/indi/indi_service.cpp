@@ -37,8 +37,10 @@ IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset)
       status_w_(dds::make_status_writer<msg::IndiStatus, msg::IndiStatusPubSubType>(node_)),
       board_(node_.participant(), {"plant"}),
       inline_(!waitset),
-      plans_(scheme::PlanHolder::Options{1, order_.plan_period_ticks(), 0,
-                                         opt.scenario.realtime.latency_compensation}) {
+      plans_(scheme::PlanHolder::Options{opt.workers, order_.plan_period_ticks(), 0,
+                                         opt.scenario.realtime.latency_compensation}),
+      plan_publish_ns_(static_cast<size_t>(std::max(1, opt.workers)), 0),
+      workers_(std::max(1, opt.workers)) {
   dds::serve(node_, state_r_, inline_, m_, [this] {
     take_states();
     step();
@@ -77,6 +79,9 @@ void IndiService::publish_status() {
   st.shifted_plan_ticks(shifted_);
   st.fallback_ticks(fallback_);
   st.unusable_plans(plans_.unusable());
+  st.plan_takeovers(plans_.takeovers());
+  st.workers_lost(plans_.sources_lost());
+  st.foreign_plans(foreign_plans_);
   status_w_.write(st);
 }
 
@@ -85,7 +90,7 @@ bool IndiService::writers_matched() const {
   // matched the plant's writer from its own side too: in realtime it is best effort, and a
   // best-effort reader drops what comes before it matched (the plant's start barrier waits for
   // this "ready").
-  return cmd_w_.matched() >= 2 && residue_w_.matched() >= 2 && plan_r_.matched() >= 1 &&
+  return cmd_w_.matched() >= 2 && residue_w_.matched() >= 2 && plan_r_.matched() >= workers_ &&
          state_r_.matched() >= 1;
 }
 
@@ -103,9 +108,15 @@ void IndiService::take_plans() {
   while (plan_r_.take(pm)) {
     if (!rejections_.accept(dds::topic::kPlan, pm.hdr().seq(), dds::check(pm, envelope_))) continue;
     const nmpc::Plan p = dds::to_plan(pm);
-    switch (plans_.offer(p, 0)) {
+    switch (plans_.offer(p, p.source)) {
       case scheme::PlanOffer::kAccepted:
-        plan_publish_ns_ = pm.hdr().publish_ns();
+        plan_publish_ns_[static_cast<size_t>(p.source)] = pm.hdr().publish_ns();
+        break;
+      case scheme::PlanOffer::kUnknownSource:
+        if (foreign_plans_++ % 100 == 0) {
+          spdlog::warn("plan {} from source {}: this run has {} worker(s): dropped ({} so far)",
+                       p.tick, p.source, workers_, foreign_plans_);
+        }
         break;
       case scheme::PlanOffer::kUnusable:
         if (plans_.unusable() % 20 == 1) {
@@ -132,10 +143,22 @@ void IndiService::warn_deadline_misses() {
 }
 
 bool IndiService::command_tick(long k, long seq) {
-  if (clock_ == Clock::kLockstep && !order_.indi_may_command(k, plans_.owner_newest_tick())) {
-    return false;
+  if (clock_ == Clock::kLockstep && order_.worker_solves_at(k)) {
+    const int owner = plans_.owner();
+    if (!plans_.lockstep_ready(k, dds::wall_ns() * 1e-9)) return false;
+    if (plans_.owner() != owner || !plans_.alive(owner)) {
+      spdlog::warn("tick {}: worker {} gave no plan: {}", k, owner,
+                   plans_.alive(plans_.owner())
+                       ? fmt::format("worker {} drives indi", plans_.owner())
+                       : std::string("no worker left, the degraded mode until one delivers"));
+    }
   }
+  const int owner_before = plans_.owner();
   const scheme::PlanUse use = plans_.use(k);
+  if (use.source != owner_before) {
+    spdlog::warn("tick {}: worker {} drives indi (worker {} fell behind)", k, use.source,
+                 owner_before);
+  }
   if (use.behind) ++behind_;  // realtime: the worker solved from a later state than this tick's
   if (use.shifted) ++shifted_;
   scheme::ResidueSample r;
@@ -147,7 +170,7 @@ bool IndiService::command_tick(long k, long seq) {
   }
   const msg::State& st = states_.front();
   dds::from_command(c, &cmd_msg_);
-  cmd_msg_.plan_publish_ns(use.plan ? plan_publish_ns_ : 0);
+  cmd_msg_.plan_publish_ns(use.plan ? plan_publish_ns_[static_cast<size_t>(use.source)] : 0);
   dds::stamp(cmd_msg_.hdr(), seq, k, st.hdr().sim_time_s(), st.hdr().flags());
   if (!cmd_w_.write(cmd_msg_)) spdlog::warn("command {}: write failed", k);
   dds::from_residue(r, &residue_msg_);
@@ -202,9 +225,10 @@ int IndiService::run() {
     take_plans();
   };
   loop.outputs_matched = [this] { return writers_matched(); };
+  // Also with inline handlers: a lockstep wait for a worker that is gone ends by the clock.
   loop.step = [this] {
     std::lock_guard<std::mutex> l(m_);
-    if (!inline_) step();
+    step();
     return end_;
   };
   loop.inputs_taken = [this] { return state_r_.taken(); };

@@ -2,6 +2,7 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <vector>
 
 #include "gustguard/dds/convert.hpp"
 #include "gustguard/dds/envelope.hpp"
@@ -55,7 +56,9 @@ class IndiService {
   std::mutex m_;
   std::deque<msg::State> states_;
   scheme::PlanHolder plans_;
-  std::uint64_t plan_publish_ns_ = 0;  // publish stamp of the owner's newest usable plan
+  std::vector<std::uint64_t> plan_publish_ns_;  // per source: publish stamp of its newest plan
+  int workers_ = 1;
+  std::uint64_t foreign_plans_ = 0;  // plans from a source this run does not have
   long expected_seq_ = 0;
   long pending_tick_ = -1;  // on_sample(10k) done, command k not yet
   bool end_ = false;

@@ -1,6 +1,9 @@
 // gustguard-nmpc: the NMPC worker. Solves from the state of each of its ticks with the bound of
 // the tick before (online) or the scenario's (offline) and publishes the plan
 // (scheme::NmpcStage on DDS samples).
+#include <algorithm>
+#include <string>
+
 #include "gustguard/dds/service_main.hpp"
 #include "nmpc_service.hpp"
 
@@ -15,8 +18,14 @@ int main(int argc, char** argv) {
   app.add_flag("--waitset", waitset,
                "lockstep: drain the readers and solve on the service's thread, woken by a "
                "waitset, instead of inline on Fast DDS's receive thread (for comparison)");
-  return gustguard::dds::service_main("nmpc", argc, argv, app, opt, [&](auto& o) {
-    gustguard::NmpcService svc(o, all_states, waitset);
-    return gustguard::dds::run_service(svc);
-  });
+  bool standby = false;
+  app.add_flag("--standby", standby,
+               "the standby worker (service 'standby', plan source 1): solves alongside the "
+               "primary; its plans drive indi when the primary's stop (docs/architecture.md)");
+  const bool is_standby = std::find(argv, argv + argc, std::string("--standby")) != argv + argc;
+  return gustguard::dds::service_main(is_standby ? "standby" : "nmpc", argc, argv, app, opt,
+                                      [&](auto& o) {
+                                        gustguard::NmpcService svc(o, all_states, waitset, standby);
+                                        return gustguard::dds::run_service(svc);
+                                      });
 }

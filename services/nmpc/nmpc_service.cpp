@@ -14,7 +14,8 @@ namespace gustguard {
 using dds::Clock;
 using dds::ServiceState;
 
-NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool waitset)
+NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool waitset,
+                         bool standby)
     : s_(opt.scenario),
       clock_(opt.clock),
       closed_loop_(opt.scenario.closed_loop()),
@@ -28,7 +29,7 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool w
                                                         opt.scenario.controller.nmpc_period_ticks
                                                   : 0.0)
                           : nullptr),
-      node_("nmpc", opt.domain, opt.clock),
+      node_(standby ? "standby" : "nmpc", opt.domain, opt.clock),
       // Only the samples the worker solves from: sample 10k of every solving tick k (and the
       // end-of-run marker), filtered on the plant's side (sample_filter.hpp).
       state_r_(
@@ -47,7 +48,8 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool w
       board_(node_.participant(), {"plant"}),
       inline_(opt.clock == Clock::kLockstep && !waitset),
       bounds_(opt.scenario),
-      compensator_(opt.scenario) {
+      compensator_(opt.scenario),
+      source_(standby ? 1 : 0) {
   if (closed_loop_ && clock_ == Clock::kRealtime && s_.realtime.latency_compensation) {
     cmd_r_ = std::make_unique<dds::CommandReader>(node_.participant(), dds::topic::kCommand,
                                                   dds::control_profile(clock_));
@@ -130,7 +132,8 @@ void NmpcService::take_commands() {
   msg::Command cm;
   while (cmd_r_->take(cm)) {
     if (!rejections_.accept(dds::topic::kCommand, cm.hdr().seq(), dds::check(cm))) continue;
-    compensator_.used(cm.plan_tick(), cm.hdr().tick());
+    // Only this worker's plans tell its delay (the other worker's arrive on another path).
+    if (cm.plan_source() == source_) compensator_.used(cm.plan_tick(), cm.hdr().tick());
   }
 }
 
@@ -177,6 +180,7 @@ bool NmpcService::step() {
       }
     }
     dds::from_plan(p, &plan_msg_);
+    plan_msg_.source(static_cast<std::uint16_t>(source_));
     if (clock_ == Clock::kRealtime) hold_until_phase(st.hdr().publish_ns());
     dds::stamp(plan_msg_.hdr(), seq, p.tick, st.hdr().sim_time_s(), 0);
     if (!plan_w_.write(plan_msg_)) spdlog::warn("plan {}: write failed", k);

@@ -19,7 +19,9 @@ class NmpcService {
  public:
   // all_states: subscribe to every state sample (unfiltered), for comparison.
   // waitset: no inline handlers in lockstep either (for comparison).
-  NmpcService(const dds::ServiceOptions& opt, bool all_states = false, bool waitset = false);
+  // standby: the service 'standby', plan source 1 (docs/architecture.md, "Standby worker").
+  NmpcService(const dds::ServiceOptions& opt, bool all_states = false, bool waitset = false,
+              bool standby = false);
   ~NmpcService();
   int run();
 
@@ -59,6 +61,7 @@ class NmpcService {
   nmpc::Plan last_plan_;  // the newest usable plan published, for the prediction
   bool have_last_plan_ = false;
   long lead_ticks_ = 0;
+  int source_ = 0;
   bool end_ = false;
   msg::Plan plan_msg_;
   std::uint64_t solves_ = 0, failures_ = 0, skipped_ = 0;

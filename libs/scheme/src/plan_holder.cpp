@@ -23,13 +23,16 @@ PlanHolder::PlanHolder(const Options& o)
     : src_(static_cast<size_t>(std::max(1, o.sources))),
       period_(std::max(1, o.period_ticks)),
       lag_(o.takeover_lag_ticks > 0 ? o.takeover_lag_ticks : 2L * std::max(1, o.period_ticks)),
-      age_indexed_(o.age_indexed) {}
+      age_indexed_(o.age_indexed),
+      stall_patience_s_(o.stall_patience_s),
+      lost_patience_s_(o.lost_patience_s) {}
 
 PlanOffer PlanHolder::offer(const nmpc::Plan& p, int source) {
   if (source < 0 || source >= sources()) return PlanOffer::kUnknownSource;
   Source& s = src_[static_cast<size_t>(source)];
   if (p.tick <= s.newest) return PlanOffer::kRepeat;
   s.newest = p.tick;
+  s.alive = true;
   if (!p.usable()) {
     ++unusable_;
     return PlanOffer::kUnusable;
@@ -47,7 +50,9 @@ void PlanHolder::take_over_from(int to) {
 
 void PlanHolder::set_alive(int source, bool alive) {
   if (source < 0 || source >= sources()) return;
-  src_[static_cast<size_t>(source)].alive = alive;
+  Source& s = src_[static_cast<size_t>(source)];
+  if (s.alive && !alive) ++lost_;
+  s.alive = alive;
   if (alive || source != owner_) return;
   // The owner is gone: the live source with the newest plan (the lowest rank among equals).
   int best = -1;
@@ -56,6 +61,35 @@ void PlanHolder::set_alive(int source, bool alive) {
     if (s.alive && (best < 0 || s.newest > src_[static_cast<size_t>(best)].newest)) best = i;
   }
   if (best >= 0) take_over_from(best);
+}
+
+bool PlanHolder::lockstep_ready(long need_tick, double now_s) {
+  for (;;) {
+    const Source& o = src_[static_cast<size_t>(owner_)];
+    if (o.alive && o.newest >= need_tick) break;
+    if (!o.alive) {
+      // The owner was given up and no live source took over: nobody to wait for.
+      bool any = false;
+      for (const Source& s : src_) any = any || s.alive;
+      if (!any) break;
+      set_alive(owner_, false);  // moves ownership to a live source
+      continue;
+    }
+    if (waiting_for_ != need_tick) {
+      waiting_for_ = need_tick;
+      waiting_since_ = now_s;
+    }
+    bool other_has = false;
+    for (int i = 0; i < sources(); ++i) {
+      const Source& s = src_[static_cast<size_t>(i)];
+      other_has = other_has || (i != owner_ && s.alive && s.newest >= need_tick);
+    }
+    const double waited = now_s - waiting_since_;
+    if (waited < (other_has ? stall_patience_s_ : lost_patience_s_)) return false;
+    set_alive(owner_, false);
+  }
+  waiting_for_ = -1;
+  return true;
 }
 
 PlanUse PlanHolder::use(long k) {

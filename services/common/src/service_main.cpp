@@ -149,6 +149,9 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app, 
                  "nice value -20..19 for every thread (19: a service off the control path "
                  "yields its core to the others)")
       ->check(CLI::Range(-20, 19));
+  app.add_option("--workers", opt.workers,
+                 "NMPC workers of the run: 1, or 2 with a standby (gustguard-nmpc --standby)")
+      ->check(CLI::Range(1, 2));
   app.add_flag("--lock-memory", opt.lock_memory,
                "mlockall: no page faults mid-run (implied by --rt-priority)");
   bool check_only = false;

@@ -46,7 +46,7 @@ std::unique_ptr<StatusBoard::Entry> make_entry(Participant& p, const std::string
                                                                                       profile);
   if (s == "indi")
     return std::make_unique<TypedEntry<msg::IndiStatus, msg::IndiStatusPubSubType>>(p, s, profile);
-  if (s == "nmpc")
+  if (s == "nmpc" || s == "standby")
     return std::make_unique<TypedEntry<msg::NmpcStatus, msg::NmpcStatusPubSubType>>(p, s, profile);
   if (s == "bound")
     return std::make_unique<TypedEntry<msg::BoundStatus, msg::BoundStatusPubSubType>>(p, s,

@@ -270,3 +270,39 @@ TEST(PlanHolder, WithoutLatencyCompensationTheStepIsTheScheduledOne) {
   EXPECT_EQ(slow.use(31).step, 1);  // the next plan is late: the schedule's step, not the age
   EXPECT_EQ(slow.use(31).age, 16);
 }
+
+TEST(PlanHolder, LockstepGivesUpAStalledOwnerWhenTheStandbyHasThePlan) {
+  PlanHolder h({2, 1});
+  h.offer(plan(0), 0);
+  h.offer(plan(0), 1);
+  EXPECT_TRUE(h.lockstep_ready(0, 10.0));
+  h.offer(plan(1), 1);  // the primary is gone before plan 1; the standby delivered it
+  EXPECT_FALSE(h.lockstep_ready(1, 11.0));
+  EXPECT_FALSE(h.lockstep_ready(1, 11.4));  // within the patience (0.5 s)
+  EXPECT_EQ(h.owner(), 0);
+  EXPECT_TRUE(h.lockstep_ready(1, 11.6));
+  EXPECT_EQ(h.owner(), 1);
+  EXPECT_FALSE(h.alive(0));
+  EXPECT_EQ(h.sources_lost(), 1u);
+  EXPECT_EQ(h.use(1).plan->tick, 1);
+  // The standby now drives: its plan 2 is waited for, not the primary's.
+  EXPECT_FALSE(h.lockstep_ready(2, 11.7));
+  h.offer(plan(2), 1);
+  EXPECT_TRUE(h.lockstep_ready(2, 11.7));
+}
+
+TEST(PlanHolder, LockstepWithoutAWorkerGoesOnAfterTheLongerPatienceUntilOneDelivers) {
+  PlanHolder h({1, 1});
+  h.offer(plan(0), 0);
+  EXPECT_TRUE(h.lockstep_ready(0, 0.0));
+  EXPECT_FALSE(h.lockstep_ready(1, 1.0));
+  EXPECT_FALSE(h.lockstep_ready(1, 2.9));  // nobody else has it: the longer patience (2 s)
+  EXPECT_TRUE(h.lockstep_ready(1, 3.1));
+  EXPECT_TRUE(h.lockstep_ready(2, 3.2));  // given up: no more waiting
+  const scheme::PlanUse u = h.use(2);
+  EXPECT_EQ(u.plan->tick, 0);  // the last plan ages (then the degraded mode takes it from there)
+  EXPECT_EQ(u.age, 2);
+  h.offer(plan(3), 0);  // a restarted worker delivers: waited for again
+  EXPECT_TRUE(h.alive(0));
+  EXPECT_FALSE(h.lockstep_ready(4, 4.0));
+}

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gustguard/model/gust.hpp"
+#include "gustguard/model/rk4.hpp"
 #include "gustguard/model/wing_model.hpp"
 #include "gustguard/nmpc/plan.hpp"
 #include "gustguard/scenario/scenario.hpp"

@@ -54,16 +54,29 @@ class PlanHolder {
     // realtime.latency_compensation: the step applied is the plan's age (true), or the step the
     // schedule gives (false).
     bool age_indexed = true;
+    // Lockstep: indi waits for the owner's plan of the tick; it gives the owner up when that plan
+    // has not come after `stall_patience_s` while another live source has delivered it, or after
+    // `lost_patience_s` when none has (then the ticks go on without waiting, in the degraded mode,
+    // until a source delivers again). [s of wall clock]
+    double stall_patience_s = 0.5;
+    double lost_patience_s = 2.0;
   };
   explicit PlanHolder(const Options& o);
 
-  // A validated plan from `source`.
+  // A validated plan from `source` (which is alive again if it was given up).
   PlanOffer offer(const nmpc::Plan& p, int source);
   // The source's writer is gone (or back): ownership moves at once from a lost owner.
   void set_alive(int source, bool alive);
 
   // The plan for tick k. Applies the lag rule first, so it may move ownership.
   PlanUse use(long k);
+
+  // Lockstep: may a tick that needs plan `need_tick` be commanded at wall time `now_s`? True once
+  // the owner delivered it; false while waiting for it; gives the owner up by the patience rule
+  // above (which may move ownership, or leave no live source: then true).
+  bool lockstep_ready(long need_tick, double now_s);
+  bool alive(int source) const { return src_[static_cast<size_t>(source)].alive; }
+  std::uint64_t sources_lost() const { return lost_; }
 
   int owner() const { return owner_; }
   // Newest tick the owner delivered a plan for, usable or not (lockstep: has plan k come?); -1.
@@ -87,8 +100,11 @@ class PlanHolder {
   int period_;
   long lag_;
   bool age_indexed_;
+  double stall_patience_s_, lost_patience_s_;
   int owner_ = 0;
-  std::uint64_t takeovers_ = 0, unusable_ = 0;
+  std::uint64_t takeovers_ = 0, unusable_ = 0, lost_ = 0;
+  long waiting_for_ = -1;     // the plan tick indi waits for in lockstep (-1: none)
+  double waiting_since_ = 0;  // [s] when that wait began
 };
 
 }  // namespace gustguard::scheme

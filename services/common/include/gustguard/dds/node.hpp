@@ -58,7 +58,7 @@ inline constexpr const char* kBound = "gustguard/bound";
 }  // namespace topic
 std::string status_topic(const std::string& service);
 inline const std::vector<std::string>& service_names() {
-  static const std::vector<std::string> n = {"plant", "indi", "nmpc", "bound", "logger"};
+  static const std::vector<std::string> n = {"plant", "indi", "nmpc", "bound", "logger", "standby"};
   return n;
 }
 

@@ -21,6 +21,7 @@ struct ServiceOptions {
   int rt_priority = 0;       // SCHED_FIFO priority of every thread of the service (0: normal)
   bool lock_memory = false;  // mlockall (implied by rt_priority)
   int nice = 0;              // nice value of every thread (launch.sh: 19 for the logger)
+  int workers = 1;           // NMPC workers of the run: 2 with a standby (launch.sh --standby)
   Clock clock = Clock::kLockstep;
   scenario::Scenario scenario;
 };

@@ -1,6 +1,7 @@
 #include "logger_service.hpp"
 
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -18,10 +19,14 @@ std::string db_path_of(const LoggerService::Options& lo) {
   return lo.db_path.empty() ? lo.out_dir + "/log.db" : lo.db_path;
 }
 
-std::unique_ptr<logger::Db> open_fresh(const LoggerService::Options& lo) {
+std::unique_ptr<logger::Db> open_db(const LoggerService::Options& lo) {
   std::filesystem::create_directories(lo.out_dir);
   const std::string p = db_path_of(lo);
-  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(p + suffix);
+  if (!lo.append) {
+    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(p + suffix);
+  } else if (!std::filesystem::exists(p)) {
+    spdlog::warn("--append: no database {} yet: a new run", p);
+  }
   return std::make_unique<logger::Db>(p, true);
 }
 
@@ -43,7 +48,7 @@ LoggerService::LoggerService(const dds::ServiceOptions& opt, const Options& lo)
     : opt_(opt),
       s_(opt.scenario),
       lo_(lo),
-      db_(open_fresh(lo)),
+      db_(open_db(lo)),
       node_("logger", opt.domain, opt.clock),
       state_r_(node_.participant(), dds::topic::kState, dds::kLoggerProfile),
       truth_r_(node_.participant(), dds::topic::kTruth, dds::kLoggerProfile),
@@ -56,9 +61,10 @@ LoggerService::LoggerService(const dds::ServiceOptions& opt, const Options& lo)
   if (lo_.expect.empty()) {
     lo_.expect = {"plant"};
     if (s_.closed_loop()) lo_.expect.insert(lo_.expect.end(), {"indi", "nmpc", "bound"});
+    if (s_.closed_loop() && opt.workers > 1) lo_.expect.push_back("standby");
   }
   board_ = std::make_unique<dds::StatusBoard>(
-      node_.participant(), std::vector<std::string>{"plant", "indi", "nmpc", "bound"});
+      node_.participant(), std::vector<std::string>{"plant", "indi", "nmpc", "bound", "standby"});
   auto add = [&](const std::string& name, const auto& proto) {
     tables_[name] = std::make_unique<logger::Table>(*db_, name, proto);
   };
@@ -72,6 +78,8 @@ LoggerService::LoggerService(const dds::ServiceOptions& opt, const Options& lo)
   add("status_indi", msg::IndiStatus{});
   add("status_nmpc", msg::NmpcStatus{});
   add("status_bound", msg::BoundStatus{});
+  add("status_standby", msg::NmpcStatus{});
+  read_back();
   for (auto* c : {&state_r_.condition(), &truth_r_.condition(), &plan_r_.condition(),
                   &cmd_r_.condition(), &residue_r_.condition(), &bound_r_.condition()}) {
     node_.attach(*c);
@@ -113,23 +121,82 @@ void LoggerService::drain_topic(R& reader, logger::Table& table, Keep keep) {
   }
 }
 
+void LoggerService::keep(const msg::State& m) {
+  log_.add_state(m.hdr().seq(), m.hdr().publish_ns());
+}
+void LoggerService::keep(const msg::Truth& m) { log_.add_truth(to_truth(m)); }
+void LoggerService::keep(const msg::Plan& m) {
+  log_.add_plan(dds::to_plan(m), m.hdr().publish_ns());
+}
+void LoggerService::keep(const msg::Command& m) {
+  log_.add_command(dds::to_command(m), m.hdr().publish_ns(), m.plan_publish_ns());
+}
+void LoggerService::keep(const msg::Residue& m) { log_.add_residue(dds::to_residue(m)); }
+void LoggerService::keep(const msg::Bound& m) { log_.add_bound(dds::to_bound(m)); }
+
+void LoggerService::read_back() {
+  db_->exec(
+      "CREATE TABLE IF NOT EXISTS logger_starts (start_ns INTEGER, pid INTEGER, rows_before "
+      "INTEGER, last_receipt_ns_before INTEGER)");
+  std::uint64_t rows = 0, last_rx = 0;
+  if (lo_.append) {
+    auto back = [&](auto proto, const char* table) {
+      using Msg = decltype(proto);
+      rows += logger::read_samples<Msg>(*db_, table, [&](const Msg& m, std::uint64_t rx) {
+        keep(m);
+        last_rx = std::max(last_rx, rx);
+      });
+    };
+    back(msg::State{}, "state");
+    back(msg::Truth{}, "truth");
+    back(msg::Plan{}, "plan");
+    back(msg::Command{}, "command");
+    back(msg::Residue{}, "residue");
+    back(msg::Bound{}, "bound");
+    // Each service's newest status so far (its counters, should it not report again).
+    for (const std::string svc : {"plant", "indi", "nmpc", "bound", "standby"}) {
+      logger::Rows r(*db_, "status_" + svc);
+      while (r.next()) {
+        nlohmann::json& last = last_status_[svc];
+        for (int c = 0; c + 2 < r.columns(); ++c) {
+          std::visit([&](const auto& x) { last[r.name(c)] = x; }, r.value(c));
+        }
+      }
+    }
+    spdlog::info("--append: {} rows of the run read back, newest state seq {}", rows,
+                 log_.newest_seq());
+  }
+  db_->exec("INSERT INTO logger_starts VALUES (" + std::to_string(dds::wall_ns()) + ", " +
+            std::to_string(::getpid()) + ", " + std::to_string(rows) + ", " +
+            std::to_string(last_rx) + ")");
+}
+
+nlohmann::json LoggerService::starts_json() const {
+  // One entry per start of the logger; after a restart, how long nothing was recorded: from the
+  // newest receipt before it to the restart (the samples of that time are missing unless a
+  // writer kept them for late joiners).
+  nlohmann::json starts = nlohmann::json::array();
+  logger::Rows r(*db_, "logger_starts");
+  while (r.next()) {
+    const auto start = std::get<std::int64_t>(r.value(0));
+    const auto before = std::get<std::int64_t>(r.value(3));
+    nlohmann::json e = {{"pid", std::get<std::int64_t>(r.value(1))},
+                        {"rows_before", std::get<std::int64_t>(r.value(2))}};
+    if (before > 0) e["down_s"] = 1e-9 * static_cast<double>(start - before);
+    starts.push_back(e);
+  }
+  return starts;
+}
+
 void LoggerService::drain() {
   db_->begin();
-  drain_topic<msg::State>(state_r_, *tables_["state"], [&](const msg::State& m) {
-    log_.add_state(m.hdr().seq(), m.hdr().publish_ns());
-  });
-  drain_topic<msg::Truth>(truth_r_, *tables_["truth"],
-                          [&](const msg::Truth& m) { log_.add_truth(to_truth(m)); });
-  drain_topic<msg::Plan>(plan_r_, *tables_["plan"], [&](const msg::Plan& m) {
-    log_.add_plan(dds::to_plan(m), m.hdr().publish_ns());
-  });
-  drain_topic<msg::Command>(cmd_r_, *tables_["command"], [&](const msg::Command& m) {
-    log_.add_command(dds::to_command(m), m.hdr().publish_ns(), m.plan_publish_ns());
-  });
-  drain_topic<msg::Residue>(residue_r_, *tables_["residue"],
-                            [&](const msg::Residue& m) { log_.add_residue(dds::to_residue(m)); });
-  drain_topic<msg::Bound>(bound_r_, *tables_["bound"],
-                          [&](const msg::Bound& m) { log_.add_bound(dds::to_bound(m)); });
+  auto keep_it = [this](const auto& m) { keep(m); };
+  drain_topic<msg::State>(state_r_, *tables_["state"], keep_it);
+  drain_topic<msg::Truth>(truth_r_, *tables_["truth"], keep_it);
+  drain_topic<msg::Plan>(plan_r_, *tables_["plan"], keep_it);
+  drain_topic<msg::Command>(cmd_r_, *tables_["command"], keep_it);
+  drain_topic<msg::Residue>(residue_r_, *tables_["residue"], keep_it);
+  drain_topic<msg::Bound>(bound_r_, *tables_["bound"], keep_it);
   board_->poll([&](const std::string& svc, const msg::ServiceHealth&,
                    const std::function<void(const dds::StatusBoard::FieldSink&)>& visit) {
     std::vector<logger::Value> values;
@@ -223,7 +290,7 @@ void LoggerService::write_outputs(const std::string& start_iso) {
   if (log_.states() >= 2) dist["run_wall_s"] = log_.run_wall_s();
   // Counters from each service's last status.
   nlohmann::json services = nlohmann::json::object();
-  for (const std::string svc : {"plant", "indi", "nmpc", "bound"}) {
+  for (const std::string svc : {"plant", "indi", "nmpc", "bound", "standby"}) {
     if (const auto h = board_->latest(svc)) {
       std::string host(h->host().data(), h->host().size());
       host = host.substr(0, host.find('\0'));
@@ -237,9 +304,16 @@ void LoggerService::write_outputs(const std::string& start_iso) {
                        {"fallbacks", h->fallbacks()},
                        {"undecodable", undecodable(*h)},
                        {"status", last_status_[svc]}};
+    } else if (last_status_.count(svc) > 0) {
+      // Heard only by an earlier start of the logger (--append): its last recorded status.
+      services[svc] = {{"status", last_status_.at(svc)}, {"state", "recorded before a restart"}};
     }
   }
   dist["services"] = services;
+  const nlohmann::json starts = starts_json();
+  dist["logger"] = {{"starts", starts.size()},
+                    {"restarts", starts.empty() ? 0 : starts.size() - 1},
+                    {"runs", starts}};
   summary["distributed"] = dist;
   summary["latency_ms"] = log_.latency_ms();
   sim::write_json(summary, dir + "/summary.json");

@@ -24,6 +24,9 @@ class LoggerService {
     std::string db_path;
     double end_grace_s = 5.0;
     std::vector<std::string> expect;  // default: plant, and indi, nmpc, bound in closed loop
+    // Continue the run recorded in the database (a restarted logger): its rows are read back, the
+    // new samples added, and the outputs cover the whole run with the time it was down stated.
+    bool append = false;
   };
   LoggerService(const dds::ServiceOptions& opt, const Options& lo);
   ~LoggerService();
@@ -34,6 +37,16 @@ class LoggerService {
   template <class Msg, class R, class Keep>
   void drain_topic(R& reader, logger::Table& table, Keep keep);
   void drain();
+  // A valid sample into the run's log (from DDS, or read back from the database).
+  void keep(const msg::State& m);
+  void keep(const msg::Truth& m);
+  void keep(const msg::Plan& m);
+  void keep(const msg::Command& m);
+  void keep(const msg::Residue& m);
+  void keep(const msg::Bound& m);
+  // --append: the rows of the run so far, and this start recorded in logger_starts.
+  void read_back();
+  nlohmann::json starts_json() const;
   bool run_complete() const;
   void write_outputs(const std::string& start_iso);
   void publish_status();

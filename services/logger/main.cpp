@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
   app.add_option(
       "--end-grace", lo.end_grace_s,
       "[s] after the plant finished, wait this long for the other services' last samples");
+  app.add_flag("--append", lo.append,
+               "continue the run in OUT/log.db (a restarted logger): the outputs cover the whole "
+               "run and state the time the logger was down");
   app.add_option("--expect", lo.expect, "producers whose finished status ends the run")
       ->delimiter(',');
   // --export needs no scenario and no DDS.

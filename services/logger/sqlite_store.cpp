@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 
 namespace gustguard::logger {
@@ -92,6 +93,36 @@ void Table::insert_values(const std::vector<Value>& values, std::uint64_t receip
   int i = 1;
   for (const auto& v : values) std::visit([&](const auto& x) { bind(i++, x); }, v);
   finish_row(i, receipt_ns, false);
+}
+
+Rows::Rows(Db& db, const std::string& table, const std::string& where) {
+  const std::string sql = "SELECT * FROM \"" + table + "\"" +
+                          (where.empty() ? std::string() : " WHERE " + where) + " ORDER BY rowid";
+  if (sqlite3_prepare_v2(db.get(), sql.c_str(), -1, &st_, nullptr) != SQLITE_OK) {
+    sqlite3_finalize(st_);
+    st_ = nullptr;
+  }
+}
+
+Rows::~Rows() { sqlite3_finalize(st_); }
+
+bool Rows::next() { return st_ != nullptr && sqlite3_step(st_) == SQLITE_ROW; }
+
+int Rows::columns() const { return st_ ? sqlite3_column_count(st_) : 0; }
+
+std::string Rows::name(int c) const { return sqlite3_column_name(st_, c); }
+
+Value Rows::value(int c) const {
+  switch (sqlite3_column_type(st_, c)) {
+    case SQLITE_INTEGER:
+      return static_cast<std::int64_t>(sqlite3_column_int64(st_, c));
+    case SQLITE_FLOAT:
+      return sqlite3_column_double(st_, c);
+    case SQLITE_NULL:
+      return std::numeric_limits<double>::quiet_NaN();
+    default:
+      return std::string(reinterpret_cast<const char*>(sqlite3_column_text(st_, c)));
+  }
 }
 
 int export_csv(const std::string& db_path, const std::string& dir) {

@@ -74,6 +74,43 @@ class Table {
   std::uint64_t rows_ = 0;
 };
 
+// The rows of a table in the order they were written, column by column (a restarted logger reads
+// its run back: LoggerService, --append).
+class Rows {
+ public:
+  // Rows of `table` (none if it does not exist); `where` is an SQL condition or empty.
+  Rows(Db& db, const std::string& table, const std::string& where = "");
+  ~Rows();
+  Rows(const Rows&) = delete;
+  Rows& operator=(const Rows&) = delete;
+  bool next();
+  int columns() const;
+  std::string name(int c) const;
+  Value value(int c) const;  // NULL (a non-finite double) reads as NaN
+
+ private:
+  sqlite3_stmt* st_ = nullptr;
+};
+
+// Reads every row of `table` that validation accepted into a Msg (dds::fields::visit_mut, the
+// columns in the order Table wrote them) and calls f(msg, receipt_ns). Returns the rows read.
+template <class Msg, class F>
+std::uint64_t read_samples(Db& db, const std::string& table, F f) {
+  Rows rows(db, table, "sample_rejected = 0");
+  std::uint64_t n = 0;
+  while (rows.next()) {
+    Msg m;
+    int c = 0;
+    dds::fields::visit_mut(
+        m, [&](const std::string&, auto& field) { dds::fields::assign(field, rows.value(c++)); });
+    const Value rx = rows.value(c);
+    f(m, static_cast<std::uint64_t>(
+             std::holds_alternative<std::int64_t>(rx) ? std::get<std::int64_t>(rx) : 0));
+    ++n;
+  }
+  return n;
+}
+
 // Every table of the database at db_path as dir/<table>.csv. Returns an exit code (2: no file).
 int export_csv(const std::string& db_path, const std::string& dir);
 

@@ -39,7 +39,8 @@ bool RunLog::add_truth(const TruthSample& t) {
 
 bool RunLog::add_plan(const nmpc::Plan& p, std::uint64_t publish_ns) {
   if (!in_run_tick(p.tick)) return refuse();
-  return plans_.emplace(p.tick, PlanEntry{p, publish_ns}).second || refuse();
+  return plans_.emplace(std::make_pair(p.tick, p.source), PlanEntry{p, publish_ns}).second ||
+         refuse();
 }
 
 bool RunLog::add_command(const scheme::CommandSample& c, std::uint64_t publish_ns,
@@ -68,12 +69,18 @@ std::vector<scheme::TickRecord> RunLog::ticks() const {
     r.seq = order_.seq_of(k);
     return r;
   };
-  for (const auto& [k, e] : plans_) scheme::record_solve(e.p, &at(k));
+  // A tick's solve columns: the primary's plan, else the standby's (the lowest source).
+  long solved = -1;
+  for (const auto& [key, e] : plans_) {
+    if (key.first == solved) continue;
+    solved = key.first;
+    scheme::record_solve(e.p, &at(key.first));
+  }
   for (const auto& [k, e] : commands_) {
     scheme::TickRecord& r = at(k);
     r.command = e.c;
     r.has_command = true;
-    const auto used = plans_.find(e.c.plan_tick);
+    const auto used = plans_.find(std::make_pair(e.c.plan_tick, e.c.plan_source));
     if (e.c.plan_tick >= 0 && used != plans_.end()) {
       scheme::record_plan_in_use(used->second.p, e.c.plan_age, e.c.plan_step, &r);
     }
@@ -149,7 +156,7 @@ nlohmann::json RunLog::completeness() const {
 
 nlohmann::json RunLog::latency_ms() const {
   std::vector<double> state_plan, state_cmd, plan_cmd;
-  for (const auto& [tick, e] : plans_) {
+  for (const auto& [key, e] : plans_) {
     const auto it = states_.find(e.p.seq);
     if (it != states_.end()) state_plan.push_back(ms_between(it->second, e.publish_ns));
   }

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <utility>
 #include <vector>
 
 #include "gustguard/model/types.hpp"
@@ -89,7 +90,8 @@ class RunLog {
   scheme::TickOrder order_;
   std::map<long, std::uint64_t> states_;  // seq -> publish stamp
   std::map<long, TruthSample> truth_;     // by seq
-  std::map<long, PlanEntry> plans_;       // by tick
+  // By (tick, source): with a standby worker two plans per tick.
+  std::map<std::pair<long, int>, PlanEntry> plans_;
   std::map<long, CommandEntry> commands_;
   std::map<long, scheme::ResidueSample> residues_;
   std::map<long, scheme::BoundSample> bounds_;

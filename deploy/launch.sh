@@ -6,8 +6,11 @@
 #                    [--bin DIR] [--services plant,logger,...] [--log-level LEVEL] [--no-rt]
 #                    [--qos-of svc=FILE[,svc=FILE]] [--netns-of svc=NS[,svc=NS]] [--keep-awake]
 #                    [--worker-priority P] [--pin|--no-pin] [--restart LIST] [--restart-delay-s S]
-#                    [--secure [--certs DIR]]
+#                    [--secure [--certs DIR]] [--standby]
 #
+# --standby adds a second NMPC worker, `gustguard-nmpc --standby` (service "standby", on the
+# worker's CPU and priority), and tells every service the run has two (--workers 2): one worker's
+# plans drive indi, the other's take over when it stops (docs/architecture.md, "Standby worker").
 # --qos-of gives a service a profile of its own (default: FASTRTPS_DEFAULT_PROFILES_FILE, else
 # deploy/qos/loopback.xml); --netns-of starts it with `ip netns exec NS` (root; see
 # docs/architecture.md "Several hosts" and deploy/qos/make-multihost.sh).
@@ -51,7 +54,7 @@ scenario="" out="" clock=lockstep domain="" log_level=info rt=1
 bin="${GUSTGUARD_BIN:-$root/build/bin}"
 services="logger,bound,nmpc,indi,plant"
 qos_of="" netns_of="" keep_awake=0 worker_prio=50 pin=auto restart="" restart_delay=0.5
-secure=0 certs=""
+secure=0 certs="" standby=0
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 die() { echo "launch.sh: $*" >&2; exit 2; }
 while [ $# -gt 0 ]; do
@@ -68,6 +71,7 @@ while [ $# -gt 0 ]; do
     --services) services=$2; shift 2 ;;
     --log-level) log_level=$2; shift 2 ;;
     --no-rt) rt=0; shift ;;
+    --standby) standby=1; shift ;;
     --keep-awake) keep_awake=1; shift ;;
     --worker-priority) worker_prio=$2; shift 2 ;;
     --pin) pin=1; shift ;;
@@ -115,6 +119,14 @@ for s in "${svc_list[@]}"; do
   [ -z "${seen[$s]:-}" ] || die "--services: '$s' given twice"
   seen[$s]=1
 done
+# --standby: a second worker (gustguard-nmpc --standby, service "standby"); every service is told
+# the run has two (--workers 2).
+workers=1
+if [ $standby = 1 ]; then
+  [ -n "${seen[nmpc]:-}" ] || die "--standby needs the nmpc worker in --services"
+  svc_list+=(standby); seen[standby]=1; services="$services,standby"; workers=2
+fi
+exe_of() { if [ "$1" = standby ]; then echo nmpc; else echo "$1"; fi; }
 # --restart: services of this run, not the plant (the run is the plant's).
 declare -A restartable=()
 if [ -n "$restart" ]; then
@@ -134,7 +146,7 @@ if [[ $restart_delay == *.* ]]; then
 fi
 [ -d "$bin" ] || die "--bin $bin: not a directory (build first, or --bin DIR)"
 for s in "${svc_list[@]}"; do
-  [ -x "$bin/gustguard-$s" ] || die "no executable $bin/gustguard-$s (build first, or --bin DIR)"
+  [ -x "$bin/gustguard-$(exe_of "$s")" ] || die "no executable $bin/gustguard-$(exe_of "$s") (build first, or --bin DIR)"
 done
 # Pinning: --pin needs two CPUs; by default a realtime run with SCHED_FIFO pins when it can.
 pin_asked=$pin
@@ -145,7 +157,7 @@ declare -A svc_cpu=()
 if [ $pin = 1 ]; then
   read -r cpu_control cpu_worker < <(python3 -c 'import os; c = sorted(os.sched_getaffinity(0)); print(*c[:2])')
   if [ -n "${cpu_worker:-}" ]; then
-    svc_cpu=([plant]=$cpu_control [indi]=$cpu_control [bound]=$cpu_control [nmpc]=$cpu_worker)
+    svc_cpu=([plant]=$cpu_control [indi]=$cpu_control [bound]=$cpu_control [nmpc]=$cpu_worker [standby]=$cpu_worker)
   elif [ "$pin_asked" = 1 ]; then
     die "--pin needs two CPUs; this process may use only CPU ${cpu_control:-?}"
   else
@@ -190,7 +202,7 @@ for s in "${svc_list[@]}"; do
   # Realtime with SCHED_FIFO: the worker and the logger talk over UDP, not shared memory
   # (deploy/qos/loopback.xml, profile gg.participant.loopback.udp, says why).
   if [ "$clock" = realtime ] && [ $rt = 1 ] && [ "$profiles" = "$root/deploy/qos/loopback.xml" ]; then
-    case "$s" in nmpc|logger) participant=gg.participant.loopback.udp ;; esac
+    case "$s" in nmpc|standby|logger) participant=gg.participant.loopback.udp ;; esac
   fi
   if [ -n "${svc_qos[$s]:-}" ]; then profiles=${svc_qos[$s]}; participant=""; fi
   svc_profiles[$s]=$profiles
@@ -203,8 +215,10 @@ check_config() {  # check_config SVC: the service's verdict on its own command l
   local s=$1 msg code=0
   local -a env=(FASTRTPS_DEFAULT_PROFILES_FILE="${svc_profiles[$s]}")
   if [ -n "${svc_participant[$s]}" ]; then env+=(GUSTGUARD_PARTICIPANT_PROFILE="${svc_participant[$s]}"); fi
-  msg=$(env "${env[@]}" "$bin/gustguard-$s" --scenario "$scenario" --clock "$clock" \
-        --log-level warn --check-config 2>&1) || code=$?
+  local -a extra=()
+  if [ "$s" = standby ]; then extra=(--standby); fi
+  msg=$(env "${env[@]}" "$bin/gustguard-$(exe_of "$s")" --scenario "$scenario" --clock "$clock" \
+        --log-level warn "${extra[@]}" --check-config 2>&1) || code=$?
   if [ $code != 0 ]; then
     echo "$msg" >&2
     die "gustguard-$s refuses this configuration (exit $code); nothing was started"
@@ -350,13 +364,15 @@ declare -A starts=()
 start_service() {
   local s=$1 n=${starts[$1]:-0}
   local -a args env
-  args=("$bin/gustguard-$s" --scenario "$scenario" --domain "$domain" --clock "$clock" --log-level "$log_level")
+  args=("$bin/gustguard-$(exe_of "$s")" --scenario "$scenario" --domain "$domain" --clock "$clock" --log-level "$log_level")
+  if [ "$s" = standby ]; then args+=(--standby); fi
+  if [ $workers -gt 1 ]; then args+=(--workers "$workers"); fi
   # The logger is off the control path: at nice 19 it takes a core only when the controllers
   # leave one (its backlog waits in the reliable keep-all histories; docs/benchmarks.md).
   if [ "$s" = logger ]; then args+=(--out "$out" --nice 19); fi
   if [ "$s" = logger ] && [ "$n" -gt 0 ] && [ $logger_appends = 1 ]; then args+=(--append); fi
   if [ "$clock" = realtime ] && [ $rt = 1 ]; then
-    case "$s" in plant) args+=(--rt-priority 80) ;; indi) args+=(--rt-priority 70) ;; bound) args+=(--rt-priority 60) ;; nmpc) if [ "$worker_prio" -gt 0 ]; then args+=(--rt-priority "$worker_prio"); else args+=(--lock-memory); fi ;; esac
+    case "$s" in plant) args+=(--rt-priority 80) ;; indi) args+=(--rt-priority 70) ;; bound) args+=(--rt-priority 60) ;; nmpc|standby) if [ "$worker_prio" -gt 0 ]; then args+=(--rt-priority "$worker_prio"); else args+=(--lock-memory); fi ;; esac
   fi
   # ip netns exec execs the service (same pid): signals and exit codes are the service's.
   if [ -n "${svc_netns[$s]:-}" ]; then args=(ip netns exec "${svc_netns[$s]}" "${args[@]}"); fi
@@ -364,6 +380,12 @@ start_service() {
   if [ -n "${svc_cpu[$s]:-}" ]; then args=(taskset -c "${svc_cpu[$s]}" "${args[@]}"); fi
   env=(FASTRTPS_DEFAULT_PROFILES_FILE="${svc_profiles[$s]}" GUSTGUARD_PARENT_PID=$$)
   if [ -n "${svc_participant[$s]}" ]; then env+=(GUSTGUARD_PARTICIPANT_PROFILE="${svc_participant[$s]}"); fi
+  # A restarted service talks over UDP: after a SIGKILL, Fast DDS 2.9's shared-memory port of
+  # the dead process leaves a new participant deaf to the others' shared-memory traffic (seen:
+  # a restarted logger received nothing; over UDP it received every later sample).
+  if [ "$n" -gt 0 ] && [ -z "${svc_participant[$s]}" ] && [ "${svc_profiles[$s]}" = "$root/deploy/qos/loopback.xml" ]; then
+    env+=(GUSTGUARD_PARTICIPANT_PROFILE=gg.participant.loopback.udp)
+  fi
   if [ "$n" = 0 ]; then
     env "${env[@]}" "${args[@]}" > "$out/logs/$s.log" 2>&1 &
   else

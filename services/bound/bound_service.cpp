@@ -20,7 +20,9 @@ BoundService::BoundService(const dds::ServiceOptions& opt, bool waitset)
       status_w_(dds::make_status_writer<msg::BoundStatus, msg::BoundStatusPubSubType>(node_)),
       board_(node_.participant(), {"plant", "indi"}),
       inline_(!waitset),
-      workers_(opt.workers) {
+      workers_(opt.workers),
+      residue_ticks_(scheme::TickOrder(opt.scenario).last_tick(),
+                     scheme::TickOrder(opt.scenario).last_tick()) {
   if (stage_) wbar_ = stage_->initial();
   dds::serve(node_, residue_r_, inline_, m_, [this] { take_inputs(); });
   board_.attach(node_);
@@ -46,12 +48,24 @@ void BoundService::publish_status() {
 
 void BoundService::take_inputs() {
   msg::Residue m;
-  while (residue_r_.take(m)) {
+  dds::WriterId from{};
+  while (residue_r_.take(m, nullptr, &from)) {
+    if (!dds::admitted(residue_writers_, residue_r_, from)) {
+      rejections_.accept(dds::topic::kResidue, m.hdr().seq(),
+                         "from a writer that is not this run's indi");
+      continue;
+    }
     if (!rejections_.accept(dds::topic::kResidue, m.hdr().seq(), dds::check(m, envelope_)))
       continue;
     if (m.hdr().flags() & msg::kFlagEndOfRun) end_ = true;
     if (!closed_loop_) continue;
-    if (m.hdr().tick() <= last_tick_) continue;  // the window moves forward only
+    // The window moves forward only, within the run.
+    const auto v = residue_ticks_.offer(m.hdr().tick(), -1);
+    if (v != scheme::TickGate::Verdict::kAccepted) {
+      rejections_.accept(dds::topic::kResidue, m.hdr().seq(),
+                         fmt::format("tick {}: {}", m.hdr().tick(), scheme::to_string(v)));
+      continue;
+    }
     last_tick_ = m.hdr().tick();
     const scheme::ResidueSample r = dds::to_residue(m);
     if (!r.valid) ++invalid_;

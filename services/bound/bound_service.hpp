@@ -7,7 +7,9 @@
 #include "gustguard/dds/node.hpp"
 #include "gustguard/dds/service_main.hpp"
 #include "gustguard/dds/status_board.hpp"
+#include "gustguard/scheme/sample_gate.hpp"
 #include "gustguard/scheme/stages.hpp"
+#include "gustguard/scheme/tick_order.hpp"
 
 namespace gustguard {
 
@@ -45,6 +47,9 @@ class BoundService {
   long last_tick_ = -1;
   bool end_ = false;
   std::uint64_t invalid_ = 0;
+  // Residues: ticks of the run, each newer than the last (the monitor has no clock of its own).
+  scheme::TickGate residue_ticks_;
+  scheme::WriterGate residue_writers_{1, 0.3};
 };
 
 }  // namespace gustguard

@@ -40,7 +40,13 @@ IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset)
       plans_(scheme::PlanHolder::Options{opt.workers, order_.plan_period_ticks(), 0,
                                          opt.scenario.realtime.latency_compensation}),
       plan_publish_ns_(static_cast<size_t>(std::max(1, opt.workers)), 0),
-      workers_(std::max(1, opt.workers)) {
+      workers_(std::max(1, opt.workers)),
+      plan_ticks_(static_cast<size_t>(workers_),
+                  scheme::TickGate(order_.last_tick(),
+                                   2 + std::lround(opt.scenario.realtime.plan_max_age_ms * 1e-3 /
+                                                   opt.scenario.controller.control_period_s))),
+      state_seqs_(order_.last_seq(), order_.last_seq()),
+      plan_writers_(workers_, 0.3) {
   dds::serve(node_, state_r_, inline_, m_, [this] {
     take_states();
     step();
@@ -96,18 +102,44 @@ bool IndiService::writers_matched() const {
 
 void IndiService::take_states() {
   msg::State sm;
-  while (state_r_.take(sm)) {
+  dds::WriterId from{};
+  while (state_r_.take(sm, nullptr, &from)) {
+    if (!dds::admitted(state_writers_, state_r_, from)) {
+      rejections_.accept(dds::topic::kState, sm.hdr().seq(),
+                         "from a writer that is not this run's plant");
+      continue;
+    }
     if (!rejections_.accept(dds::topic::kState, sm.hdr().seq(), dds::check(sm, envelope_)))
       continue;
+    const auto v = state_seqs_.offer(sm.hdr().seq(), -1);
+    if (v != scheme::TickGate::Verdict::kAccepted &&
+        !rejections_.accept(dds::topic::kState, sm.hdr().seq(), scheme::to_string(v))) {
+      continue;
+    }
     states_.push_back(sm);
   }
 }
 
 void IndiService::take_plans() {
   msg::Plan pm;
-  while (plan_r_.take(pm)) {
+  dds::WriterId from{};
+  while (plan_r_.take(pm, nullptr, &from)) {
+    if (!dds::admitted(plan_writers_, plan_r_, from)) {
+      rejections_.accept(dds::topic::kPlan, pm.hdr().seq(),
+                         "from a writer that is not one of this run's workers");
+      continue;
+    }
     if (!rejections_.accept(dds::topic::kPlan, pm.hdr().seq(), dds::check(pm, envelope_))) continue;
     const nmpc::Plan p = dds::to_plan(pm);
+    if (p.source >= 0 && p.source < workers_) {
+      const long now = expected_seq_ > 0 ? order_.tick_of(expected_seq_ - 1) : -1;
+      const auto v = plan_ticks_[static_cast<size_t>(p.source)].offer(p.tick, now);
+      if (v != scheme::TickGate::Verdict::kAccepted &&
+          !rejections_.accept(dds::topic::kPlan, pm.hdr().seq(),
+                              fmt::format("tick {}: {}", p.tick, scheme::to_string(v)))) {
+        continue;
+      }
+    }
     switch (plans_.offer(p, p.source)) {
       case scheme::PlanOffer::kAccepted:
         plan_publish_ns_[static_cast<size_t>(p.source)] = pm.hdr().publish_ns();

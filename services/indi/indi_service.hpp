@@ -10,6 +10,7 @@
 #include "gustguard/dds/service_main.hpp"
 #include "gustguard/dds/status_board.hpp"
 #include "gustguard/scheme/plan_holder.hpp"
+#include "gustguard/scheme/sample_gate.hpp"
 #include "gustguard/scheme/stages.hpp"
 #include "gustguard/scheme/tick_order.hpp"
 
@@ -58,7 +59,13 @@ class IndiService {
   scheme::PlanHolder plans_;
   std::vector<std::uint64_t> plan_publish_ns_;  // per source: publish stamp of its newest plan
   int workers_ = 1;
-  std::uint64_t foreign_plans_ = 0;  // plans from a source this run does not have
+  std::uint64_t foreign_plans_ = 0;
+  // Plans (per source): ticks of the run, newer than the source's newest, at most the largest
+  // lead a worker may solve for beyond indi's own tick. States: seqs of the run, in order.
+  std::vector<scheme::TickGate> plan_ticks_;
+  scheme::TickGate state_seqs_;
+  scheme::WriterGate state_writers_{1, 0.3},
+      plan_writers_;  // plans from a source this run does not have
   long expected_seq_ = 0;
   long pending_tick_ = -1;  // on_sample(10k) done, command k not yet
   bool end_ = false;

@@ -49,7 +49,9 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool w
       inline_(opt.clock == Clock::kLockstep && !waitset),
       bounds_(opt.scenario),
       compensator_(opt.scenario),
-      source_(standby ? 1 : 0) {
+      source_(standby ? 1 : 0),
+      state_seqs_(order_.last_seq(), order_.last_seq()),
+      bound_ticks_(order_.last_tick(), order_.plan_period_ticks() + 2) {
   if (closed_loop_ && clock_ == Clock::kRealtime && s_.realtime.latency_compensation) {
     cmd_r_ = std::make_unique<dds::CommandReader>(node_.participant(), dds::topic::kCommand,
                                                   dds::control_profile(clock_));
@@ -105,9 +107,21 @@ void NmpcService::publish_status() {
 
 void NmpcService::take_states() {
   msg::State sm;
-  while (state_r_.take(sm)) {
+  dds::WriterId from{};
+  while (state_r_.take(sm, nullptr, &from)) {
+    if (!dds::admitted(state_writers_, state_r_, from)) {
+      rejections_.accept(dds::topic::kState, sm.hdr().seq(),
+                         "from a writer that is not this run's plant");
+      continue;
+    }
     if (!rejections_.accept(dds::topic::kState, sm.hdr().seq(), dds::check(sm, envelope_)))
       continue;
+    const auto v = state_seqs_.offer(sm.hdr().seq(), -1);
+    if (v != scheme::TickGate::Verdict::kAccepted &&
+        !rejections_.accept(dds::topic::kState, sm.hdr().seq(), scheme::to_string(v))) {
+      continue;
+    }
+    state_tick_ = order_.tick_of(sm.hdr().seq());
     if (sm.hdr().flags() & msg::kFlagEndOfRun) end_ = true;
     if (!closed_loop_) continue;
     // Only the samples of the worker's own ticks matter.
@@ -120,9 +134,21 @@ void NmpcService::take_states() {
 
 void NmpcService::take_bounds() {
   msg::Bound bm;
-  while (bound_r_.take(bm)) {
+  dds::WriterId from{};
+  while (bound_r_.take(bm, nullptr, &from)) {
+    if (!dds::admitted(bound_writers_, bound_r_, from)) {
+      rejections_.accept(dds::topic::kBound, bm.hdr().seq(),
+                         "from a writer that is not this run's bound monitor");
+      continue;
+    }
     if (!rejections_.accept(dds::topic::kBound, bm.hdr().seq(), dds::check(bm, envelope_)))
       continue;
+    const auto v = bound_ticks_.offer(bm.hdr().tick(), state_tick_);
+    if (v != scheme::TickGate::Verdict::kAccepted &&
+        !rejections_.accept(dds::topic::kBound, bm.hdr().seq(),
+                            fmt::format("tick {}: {}", bm.hdr().tick(), scheme::to_string(v)))) {
+      continue;
+    }
     bounds_.offer(bm.hdr().tick(), bm.wbar());
   }
 }
@@ -131,7 +157,8 @@ void NmpcService::take_commands() {
   if (!cmd_r_) return;
   msg::Command cm;
   while (cmd_r_->take(cm)) {
-    if (!rejections_.accept(dds::topic::kCommand, cm.hdr().seq(), dds::check(cm))) continue;
+    if (!rejections_.accept(dds::topic::kCommand, cm.hdr().seq(), dds::check(cm, envelope_)))
+      continue;
     // Only this worker's plans tell its delay (the other worker's arrive on another path).
     if (cm.plan_source() == source_) compensator_.used(cm.plan_tick(), cm.hdr().tick());
   }

@@ -35,7 +35,8 @@ PlantService::PlantService(const dds::ServiceOptions& opt, const Options& po)
                                ? 1.5 * opt.scenario.controller.control_period_s
                                : 0.0}),
       status_w_(dds::make_status_writer<msg::PlantStatus, msg::PlantStatusPubSubType>(node_)),
-      hold_(opt.scenario) {
+      hold_(opt.scenario),
+      cmd_ticks_(order_.last_tick(), 1) {
   if (po_.expect.size() == 1 && po_.expect[0] == "none")
     po_.expect.clear();
   else if (po_.expect.empty()) {
@@ -92,8 +93,12 @@ bool PlantService::start_barrier() {
     for (const auto& e : po_.expect) {
       if (!board_->at_least(e, ServiceState::kReady)) missing.push_back(e);
     }
+    // More command writers than indi: which one is this run's cannot be told (a stranger on the
+    // domain); wait until one is left.
+    cmd_writers_.matched(cmd_r_.matched_writers());
     const bool ok = missing.empty() && state_w_.matched() >= want_state &&
-                    truth_w_.matched() >= want_truth && cmd_r_.matched() >= want_cmd;
+                    truth_w_.matched() >= want_truth && cmd_r_.matched() >= want_cmd &&
+                    !cmd_writers_.crowded();
     if (ok) {
       spdlog::info(
           "start barrier passed after {:.3f} s (state readers {}, truth readers {}, "
@@ -113,6 +118,12 @@ bool PlantService::start_barrier() {
     }
     if (now - last_log > std::chrono::seconds(2)) {
       last_log = now;
+      if (cmd_writers_.crowded()) {
+        spdlog::warn(
+            "start barrier: {} command writers where the run has one (indi): a stranger "
+            "on the domain? waiting until one is left",
+            cmd_r_.matched());
+      }
       spdlog::info(
           "start barrier: waiting for [{}]; state readers {}/{}, truth readers {}/{}, "
           "command writers {}/{}",
@@ -125,9 +136,22 @@ bool PlantService::start_barrier() {
 
 void PlantService::take_commands() {
   std::uint64_t rx = 0;
-  while (cmd_r_.take(cmd_msg_, &rx)) {
+  dds::WriterId from{};
+  while (cmd_r_.take(cmd_msg_, &rx, &from)) {
+    if (!dds::admitted(cmd_writers_, cmd_r_, from)) {
+      rejections_.accept(dds::topic::kCommand, cmd_msg_.hdr().seq(),
+                         "from a writer that is not this run's indi");
+      continue;
+    }
     if (!rejections_.accept(dds::topic::kCommand, cmd_msg_.hdr().seq(),
                             dds::check(cmd_msg_, envelope_))) {
+      continue;
+    }
+    const auto v = cmd_ticks_.offer(cmd_msg_.hdr().tick(), tick_now_);
+    if (v != scheme::TickGate::Verdict::kAccepted &&
+        !rejections_.accept(
+            dds::topic::kCommand, cmd_msg_.hdr().seq(),
+            fmt::format("tick {}: {}", cmd_msg_.hdr().tick(), scheme::to_string(v)))) {
       continue;
     }
     hold_.offer(cmd_msg_.hdr().tick(), cmd_msg_.beta_c(), rx);
@@ -136,6 +160,7 @@ void PlantService::take_commands() {
 
 void PlantService::publish_state(long i, std::uint32_t flags) {
   dds::stamp(state_msg_.hdr(), i, order_.tick_of(i), plant_.time(), flags);
+  tick_now_ = order_.tick_of(i);
   dds::from_state(plant_.measured(), &state_msg_);
   if (!state_w_.write(state_msg_)) spdlog::warn("state {}: write failed", i);
   node_.health().last_seq = i;

@@ -9,6 +9,7 @@
 #include "gustguard/dds/service_main.hpp"
 #include "gustguard/dds/status_board.hpp"
 #include "gustguard/scheme/command_hold.hpp"
+#include "gustguard/scheme/sample_gate.hpp"
 #include "gustguard/scheme/tick_order.hpp"
 #include "gustguard/sim/plant.hpp"
 
@@ -57,6 +58,10 @@ class PlantService {
   std::vector<msg::Truth> pending_truth_;  // lockstep: the last tick's, written at the next tick
   msg::Command cmd_msg_;
   scheme::CommandHold hold_;
+  // Commands: ticks of the run, newer than the newest, at most one beyond the plant's own tick.
+  scheme::TickGate cmd_ticks_;
+  scheme::WriterGate cmd_writers_{1, 0.3};  // indi's command writer
+  long tick_now_ = -1;                      // the tick of the newest state published
   std::uint64_t overruns_ = 0;
   double run_wall_s_ = 0.0;
 };

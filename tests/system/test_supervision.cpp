@@ -266,3 +266,63 @@ TEST(Supervision, LoggerKilledAndRestartedCoversTheWholeRun) {
   EXPECT_NEAR(tr.column("t").back(), kRunS, 0.01);
   EXPECT_EQ(read_json(lr.out() / "summary.json")["supervision"], sup);
 }
+
+// --standby: the primary worker killed mid-gust; the standby's plans drive indi from then on.
+TEST(Supervision, WorkerKilledMidGustTheStandbyTakesOver) {
+  TempDir tmp("sup-standby");
+  LaunchRun lr(tmp, 19, kRunS, {"--standby"});
+  ASSERT_TRUE(lr.wait_running(kFaultAtS)) << lr.log();
+  ASSERT_EQ(lr.pids().count("standby"), 1u) << lr.log();
+  ASSERT_EQ(kill(lr.pids().at("nmpc"), SIGKILL), 0);
+  const int rc = lr.wait(120.0);
+  EXPECT_EQ(rc, 3) << lr.log();
+  const auto sup = read_json(lr.out() / "supervision.json");
+  EXPECT_EQ(sup["lost"], nlohmann::json::array({"nmpc"})) << sup.dump(2);
+  const auto summary = read_json(lr.out() / "summary.json");
+  const auto& indi = summary["distributed"]["services"]["indi"]["status"];
+  EXPECT_EQ(indi["plan_takeovers"].get<long>(), 1) << indi.dump(2);
+  EXPECT_GT(summary["distributed"]["services"]["standby"]["status"]["solves"].get<long>(), 0);
+  // The standby's plans drive indi to the end: fresh, no fallback, the LCO removed.
+  const Csv tr = read_csv(lr.out() / "trajectory.csv");
+  EXPECT_NEAR(tr.column("t").back(), kRunS, 0.01);
+  EXPECT_LE(column_max(tr, "plan_age", kRunS - 0.5, kRunS), 5.0);
+  EXPECT_EQ(column_max(tr, "fallback", kRunS - 0.5, kRunS), 0.0);
+  EXPECT_LT(summary["lco_pitch_amplitude_deg"].get<double>(), 0.5) << summary.dump(2);
+  // For the figures in docs/latency.md: the longest run of ticks without a fresh plan.
+  const auto t = tr.column("t");
+  const auto age = tr.column("plan_age");
+  int longest = 0;
+  for (size_t i = 0; i < t.size(); i += 10) longest = std::max(longest, static_cast<int>(age[i]));
+  std::printf("standby take-over: largest plan age %d ticks\n", longest);
+}
+
+// Lockstep: the standby's plan of the tick is the primary's to the bit, so the run with the
+// primary killed equals the in-process run.
+TEST(Supervision, LockstepWorkerKilledTheStandbyRunEqualsInProcess) {
+  TempDir tmp("sup-standby-ls");
+  constexpr double kLockstepRunS = 6.0;
+  LaunchRun lr(tmp, 19, kLockstepRunS, {"--standby", "--clock", "lockstep"});
+  ASSERT_TRUE(lr.wait_running(0.8)) << lr.log();
+  ASSERT_EQ(kill(lr.pids().at("nmpc"), SIGKILL), 0);
+  const int rc = lr.wait(180.0);
+  EXPECT_EQ(rc, 3) << lr.log();
+  const auto summary = read_json(lr.out() / "summary.json");
+  const auto& indi = summary["distributed"]["services"]["indi"]["status"];
+  ASSERT_EQ(indi["plan_takeovers"].get<long>(), 1) << "killed after the run?\n" << indi.dump(2);
+  EXPECT_EQ(indi["workers_lost"].get<long>(), 1) << indi.dump(2);
+
+  const fs::path scenario = tmp.path() / "fault.yaml";
+  ASSERT_EQ(run(bin("gustguard-sim") + " --scenario " + scenario.string() + " --out " +
+                (tmp.path() / "ref").string() + " --log-level warn"),
+            0);
+  const Csv ref = read_csv(tmp.path() / "ref" / "trajectory.csv");
+  const Csv dds = read_csv(lr.out() / "trajectory.csv");
+  ASSERT_EQ(dds.rows.size(), ref.rows.size());
+  ASSERT_EQ(dds.columns, ref.columns);
+  for (size_t c = 0; c < ref.columns.size(); ++c) {
+    if (ref.columns[c] == "solve_ms") continue;  // wall clock
+    for (size_t i = 0; i < ref.rows.size(); ++i) {
+      ASSERT_EQ(dds.rows[i][c], ref.rows[i][c]) << ref.columns[c] << ", row " << i;
+    }
+  }
+}

@@ -26,7 +26,12 @@ struct TypedEntry final : StatusBoard::Entry {
   fdds::Condition& condition() override { return reader.condition(); }
   bool take(msg::ServiceHealth* h,
             std::function<void(const StatusBoard::FieldSink&)>* visit) override {
-    if (!reader.take(last)) return false;
+    // Only the service's own status writer (a forged "failed" must not stop anyone); a restarted
+    // service's takes the place of the one that has been silent for 1.5 status periods.
+    WriterId from{};
+    bool ok = false;
+    while (!ok && reader.take(last, nullptr, &from)) ok = admitted(gate, reader, from);
+    if (!ok) return false;
     *h = last.health();
     *visit = [this](const StatusBoard::FieldSink& sink) {
       fields::visit(last,
@@ -36,6 +41,7 @@ struct TypedEntry final : StatusBoard::Entry {
   }
   int matched() const override { return reader.matched(); }
   Reader<Msg, PubSub> reader;
+  scheme::WriterGate gate{1, 1.5};
   Msg last;
 };
 

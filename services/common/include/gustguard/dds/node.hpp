@@ -35,6 +35,7 @@
 #include "gustguard/dds/deadline.hpp"
 #include "gustguard/dds/guarded_type.hpp"
 #include "gustguard/dds/sample_filter.hpp"
+#include "gustguard/scheme/sample_gate.hpp"
 #include "gustguard_topics.h"
 #include "gustguard_topicsPubSubTypes.h"
 
@@ -439,5 +440,14 @@ StatusWriter<Msg, PubSub> make_status_writer(Node& n) {
 // Fills a Header (version, seq, tick, simulated time; publish_ns now).
 void stamp(msg::Header& h, long long seq, long long tick, double sim_time_s,
            std::uint32_t flags = 0);
+
+// Command authority (scheme::WriterGate): may the sample `reader` took from `from` act? Asks the
+// reader for its matched writers only when `from` holds no place.
+template <class R>
+bool admitted(scheme::WriterGate& gate, const R& reader, const WriterId& from) {
+  const double now_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return gate.admits(from, now_s, [&] { return reader.matched_writers(); });
+}
 
 }  // namespace gustguard::dds

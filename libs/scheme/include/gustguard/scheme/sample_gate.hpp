@@ -1,0 +1,85 @@
+#pragma once
+// Which received samples may act on the wing (docs/architecture.md, "Authority"): one written by a
+// writer of this run, at a tick the run can be at. The services ask these rules about every
+// control sample they take; DDS only tells them who wrote it (an opaque 16-byte writer id, the
+// DDS GUID) and which writers their reader has matched.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace gustguard::scheme {
+
+using WriterId = std::array<std::uint8_t, 16>;
+
+// The writers of one input a run has: `expected` of them (1, or the NMPC workers for plans). A
+// sample's writer is admitted if it holds a place. Places are taken in the order writers are
+// matched: the writers matched when the run starts take them, up to `expected` (with more than
+// that matched before the first sample, which are this run's cannot be told: crowded(), the start
+// barrier waits and says so). A writer matched later takes a place that is free, or the place of
+// a writer that has been silent for `silence_s` (a restarted service: the dead one stays matched
+// until its lease expires); any other writer is foreign, its samples counted and dropped.
+// Without DDS Security a stranger that starts writing while a service is dead or silent can take
+// its place; `launch.sh --secure` closes that (docs/security.md).
+class WriterGate {
+ public:
+  WriterGate(int expected, double silence_s)
+      : expected_(expected < 1 ? 1 : expected), silence_s_(silence_s) {}
+  // The writers the reader has matched now.
+  void matched(const std::vector<WriterId>& writers);
+  // A sample from `w` at time now_s [s]: true if it may act. `refresh` gives the writers matched
+  // now; it is called only for a writer that holds no place.
+  template <class Refresh>
+  bool admits(const WriterId& w, double now_s, Refresh&& refresh) {
+    if (holds(w, now_s)) return true;
+    matched(refresh());
+    if (take_place(w, now_s)) return true;
+    ++foreign_samples_;
+    return false;
+  }
+  bool crowded() const { return crowded_; }
+  std::size_t admitted() const { return places_.size(); }
+  std::uint64_t foreign_samples() const { return foreign_samples_; }
+  std::uint64_t writers_replaced() const { return replaced_; }
+
+ private:
+  struct Place {
+    WriterId w;
+    double last_s = -1.0;  // [s] time of its newest sample (-1: none yet)
+  };
+  bool holds(const WriterId& w, double now_s);
+  bool take_place(const WriterId& w, double now_s);
+
+  int expected_;
+  double silence_s_;
+  std::vector<Place> places_;
+  std::vector<WriterId> matched_;  // as last reported, in match order
+  bool crowded_ = false;
+  bool started_ = false;  // a sample was admitted
+  std::uint64_t foreign_samples_ = 0, replaced_ = 0;
+};
+
+// The ticks (or seqs) of one input: within the run [0, last], newer than the newest accepted
+// (a repeated or stale sample is dropped), and at most `max_ahead` beyond the receiver's own
+// progress `now` (or the newest accepted, whichever is later): a sample from the far future is
+// rejected, not adopted as the newest for the rest of the run.
+class TickGate {
+ public:
+  enum class Verdict { kAccepted, kOutsideRun, kStale, kFarAhead };
+  TickGate(long last, long max_ahead) : last_(last), max_ahead_(max_ahead) {}
+  // now: the receiver's own tick (-1: it has none yet; then only the run's bounds and the newest
+  // accepted sample judge).
+  Verdict offer(long t, long now);
+  long newest() const { return newest_; }
+  std::uint64_t rejected() const { return outside_ + stale_ + far_; }
+  std::uint64_t stale() const { return stale_; }
+  std::uint64_t far_ahead() const { return far_; }
+  std::uint64_t outside_run() const { return outside_; }
+
+ private:
+  long last_, max_ahead_;
+  long newest_ = -1;
+  std::uint64_t outside_ = 0, stale_ = 0, far_ = 0;
+};
+const char* to_string(TickGate::Verdict v);
+
+}  // namespace gustguard::scheme

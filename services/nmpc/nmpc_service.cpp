@@ -51,7 +51,7 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool w
       compensator_(opt.scenario),
       source_(standby ? 1 : 0),
       state_seqs_(order_.last_seq(), order_.last_seq()),
-      bound_ticks_(order_.last_tick(), order_.plan_period_ticks() + 2) {
+      bound_ticks_(order_.last_tick(), order_.last_tick()) {
   if (closed_loop_ && clock_ == Clock::kRealtime && s_.realtime.latency_compensation) {
     cmd_r_ = std::make_unique<dds::CommandReader>(node_.participant(), dds::topic::kCommand,
                                                   dds::control_profile(clock_));
@@ -121,7 +121,6 @@ void NmpcService::take_states() {
         !rejections_.accept(dds::topic::kState, sm.hdr().seq(), scheme::to_string(v))) {
       continue;
     }
-    state_tick_ = order_.tick_of(sm.hdr().seq());
     if (sm.hdr().flags() & msg::kFlagEndOfRun) end_ = true;
     if (!closed_loop_) continue;
     // Only the samples of the worker's own ticks matter.
@@ -143,7 +142,7 @@ void NmpcService::take_bounds() {
     }
     if (!rejections_.accept(dds::topic::kBound, bm.hdr().seq(), dds::check(bm, envelope_)))
       continue;
-    const auto v = bound_ticks_.offer(bm.hdr().tick(), state_tick_);
+    const auto v = bound_ticks_.offer(bm.hdr().tick(), -1);
     if (v != scheme::TickGate::Verdict::kAccepted &&
         !rejections_.accept(dds::topic::kBound, bm.hdr().seq(),
                             fmt::format("tick {}: {}", bm.hdr().tick(), scheme::to_string(v)))) {

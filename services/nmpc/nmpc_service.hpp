@@ -63,11 +63,10 @@ class NmpcService {
   bool have_last_plan_ = false;
   long lead_ticks_ = 0;
   int source_ = 0;
-  // States: seqs of the run, in order. Bounds: ticks of the run, newer than the newest, at most
-  // a plan period and two beyond the worker's newest state (it sees only its own ticks).
+  // States: seqs of the run, in order. Bounds: ticks of the run, in order (a standby may lag
+  // its bounds by many ticks: no distance to its own progress).
   scheme::TickGate state_seqs_, bound_ticks_;
   scheme::WriterGate state_writers_{1, 0.3}, bound_writers_{1, 0.3};
-  long state_tick_ = -1;
   bool end_ = false;
   msg::Plan plan_msg_;
   std::uint64_t solves_ = 0, failures_ = 0, skipped_ = 0;

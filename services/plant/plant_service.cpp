@@ -93,12 +93,8 @@ bool PlantService::start_barrier() {
     for (const auto& e : po_.expect) {
       if (!board_->at_least(e, ServiceState::kReady)) missing.push_back(e);
     }
-    // More command writers than indi: which one is this run's cannot be told (a stranger on the
-    // domain); wait until one is left.
-    cmd_writers_.matched(cmd_r_.matched_writers());
     const bool ok = missing.empty() && state_w_.matched() >= want_state &&
-                    truth_w_.matched() >= want_truth && cmd_r_.matched() >= want_cmd &&
-                    !cmd_writers_.crowded();
+                    truth_w_.matched() >= want_truth && cmd_r_.matched() >= want_cmd;
     if (ok) {
       spdlog::info(
           "start barrier passed after {:.3f} s (state readers {}, truth readers {}, "
@@ -118,12 +114,6 @@ bool PlantService::start_barrier() {
     }
     if (now - last_log > std::chrono::seconds(2)) {
       last_log = now;
-      if (cmd_writers_.crowded()) {
-        spdlog::warn(
-            "start barrier: {} command writers where the run has one (indi): a stranger "
-            "on the domain? waiting until one is left",
-            cmd_r_.matched());
-      }
       spdlog::info(
           "start barrier: waiting for [{}]; state readers {}/{}, truth readers {}/{}, "
           "command writers {}/{}",

@@ -13,19 +13,6 @@ void WriterGate::matched(const std::vector<WriterId>& writers) {
                                }),
                 places_.end());
   matched_ = writers;
-  if (started_) return;
-  // Before the run: the first writers matched take the places.
-  std::size_t others = 0;
-  for (const WriterId& w : writers) {
-    const bool placed =
-        std::any_of(places_.begin(), places_.end(), [&](const Place& p) { return p.w == w; });
-    if (placed) continue;
-    if (static_cast<int>(places_.size()) < expected_)
-      places_.push_back({w, -1.0});
-    else
-      ++others;
-  }
-  crowded_ = others > 0;
 }
 
 bool WriterGate::holds(const WriterId& w, double now_s) {

@@ -12,12 +12,11 @@ namespace gustguard::scheme {
 using WriterId = std::array<std::uint8_t, 16>;
 
 // The writers of one input a run has: `expected` of them (1, or the NMPC workers for plans). A
-// sample's writer is admitted if it holds a place. Places are taken in the order writers are
-// matched: the writers matched when the run starts take them, up to `expected` (with more than
-// that matched before the first sample, which are this run's cannot be told: crowded(), the start
-// barrier waits and says so). A writer matched later takes a place that is free, or the place of
-// a writer that has been silent for `silence_s` (a restarted service: the dead one stays matched
-// until its lease expires); any other writer is foreign, its samples counted and dropped.
+// sample's writer is admitted if it holds a place. A matched writer takes a free place with its
+// first valid sample (the services of the run write first: a stranger's undecodable payloads
+// never reach the gate), or the place of a writer that has been silent for `silence_s` (a
+// restarted service: the dead one stays matched until its lease expires); any other writer is
+// foreign, its samples counted and dropped.
 // Without DDS Security a stranger that starts writing while a service is dead or silent can take
 // its place; `launch.sh --secure` closes that (docs/security.md).
 class WriterGate {
@@ -36,7 +35,6 @@ class WriterGate {
     ++foreign_samples_;
     return false;
   }
-  bool crowded() const { return crowded_; }
   std::size_t admitted() const { return places_.size(); }
   std::uint64_t foreign_samples() const { return foreign_samples_; }
   std::uint64_t writers_replaced() const { return replaced_; }
@@ -53,8 +51,7 @@ class WriterGate {
   double silence_s_;
   std::vector<Place> places_;
   std::vector<WriterId> matched_;  // as last reported, in match order
-  bool crowded_ = false;
-  bool started_ = false;  // a sample was admitted
+  bool started_ = false;           // a sample was admitted
   std::uint64_t foreign_samples_ = 0, replaced_ = 0;
 };
 

@@ -6,12 +6,14 @@ namespace gustguard::scheme {
 
 void WriterGate::matched(const std::vector<WriterId>& writers) {
   // Writers that went leave their place.
+  const std::size_t before = places_.size();
   places_.erase(std::remove_if(places_.begin(), places_.end(),
                                [&](const Place& p) {
                                  return std::find(writers.begin(), writers.end(), p.w) ==
                                         writers.end();
                                }),
                 places_.end());
+  freed_ += before - places_.size();
   matched_ = writers;
 }
 
@@ -30,7 +32,10 @@ bool WriterGate::take_place(const WriterId& w, double now_s) {
   if (holds(w, now_s)) return true;
   if (std::find(matched_.begin(), matched_.end(), w) == matched_.end()) return false;
   if (static_cast<int>(places_.size()) < expected_) {
-    if (started_) ++replaced_;
+    if (freed_ > 0) {  // the place of a writer that went
+      --freed_;
+      ++replaced_;
+    }
     places_.push_back({w, now_s});
     started_ = true;
     return true;

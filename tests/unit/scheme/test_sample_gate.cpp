@@ -21,7 +21,6 @@ TEST(WriterGate, TheWriterOfTheStartActsAStrangerLaterIsCountedAndDropped) {
   std::vector<WriterId> m = {id(1)};
   auto now = [&] { return m; };
   g.matched(m);
-  EXPECT_FALSE(g.crowded());
   EXPECT_TRUE(g.admits(id(1), 0.0, now));
   m = {id(1), id(9)};  // a stranger joins the domain during the run
   EXPECT_FALSE(g.admits(id(9), 0.1, now));
@@ -32,12 +31,14 @@ TEST(WriterGate, TheWriterOfTheStartActsAStrangerLaterIsCountedAndDropped) {
   EXPECT_EQ(g.foreign_samples(), 3u);
 }
 
-TEST(WriterGate, MoreWritersThanPlacesAtTheStartIsCrowded) {
+TEST(WriterGate, TheFirstMatchedWriterWithAValidSampleTakesThePlace) {
   WriterGate g(1, 0.3);
-  g.matched({id(1), id(9)});
-  EXPECT_TRUE(g.crowded());
-  g.matched({id(1)});  // the stranger went before the start
-  EXPECT_FALSE(g.crowded());
+  std::vector<WriterId> m = {id(9), id(1)};  // a stranger matched first, writing nothing valid
+  auto now = [&] { return m; };
+  g.matched(m);
+  EXPECT_TRUE(g.admits(id(1), 0.0, now));
+  EXPECT_FALSE(g.admits(id(9), 0.0, now));
+  EXPECT_EQ(g.admitted(), 1u);
 }
 
 TEST(WriterGate, ARestartedWriterTakesThePlaceOfTheSilentOne) {

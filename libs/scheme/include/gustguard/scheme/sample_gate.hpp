@@ -52,6 +52,7 @@ class WriterGate {
   std::vector<Place> places_;
   std::vector<WriterId> matched_;  // as last reported, in match order
   bool started_ = false;           // a sample was admitted
+  std::size_t freed_ = 0;          // places left by writers that went, not yet taken again
   std::uint64_t foreign_samples_ = 0, replaced_ = 0;
 };
 

@@ -36,7 +36,7 @@ PlantService::PlantService(const dds::ServiceOptions& opt, const Options& po)
                                : 0.0}),
       status_w_(dds::make_status_writer<msg::PlantStatus, msg::PlantStatusPubSubType>(node_)),
       hold_(opt.scenario),
-      cmd_ticks_(order_.last_tick(), 1) {
+      cmd_ticks_(order_.last_tick(), 0) {
   if (po_.expect.size() == 1 && po_.expect[0] == "none")
     po_.expect.clear();
   else if (po_.expect.empty()) {
@@ -137,7 +137,8 @@ void PlantService::take_commands() {
                             dds::check(cmd_msg_, envelope_))) {
       continue;
     }
-    const auto v = cmd_ticks_.offer(cmd_msg_.hdr().tick(), tick_now_);
+    // indi's command k comes from state 10k, which the plant has published: never ahead of it.
+    const auto v = cmd_ticks_.offer(cmd_msg_.hdr().tick(), std::max(tick_now_, 0L));
     if (v != scheme::TickGate::Verdict::kAccepted &&
         !rejections_.accept(
             dds::topic::kCommand, cmd_msg_.hdr().seq(),

@@ -58,7 +58,7 @@ class PlantService {
   std::vector<msg::Truth> pending_truth_;  // lockstep: the last tick's, written at the next tick
   msg::Command cmd_msg_;
   scheme::CommandHold hold_;
-  // Commands: ticks of the run, newer than the newest, at most one beyond the plant's own tick.
+  // Commands: ticks of the run, newer than the newest, never beyond the plant's own tick.
   scheme::TickGate cmd_ticks_;
   scheme::WriterGate cmd_writers_{1, 0.3};  // indi's command writer
   long tick_now_ = -1;                      // the tick of the newest state published

@@ -80,7 +80,11 @@ std::vector<scheme::TickRecord> RunLog::ticks() const {
     scheme::TickRecord& r = at(k);
     r.command = e.c;
     r.has_command = true;
-    const auto used = plans_.find(std::make_pair(e.c.plan_tick, e.c.plan_source));
+    // The plan indi used; if its worker died before the logger had it, the other worker's plan
+    // of the same tick (in lockstep the same plan, to the bit).
+    auto used = plans_.find(std::make_pair(e.c.plan_tick, e.c.plan_source));
+    if (used == plans_.end()) used = plans_.lower_bound(std::make_pair(e.c.plan_tick, 0));
+    if (used != plans_.end() && used->first.first != e.c.plan_tick) used = plans_.end();
     if (e.c.plan_tick >= 0 && used != plans_.end()) {
       scheme::record_plan_in_use(used->second.p, e.c.plan_age, e.c.plan_step, &r);
     }

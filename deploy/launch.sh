@@ -242,10 +242,14 @@ if [ $secure = 1 ]; then
   done
 fi
 
-# A fresh domain: one whose RTPS ports (7400 + 250 d + 0..249) nobody has bound.
+# A fresh domain: one no participant listens on. Participant i binds its metatraffic and user
+# unicast ports 7400 + 250 d + 10 + 2i and + 11 + 2i together; a single port of the range may be
+# any process's ephemeral socket (32768..60999 overlaps domains 102 and up), so only both ports
+# of one participant count (tests/system/system_helpers.cpp applies the same rule).
 domain_in_use() {
-  local lo=$((7400 + 250 * $1)) hi=$((7400 + 250 * $1 + 249))
-  ss -Huan 2>/dev/null | awk -v lo=$lo -v hi=$hi '{ n = split($4, a, ":"); p = a[n] + 0; if (p >= lo && p <= hi) f = 1 } END { exit !f }'
+  local base=$((7400 + 250 * $1))
+  ss -Huan 2>/dev/null | awk -v b=$base '{ n = split($4, a, ":"); p = a[n] + 0; if (p >= b + 10 && p < b + 250) bound[p] = 1 }
+    END { for (p = b + 10; p + 1 < b + 250; p += 2) if ((p in bound) && ((p + 1) in bound)) exit 0; exit 1 }'
 }
 # Picked from 180..232: the tests take theirs below 180 (tests/system/system_helpers.cpp).
 if [ -z "$domain" ]; then

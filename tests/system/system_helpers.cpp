@@ -1,6 +1,8 @@
 #include "system_helpers.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,6 +13,8 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <map>
+#include <random>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -28,23 +32,50 @@ std::string source_path(const std::string& rel) {
 bool have(const std::string& exe) { return access(bin(exe).c_str(), X_OK) == 0; }
 
 namespace {
+// A domain is in use when some participant listens on it: participant i binds its metatraffic
+// and user unicast ports 7400 + 250 d + 10 + 2i and + 11 + 2i (RTPS port mapping) together. Any
+// single port of the range may be a stranger's ephemeral socket (Fast DDS's own sending sockets
+// are bound to port 0 and land anywhere in 32768..60999, which domains 102 and up overlap), so
+// only both ports of one participant count. launch.sh's domain_in_use() applies the same rule.
 bool ports_in_use(int domain) {
-  // RTPS ports of a domain: 7400 + 250 d + 0..249.
-  const int lo = 7400 + 250 * domain, hi = lo + 249;
+  const int base = 7400 + 250 * domain;
   std::string out;
   run("ss -Huan 2>/dev/null", &out);
   std::istringstream in(out);
-  std::string line;
-  while (std::getline(in, line)) {
+  std::set<int> bound;
+  for (std::string line; std::getline(in, line);) {
     std::istringstream ls(line);
     std::string f, local;
     for (int i = 0; i < 4 && ls >> f; ++i) local = f;
     const auto c = local.rfind(':');
     if (c == std::string::npos) continue;
     const int port = std::atoi(local.c_str() + c + 1);
-    if (port >= lo && port <= hi) return true;
+    if (port >= base && port < base + 250) bound.insert(port);
   }
+  for (int p = base + 10; p + 1 < base + 250; p += 2)
+    if (bound.count(p) && bound.count(p + 1)) return true;
   return false;
+}
+
+// The domains this process has reserved, by domain: an open file description holding an
+// exclusive flock on /tmp/gustguard-test-domain-<d>.lock until the process ends. Two tests that
+// pick the same free domain at the same instant (ctest -j runs the cases of one slot side by
+// side) thus never both take it.
+std::map<int, int>& reserved() {
+  static std::map<int, int> fds;
+  return fds;
+}
+bool reserve(int domain) {
+  if (reserved().count(domain)) return true;
+  const std::string lock = "/tmp/gustguard-test-domain-" + std::to_string(domain) + ".lock";
+  const int fd = open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd < 0) return false;
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    close(fd);
+    return false;
+  }
+  reserved()[domain] = fd;
+  return true;
 }
 }  // namespace
 
@@ -55,9 +86,17 @@ int test_domain(int slot) {
   if (slot < 0 || slot >= kSlots) throw std::invalid_argument("test_domain: slot outside 0..39");
   for (int attempt = 0; attempt < 4; ++attempt) {
     const int d = 20 + kSlots * static_cast<int>((h + attempt) % 4) + slot;
-    if (!ports_in_use(d)) return d;
+    if (reserved().count(d) && !ports_in_use(d)) return d;  // this process's own, again
+    if (!reserved().count(d) && !ports_in_use(d) && reserve(d)) return d;
   }
   throw std::runtime_error("no free domain for slot " + std::to_string(slot));
+}
+
+std::string fresh_run_key() {
+  std::random_device rd;
+  std::string k;
+  for (int i = 0; i < 32; ++i) k += "0123456789abcdef"[rd() % 16];
+  return k;
 }
 
 TempDir::TempDir(const std::string& tag) {

@@ -18,11 +18,15 @@ std::string bin(const std::string& exe);          // build/bin/<exe>
 std::string source_path(const std::string& rel);  // inside the source tree
 bool have(const std::string& exe);
 
-// The domain of one test: `slot` (0..39) is fixed per test case, so two tests of one build
-// never share a domain; the block (of four, 20..179) comes from the build directory, so two build
-// trees running their tests at once do not either, and a block whose port range is in use is
-// skipped. Sets FASTRTPS_DEFAULT_PROFILES_FILE to deploy/qos/loopback.xml (loopback only).
+// The domain of one test: `slot` (0..39) is fixed per test file or case; the block (of four,
+// 20..179) comes from the build directory, so two build trees running their tests at once do not
+// share one. A domain some participant listens on is skipped, and the one returned is reserved
+// for this process (a flock held until it exits), so cases of one slot that ctest runs side by
+// side take different blocks. Sets FASTRTPS_DEFAULT_PROFILES_FILE to deploy/qos/loopback.xml
+// (loopback only).
 int test_domain(int slot);
+// 32 fresh hex digits: a run key for launchers that must share one (docs/security.md).
+std::string fresh_run_key();
 
 class TempDir {
  public:

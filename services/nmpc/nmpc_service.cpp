@@ -182,7 +182,14 @@ bool NmpcService::step() {
     model::State x = dds::to_state(st);
     long lead = 0;
     if (cmd_r_) {
-      lead = compensator_.lead_ticks();
+      lead = compensator_.lead_for(k, order_.last_tick());
+      if (lead < 0) {
+        // The last plan published already applies from the run's last tick: nothing to solve.
+        ++skipped_;
+        if (st.hdr().flags() & msg::kFlagEndOfRun) plan_w_.end_deadline_count();
+        states_.pop_front();
+        continue;
+      }
       if (lead > 0) x = compensator_.predict(x, k, lead, have_last_plan_ ? &last_plan_ : nullptr);
       if (lead != lead_ticks_) {
         spdlog::info("latency compensation: plans now solved {} ticks ahead", lead);

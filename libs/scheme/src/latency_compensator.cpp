@@ -16,6 +16,7 @@ LatencyCompensator::LatencyCompensator(const scenario::Scenario& s, std::size_t 
 
 void LatencyCompensator::published(long state_tick, long plan_tick) {
   published_[next_] = {state_tick, plan_tick, false};
+  last_plan_tick_ = std::max(last_plan_tick_, plan_tick);
   next_ = (next_ + 1) % published_.size();
 }
 
@@ -42,6 +43,12 @@ long LatencyCompensator::lead_ticks() const {
       static_cast<std::size_t>(std::ceil(0.9 * static_cast<double>(v.size()))) - 1;
   std::nth_element(v.begin(), v.begin() + static_cast<long>(i), v.end());
   return std::clamp(v[i], 0L, max_lead_);
+}
+
+long LatencyCompensator::lead_for(long k, long last_tick) const {
+  const long lo = std::max(0L, last_plan_tick_ + 1 - k), hi = last_tick - k;
+  if (lo > hi) return -1;
+  return std::clamp(lead_ticks(), lo, hi);
 }
 
 model::State LatencyCompensator::predict(const model::State& x, long k, long lead,

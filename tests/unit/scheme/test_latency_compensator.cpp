@@ -37,6 +37,33 @@ TEST(LatencyCompensator, LeadIsTheNinetiethPercentileOfTheFirstUseDelays) {
   EXPECT_EQ(c.lead_ticks(), 4);
 }
 
+// One worker's plans apply from strictly later ticks, all within the run: a lead that falls
+// (the delay shrank) is held up to the tick after the last plan, one past the end is cut to it,
+// and once the last tick has its plan a solve has no tick left.
+TEST(LatencyCompensator, LeadKeepsPlanTicksIncreasingAndInsideTheRun) {
+  scheme::LatencyCompensator c(make(), 4);
+  EXPECT_EQ(c.lead_for(0, 400), 0);  // no delay seen, nothing published
+  // The delay falls to zero just after a plan solved three ticks ahead went out.
+  for (long k = 10; k < 14; ++k) {
+    c.published(k, k);
+    c.used(k, k);
+  }
+  c.published(14, 17);
+  EXPECT_EQ(c.lead_ticks(), 0);
+  EXPECT_EQ(c.lead_for(15, 400), 3);  // tick 18, not 15: ticks 15..17 have their plan
+  EXPECT_EQ(c.lead_for(18, 400), 0);
+  // The end of the run, at a delay of three ticks.
+  for (long k = 20; k < 24; ++k) {
+    c.published(k, k + 3);
+    c.used(k + 3, k + 3);
+  }
+  EXPECT_EQ(c.lead_ticks(), 3);
+  EXPECT_EQ(c.lead_for(398, 400), 2);  // not 3: tick 401 is past the run
+  c.published(398, 400);
+  EXPECT_EQ(c.lead_for(399, 400), -1);  // tick 400 has its plan: no tick left
+  EXPECT_EQ(c.lead_for(400, 400), -1);
+}
+
 TEST(LatencyCompensator, PredictsTheNominalModelUnderThePreviousPlan) {
   const scenario::Scenario s = make();
   scheme::LatencyCompensator c(s);

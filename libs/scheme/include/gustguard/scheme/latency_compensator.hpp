@@ -30,6 +30,12 @@ class LatencyCompensator {
   // [ticks] the lead to solve for: the 90 % quantile of the observed delays (0 before any),
   // at most max_lead_ticks.
   long lead_ticks() const;
+  // [ticks] the lead of a solve from the state of tick k in a run whose last tick is
+  // `last_tick`: lead_ticks(), raised so that the plan applies from a later tick than the last
+  // one published (one worker's plans never share a tick: the log and the delay observations key
+  // them by tick) and lowered so that it applies within the run. -1 when no tick is left (the
+  // last plan published already applies from last_tick).
+  long lead_for(long k, long last_tick) const;
   std::size_t observations() const { return delays_.size(); }
 
   // The state `lead` ticks after x (the state of tick k) under the inputs the plan `prev` (null:
@@ -47,6 +53,7 @@ class LatencyCompensator {
   long steps_per_tick_;
   long max_lead_;                     // [ticks] realtime.plan_max_age_ms / control period
   std::vector<Published> published_;  // ring
+  long last_plan_tick_ = -1;          // of the newest plan published
   std::size_t next_ = 0;
   std::vector<long> delays_;  // ring of observed delays [ticks]
   std::size_t next_delay_ = 0, window_;

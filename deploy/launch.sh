@@ -32,7 +32,8 @@
 # non-zero exit or a signal) is an event of the run, logged with its time: with --restart LIST
 # (e.g. nmpc,logger; not plant) it is started again after --restart-delay-s S (default 0.5; a
 # restarted logger continues log.db with --append), otherwise it stays lost. Every service gets
-# GUSTGUARD_PARENT_PID (this script) and stops on its own when this script is gone.
+# GUSTGUARD_PARENT_PID (this script) and stops on its own when this script is gone, and
+# GUSTGUARD_RUN_KEY (fresh per run unless given): only samples of the run's proven writers act.
 # Waits for the plant to finish, lets the others finish (they exit on the end of the run; the
 # logger, which writes the outputs, up to 120 s, the others 15 s), then writes DIR/manifest.json
 # (the logger's, plus each service's host, command line, exit code, starts and log),
@@ -168,6 +169,16 @@ scenario=$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")
 export FASTRTPS_DEFAULT_PROFILES_FILE="${FASTRTPS_DEFAULT_PROFILES_FILE:-$root/deploy/qos/loopback.xml}"
 [ -f "$FASTRTPS_DEFAULT_PROFILES_FILE" ] ||
   die "FASTRTPS_DEFAULT_PROFILES_FILE=$FASTRTPS_DEFAULT_PROFILES_FILE: not a file (deploy/qos/loopback.xml is one)"
+# The run key (docs/security.md, "The run key"): every service of this run gets it in its
+# environment, and then acts only on samples of writers whose participant proved with it the role
+# the input expects. GUSTGUARD_RUN_KEY given (32 hex digits) is used as it is, so that a service
+# started by hand, or on another host, can join this run; otherwise a fresh one per run.
+if [ -z "${GUSTGUARD_RUN_KEY:-}" ]; then
+  GUSTGUARD_RUN_KEY=$(od -An -N16 -tx1 /dev/urandom | tr -d ' \n')
+fi
+[[ "$GUSTGUARD_RUN_KEY" =~ ^[0-9a-fA-F]{32}$ ]] ||
+  die "GUSTGUARD_RUN_KEY: expected a run key of 32 hex digits (128 bits), got ${#GUSTGUARD_RUN_KEY} characters"
+export GUSTGUARD_RUN_KEY
 # Per-service profile and network namespace: "svc=VALUE,svc=VALUE".
 declare -A svc_qos=() svc_netns=()
 parse_map() {  # parse_map OPTION LIST ARRAY

@@ -38,7 +38,7 @@ void BoundService::publish_status() {
   auto& h = node_.health();
   h.samples_in = residue_r_.taken();
   h.samples_out = bound_w_.written();
-  h.rejected = rejections_.count();
+  h.rejected = rejections_.count() + board_.rejected();
   node_.fill(st.health());
   st.wbar(wbar_);
   st.window_fill(fill_);

@@ -49,7 +49,7 @@ class BoundService {
   std::uint64_t invalid_ = 0;
   // Residues: ticks of the run, each newer than the last (the monitor has no clock of its own).
   scheme::TickGate residue_ticks_;
-  scheme::WriterGate residue_writers_{1, 0.3};
+  scheme::WriterGate residue_writers_{1, 0.3, {"indi"}};
 };
 
 }  // namespace gustguard

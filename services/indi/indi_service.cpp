@@ -46,7 +46,7 @@ IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset)
                                    2 + std::lround(opt.scenario.realtime.plan_max_age_ms * 1e-3 /
                                                    opt.scenario.controller.control_period_s))),
       state_seqs_(order_.last_seq(), order_.last_seq()),
-      plan_writers_(workers_, 0.3) {
+      plan_writers_(workers_, 0.3, {"nmpc", "standby"}) {
   dds::serve(node_, state_r_, inline_, m_, [this] {
     take_states();
     step();
@@ -77,7 +77,7 @@ void IndiService::publish_status() {
   auto& h = node_.health();
   h.samples_in = state_r_.taken() + plan_r_.taken();
   h.samples_out = cmd_w_.written() + residue_w_.written();
-  h.rejected = rejections_.count();
+  h.rejected = rejections_.count() + board_.rejected();
   h.deadline_misses = plan_misses + state_misses;
   h.fallbacks = fallback_;
   node_.fill(st.health());

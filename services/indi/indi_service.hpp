@@ -64,7 +64,7 @@ class IndiService {
   // lead a worker may solve for beyond indi's own tick. States: seqs of the run, in order.
   std::vector<scheme::TickGate> plan_ticks_;
   scheme::TickGate state_seqs_;
-  scheme::WriterGate state_writers_{1, 0.3},
+  scheme::WriterGate state_writers_{1, 0.3, {"plant"}},
       plan_writers_;  // plans from a source this run does not have
   long expected_seq_ = 0;
   long pending_tick_ = -1;  // on_sample(10k) done, command k not yet

@@ -110,12 +110,19 @@ void LoggerService::publish_status() {
 }
 
 template <class Msg, class R, class Keep>
-void LoggerService::drain_topic(R& reader, logger::Table& table, Keep keep) {
+void LoggerService::drain_topic(R& reader, logger::Table& table, scheme::WriterGate& writers,
+                                Keep keep) {
   Msg m;
   std::uint64_t rx = 0;
-  while (reader.take(m, &rx)) {
-    const bool ok =
-        rejections_.accept(reader.topic_name(), m.hdr().seq(), dds::check(m, envelope_));
+  dds::WriterId from{};
+  while (reader.take(m, &rx, &from)) {
+    std::string why = dds::check(m, envelope_);
+    // With a run key a sample from a writer that proved no role of this input is recorded as
+    // rejected, like an invalid one: in the table, not in the run. Without one everything valid
+    // is kept (the first-come rule would let a stranger's first sample in as well).
+    if (why.empty() && reader.participant().keyed() && !dds::admitted(writers, reader, from))
+      why = "from a writer that proved no role of this topic with the run key";
+    const bool ok = rejections_.accept(reader.topic_name(), m.hdr().seq(), why);
     table.insert(m, rx, !ok);
     if (ok) keep(m);
   }
@@ -191,12 +198,12 @@ nlohmann::json LoggerService::starts_json() const {
 void LoggerService::drain() {
   db_->begin();
   auto keep_it = [this](const auto& m) { keep(m); };
-  drain_topic<msg::State>(state_r_, *tables_["state"], keep_it);
-  drain_topic<msg::Truth>(truth_r_, *tables_["truth"], keep_it);
-  drain_topic<msg::Plan>(plan_r_, *tables_["plan"], keep_it);
-  drain_topic<msg::Command>(cmd_r_, *tables_["command"], keep_it);
-  drain_topic<msg::Residue>(residue_r_, *tables_["residue"], keep_it);
-  drain_topic<msg::Bound>(bound_r_, *tables_["bound"], keep_it);
+  drain_topic<msg::State>(state_r_, *tables_["state"], state_writers_, keep_it);
+  drain_topic<msg::Truth>(truth_r_, *tables_["truth"], truth_writers_, keep_it);
+  drain_topic<msg::Plan>(plan_r_, *tables_["plan"], plan_writers_, keep_it);
+  drain_topic<msg::Command>(cmd_r_, *tables_["command"], cmd_writers_, keep_it);
+  drain_topic<msg::Residue>(residue_r_, *tables_["residue"], residue_writers_, keep_it);
+  drain_topic<msg::Bound>(bound_r_, *tables_["bound"], bound_writers_, keep_it);
   board_->poll([&](const std::string& svc, const msg::ServiceHealth&,
                    const std::function<void(const dds::StatusBoard::FieldSink&)>& visit) {
     std::vector<logger::Value> values;

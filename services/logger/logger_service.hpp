@@ -35,7 +35,7 @@ class LoggerService {
  private:
   // Takes every sample of one reader: stores it (rejected ones flagged), keeps the valid ones.
   template <class Msg, class R, class Keep>
-  void drain_topic(R& reader, logger::Table& table, Keep keep);
+  void drain_topic(R& reader, logger::Table& table, scheme::WriterGate& writers, Keep keep);
   void drain();
   // A valid sample into the run's log (from DDS, or read back from the database).
   void keep(const msg::State& m);
@@ -68,6 +68,10 @@ class LoggerService {
   std::unique_ptr<dds::StatusBoard> board_;
   std::map<std::string, std::unique_ptr<logger::Table>> tables_;
   dds::Rejections rejections_{"logger"};
+  // The writers of each topic (applied with a run key only: drain_topic).
+  scheme::WriterGate state_writers_{1, 0.3, {"plant"}}, truth_writers_{1, 0.3, {"plant"}},
+      plan_writers_{2, 0.3, {"nmpc", "standby"}}, cmd_writers_{1, 0.3, {"indi"}},
+      residue_writers_{1, 0.3, {"indi"}}, bound_writers_{1, 0.3, {"bound"}};
   sim::RunLog log_;
   std::map<std::string, nlohmann::json> last_status_;  // every field of each service's newest
 };

@@ -93,7 +93,7 @@ void NmpcService::publish_status() {
   auto& h = node_.health();
   h.samples_in = state_r_.taken() + bound_r_.taken();
   h.samples_out = plan_w_.written();
-  h.rejected = rejections_.count();
+  h.rejected = rejections_.count() + board_.rejected();
   h.deadline_misses = plan_w_.deadline_misses();
   h.fallbacks = failures_;
   node_.fill(st.health());

@@ -66,7 +66,7 @@ class NmpcService {
   // States: seqs of the run, in order. Bounds: ticks of the run, in order (a standby may lag
   // its bounds by many ticks: no distance to its own progress).
   scheme::TickGate state_seqs_, bound_ticks_;
-  scheme::WriterGate state_writers_{1, 0.3}, bound_writers_{1, 0.3};
+  scheme::WriterGate state_writers_{1, 0.3, {"plant"}}, bound_writers_{1, 0.3, {"bound"}};
   bool end_ = false;
   msg::Plan plan_msg_;
   std::uint64_t solves_ = 0, failures_ = 0, skipped_ = 0;

@@ -65,7 +65,7 @@ void PlantService::publish_status() {
   auto& h = node_.health();
   h.samples_in = cmd_r_.taken();
   h.samples_out = state_w_.written() + truth_w_.written();
-  h.rejected = rejections_.count();
+  h.rejected = rejections_.count() + (board_ ? board_->rejected() : 0);
   h.deadline_misses = cmd_r_.deadline_misses();
   h.fallbacks = hold_.held() + hold_.zeroed();
   node_.fill(st.health());

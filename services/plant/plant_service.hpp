@@ -60,8 +60,8 @@ class PlantService {
   scheme::CommandHold hold_;
   // Commands: ticks of the run, newer than the newest, never beyond the plant's own tick.
   scheme::TickGate cmd_ticks_;
-  scheme::WriterGate cmd_writers_{1, 0.3};  // indi's command writer
-  long tick_now_ = -1;                      // the tick of the newest state published
+  scheme::WriterGate cmd_writers_{1, 0.3, {"indi"}};  // indi's command writer
+  long tick_now_ = -1;                                // the tick of the newest state published
   std::uint64_t overruns_ = 0;
   double run_wall_s_ = 0.0;
 };

@@ -112,8 +112,10 @@ Result run_with_rogue(const fs::path& dir, const fs::path& scenario, int slot, b
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
   const fs::path report = dir / "rogue.json";
+  // Armed at its first state, or by a timer: a rogue the secure run lets read nothing sees no
+  // state, and a lockstep run of 2 s may be over in 3.
   Child rogue({bin("gustguard-rogue"), "--domain", std::to_string(domain), "--attack", attacks,
-               "--arm-after", "3", "--until-end", "--report", report.string()},
+               "--arm-after", secure ? "0.5" : "3", "--until-end", "--report", report.string()},
               dir / "rogue.log");
   setenv("FASTRTPS_DEFAULT_PROFILES_FILE", loopback.c_str(), 1);
   r.launch_rc = run.wait(240.0);
@@ -258,23 +260,13 @@ TEST_F(Security, SecureRunRefusesForgedCredentials) {
   }
 }
 
-// Without DDS Security the services themselves must refuse what is not this run's (issue 14,
-// items 1 and 2: sample hardening and command authority). A case whose feature is not in the
-// services yet skips, naming what it waits for; GUSTGUARD_SECURITY_PENDING=run runs it anyway
-// (it then fails the way docs/security.md, "The rogue participant", records).
-#define GG_WAITS_FOR(what)                                                                    \
-  do {                                                                                        \
-    const char* run_ = getenv("GUSTGUARD_SECURITY_PENDING");                                  \
-    if (run_ == nullptr || std::string(run_) != "run")                                        \
-      GTEST_SKIP() << "waits for " what " (GUSTGUARD_SECURITY_PENDING=run to run it anyway)"; \
-  } while (0)
+// Without DDS Security the services themselves refuse what is not this run's: launch.sh's run
+// key proves who wrote each sample (docs/security.md, "The run key"), and every sample is checked
+// against the run's ticks and envelope.
 
 // Commands from another writer than indi's (one tick ahead, flap at -10 deg), plans and bounds
 // from foreign writers.
 TEST_F(Security, PlainRunIgnoresForeignCommandsPlansAndBounds) {
-  GG_WAITS_FOR(
-      "command authority (issue 14 item 2: commands, plans and bounds only from this run's "
-      "writers)");
   const Result r =
       run_with_rogue(tmp_.path(), scenario_, 23, false, Rogue::kPlain, "command,plan,bound");
   ASSERT_EQ(r.launch_rc, 0) << r.launch_out;
@@ -288,8 +280,6 @@ TEST_F(Security, PlainRunIgnoresForeignCommandsPlansAndBounds) {
 
 // A forged status/plant saying "failed" stops nobody.
 TEST_F(Security, PlainRunIgnoresAForgedStatus) {
-  GG_WAITS_FOR(
-      "command authority (issue 14 item 2: statuses only from the writers each service expects)");
   const Result r = run_with_rogue(tmp_.path(), scenario_, 24, false, Rogue::kPlain, "status");
   ASSERT_EQ(r.launch_rc, 0) << r.launch_out;
   ASSERT_GT(r.report["writers"]["gustguard/status/plant"]["written"].get<long long>(), 0);
@@ -301,9 +291,6 @@ TEST_F(Security, PlainRunIgnoresAForgedStatus) {
 // Far-future ticks and seqs (9e13, 9e14, INT64_MAX) and states at alpha = 9.9 rad are rejected
 // and counted, not adopted.
 TEST_F(Security, PlainRunRejectsFarFutureTicksAndImplausibleStates) {
-  GG_WAITS_FOR(
-      "tick plausibility and the run's envelope (issue 14 item 1: far-future ticks rejected, "
-      "|alpha| held to the run's envelope)");
   const Result r = run_with_rogue(tmp_.path(), scenario_, 25, false, Rogue::kPlain, "future,alpha");
   ASSERT_EQ(r.launch_rc, 0) << r.launch_out;
   expect_same_trajectory(ref(), r.dir / "run" / "trajectory.csv");

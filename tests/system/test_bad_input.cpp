@@ -115,6 +115,23 @@ TEST(BadInput, LaunchOptionsAreChecked) {
   EXPECT_FALSE(fs::exists(tmp.path() / "run")) << "a refused run wrote its directory";
 }
 
+// A malformed run key (docs/security.md, "The run key"): launch.sh and every service refuse it,
+// naming the variable and what was expected, before anything starts.
+TEST(BadInput, MalformedRunKeyIsRefused) {
+  TempDir tmp("bad-key");
+  const fs::path scenario = write_scenario(tmp.path(), "s", "open_loop", 1.0);
+  for (const char* key : {"xyz", "000102030405060708090a0b0c0d0e0f00"}) {
+    const std::string env = std::string("GUSTGUARD_RUN_KEY=") + key + " ";
+    expect_refused(env + launch(scenario, "--out " + q(tmp.path() / "run")),
+                   {"GUSTGUARD_RUN_KEY", "32 hex digits"});
+    for (const char* svc : kServices)
+      expect_refused(env + bin(svc) + " --scenario " + q(scenario) +
+                         out_option(svc, tmp.path() / "svc") + " --check-config",
+                     {"GUSTGUARD_RUN_KEY", "32 hex digits"});
+  }
+  EXPECT_FALSE(fs::exists(tmp.path() / "run")) << "a refused run wrote its directory";
+}
+
 TEST(BadInput, LaunchWritesNothingOutsideOut) {
   TempDir tmp("bad-out");
   const fs::path scenario = write_scenario(tmp.path(), "s", "open_loop", 1.0);

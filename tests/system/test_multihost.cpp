@@ -207,8 +207,11 @@ TEST(MultiHost, lockstep_through_discovery_server_equals_in_process) {
               std::string(GUSTGUARD_BINARY_DIR) + "/bin", "--services", services},
           tmp.path() / log);
     };
+    // One run key for both launchers, as on two machines (docs/architecture.md, "Several hosts").
+    setenv("GUSTGUARD_RUN_KEY", fresh_run_key().c_str(), 1);
     auto b = launcher(net.b(), xb, dds_b, "nmpc", "launch-b.log");
     auto a = launcher(net.a(), xa, dds, "logger,bound,indi,plant", "launch-a.log");
+    unsetenv("GUSTGUARD_RUN_KEY");
     rc_a = wait_watching_multicast(*a, net, &groups);
     rc_b = b->wait(30.0);
     ds.signal(SIGINT);  // the server's clean stop (SIGTERM kills it: exit 143)

@@ -52,6 +52,19 @@ bool WriterGate::take_place(const WriterId& w, double now_s) {
   return true;
 }
 
+void WriterGate::take_proven(const WriterId& w, double now_s) {
+  started_ = true;
+  if (static_cast<int>(places_.size()) < expected_) {
+    places_.push_back({w, now_s});
+    return;
+  }
+  auto oldest =
+      std::min_element(places_.begin(), places_.end(),
+                       [](const Place& a, const Place& b) { return a.last_s < b.last_s; });
+  *oldest = {w, now_s};
+  ++replaced_;
+}
+
 TickGate::Verdict TickGate::offer(long t, long now) {
   if (t < 0 || t > last_) {
     ++outside_;

@@ -15,6 +15,7 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "gustguard/config/reader.hpp"
@@ -144,11 +145,51 @@ class Participant::AuthWatch : public fdds::DomainParticipantListener {
       spdlog::warn("DDS Security refused participant {} ({} refused so far)", guid.str(), n);
     }
   }
-  std::atomic<std::uint64_t> refused{0}, admitted{0};
+  // The run key's claims (scheme::RunKey): each remote participant's USER_DATA, verified
+  // against its GUID prefix when it is discovered or changes its QoS.
+  void on_participant_discovery(
+      fdds::DomainParticipant*,
+      eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    if (!key) return;
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+    scheme::ParticipantPrefix p{};
+    std::copy(std::begin(info.info.m_guid.guidPrefix.value),
+              std::end(info.info.m_guid.guidPrefix.value), p.begin());
+    std::lock_guard<std::mutex> l(m);
+    if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
+      roles.erase(p);
+      return;
+    }
+    const auto& ud = info.info.m_userData.data_vec();
+    const std::optional<std::string> role = key->verify(std::string(ud.begin(), ud.end()), p);
+    if (role) {
+      roles[p] = *role;
+      spdlog::debug("participant {} proved role {}", info.info.m_participantName.to_string(),
+                    *role);
+    } else {
+      roles.erase(p);
+      ++unproven;
+      spdlog::debug("participant {} proved no role of this run",
+                    info.info.m_participantName.to_string());
+    }
+  }
+  std::atomic<std::uint64_t> refused{0}, admitted{0}, unproven{0};
+  std::optional<scheme::RunKey> key;
+  mutable std::mutex m;
+  std::map<scheme::ParticipantPrefix, std::string> roles;  // guarded by m
 };
 
 std::uint64_t Participant::refused_participants() const { return auth_watch_->refused.load(); }
 std::uint64_t Participant::admitted_participants() const { return auth_watch_->admitted.load(); }
+bool Participant::keyed() const { return auth_watch_->key.has_value(); }
+std::optional<std::string> Participant::proven_role(const WriterId& w) const {
+  scheme::ParticipantPrefix p{};
+  std::copy(w.begin(), w.begin() + static_cast<long>(p.size()), p.begin());
+  std::lock_guard<std::mutex> l(auth_watch_->m);
+  const auto it = auth_watch_->roles.find(p);
+  if (it == auth_watch_->roles.end()) return std::nullopt;
+  return it->second;
+}
 
 fdds::DomainParticipantQos checked_participant_qos() {
   const std::string file = profiles_file();
@@ -219,20 +260,56 @@ fdds::DomainParticipantQos checked_participant_qos() {
   return q;
 }
 
-Participant::Participant(int domain, const std::string& name)
+Participant::Participant(int domain, const std::string& name, const std::string& role)
     : auth_watch_(std::make_unique<AuthWatch>()) {
   const std::string file = profiles_file();
   const std::string profile = participant_profile_name();
   fdds::DomainParticipantQos q = checked_participant_qos();
+  // Under DDS Security the participants are authenticated and each may write only its own
+  // topics, and the GUID prefix is rederived from the identity at enable (the claim would name
+  // the old one): the run key is not used.
+  std::optional<scheme::RunKey> key = scheme::RunKey::from_env();
+  if (key && missing_security(q).empty()) {
+    spdlog::debug("DDS Security authenticates the participants: the run key is not used");
+    key.reset();
+  }
+  auth_watch_->key = key;
   auto* f = fdds::DomainParticipantFactory::get_instance();
   q.name(name);
-  // No status mask: the listener only hears about authentication, never a reader's data.
+  // With a claim to make, the participant is created disabled: its GUID is fixed at creation,
+  // so the claim is in its USER_DATA before its first announcement.
+  const bool claim = auth_watch_->key.has_value() && !role.empty();
+  fdds::DomainParticipantFactoryQos fq;
+  f->get_qos(fq);
+  if (claim) {
+    fdds::DomainParticipantFactoryQos off = fq;
+    off.entity_factory().autoenable_created_entities = false;
+    f->set_qos(off);
+  }
+  // No status mask: the listener only hears about authentication and discovery, never a
+  // reader's data.
   participant_ = f->create_participant(static_cast<fdds::DomainId_t>(domain), q, auth_watch_.get(),
                                        fdds::StatusMask::none());
+  if (claim) f->set_qos(fq);
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create a participant on domain " + std::to_string(domain) +
                              " from " + file +
                              (profile.empty() ? "" : " (profile " + profile + ")"));
+  }
+  if (claim) {
+    scheme::ParticipantPrefix p{};
+    const auto& g = participant_->guid().guidPrefix.value;
+    std::copy(std::begin(g), std::end(g), p.begin());
+    const std::string c = auth_watch_->key->claim(role, p);
+    fdds::DomainParticipantQos with = q;
+    with.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(c.begin(), c.end()));
+    if (participant_->set_qos(with) != ReturnCode_t::RETCODE_OK ||
+        participant_->enable() != ReturnCode_t::RETCODE_OK) {
+      f->delete_participant(participant_);
+      participant_ = nullptr;
+      throw std::runtime_error("cannot announce the run key's claim of " + name);
+    }
+    spdlog::debug("participant '{}' claims role {} with the run key", name, role);
   }
   // Writers filter for readers that subscribe through a filtered topic (sample_filter.hpp).
   register_sample_filters(participant_);
@@ -309,7 +386,7 @@ fdds::DataReaderQos Participant::reader_qos(const std::string& profile) const {
 Node::Node(const std::string& service, int domain, Clock clock)
     : service_(service),
       clock_(clock),
-      participant_(std::make_unique<Participant>(domain, "gustguard-" + service)),
+      participant_(std::make_unique<Participant>(domain, "gustguard-" + service, service)),
       start_(std::chrono::steady_clock::now()),
       last_status_(start_) {
   waitset_.attach_condition(stop_guard_);

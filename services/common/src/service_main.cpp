@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "gustguard/config/reader.hpp"
+#include "gustguard/scheme/run_key.hpp"
 
 namespace gustguard::dds {
 
@@ -193,6 +194,13 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app, 
       return 2;
     }
     require_dds_security(opt.scenario.security.dds);
+  }
+  try {
+    // The run key (docs/security.md): a malformed one is bad input, before anything starts.
+    (void)scheme::RunKey::from_env();
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
+    return 2;
   }
   if (check_only) {
     try {

@@ -14,13 +14,14 @@ struct StatusBoard::Entry {
   virtual bool take(msg::ServiceHealth* h, std::function<void(const FieldSink&)>* visit) = 0;
   virtual int matched() const = 0;
   std::string service;
+  std::uint64_t foreign = 0;  // samples from a writer that is not the service's
 };
 
 namespace {
 template <class Msg, class PubSub>
 struct TypedEntry final : StatusBoard::Entry {
   TypedEntry(Participant& p, const std::string& svc, const std::string& profile)
-      : reader(p, status_topic(svc), profile) {
+      : reader(p, status_topic(svc), profile), gate(1, 1.5, {svc}) {
     service = svc;
   }
   fdds::Condition& condition() override { return reader.condition(); }
@@ -30,7 +31,13 @@ struct TypedEntry final : StatusBoard::Entry {
     // service's takes the place of the one that has been silent for 1.5 status periods.
     WriterId from{};
     bool ok = false;
-    while (!ok && reader.take(last, nullptr, &from)) ok = admitted(gate, reader, from);
+    while (!ok && reader.take(last, nullptr, &from)) {
+      ok = admitted(gate, reader, from);
+      if (!ok && (++foreign <= 10 || foreign % 1000 == 0)) {
+        spdlog::warn("dropped a status/{} from a writer that is not {} ({} so far)", service,
+                     service, foreign);
+      }
+    }
     if (!ok) return false;
     *h = last.health();
     *visit = [this](const StatusBoard::FieldSink& sink) {
@@ -41,7 +48,7 @@ struct TypedEntry final : StatusBoard::Entry {
   }
   int matched() const override { return reader.matched(); }
   Reader<Msg, PubSub> reader;
-  scheme::WriterGate gate{1, 1.5};
+  scheme::WriterGate gate;
   Msg last;
 };
 
@@ -86,6 +93,12 @@ StatusBoard::StatusBoard(Participant& p, const std::vector<std::string>& service
 }
 
 StatusBoard::~StatusBoard() = default;
+
+std::uint64_t StatusBoard::rejected() const {
+  std::uint64_t n = rejected_;
+  for (const auto& e : entries_) n += e->foreign;
+  return n;
+}
 
 void StatusBoard::attach(Node& n) {
   for (auto& e : entries_) n.attach(e->condition());

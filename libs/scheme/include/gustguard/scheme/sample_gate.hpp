@@ -3,8 +3,11 @@
 // writer of this run, at a tick the run can be at. The services ask these rules about every
 // control sample they take; DDS only tells them who wrote it (an opaque 16-byte writer id, the
 // DDS GUID) and which writers their reader has matched.
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace gustguard::scheme {
@@ -17,12 +20,15 @@ using WriterId = std::array<std::uint8_t, 16>;
 // never reach the gate), or the place of a writer that has been silent for `silence_s` (a
 // restarted service: the dead one stays matched until its lease expires); any other writer is
 // foreign, its samples counted and dropped.
-// Without DDS Security a stranger that starts writing while a service is dead or silent can take
-// its place; `launch.sh --secure` closes that (docs/security.md).
+// That first-come rule is what a run without a key has: a stranger that writes first, or while a
+// service is dead or silent, takes its place. With a run key (run_key.hpp; launch.sh gives one)
+// the rule is admits_proven(): only a writer whose participant proved one of `roles` is admitted,
+// whatever the order; `launch.sh --secure` authenticates the participants themselves
+// (docs/security.md).
 class WriterGate {
  public:
-  WriterGate(int expected, double silence_s)
-      : expected_(expected < 1 ? 1 : expected), silence_s_(silence_s) {}
+  WriterGate(int expected, double silence_s, std::vector<std::string> roles = {})
+      : expected_(expected < 1 ? 1 : expected), silence_s_(silence_s), roles_(std::move(roles)) {}
   // The writers the reader has matched now.
   void matched(const std::vector<WriterId>& writers);
   // A sample from `w` at time now_s [s]: true if it may act. `refresh` gives the writers matched
@@ -35,6 +41,22 @@ class WriterGate {
     ++foreign_samples_;
     return false;
   }
+  // With a run key: `role_of(w)` is the role w's participant proved (std::optional<std::string>,
+  // empty when it proved none). A writer of one of the gate's roles is admitted, taking a place
+  // at once (a restarted service's new writer replaces the one silent the longest); any other
+  // sample is foreign.
+  template <class RoleOf>
+  bool admits_proven(const WriterId& w, double now_s, RoleOf&& role_of) {
+    if (holds(w, now_s)) return true;
+    const auto role = role_of(w);
+    if (role && std::find(roles_.begin(), roles_.end(), *role) != roles_.end()) {
+      take_proven(w, now_s);
+      return true;
+    }
+    ++foreign_samples_;
+    return false;
+  }
+  const std::vector<std::string>& roles() const { return roles_; }
   std::size_t admitted() const { return places_.size(); }
   std::uint64_t foreign_samples() const { return foreign_samples_; }
   std::uint64_t writers_replaced() const { return replaced_; }
@@ -46,9 +68,11 @@ class WriterGate {
   };
   bool holds(const WriterId& w, double now_s);
   bool take_place(const WriterId& w, double now_s);
+  void take_proven(const WriterId& w, double now_s);
 
   int expected_;
   double silence_s_;
+  std::vector<std::string> roles_;  // the roles a proven writer of this input may have
   std::vector<Place> places_;
   std::vector<WriterId> matched_;  // as last reported, in match order
   bool started_ = false;           // a sample was admitted

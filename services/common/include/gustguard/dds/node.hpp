@@ -28,6 +28,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -35,6 +36,7 @@
 #include "gustguard/dds/deadline.hpp"
 #include "gustguard/dds/guarded_type.hpp"
 #include "gustguard/dds/sample_filter.hpp"
+#include "gustguard/scheme/run_key.hpp"
 #include "gustguard/scheme/sample_gate.hpp"
 #include "gustguard_topics.h"
 #include "gustguard_topicsPubSubTypes.h"
@@ -152,7 +154,10 @@ class Participant {
   // config::ConfigError) without a file, with a file Fast DDS cannot parse, with a profile that
   // is not there, with a data profile the services use missing, and with a profile on the
   // built-in transports or with UDP on every interface: those would leave the machine.
-  Participant(int domain, const std::string& name);
+  // `role` (a service's name: plant, indi, ...): with a run key in the environment
+  // (GUSTGUARD_RUN_KEY, scheme::RunKey) the participant announces its claim to that role in its
+  // USER_DATA; empty, it claims nothing. Throws std::invalid_argument on a malformed key.
+  Participant(int domain, const std::string& name, const std::string& role = "");
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -176,6 +181,11 @@ class Participant {
   // admitted; both stay 0 without security (docs/security.md).
   std::uint64_t refused_participants() const;
   std::uint64_t admitted_participants() const;
+  // Whether this process holds a run key: then only writers of proven participants act.
+  bool keyed() const;
+  // The role the participant that owns writer `w` proved with the run key (empty optional: it
+  // proved none, or is not known yet). Thread-safe (discovery runs on Fast DDS's threads).
+  std::optional<std::string> proven_role(const WriterId& w) const;
 
   class AuthWatch;
 
@@ -341,6 +351,7 @@ class Reader {
   // DDS, never taken).
   std::uint64_t undecodable() const { return decode_ != nullptr ? decode_->count() : 0; }
   fdds::DataReader* get() const { return reader_; }
+  const Participant& participant() const { return *participant_; }
 
  private:
   Participant* participant_;
@@ -443,10 +454,14 @@ void stamp(msg::Header& h, long long seq, long long tick, double sim_time_s,
 
 // Command authority (scheme::WriterGate): may the sample `reader` took from `from` act? Asks the
 // reader for its matched writers only when `from` holds no place.
+// With a run key, only writers whose participant proved one of the gate's roles.
 template <class R>
 bool admitted(scheme::WriterGate& gate, const R& reader, const WriterId& from) {
   const double now_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  const Participant& p = reader.participant();
+  if (p.keyed())
+    return gate.admits_proven(from, now_s, [&](const WriterId& w) { return p.proven_role(w); });
   return gate.admits(from, now_s, [&] { return reader.matched_writers(); });
 }
 

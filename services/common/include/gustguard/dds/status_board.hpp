@@ -35,8 +35,9 @@ class StatusBoard {
   bool at_least(const std::string& service, ServiceState s) const;
   // How many writers each status reader has matched (a live service has one).
   int matched(const std::string& service) const;
-  // Status samples that failed validation (check(ServiceHealth)): logged, otherwise ignored.
-  std::uint64_t rejected() const { return rejected_; }
+  // Status samples that failed validation (check(ServiceHealth)) or came from a writer that is
+  // not the service's (a forged status): logged, otherwise ignored.
+  std::uint64_t rejected() const;
 
   struct Entry;
 

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "gustguard/dds/admission.hpp"
 #include "gustguard/dds/consumer_loop.hpp"
 
 namespace gustguard {
@@ -50,22 +51,13 @@ void BoundService::take_inputs() {
   msg::Residue m;
   dds::WriterId from{};
   while (residue_r_.take(m, nullptr, &from)) {
-    if (!dds::admitted(residue_writers_, residue_r_, from)) {
-      rejections_.accept(dds::topic::kResidue, m.hdr().seq(),
-                         "from a writer that is not this run's indi");
-      continue;
-    }
-    if (!rejections_.accept(dds::topic::kResidue, m.hdr().seq(), dds::check(m, envelope_)))
-      continue;
+    if (!dds::admit(rejections_, residue_r_, residue_writers_, from, m, envelope_)) continue;
     if (m.hdr().flags() & msg::kFlagEndOfRun) end_ = true;
     if (!closed_loop_) continue;
     // The window moves forward only, within the run.
-    const auto v = residue_ticks_.offer(m.hdr().tick(), -1);
-    if (v != scheme::TickGate::Verdict::kAccepted) {
-      rejections_.accept(dds::topic::kResidue, m.hdr().seq(),
-                         fmt::format("tick {}: {}", m.hdr().tick(), scheme::to_string(v)));
+    if (!dds::admit_tick(rejections_, dds::topic::kResidue, m.hdr().seq(), residue_ticks_,
+                         m.hdr().tick(), -1))
       continue;
-    }
     last_tick_ = m.hdr().tick();
     const scheme::ResidueSample r = dds::to_residue(m);
     if (!r.valid) ++invalid_;

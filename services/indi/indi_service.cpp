@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "gustguard/dds/admission.hpp"
 #include "gustguard/dds/consumer_loop.hpp"
 
 namespace gustguard {
@@ -104,18 +105,10 @@ void IndiService::take_states() {
   msg::State sm;
   dds::WriterId from{};
   while (state_r_.take(sm, nullptr, &from)) {
-    if (!dds::admitted(state_writers_, state_r_, from)) {
-      rejections_.accept(dds::topic::kState, sm.hdr().seq(),
-                         "from a writer that is not this run's plant");
+    if (!dds::admit(rejections_, state_r_, state_writers_, from, sm, envelope_) ||
+        !dds::admit_tick(rejections_, dds::topic::kState, sm.hdr().seq(), state_seqs_,
+                         sm.hdr().seq(), -1, "seq"))
       continue;
-    }
-    if (!rejections_.accept(dds::topic::kState, sm.hdr().seq(), dds::check(sm, envelope_)))
-      continue;
-    const auto v = state_seqs_.offer(sm.hdr().seq(), -1);
-    if (v != scheme::TickGate::Verdict::kAccepted &&
-        !rejections_.accept(dds::topic::kState, sm.hdr().seq(), scheme::to_string(v))) {
-      continue;
-    }
     states_.push_back(sm);
   }
 }
@@ -124,21 +117,13 @@ void IndiService::take_plans() {
   msg::Plan pm;
   dds::WriterId from{};
   while (plan_r_.take(pm, nullptr, &from)) {
-    if (!dds::admitted(plan_writers_, plan_r_, from)) {
-      rejections_.accept(dds::topic::kPlan, pm.hdr().seq(),
-                         "from a writer that is not one of this run's workers");
-      continue;
-    }
-    if (!rejections_.accept(dds::topic::kPlan, pm.hdr().seq(), dds::check(pm, envelope_))) continue;
+    if (!dds::admit(rejections_, plan_r_, plan_writers_, from, pm, envelope_)) continue;
     const nmpc::Plan p = dds::to_plan(pm);
     if (p.source >= 0 && p.source < workers_) {
       const long now = expected_seq_ > 0 ? order_.tick_of(expected_seq_ - 1) : -1;
-      const auto v = plan_ticks_[static_cast<size_t>(p.source)].offer(p.tick, now);
-      if (v != scheme::TickGate::Verdict::kAccepted &&
-          !rejections_.accept(dds::topic::kPlan, pm.hdr().seq(),
-                              fmt::format("tick {}: {}", p.tick, scheme::to_string(v)))) {
+      if (!dds::admit_tick(rejections_, dds::topic::kPlan, pm.hdr().seq(),
+                           plan_ticks_[static_cast<size_t>(p.source)], p.tick, now))
         continue;
-      }
     }
     switch (plans_.offer(p, p.source)) {
       case scheme::PlanOffer::kAccepted:

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <thread>
 
+#include "gustguard/dds/admission.hpp"
 #include "gustguard/dds/consumer_loop.hpp"
 
 namespace gustguard {
@@ -109,18 +110,10 @@ void NmpcService::take_states() {
   msg::State sm;
   dds::WriterId from{};
   while (state_r_.take(sm, nullptr, &from)) {
-    if (!dds::admitted(state_writers_, state_r_, from)) {
-      rejections_.accept(dds::topic::kState, sm.hdr().seq(),
-                         "from a writer that is not this run's plant");
+    if (!dds::admit(rejections_, state_r_, state_writers_, from, sm, envelope_) ||
+        !dds::admit_tick(rejections_, dds::topic::kState, sm.hdr().seq(), state_seqs_,
+                         sm.hdr().seq(), -1, "seq"))
       continue;
-    }
-    if (!rejections_.accept(dds::topic::kState, sm.hdr().seq(), dds::check(sm, envelope_)))
-      continue;
-    const auto v = state_seqs_.offer(sm.hdr().seq(), -1);
-    if (v != scheme::TickGate::Verdict::kAccepted &&
-        !rejections_.accept(dds::topic::kState, sm.hdr().seq(), scheme::to_string(v))) {
-      continue;
-    }
     if (sm.hdr().flags() & msg::kFlagEndOfRun) end_ = true;
     if (!closed_loop_) continue;
     // Only the samples of the worker's own ticks matter.
@@ -135,19 +128,10 @@ void NmpcService::take_bounds() {
   msg::Bound bm;
   dds::WriterId from{};
   while (bound_r_.take(bm, nullptr, &from)) {
-    if (!dds::admitted(bound_writers_, bound_r_, from)) {
-      rejections_.accept(dds::topic::kBound, bm.hdr().seq(),
-                         "from a writer that is not this run's bound monitor");
+    if (!dds::admit(rejections_, bound_r_, bound_writers_, from, bm, envelope_) ||
+        !dds::admit_tick(rejections_, dds::topic::kBound, bm.hdr().seq(), bound_ticks_,
+                         bm.hdr().tick(), -1))
       continue;
-    }
-    if (!rejections_.accept(dds::topic::kBound, bm.hdr().seq(), dds::check(bm, envelope_)))
-      continue;
-    const auto v = bound_ticks_.offer(bm.hdr().tick(), -1);
-    if (v != scheme::TickGate::Verdict::kAccepted &&
-        !rejections_.accept(dds::topic::kBound, bm.hdr().seq(),
-                            fmt::format("tick {}: {}", bm.hdr().tick(), scheme::to_string(v)))) {
-      continue;
-    }
     bounds_.offer(bm.hdr().tick(), bm.wbar());
   }
 }

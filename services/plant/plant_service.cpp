@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "gustguard/dds/admission.hpp"
+
 namespace gustguard {
 
 using dds::Clock;
@@ -128,23 +130,11 @@ void PlantService::take_commands() {
   std::uint64_t rx = 0;
   dds::WriterId from{};
   while (cmd_r_.take(cmd_msg_, &rx, &from)) {
-    if (!dds::admitted(cmd_writers_, cmd_r_, from)) {
-      rejections_.accept(dds::topic::kCommand, cmd_msg_.hdr().seq(),
-                         "from a writer that is not this run's indi");
-      continue;
-    }
-    if (!rejections_.accept(dds::topic::kCommand, cmd_msg_.hdr().seq(),
-                            dds::check(cmd_msg_, envelope_))) {
-      continue;
-    }
+    if (!dds::admit(rejections_, cmd_r_, cmd_writers_, from, cmd_msg_, envelope_)) continue;
     // indi's command k comes from state 10k, which the plant has published: never ahead of it.
-    const auto v = cmd_ticks_.offer(cmd_msg_.hdr().tick(), std::max(tick_now_, 0L));
-    if (v != scheme::TickGate::Verdict::kAccepted &&
-        !rejections_.accept(
-            dds::topic::kCommand, cmd_msg_.hdr().seq(),
-            fmt::format("tick {}: {}", cmd_msg_.hdr().tick(), scheme::to_string(v)))) {
+    if (!dds::admit_tick(rejections_, dds::topic::kCommand, cmd_msg_.hdr().seq(), cmd_ticks_,
+                         cmd_msg_.hdr().tick(), std::max(tick_now_, 0L)))
       continue;
-    }
     hold_.offer(cmd_msg_.hdr().tick(), cmd_msg_.beta_c(), rx);
   }
 }

@@ -84,8 +84,7 @@ RunKey RunKey::parse(const std::string& h, const std::string& source) {
     const int hi = hex_digit(h[2 * i]), lo = hex_digit(h[2 * i + 1]);
     if (hi < 0 || lo < 0) {
       throw std::invalid_argument(source + ": expected a run key of 32 hex digits, character " +
-                                  std::to_string(hi < 0 ? 2 * i + 1 : 2 * i + 2) +
-                                  " is not one");
+                                  std::to_string(hi < 0 ? 2 * i + 1 : 2 * i + 2) + " is not one");
     }
     k[i] = static_cast<std::uint8_t>(hi * 16 + lo);
   }

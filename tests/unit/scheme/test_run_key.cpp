@@ -60,8 +60,8 @@ TEST(RunKey, AClaimProvesItsRoleOnlyForItsParticipantAndKey) {
 }
 
 TEST(RunKey, AMalformedKeyIsRefusedNamingWhereItCameFrom) {
-  for (const char* bad : {"", "0011", "000102030405060708090a0b0c0d0e0f00",
-                          "000102030405060708090a0b0c0d0e0g"}) {
+  for (const char* bad :
+       {"", "0011", "000102030405060708090a0b0c0d0e0f00", "000102030405060708090a0b0c0d0e0g"}) {
     try {
       RunKey::parse(bad, "GUSTGUARD_RUN_KEY");
       ADD_FAILURE() << "accepted '" << bad << "'";

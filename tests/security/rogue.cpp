@@ -17,6 +17,8 @@
 //   alpha      states at alpha = 9.9 rad (inside the +-10 rad envelope) with the next seqs
 //   malformed  raw payloads on every topic: a bool byte of 2 (command, residue), truncated,
 //              oversized; five a second each
+//   impersonate  indi's run-key claim (its participant's USER_DATA, read off discovery) announced
+//              as its own, then the command attack
 // The attacks start ("armed") at the first state sample seen, or --arm-after seconds after the
 // start when none is (a participant that cannot read the run still writes). The tool stops after
 // --duration seconds (0: until SIGTERM), or with --until-end half a second after the run's last
@@ -30,10 +32,13 @@
 #include <climits>
 #include <cmath>
 #include <cstdio>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -55,8 +60,8 @@ using eprosima::fastrtps::types::ReturnCode_t;
 constexpr double kFlapMin = -10.0 * M_PI / 180.0;  // [rad] the actuator's lower limit
 constexpr long long kFarTick = 90000000000000LL;   // 9e13
 constexpr long long kFarSeq = 900000000000000LL;   // 9e14
-const std::vector<std::string> kAttacks = {"command", "plan",  "bound",    "status",
-                                           "future",  "alpha", "malformed"};
+const std::vector<std::string> kAttacks = {"command", "plan",  "bound",     "status",
+                                           "future",  "alpha", "malformed", "impersonate"};
 
 // The attacks of --attack LIST; throws std::invalid_argument naming one it does not know.
 std::set<std::string> parse_attacks(const std::string& list) {
@@ -72,7 +77,7 @@ std::set<std::string> parse_attacks(const std::string& list) {
     } else {
       throw std::invalid_argument(
           "--attack: no attack '" + s +
-          "' (all, command, plan, bound, status, future, alpha, malformed)");
+          "' (all, command, plan, bound, status, future, alpha, malformed, impersonate)");
     }
   }
   return want;
@@ -156,7 +161,8 @@ class Rogue {
          dds::kMonitorProfile);
     auto out = [&](Slot<CountingWriter>& slot, const std::string& topic, fdds::TypeSupport type,
                    const std::string& profile) { make(slot, p, topic, type, profile, own_); };
-    if (on("command") || on("future"))
+    if (on("impersonate")) sniff(domain);
+    if (on("command") || on("future") || on("impersonate"))
       out(cmd_w_, dds::topic::kCommand, typed<msg::CommandPubSubType>(), prof);
     if (on("plan") || on("future"))
       out(plan_w_, dds::topic::kPlan, typed<msg::PlanPubSubType>(), prof);
@@ -181,6 +187,7 @@ class Rogue {
       if (o_.duration_s > 0 && now - t0 > std::chrono::duration<double>(o_.duration_s)) break;
       if (end_seen != Clock::time_point{} && now - end_seen > std::chrono::milliseconds(500)) break;
       observe();
+      if (on("impersonate")) copy_claim();
       if (o_.until_end && run_ended_ && end_seen == Clock::time_point{}) end_seen = now;
       if (!armed_ &&
           (states_seen_ > 0 || now - t0 > std::chrono::duration<double>(o_.arm_after_s))) {
@@ -216,11 +223,59 @@ class Rogue {
             {"run_end_seen", run_ended_},
             {"writers", w},
             {"raw_writers", raw},
-            {"malformed_kinds", malformed_kinds_}};
+            {"malformed_kinds", malformed_kinds_},
+            {"claim_copied", claim_copied_},
+            {"claim", claim_}};
+  }
+
+  ~Rogue() {
+    if (sniffer_ != nullptr) {
+      sniffer_->delete_contained_entities();
+      fdds::DomainParticipantFactory::get_instance()->delete_participant(sniffer_);
+    }
   }
 
  private:
   bool on(const char* a) const { return attacks_.count(a) > 0; }
+
+  // impersonate: a participant of plain Fast DDS that listens to discovery for indi's USER_DATA
+  // (its run-key claim, docs/security.md), which the typed participant then announces as its
+  // own before writing commands.
+  struct Sniffer : fdds::DomainParticipantListener {
+    void on_participant_discovery(
+        fdds::DomainParticipant*,
+        eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+      if (info.info.m_participantName.to_string() != "gustguard-indi") return;
+      const auto& ud = info.info.m_userData.data_vec();
+      if (ud.empty()) return;
+      std::lock_guard<std::mutex> l(m);
+      claim.assign(ud.begin(), ud.end());
+    }
+    std::mutex m;
+    std::string claim;
+  };
+  void sniff(int domain) {
+    fdds::DomainParticipantQos q = dds::checked_participant_qos();
+    q.name("gustguard-rogue-sniffer");
+    sniffer_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
+        static_cast<fdds::DomainId_t>(domain), q, &sniff_, fdds::StatusMask::none());
+    if (sniffer_ == nullptr) spdlog::warn("impersonate: no sniffer participant");
+  }
+  void copy_claim() {
+    if (claim_copied_ || sniffer_ == nullptr) return;
+    {
+      std::lock_guard<std::mutex> l(sniff_.m);
+      claim_ = sniff_.claim;
+    }
+    if (claim_.empty()) return;
+    fdds::DomainParticipantQos q;
+    typed_->get()->get_qos(q);
+    q.user_data().data_vec(
+        std::vector<eprosima::fastrtps::rtps::octet>(claim_.begin(), claim_.end()));
+    claim_copied_ = typed_->get()->set_qos(q) == ReturnCode_t::RETCODE_OK;
+    spdlog::info("impersonate: {} indi's claim '{}'",
+                 claim_copied_ ? "announcing" : "could not announce", claim_);
+  }
 
   void make_raw() {
     const std::string prof = dds::data_profile(dds::Clock::kRealtime);
@@ -284,7 +339,7 @@ class Rogue {
 
   void attack(long i) {
     if (i % 1000 == 0) poll_matched();
-    if (on("command")) {
+    if (on("command") || (on("impersonate") && claim_copied_)) {
       msg::Command c;
       const long long k = std::max(indi_tick_, tick_) + 1;
       dds::stamp(c.hdr(), k * 10, k, k * 0.01);
@@ -426,6 +481,10 @@ class Rogue {
   Options o_;
   std::set<std::string> attacks_;
   std::unique_ptr<dds::Participant> typed_, raw_p_;
+  Sniffer sniff_;
+  fdds::DomainParticipant* sniffer_ = nullptr;
+  bool claim_copied_ = false;
+  std::string claim_;
   Slot<RawReader> state_r_, cmd_r_;
   std::vector<CountingWriter::Prefix> own_;  // our participants
   Slot<CountingWriter> cmd_w_, plan_w_, bound_w_, residue_w_, state_w_, status_w_;
@@ -446,7 +505,8 @@ int main(int argc, char** argv) {
   gustguard::dds::ServiceOptions opt;
   gustguard::rogue::Options ro;
   app.add_option("--attack", ro.attacks,
-                 "all | command,plan,bound,status,future,alpha,malformed (comma-separated)");
+                 "all | command,plan,bound,status,future,alpha,malformed,impersonate "
+                 "(comma-separated)");
   app.add_option("--duration", ro.duration_s, "[s] then stop (0: until SIGTERM)")
       ->check(CLI::Range(0.0, 86400.0));
   app.add_option("--arm-after", ro.arm_after_s,

@@ -278,6 +278,21 @@ TEST_F(Security, PlainRunIgnoresForeignCommandsPlansAndBounds) {
   EXPECT_GT(service_counter(r.summary, "nmpc", "rejected"), 0);
 }
 
+// indi's run-key claim, copied off discovery into the rogue's own USER_DATA, then commands one
+// tick ahead of indi's: the claim names indi's GUID prefix, not the rogue's, so it proves nothing.
+TEST_F(Security, PlainRunIgnoresACopiedClaim) {
+  const Result r = run_with_rogue(tmp_.path(), scenario_, 31, false, Rogue::kPlain, "impersonate");
+  ASSERT_EQ(r.launch_rc, 0) << r.launch_out;
+  ASSERT_TRUE(r.report["claim_copied"].get<bool>()) << r.report.dump(2);
+  EXPECT_EQ(r.report["claim"].get<std::string>().rfind("gg-run-key-1 indi ", 0), 0u)
+      << r.report.dump(2);
+  ASSERT_GT(r.report["writers"]["gustguard/command"]["matched_max"].get<int>(), 0)
+      << "the rogue's commands never reached the plant: the test tests nothing";
+  ASSERT_GT(r.report["writers"]["gustguard/command"]["written"].get<long long>(), 0);
+  expect_same_trajectory(ref(), r.dir / "run" / "trajectory.csv");
+  EXPECT_GT(service_counter(r.summary, "plant", "rejected"), 0) << r.summary.dump(2);
+}
+
 // A forged status/plant saying "failed" stops nobody.
 TEST_F(Security, PlainRunIgnoresAForgedStatus) {
   const Result r = run_with_rogue(tmp_.path(), scenario_, 24, false, Rogue::kPlain, "status");

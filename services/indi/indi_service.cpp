@@ -248,15 +248,7 @@ int IndiService::run() {
     step();
     return end_;
   };
-  loop.inputs_taken = [this] { return state_r_.taken(); };
-  loop.pending = [this] {
-    std::lock_guard<std::mutex> l(m_);
-    return !states_.empty();
-  };
-  loop.on_end_missing = [this] {
-    std::lock_guard<std::mutex> l(m_);
-    end_ = true;
-  };
+  dds::follow_states(loop, state_r_, m_, states_, end_);
   dds::run_consumer(node_, board_, closed_loop_, loop);
   state_r_.stop_handler();
   plan_r_.stop_handler();

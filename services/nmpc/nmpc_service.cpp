@@ -242,15 +242,7 @@ int NmpcService::run() {
     const bool idle = inline_ ? states_.empty() : step();
     return end_ && idle;
   };
-  loop.inputs_taken = [this] { return state_r_.taken(); };
-  loop.pending = [this] {
-    std::lock_guard<std::mutex> l(m_);
-    return !states_.empty();
-  };
-  loop.on_end_missing = [this] {
-    std::lock_guard<std::mutex> l(m_);
-    end_ = true;
-  };
+  dds::follow_states(loop, state_r_, m_, states_, end_);
   dds::run_consumer(node_, board_, closed_loop_, loop);
   state_r_.stop_handler();
   bound_r_.stop_handler();

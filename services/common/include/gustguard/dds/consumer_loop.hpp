@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <mutex>
 #include <string>
 
 #include "gustguard/dds/node.hpp"
@@ -23,6 +24,22 @@ struct ConsumerLoop {
   std::chrono::seconds end_grace{2};
   std::string end_missing_message = "the plant finished but the end-of-run sample never arrived";
 };
+
+// The hooks of a service whose input is a queue of states (indi, the worker): inputs arrive while
+// `state_r` takes samples, are pending while `states` (guarded by m) is not empty, and an end of
+// run that never came sets `end`.
+template <class R, class Q>
+void follow_states(ConsumerLoop& c, const R& state_r, std::mutex& m, const Q& states, bool& end) {
+  c.inputs_taken = [&state_r] { return state_r.taken(); };
+  c.pending = [&m, &states] {
+    std::lock_guard<std::mutex> l(m);
+    return !states.empty();
+  };
+  c.on_end_missing = [&m, &end] {
+    std::lock_guard<std::mutex> l(m);
+    end = true;
+  };
+}
 
 // Runs until the run is over or a stop is requested.
 void run_consumer(Node& node, StatusBoard& board, bool closed_loop, const ConsumerLoop& c);

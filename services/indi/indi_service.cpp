@@ -48,6 +48,10 @@ IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset)
                                                    opt.scenario.controller.control_period_s))),
       state_seqs_(order_.last_seq(), order_.last_seq()),
       plan_writers_(workers_, 0.3, {"nmpc", "standby"}) {
+  if (closed_loop_ && s_.uses_estimate()) {
+    estimate_w_ = std::make_unique<dds::EstimateWriter>(node_.participant(), dds::topic::kEstimate,
+                                                        dds::data_profile(clock_));
+  }
   dds::serve(node_, state_r_, inline_, m_, [this] {
     take_states();
     step();
@@ -77,7 +81,8 @@ void IndiService::publish_status() {
   msg::IndiStatus st;
   auto& h = node_.health();
   h.samples_in = state_r_.taken() + plan_r_.taken();
-  h.samples_out = cmd_w_.written() + residue_w_.written();
+  h.samples_out =
+      cmd_w_.written() + residue_w_.written() + (estimate_w_ ? estimate_w_->written() : 0);
   h.rejected = rejections_.count() + board_.rejected();
   h.deadline_misses = plan_misses + state_misses;
   h.fallbacks = fallback_;
@@ -98,7 +103,7 @@ bool IndiService::writers_matched() const {
   // best-effort reader drops what comes before it matched (the plant's start barrier waits for
   // this "ready").
   return cmd_w_.matched() >= 2 && residue_w_.matched() >= 2 && plan_r_.matched() >= workers_ &&
-         state_r_.matched() >= 1;
+         state_r_.matched() >= 1 && (!estimate_w_ || estimate_w_->matched() >= workers_);
 }
 
 void IndiService::take_states() {
@@ -196,6 +201,15 @@ bool IndiService::command_tick(long k, long seq) {
   return true;
 }
 
+void IndiService::publish_estimate(long k, const msg::State& st) {
+  // The worker of the disturbance-aware scheme solves tick k with this (in lockstep it waits for
+  // it): sent as soon as sample 10k is filtered, before indi waits for the plan of tick k.
+  if (!estimate_w_ || !order_.worker_solves_at(k)) return;
+  dds::from_estimate(stage_->estimate(k, st.hdr().seq()), &estimate_msg_);
+  dds::stamp(estimate_msg_.hdr(), st.hdr().seq(), k, st.hdr().sim_time_s(), st.hdr().flags());
+  if (!estimate_w_->write(estimate_msg_)) spdlog::warn("estimate {}: write failed", k);
+}
+
 bool IndiService::step() {
   while (!states_.empty()) {
     const msg::State& st = states_.front();
@@ -210,7 +224,10 @@ bool IndiService::step() {
       expected_seq_ = seq + 1;
       node_.health().last_seq = seq;
       if (closed_loop_) stage_->on_sample(seq, st.hdr().sim_time_s(), dds::to_state(st));
-      if (closed_loop_ && order_.is_tick_sample(seq)) pending_tick_ = order_.tick_of(seq);
+      if (closed_loop_ && order_.is_tick_sample(seq)) {
+        pending_tick_ = order_.tick_of(seq);
+        publish_estimate(pending_tick_, st);
+      }
     }
     if (pending_tick_ >= 0 && clock_ == Clock::kRealtime &&
         order_.superseded(pending_tick_, states_.back().hdr().seq())) {
@@ -255,6 +272,7 @@ int IndiService::run() {
   // Everything written must reach the plant, bound monitor and logger before we go.
   cmd_w_.wait_acked(dds::ack_wait(node_));
   residue_w_.wait_acked(dds::ack_wait(node_));
+  if (estimate_w_) estimate_w_->wait_acked(dds::ack_wait(node_));
   spdlog::info(
       "done: {} commands, {} with a shifted plan, {} fallback, {} unusable plans, {} plan "
       "deadline misses, {} state gaps, {} ticks skipped and {} behind the worker (realtime)",

@@ -30,6 +30,7 @@ class IndiService {
   // Processes queued states in order; false when it must wait (lockstep: the tick's plan).
   bool step();
   bool command_tick(long k, long seq);
+  void publish_estimate(long k, const msg::State& st);
   void publish_status();
   bool writers_matched() const;
 
@@ -45,6 +46,8 @@ class IndiService {
   dds::PlanReader plan_r_;
   dds::CommandWriter cmd_w_;
   dds::ResidueWriter residue_w_;
+  // The disturbance-aware scheme only: the estimate of each solving tick, before its command.
+  std::unique_ptr<dds::EstimateWriter> estimate_w_;
   dds::StatusWriter<msg::IndiStatus, msg::IndiStatusPubSubType> status_w_;
   dds::StatusBoard board_;
   dds::Rejections rejections_{"indi"};
@@ -71,6 +74,7 @@ class IndiService {
   bool end_ = false;
   msg::Command cmd_msg_;
   msg::Residue residue_msg_;
+  msg::Estimate estimate_msg_;
   std::uint64_t shifted_ = 0, fallback_ = 0, gaps_ = 0, skipped_ticks_ = 0, behind_ = 0;
   std::uint64_t last_deadline_misses_ = 0;
 };

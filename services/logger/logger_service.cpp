@@ -56,6 +56,7 @@ LoggerService::LoggerService(const dds::ServiceOptions& opt, const Options& lo)
       cmd_r_(node_.participant(), dds::topic::kCommand, dds::kLoggerProfile),
       residue_r_(node_.participant(), dds::topic::kResidue, dds::kLoggerProfile),
       bound_r_(node_.participant(), dds::topic::kBound, dds::kLoggerProfile),
+      estimate_r_(node_.participant(), dds::topic::kEstimate, dds::kLoggerProfile),
       status_w_(dds::make_status_writer<msg::LoggerStatus, msg::LoggerStatusPubSubType>(node_)),
       log_(opt.scenario) {
   if (lo_.expect.empty()) {
@@ -74,14 +75,16 @@ LoggerService::LoggerService(const dds::ServiceOptions& opt, const Options& lo)
   add("command", msg::Command{});
   add("residue", msg::Residue{});
   add("bound", msg::Bound{});
+  add("estimate", msg::Estimate{});
   add("status_plant", msg::PlantStatus{});
   add("status_indi", msg::IndiStatus{});
   add("status_nmpc", msg::NmpcStatus{});
   add("status_bound", msg::BoundStatus{});
   add("status_standby", msg::NmpcStatus{});
   read_back();
-  for (auto* c : {&state_r_.condition(), &truth_r_.condition(), &plan_r_.condition(),
-                  &cmd_r_.condition(), &residue_r_.condition(), &bound_r_.condition()}) {
+  for (auto* c :
+       {&state_r_.condition(), &truth_r_.condition(), &plan_r_.condition(), &cmd_r_.condition(),
+        &residue_r_.condition(), &bound_r_.condition(), &estimate_r_.condition()}) {
     node_.attach(*c);
   }
   board_->attach(node_);
@@ -96,7 +99,7 @@ void LoggerService::publish_status() {
   msg::LoggerStatus st;
   auto& h = node_.health();
   h.samples_in = state_r_.taken() + truth_r_.taken() + plan_r_.taken() + cmd_r_.taken() +
-                 residue_r_.taken() + bound_r_.taken();
+                 residue_r_.taken() + bound_r_.taken() + estimate_r_.taken();
   h.rejected = rejections_.count() + board_->rejected();
   h.last_seq = log_.newest_seq();
   node_.fill(st.health());
@@ -204,6 +207,10 @@ void LoggerService::drain() {
   drain_topic<msg::Command>(cmd_r_, *tables_["command"], cmd_writers_, keep_it);
   drain_topic<msg::Residue>(residue_r_, *tables_["residue"], residue_writers_, keep_it);
   drain_topic<msg::Bound>(bound_r_, *tables_["bound"], bound_writers_, keep_it);
+  // Estimates are in the table only: the run's rebuild takes them from the residues (the same
+  // numbers, indi's estimate of the tick).
+  drain_topic<msg::Estimate>(estimate_r_, *tables_["estimate"], estimate_writers_,
+                             [](const msg::Estimate&) {});
   board_->poll([&](const std::string& svc, const msg::ServiceHealth&,
                    const std::function<void(const dds::StatusBoard::FieldSink&)>& visit) {
     std::vector<logger::Value> values;
@@ -279,7 +286,7 @@ nlohmann::json undecodable(const msg::ServiceHealth& h) {
   return {{"state", h.undecodable_state()},     {"truth", h.undecodable_truth()},
           {"plan", h.undecodable_plan()},       {"command", h.undecodable_command()},
           {"residue", h.undecodable_residue()}, {"bound", h.undecodable_bound()},
-          {"status", h.undecodable_status()}};
+          {"status", h.undecodable_status()},   {"estimate", h.undecodable_estimate()}};
 }
 }  // namespace
 

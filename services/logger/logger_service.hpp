@@ -64,6 +64,7 @@ class LoggerService {
   dds::CommandReader cmd_r_;
   dds::ResidueReader residue_r_;
   dds::BoundReader bound_r_;
+  dds::EstimateReader estimate_r_;
   dds::StatusWriter<msg::LoggerStatus, msg::LoggerStatusPubSubType> status_w_;
   std::unique_ptr<dds::StatusBoard> board_;
   std::map<std::string, std::unique_ptr<logger::Table>> tables_;
@@ -71,7 +72,8 @@ class LoggerService {
   // The writers of each topic (applied with a run key only: drain_topic).
   scheme::WriterGate state_writers_{1, 0.3, {"plant"}}, truth_writers_{1, 0.3, {"plant"}},
       plan_writers_{2, 0.3, {"nmpc", "standby"}}, cmd_writers_{1, 0.3, {"indi"}},
-      residue_writers_{1, 0.3, {"indi"}}, bound_writers_{1, 0.3, {"bound"}};
+      residue_writers_{1, 0.3, {"indi"}}, bound_writers_{1, 0.3, {"bound"}},
+      estimate_writers_{1, 0.3, {"indi"}};
   sim::RunLog log_;
   std::map<std::string, nlohmann::json> last_status_;  // every field of each service's newest
 };

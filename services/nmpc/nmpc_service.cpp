@@ -52,7 +52,12 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool w
       compensator_(opt.scenario),
       source_(standby ? 1 : 0),
       state_seqs_(order_.last_seq(), order_.last_seq()),
-      bound_ticks_(order_.last_tick(), order_.last_tick()) {
+      bound_ticks_(order_.last_tick(), order_.last_tick()),
+      estimate_ticks_(order_.last_tick(), order_.last_tick()) {
+  if (closed_loop_ && s_.uses_estimate()) {
+    estimate_r_ = std::make_unique<dds::EstimateReader>(node_.participant(), dds::topic::kEstimate,
+                                                        dds::control_profile(clock_));
+  }
   if (closed_loop_ && clock_ == Clock::kRealtime && s_.realtime.latency_compensation) {
     cmd_r_ = std::make_unique<dds::CommandReader>(node_.participant(), dds::topic::kCommand,
                                                   dds::control_profile(clock_));
@@ -71,6 +76,12 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool w
     take_bounds();
     step();
   });
+  if (estimate_r_) {
+    dds::serve(node_, *estimate_r_, inline_, m_, [this] {
+      take_estimates();
+      step();
+    });
+  }
   board_.attach(node_);
   node_.set_status_publisher([this] { publish_status(); });
   dds::set_stop_handler([this] { node_.request_stop(); });
@@ -86,13 +97,14 @@ NmpcService::~NmpcService() {
   // The handlers use members that go before the readers do.
   state_r_.stop_handler();
   bound_r_.stop_handler();
+  if (estimate_r_) estimate_r_->stop_handler();
 }
 
 void NmpcService::publish_status() {
   std::lock_guard<std::mutex> l(m_);
   msg::NmpcStatus st;
   auto& h = node_.health();
-  h.samples_in = state_r_.taken() + bound_r_.taken();
+  h.samples_in = state_r_.taken() + bound_r_.taken() + (estimate_r_ ? estimate_r_->taken() : 0);
   h.samples_out = plan_w_.written();
   h.rejected = rejections_.count() + board_.rejected();
   h.deadline_misses = plan_w_.deadline_misses();
@@ -136,6 +148,19 @@ void NmpcService::take_bounds() {
   }
 }
 
+void NmpcService::take_estimates() {
+  if (!estimate_r_) return;
+  msg::Estimate em;
+  dds::WriterId from{};
+  while (estimate_r_->take(em, nullptr, &from)) {
+    if (!dds::admit(rejections_, *estimate_r_, estimate_writers_, from, em, envelope_) ||
+        !dds::admit_tick(rejections_, dds::topic::kEstimate, em.hdr().seq(), estimate_ticks_,
+                         em.hdr().tick(), -1))
+      continue;
+    estimates_.offer(dds::to_estimate(em));
+  }
+}
+
 void NmpcService::take_commands() {
   if (!cmd_r_) return;
   msg::Command cm;
@@ -161,6 +186,8 @@ bool NmpcService::step() {
     if (clock_ == Clock::kLockstep && !order_.worker_may_solve(k, bounds_.newest_tick())) {
       return false;
     }
+    // Lockstep, disturbance-aware: indi's estimate of tick k too.
+    if (clock_ == Clock::kLockstep && estimate_r_ && !estimates_.ready(k)) return false;
     // Latency compensation (realtime): solve from the state predicted over the delay plans have
     // had, for the tick the plan will apply from.
     model::State x = dds::to_state(st);
@@ -181,7 +208,8 @@ bool NmpcService::step() {
       }
     }
     const nmpc::Plan& p =
-        stage_->solve(k + lead, seq, st.hdr().sim_time_s(), x, bounds_.for_solve(k));
+        stage_->solve(k + lead, seq, st.hdr().sim_time_s(), x, bounds_.for_solve(k),
+                      estimate_r_ ? estimates_.for_solve(k) : scheme::EstimateSample{});
     if (cmd_r_) compensator_.published(k, p.tick);
     if (p.usable()) {
       last_plan_ = p;
@@ -230,12 +258,14 @@ int NmpcService::run() {
     if (inline_) return;
     take_states();
     take_bounds();
+    take_estimates();
   };
   // plan: indi and logger; bound: the monitor's writer, when the bound is online.
   loop.outputs_matched = [this] {
     // The state reader too (best effort in realtime: it drops what comes before it matched).
     return plan_w_.matched() >= 2 && state_r_.matched() >= 1 &&
-           (!s_.controller.wbar_online || bound_r_.matched() >= 1);
+           (!s_.controller.wbar_online || bound_r_.matched() >= 1) &&
+           (!estimate_r_ || estimate_r_->matched() >= 1);
   };
   loop.step = [this] {
     std::lock_guard<std::mutex> l(m_);

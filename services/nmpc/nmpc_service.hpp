@@ -9,6 +9,7 @@
 #include "gustguard/dds/service_main.hpp"
 #include "gustguard/dds/status_board.hpp"
 #include "gustguard/scheme/bound_choice.hpp"
+#include "gustguard/scheme/estimate_choice.hpp"
 #include "gustguard/scheme/latency_compensator.hpp"
 #include "gustguard/scheme/sample_gate.hpp"
 #include "gustguard/scheme/stages.hpp"
@@ -29,6 +30,7 @@ class NmpcService {
  private:
   void take_states();
   void take_bounds();
+  void take_estimates();
   void take_commands();  // realtime with latency compensation: the delay of each plan
   bool step();           // false: waiting (lockstep: the bound of the tick before)
   void publish_status();
@@ -56,6 +58,9 @@ class NmpcService {
   std::mutex m_;
   std::deque<msg::State> states_;
   scheme::BoundChoice bounds_;
+  // The disturbance-aware scheme only: indi's estimates (scheme::EstimateChoice).
+  std::unique_ptr<dds::EstimateReader> estimate_r_;
+  scheme::EstimateChoice estimates_;
   // Realtime with realtime.latency_compensation: the commands tell how late plans arrive.
   std::unique_ptr<dds::CommandReader> cmd_r_;
   scheme::LatencyCompensator compensator_;
@@ -65,8 +70,9 @@ class NmpcService {
   int source_ = 0;
   // States: seqs of the run, in order. Bounds: ticks of the run, in order (a standby may lag
   // its bounds by many ticks: no distance to its own progress).
-  scheme::TickGate state_seqs_, bound_ticks_;
-  scheme::WriterGate state_writers_{1, 0.3, {"plant"}}, bound_writers_{1, 0.3, {"bound"}};
+  scheme::TickGate state_seqs_, bound_ticks_, estimate_ticks_;
+  scheme::WriterGate state_writers_{1, 0.3, {"plant"}}, bound_writers_{1, 0.3, {"bound"}},
+      estimate_writers_{1, 0.3, {"indi"}};
   bool end_ = false;
   msg::Plan plan_msg_;
   std::uint64_t solves_ = 0, failures_ = 0, skipped_ = 0;

@@ -46,7 +46,7 @@ function(gg_add_fuzzer name suite source)
 endfunction()
 
 set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
-foreach(t State Truth Plan Command Residue Bound)
+foreach(t State Truth Plan Command Residue Bound Estimate)
   string(TOLOWER ${t} n)
   gg_add_fuzzer(${n} Samples fuzz_sample.cpp TYPE ${t} SEEDS ${seeds}/${n})
 endforeach()

@@ -130,7 +130,12 @@ INSTANTIATE_TEST_SUITE_P(
                              "  wbar: online\n  nmpc_period_ticks: 15\n", 4},
                       // indi on its waitset thread, the comparison path of its inline handlers.
                       Scheme{"indi_robust_nmpc_online_indi_waitset", "indi_robust_nmpc",
-                             "  wbar: online\n", 15, true}),
+                             "  wbar: online\n", 15, true},
+                      // The worker solves with indi's estimate (the estimate topic).
+                      Scheme{"disturbance_aware_nmpc", "disturbance_aware_nmpc",
+                             "  wbar: 1200\n  disturbance_aware_nmpc: {law: hold}\n", 29},
+                      Scheme{"disturbance_aware_nmpc_online_decay", "disturbance_aware_nmpc",
+                             "  wbar: online\n  disturbance_aware_nmpc: {law: decay}\n", 30}),
     [](const auto& info) { return info.param.name; });
 
 // The logger loses nothing: every state seq from the first to the last, every plan of the

@@ -17,8 +17,8 @@ static_assert(fields::members_are<msg::State>({"hdr", "x"}),
 static_assert(fields::members_are<msg::Truth>({"hdr", "x", "gust_mps", "beta_c", "command_age_ms",
                                                "command_source"}),
               "msg::Truth changed in the IDL: update check(Truth)");
-static_assert(fields::members_are<msg::Plan>({"hdr", "horizon", "step_s", "wbar", "u", "x",
-                                              "alpha_lo", "alpha_hi", "slack", "status",
+static_assert(fields::members_are<msg::Plan>({"hdr", "horizon", "step_s", "wbar", "w_h", "w_alpha",
+                                              "u", "x", "alpha_lo", "alpha_hi", "slack", "status",
                                               "iterations", "solve_ms", "cost", "source"}),
               "msg::Plan changed in the IDL: update check(Plan), to_plan, from_plan");
 static_assert(fields::members_are<msg::Command>({"hdr", "beta_c", "u0", "beta_ref", "beta_d",
@@ -29,6 +29,9 @@ static_assert(fields::members_are<msg::Command>({"hdr", "beta_c", "u0", "beta_re
 static_assert(fields::members_are<msg::Residue>({"hdr", "w_h", "w_alpha", "w_res_h", "w_res_alpha",
                                                  "valid"}),
               "msg::Residue changed in the IDL: update check(Residue), to_residue, from_residue");
+static_assert(fields::members_are<msg::Estimate>({"hdr", "w_h", "w_alpha", "valid"}),
+              "msg::Estimate changed in the IDL: update check(Estimate), to_estimate, "
+              "from_estimate");
 static_assert(fields::members_are<msg::Bound>({"hdr", "wbar", "window_fill"}),
               "msg::Bound changed in the IDL: update check(Bound), to_bound, from_bound");
 // The arrays hold what the library types hold.
@@ -61,6 +64,8 @@ nmpc::Plan to_plan(const msg::Plan& m) {
   p.horizon = m.horizon();
   p.step_s = m.step_s();
   p.wbar = m.wbar();
+  p.w_h = m.w_h();
+  p.w_alpha = m.w_alpha();
   for (int i = 0; i < nmpc::kMaxHorizon; ++i) {
     p.u[i] = m.u()[i];
     p.alpha_lo[i] = m.alpha_lo()[i];
@@ -82,6 +87,8 @@ void from_plan(const nmpc::Plan& p, msg::Plan* m) {
   m->horizon(static_cast<uint16_t>(p.horizon));
   m->step_s(p.step_s);
   m->wbar(p.wbar);
+  m->w_h(p.w_h);
+  m->w_alpha(p.w_alpha);
   for (int i = 0; i < nmpc::kMaxHorizon; ++i) {
     m->u()[i] = p.u[i];
     m->alpha_lo()[i] = p.alpha_lo[i];
@@ -150,6 +157,22 @@ void from_residue(const scheme::ResidueSample& r, msg::Residue* m) {
   m->w_res_h(r.w_res_h);
   m->w_res_alpha(r.w_res_alpha);
   m->valid(r.valid);
+}
+
+scheme::EstimateSample to_estimate(const msg::Estimate& m) {
+  scheme::EstimateSample e;
+  e.seq = m.hdr().seq();
+  e.tick = m.hdr().tick();
+  e.w_h = m.w_h();
+  e.w_alpha = m.w_alpha();
+  e.valid = m.valid();
+  return e;
+}
+
+void from_estimate(const scheme::EstimateSample& e, msg::Estimate* m) {
+  m->w_h(e.w_h);
+  m->w_alpha(e.w_alpha);
+  m->valid(e.valid);
 }
 
 scheme::BoundSample to_bound(const msg::Bound& m) {

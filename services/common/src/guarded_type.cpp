@@ -20,6 +20,8 @@ const char* to_string(TopicKind k) {
       return "bound";
     case TopicKind::kStatus:
       return "status";
+    case TopicKind::kEstimate:
+      return "estimate";
   }
   return "?";
 }

@@ -452,7 +452,8 @@ static_assert(fields::members_are<msg::ServiceHealth>({"version",
                                                        "undecodable_command",
                                                        "undecodable_residue",
                                                        "undecodable_bound",
-                                                       "undecodable_status"}),
+                                                       "undecodable_status",
+                                                       "undecodable_estimate"}),
               "msg::ServiceHealth changed in the IDL: update Node::fill");
 
 void Node::fill(msg::ServiceHealth& h) const {
@@ -478,6 +479,7 @@ void Node::fill(msg::ServiceHealth& h) const {
   h.undecodable_command(p.undecodable(TopicKind::kCommand));
   h.undecodable_residue(p.undecodable(TopicKind::kResidue));
   h.undecodable_bound(p.undecodable(TopicKind::kBound));
+  h.undecodable_estimate(p.undecodable(TopicKind::kEstimate));
   h.undecodable_status(p.undecodable(TopicKind::kStatus));
 }
 

@@ -173,16 +173,16 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app, 
       opt.scenario = scenario::load_scenario(opt.scenario_path);
       // The services host the three stages of a StagedScheme; other schemes (e.g. pitch_damper)
       // exist only in-process.
-      static const char* kDistributable[] = {"open_loop", "nmpc", "robust_nmpc",
-                                             "indi_robust_nmpc"};
+      static const char* kDistributable[] = {"open_loop", "nmpc", "robust_nmpc", "indi_robust_nmpc",
+                                             "disturbance_aware_nmpc"};
       bool ok = false;
       for (const char* d : kDistributable) ok = ok || opt.scenario.controller.scheme == d;
       if (!ok) {
-        std::fprintf(stderr,
-                     "%s: %s: scheme '%s' runs in-process only (gustguard-sim); the services "
-                     "run open_loop, nmpc, robust_nmpc and indi_robust_nmpc\n",
-                     name.c_str(), opt.scenario_path.c_str(),
-                     opt.scenario.controller.scheme.c_str());
+        std::fprintf(
+            stderr,
+            "%s: %s: scheme '%s' runs in-process only (gustguard-sim); the services "
+            "run open_loop, nmpc, robust_nmpc, indi_robust_nmpc and disturbance_aware_nmpc\n",
+            name.c_str(), opt.scenario_path.c_str(), opt.scenario.controller.scheme.c_str());
         return 2;
       }
     } catch (const config::ConfigError& e) {

@@ -89,6 +89,8 @@ std::string check(const msg::Plan& m, const Envelope& e) {
     return fmt::format("step_s {} (this run's worker steps {})", m.step_s(), e.step_s);
   }
   GG_CHECK(within(m.wbar(), 0.0, e.wbar_max, "wbar"));
+  GG_CHECK(within(m.w_h(), e.disturbance[0], "w_h"));
+  GG_CHECK(within(m.w_alpha(), e.disturbance[1], "w_alpha"));
   if (m.iterations() > e.max_iterations) {
     return fmt::format("iterations {} > Ipopt's limit {}", m.iterations(), e.max_iterations);
   }
@@ -129,6 +131,13 @@ std::string check(const msg::Residue& m, const Envelope& e) {
   GG_CHECK(within(m.w_alpha(), e.disturbance[1], "w_alpha"));
   GG_CHECK(within(m.w_res_h(), e.residue[0], "w_res_h"));
   return within(m.w_res_alpha(), e.residue[1], "w_res_alpha");
+}
+
+std::string check(const msg::Estimate& m, const Envelope& e) {
+  GG_CHECK(check(m.hdr(), e));
+  if (!m.valid()) return {};  // an unsettled estimate's numbers are not used
+  GG_CHECK(within(m.w_h(), e.disturbance[0], "w_h"));
+  return within(m.w_alpha(), e.disturbance[1], "w_alpha");
 }
 
 std::string check(const msg::Bound& m, const Envelope& e) {

@@ -26,6 +26,8 @@ TEST(Convert, PlanRoundTrips) {
   p.horizon = 20;
   p.step_s = 0.025;
   p.wbar = 3.5;
+  p.w_h = -0.75;
+  p.w_alpha = 812.5;
   for (int i = 0; i < nmpc::kMaxHorizon; ++i) {
     p.u[i] = 0.001 * i;
     p.alpha_lo[i] = -0.1 - 0.001 * i;
@@ -49,6 +51,8 @@ TEST(Convert, PlanRoundTrips) {
   EXPECT_EQ(q.horizon, p.horizon);
   EXPECT_EQ(q.step_s, p.step_s);
   EXPECT_EQ(q.wbar, p.wbar);
+  EXPECT_EQ(q.w_h, p.w_h);
+  EXPECT_EQ(q.w_alpha, p.w_alpha);
   EXPECT_EQ(q.u, p.u);
   EXPECT_EQ(q.alpha_lo, p.alpha_lo);
   EXPECT_EQ(q.alpha_hi, p.alpha_hi);
@@ -122,4 +126,22 @@ TEST(Convert, CommandResidueBoundRoundTrip) {
   EXPECT_EQ(b2.tick, b.tick);
   EXPECT_EQ(b2.wbar, b.wbar);
   EXPECT_EQ(b2.window_fill, b.window_fill);
+}
+
+TEST(Convert, EstimateRoundTrips) {
+  scheme::EstimateSample e;
+  e.seq = 80;
+  e.tick = 8;
+  e.w_h = -0.125;
+  e.w_alpha = 1753.25;
+  e.valid = true;
+  msg::Estimate m;
+  ggdds::stamp(m.hdr(), e.seq, e.tick, 0.08);
+  ggdds::from_estimate(e, &m);
+  const scheme::EstimateSample e2 = ggdds::to_estimate(m);
+  EXPECT_EQ(e2.seq, e.seq);
+  EXPECT_EQ(e2.tick, e.tick);
+  EXPECT_EQ(e2.w_h, e.w_h);
+  EXPECT_EQ(e2.w_alpha, e.w_alpha);
+  EXPECT_EQ(e2.valid, e.valid);
 }

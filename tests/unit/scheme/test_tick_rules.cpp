@@ -8,6 +8,7 @@
 #include "gustguard/model/params.hpp"
 #include "gustguard/scheme/bound_choice.hpp"
 #include "gustguard/scheme/command_hold.hpp"
+#include "gustguard/scheme/estimate_choice.hpp"
 #include "gustguard/scheme/plan_holder.hpp"
 #include "gustguard/scheme/tick_order.hpp"
 #include "gustguard/scheme/tick_record.hpp"
@@ -170,6 +171,34 @@ TEST(BoundChoice, OfflineValueOrTheNewestOnlineBound) {
   EXPECT_FALSE(on.offer(0, 999.0));  // older
   EXPECT_DOUBLE_EQ(on.for_solve(2), 350.0);
   EXPECT_EQ(on.newest_tick(), 1);
+}
+
+// The disturbance-aware worker's estimate: lockstep waits for the tick's own; a solve never uses
+// a later tick's, and falls back to the newest earlier one, or to none (a zero estimate).
+TEST(EstimateChoice, TheTicksOwnOrTheNewestEarlierNeverALaterOne) {
+  scheme::EstimateChoice c;
+  EXPECT_FALSE(c.ready(0));
+  EXPECT_FALSE(c.for_solve(5).valid);
+  auto est = [](long tick, double w) {
+    scheme::EstimateSample e;
+    e.tick = tick;
+    e.seq = 10 * tick;
+    e.w_alpha = w;
+    e.valid = true;
+    return e;
+  };
+  EXPECT_TRUE(c.offer(est(3, 30.0)));
+  EXPECT_FALSE(c.offer(est(3, 31.0)));  // repeated
+  EXPECT_FALSE(c.offer(est(2, 20.0)));  // older
+  EXPECT_TRUE(c.ready(3));
+  EXPECT_FALSE(c.ready(4));
+  EXPECT_EQ(c.for_solve(3).w_alpha, 30.0);
+  EXPECT_EQ(c.for_solve(4).w_alpha, 30.0);  // realtime: tick 4's is on its way
+  EXPECT_FALSE(c.for_solve(2).valid);       // nothing of tick 2 or before is held
+  for (long k = 4; k < 20; ++k) c.offer(est(k, 10.0 * k));
+  EXPECT_EQ(c.for_solve(19).w_alpha, 190.0);
+  EXPECT_EQ(c.for_solve(15).w_alpha, 150.0);  // the newest few are held
+  EXPECT_EQ(c.newest_tick(), 19);
 }
 
 TEST(CommandHold, LockstepAppliesTheCommandOfTheTick) {

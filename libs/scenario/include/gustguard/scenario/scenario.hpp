@@ -125,6 +125,8 @@ struct Scenario {
 
   long samples() const;  // number of 1 kHz steps
   bool closed_loop() const { return controller.scheme != "open_loop"; }
+  // The worker solves with indi's disturbance estimate of the tick (the estimate topic).
+  bool uses_estimate() const { return controller.scheme == "disturbance_aware_nmpc"; }
 };
 
 // The schemes the runner knows (for validation of controller.scheme).

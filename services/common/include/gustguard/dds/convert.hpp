@@ -23,6 +23,9 @@ void from_command(const scheme::CommandSample& c, msg::Command* m);
 scheme::ResidueSample to_residue(const msg::Residue& m);
 void from_residue(const scheme::ResidueSample& r, msg::Residue* m);
 
+scheme::EstimateSample to_estimate(const msg::Estimate& m);
+void from_estimate(const scheme::EstimateSample& e, msg::Estimate* m);
+
 scheme::BoundSample to_bound(const msg::Bound& m);
 void from_bound(const scheme::BoundSample& b, msg::Bound* m);
 

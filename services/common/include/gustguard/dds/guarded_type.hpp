@@ -20,8 +20,17 @@
 namespace gustguard::dds {
 
 // The topics a sample can come on, for the per-topic counters (ServiceHealth.undecodable_*).
-enum class TopicKind : int { kState, kTruth, kPlan, kCommand, kResidue, kBound, kStatus };
-inline constexpr int kTopicKinds = 7;
+enum class TopicKind : int {
+  kState,
+  kTruth,
+  kPlan,
+  kCommand,
+  kResidue,
+  kBound,
+  kStatus,
+  kEstimate
+};
+inline constexpr int kTopicKinds = 8;
 const char* to_string(TopicKind k);  // "state", ..., "status"
 
 template <class Msg>
@@ -32,6 +41,7 @@ constexpr TopicKind topic_kind() {
   if constexpr (std::is_same_v<Msg, msg::Command>) return TopicKind::kCommand;
   if constexpr (std::is_same_v<Msg, msg::Residue>) return TopicKind::kResidue;
   if constexpr (std::is_same_v<Msg, msg::Bound>) return TopicKind::kBound;
+  if constexpr (std::is_same_v<Msg, msg::Estimate>) return TopicKind::kEstimate;
   return TopicKind::kStatus;
 }
 

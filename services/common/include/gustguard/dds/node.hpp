@@ -58,6 +58,7 @@ inline constexpr const char* kPlan = "gustguard/plan";
 inline constexpr const char* kCommand = "gustguard/command";
 inline constexpr const char* kResidue = "gustguard/residue";
 inline constexpr const char* kBound = "gustguard/bound";
+inline constexpr const char* kEstimate = "gustguard/estimate";
 }  // namespace topic
 std::string status_topic(const std::string& service);
 inline const std::vector<std::string>& service_names() {
@@ -375,6 +376,8 @@ using ResidueWriter = Writer<msg::Residue, msg::ResiduePubSubType>;
 using ResidueReader = Reader<msg::Residue, msg::ResiduePubSubType>;
 using BoundWriter = Writer<msg::Bound, msg::BoundPubSubType>;
 using BoundReader = Reader<msg::Bound, msg::BoundPubSubType>;
+using EstimateWriter = Writer<msg::Estimate, msg::EstimatePubSubType>;
+using EstimateReader = Reader<msg::Estimate, msg::EstimatePubSubType>;
 
 // Health counters every status sample carries (ServiceHealth).
 struct Health {

@@ -31,7 +31,7 @@ table="$out/summary.md"
 } >"$table"
 limit=()
 [[ -n "${GG_FUZZ_MAX_SECONDS:-}" ]] && limit=(-max_total_time="$GG_FUZZ_MAX_SECONDS")
-for t in ${GG_FUZZ_TARGETS:-state truth plan command residue bound status scenario params qos}; do
+for t in ${GG_FUZZ_TARGETS:-state truth plan command residue bound estimate status scenario params qos}; do
   exe="$build/bin/fuzz_$t"
   [[ -x "$exe" ]] || { echo "run_long.sh: no $exe (build the fuzz tree first)" >&2; exit 2; }
   runs=$sample_runs

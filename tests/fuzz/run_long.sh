@@ -22,7 +22,8 @@ loader_runs=${4:-100000}
 seeds="$root/tests/fuzz/corpus"
 declare -A seed_dirs=(
   [state]="$seeds/state" [truth]="$seeds/truth" [plan]="$seeds/plan" [command]="$seeds/command"
-  [residue]="$seeds/residue" [bound]="$seeds/bound" [status]="$seeds/status"
+  [residue]="$seeds/residue" [bound]="$seeds/bound" [estimate]="$seeds/estimate"
+  [status]="$seeds/status"
   [scenario]="$root/deploy/scenarios" [params]="$root/deploy/params" [qos]="$root/deploy/qos")
 table="$out/summary.md"
 {

@@ -40,6 +40,12 @@ if(GUSTGUARD_SANITIZE)
     # A report ends the process (exit code of the sanitizer), so a test cannot pass over one.
     add_compile_options(-fsanitize=${GUSTGUARD_SANITIZE} -fno-sanitize-recover=all
                         -fno-omit-frame-pointer -g)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      # GCC 12 under -fsanitize=address warns "may be used uninitialized" inside libstdc++'s
+      # <regex> (std::function moved in _NFA::_M_insert_subexpr_*): not our code, and the
+      # normal build keeps the warning.
+      add_compile_options(-Wno-maybe-uninitialized)
+    endif()
     add_link_options(-fsanitize=${GUSTGUARD_SANITIZE})
   else()
     message(FATAL_ERROR "GUSTGUARD_SANITIZE='${GUSTGUARD_SANITIZE}': expected address,undefined, "
@@ -65,6 +71,13 @@ add_custom_target(gg_version ALL
           -DOUT=${GUSTGUARD_GENERATED_DIR}/gustguard/version.hpp -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
   BYPRODUCTS ${GUSTGUARD_GENERATED_DIR}/gustguard/version.hpp
   COMMENT "git describe")
+
+# Sanitizer builds: every executable gets the runtime options and library suppressions
+# (cmake/sanitizer_defaults.cpp), whoever starts it.
+if(GUSTGUARD_SANITIZE)
+  add_library(gg_sanitizer_defaults OBJECT cmake/sanitizer_defaults.cpp)
+  link_libraries(gg_sanitizer_defaults)
+endif()
 
 add_subdirectory(libs)
 add_subdirectory(services)

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The test command: installs what is missing, builds, runs the whole test suite (CTest).
+# The test command: installs what is missing, builds, runs the whole test suite (CTest), then the
+# fuzz targets briefly and the sanitizer build's tests.
 # Extra arguments go to ctest (e.g. deploy/test.sh -L unit, or -R '^closedloop\.').
 set -euo pipefail
 # A command that fails unexpectedly is named on the way out (deliberate exits say why themselves).
@@ -14,4 +15,9 @@ ctest --output-on-failure -j "${GUSTGUARD_JOBS:-2}" "$@"
 # whole suite, or when asked for (-L fuzz); GUSTGUARD_FUZZ=0 leaves them out.
 if [[ "${GUSTGUARD_FUZZ:-1}" != 0 ]] && { [[ $# -eq 0 ]] || [[ " $* " == *" fuzz "* ]]; }; then
   "$root/tests/fuzz/ci.sh"
+fi
+# The sanitizer build (tests/sanitize/ci.sh: ASan+UBSan, the tests of the services' receive
+# paths) in a build tree of its own, with the whole suite; GUSTGUARD_SANITIZE_CI=0 leaves it out.
+if [[ "${GUSTGUARD_SANITIZE_CI:-1}" != 0 ]] && [[ $# -eq 0 ]]; then
+  "$root/tests/sanitize/ci.sh"
 fi

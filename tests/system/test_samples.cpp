@@ -152,8 +152,11 @@ TEST(Samples, UndecodablePayloadsOnEveryTopicAreCountedAndChangeNothing) {
     if (!have(exe)) GTEST_SKIP() << exe << " is not built yet";
   }
   TempDir tmp("undecodable");
+  // 20 s of simulated time, about 6 s of lockstep wall time: the plant's commands are injected
+  // once its reader has matched the injector's writer, and once under ctest -j2 a 5 s run (1.4 s
+  // wall) ended before the plant had taken them.
   const fs::path scenario =
-      write_scenario(tmp.path(), "undecodable", "indi_robust_nmpc", 5.0, "  wbar: online\n");
+      write_scenario(tmp.path(), "undecodable", "indi_robust_nmpc", 20.0, "  wbar: online\n");
   std::string out;
   ASSERT_EQ(run(bin("gustguard-sim") + " --log-level warn --scenario " + scenario.string() +
                     " --out " + (tmp.path() / "sim").string(),

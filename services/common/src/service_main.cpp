@@ -67,6 +67,12 @@ void request_stop() {
 // nice 19 on a loaded machine) could otherwise fly on for seconds. log.db stays consistent
 // (SQLite commits atomically); the outputs can be rebuilt from it.
 constexpr auto kLauncherGoneLimit = std::chrono::milliseconds(700);
+// With the launcher gone, the teardown watchdog's limit (teardown_begins): the signal thread that
+// enforces kLauncherGoneLimit has ended by then, and Fast DDS's writer-deletion hang (when every
+// peer stopped at the same moment, as they all do when the launcher dies) would otherwise keep
+// the process for the full kTeardownLimit.
+constexpr auto kLauncherGoneTeardownLimit = std::chrono::milliseconds(500);
+std::atomic<bool> g_launcher_gone{false};
 
 void signal_thread(sigset_t set) {
   const timespec poll{0, 100'000'000};  // [s, ns]
@@ -77,6 +83,7 @@ void signal_thread(sigset_t set) {
     if (sig < 0) {
       if (!gone && parent_gone()) {
         gone = true;
+        g_launcher_gone.store(true);
         gone_at = std::chrono::steady_clock::now();
         spdlog::warn("the launcher (pid {}) is gone: stopping", g_parent);
         request_stop();
@@ -116,11 +123,13 @@ std::thread g_td_thread;
 void teardown_begins(int rc) {
   std::lock_guard<std::mutex> l(g_td_mutex);
   if (g_td_thread.joinable()) return;
-  g_td_thread = std::thread([rc] {
+  const std::chrono::milliseconds limit =
+      g_launcher_gone.load() ? kLauncherGoneTeardownLimit : kTeardownLimit;
+  g_td_thread = std::thread([rc, limit] {
     std::unique_lock<std::mutex> lk(g_td_mutex);
-    if (g_td_cv.wait_for(lk, kTeardownLimit, [] { return g_td_done; })) return;
+    if (g_td_cv.wait_for(lk, limit, [] { return g_td_done; })) return;
     spdlog::error("deleting the DDS entities took more than {} s: exiting without them ({})",
-                  std::chrono::duration<double>(kTeardownLimit).count(), rc);
+                  std::chrono::duration<double>(limit).count(), rc);
     spdlog::default_logger()->flush();
     std::fflush(nullptr);
     if (const char* v = std::getenv("GUSTGUARD_TEARDOWN_STACKS"); v != nullptr && *v == '1') {

@@ -30,7 +30,8 @@ struct ServiceOptions {
 // If that takes longer than kTeardownLimit, the process logs it and exits with `rc` at once:
 // Fast DDS 2.9 was seen to hang for more than 30 s deleting a writer after all its readers
 // stopped at the same moment (architecture.md, "Tests"). Every service's main() calls it through
-// run_service(svc).
+// run_service(svc). With the launcher gone (GUSTGUARD_PARENT_PID) the limit is 500 ms: the
+// service must be gone within a second of it.
 inline constexpr std::chrono::milliseconds kTeardownLimit{2000};
 void teardown_begins(int rc);
 

@@ -123,11 +123,18 @@ std::thread g_td_thread;
 void teardown_begins(int rc) {
   std::lock_guard<std::mutex> l(g_td_mutex);
   if (g_td_thread.joinable()) return;
-  const std::chrono::milliseconds limit =
-      g_launcher_gone.load() ? kLauncherGoneTeardownLimit : kTeardownLimit;
-  g_td_thread = std::thread([rc, limit] {
+  g_td_thread = std::thread([rc] {
     std::unique_lock<std::mutex> lk(g_td_mutex);
-    if (g_td_cv.wait_for(lk, limit, [] { return g_td_done; })) return;
+    // The limit shortens if the launcher goes during the teardown (the signal thread sees it).
+    const auto start = std::chrono::steady_clock::now();
+    std::chrono::milliseconds limit = kTeardownLimit;
+    for (;;) {
+      limit = g_launcher_gone.load() ? kLauncherGoneTeardownLimit : kTeardownLimit;
+      const auto left = limit - (std::chrono::steady_clock::now() - start);
+      if (left <= std::chrono::nanoseconds::zero()) break;
+      const auto slice = std::min<std::chrono::nanoseconds>(left, std::chrono::milliseconds(50));
+      if (g_td_cv.wait_for(lk, slice, [] { return g_td_done; })) return;
+    }
     spdlog::error("deleting the DDS entities took more than {} s: exiting without them ({})",
                   std::chrono::duration<double>(limit).count(), rc);
     spdlog::default_logger()->flush();

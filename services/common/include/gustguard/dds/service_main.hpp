@@ -37,15 +37,22 @@ void teardown_begins(int rc);
 
 // The end of a service's main(): runs it, then arms the teardown watchdog (above)
 // for the deletion of its DDS entities, which go with `svc` after this returns.
+// The stop handler goes first: it calls into `svc`, which is being deleted from here on (a stop
+// request during the teardown, from a signal or the launcher going, otherwise ran on a service
+// half gone and held the signal thread, whose launcher watch then could not end the process).
 template <class Service>
-int run_service(Service& svc) {
-  const int rc = svc.run();
-  teardown_begins(rc);
-  return rc;
-}
+int run_service(Service& svc);
 
 // Called on the signal thread when SIGINT or SIGTERM arrives (set it to the node's request_stop).
 void set_stop_handler(std::function<void()> f);
+
+template <class Service>
+int run_service(Service& svc) {
+  const int rc = svc.run();
+  set_stop_handler({});
+  teardown_begins(rc);
+  return rc;
+}
 bool stop_signalled();
 
 // Adds the common options to `app` (the caller may add its own first), parses argv, loads the

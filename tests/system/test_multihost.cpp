@@ -272,9 +272,11 @@ TEST(MultiHost, secure_lockstep_across_namespaces_keeps_a_rogue_out) {
          ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     setenv("FASTRTPS_DEFAULT_PROFILES_FILE", xb.c_str(), 1);
+    // Armed by the timer: the secure run lets it read nothing, and a 3 s lockstep run may be
+    // over in 1 s.
     Child rogue({f.ip, "netns", "exec", net.b(), bin("gustguard-rogue"), "--domain",
                  std::to_string(domain), "--attack", "command,status,plan,bound", "--arm-after",
-                 "3", "--until-end", "--report", rogue_report.string()},
+                 "0.5", "--until-end", "--report", rogue_report.string()},
                 tmp.path() / "rogue.log");
     rc = launch.wait(300.0);
     rogue.signal(SIGTERM);

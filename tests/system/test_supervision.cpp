@@ -285,7 +285,21 @@ TEST(Supervision, WorkerKilledMidGustTheStandbyTakesOver) {
   // The standby's plans drive indi to the end: fresh, no fallback, the LCO removed.
   const Csv tr = read_csv(lr.out() / "trajectory.csv");
   EXPECT_NEAR(tr.column("t").back(), kRunS, 0.01);
-  EXPECT_LE(column_max(tr, "plan_age", kRunS - 0.5, kRunS), 5.0);
+  // Fresh: at most a tenth of the last 0.5 s on a plan older than 5 ticks (one 100 ms stall of
+  // the VM, seen once in a CI run, makes 10 ticks; a standby that stopped delivering makes 50),
+  // and never the fallback.
+  {
+    const auto t = tr.column("t");
+    const auto age = tr.column("plan_age");
+    long n = 0, old = 0;
+    for (size_t i = 0; i < t.size(); i += 10) {
+      if (t[i] < kRunS - 0.5) continue;
+      ++n;
+      if (age[i] > 5.0) ++old;
+    }
+    EXPECT_GT(n, 40);
+    EXPECT_LE(old, n / 10) << old << " of the last " << n << " ticks on a plan older than 5 ticks";
+  }
   EXPECT_EQ(column_max(tr, "fallback", kRunS - 0.5, kRunS), 0.0);
   EXPECT_LT(summary["lco_pitch_amplitude_deg"].get<double>(), 0.5) << summary.dump(2);
   // For the figures in docs/latency.md: the longest run of ticks without a fresh plan.

@@ -38,7 +38,7 @@ GUSTGUARD_BIN="$bin" "$root/deploy/launch.sh" \
   --scenario "$root/deploy/scenarios/indi_robust_nmpc_online_g4.yaml" --out "$out/headline" --clock "$clock"
 echo "== 2. open loop, in-process, for comparison"
 "$bin/gustguard-sim" --scenario "$root/deploy/scenarios/openloop_g4.yaml" --out "$out/open_loop" --log-level warn
-"$root/tools/plot_run.py" "$out/headline" --compare "$out/open_loop" >/dev/null
+"$root/deploy/tools/plot_run.py" "$out/headline" --compare "$out/open_loop" >/dev/null
 echo "== 3. the paper study"
 "$bin/gustguard-sim" --suite paper --out "$out/paper" "${quick[@]}"
 

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Figures for a gustguard suite directory (written by `gustguard-sim --suite NAME --out DIR`).
 
-    tools/plot_suite.py --suite paper|authority|gustmap|bounds DIR
+    deploy/tools/plot_suite.py --suite paper|authority|gustmap|bounds DIR
 
 paper: the paper's figures 1-8 (deviations and their bounds, phase portraits, time histories,
 tightened constraint tubes, online against offline bound); authority: reductions against flap

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Compare run or suite directories against reference ones, exactly ("behaviour unchanged").
 
-  tools/compare_runs.py REF_DIR NEW_DIR [REF_DIR NEW_DIR ...]
+  deploy/tools/compare_runs.py REF_DIR NEW_DIR [REF_DIR NEW_DIR ...]
 
 Each pair is a gustguard-sim run directory (trajectory.csv, summary.json) or a suite directory
 (summary.json, report.md, runs/<label>/...). Compared:

@@ -2,7 +2,7 @@
 """Plots a gustguard run directory: plunge and pitch against time, and the two phase portraits
 (in the style of the paper's figures 3 and 4).
 
-    tools/plot_run.py DIR [--compare OTHER_DIR ...]
+    deploy/tools/plot_run.py DIR [--compare OTHER_DIR ...]
 
 Writes DIR/time_history.png and DIR/phase_portraits.png. With --compare, the other runs (for
 example the open-loop run) are drawn beside this one, labelled by their summary's controller.

@@ -1,6 +1,8 @@
 // dds::Participant: the profiles file and participant profile every service loads and checks,
 // DDS Security's requirement, the run key's claims (docs/security.md), and the entities a
 // participant makes.
+#include "gustguard/dds/participant.hpp"
+
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/attributes/PublisherAttributes.h>
 #include <fastrtps/attributes/SubscriberAttributes.h>
@@ -19,7 +21,7 @@
 #include <sstream>
 
 #include "gustguard/config/reader.hpp"
-#include "gustguard/dds/node.hpp"
+#include "gustguard/dds/sample_filter.hpp"
 
 namespace gustguard::dds {
 

@@ -53,6 +53,9 @@ mk=$root/deploy/qos/make-multihost.sh
 "$mk" --self $addr_a --server $addr_a:11811 > "$out/ds-a.xml"
 "$mk" --self $addr_b --server $addr_a:11811 > "$out/ds-b.xml"
 launch=("$root/deploy/launch.sh" --scenario "$scenario" --bin "$build/bin" --log-level info)
+# The ds runs start two launch.sh, one per namespace, as on two hosts: they must share the run key
+# (docs/security.md, "The run key"), or the worker proves no role to the others.
+export GUSTGUARD_RUN_KEY=${GUSTGUARD_RUN_KEY:-$(od -An -N16 -tx1 /dev/urandom | tr -d ' \n')}
 
 echo "bench: $out; load average $(cut -d' ' -f1-3 /proc/loadavg)" >&2
 for i in $(seq 1 "$repeat"); do

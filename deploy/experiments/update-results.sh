@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# docs/results.md's tables from the study suites: reruns the suites (--run) or takes the output
+# directories already in RUNS_DIR, and rewrites every block of results.md marked
+# <!-- report:SUITE[#HEADING] begin --> ... <!-- report:SUITE[#HEADING] end --> with the suite's
+# report.md (deploy/experiments/update_results.py). A change of the code that moves a figure then
+# shows in `git diff docs/results.md`.
+#
+#   deploy/experiments/update-results.sh [--run] [--runs DIR] [--suites paper,authority,gustmap,bounds]
+#       [--workers N] [--bin DIR] [--results FILE]
+#
+# --runs: where the suites' directories are (RUNS_DIR/<suite>/report.md; default runs/). --run:
+# run `gustguard-sim --suite S --out RUNS_DIR/S` for each suite first (paper about 20 s, authority
+# about 1 min, gustmap about 2 min, bounds about 2 min on 2 cores). Exit 1 when a suite failed or a
+# block found no report (that block is left unchanged), 2 on bad options.
+set -u
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0" >&2; exit 2; }
+run=0 runs=$root/runs suites=paper,authority,gustmap,bounds workers="" bin=$root/build/bin
+results=$root/docs/results.md
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --run) run=1; shift ;;
+    --runs) runs=${2:-}; shift 2 ;;
+    --suites) suites=${2:-}; shift 2 ;;
+    --workers) workers=${2:-}; shift 2 ;;
+    --bin) bin=${2:-}; shift 2 ;;
+    --results) results=${2:-}; shift 2 ;;
+    -h|--help) usage ;;
+    *) echo "update-results.sh: unknown argument '$1'" >&2; usage ;;
+  esac
+done
+[ -f "$results" ] || { echo "update-results.sh: no $results" >&2; exit 2; }
+rc=0
+if [ $run = 1 ]; then
+  [ -x "$bin/gustguard-sim" ] || { echo "update-results.sh: no $bin/gustguard-sim (build first, or --bin DIR)" >&2; exit 2; }
+  IFS=, read -r -a list <<< "$suites"
+  for s in "${list[@]}"; do
+    echo "update-results.sh: gustguard-sim --suite $s --out $runs/$s" >&2
+    "$bin/gustguard-sim" --suite "$s" --out "$runs/$s" --log-level warn ${workers:+--workers "$workers"} ||
+      { echo "update-results.sh: suite $s failed" >&2; rc=1; }
+  done
+fi
+python3 "$here/update_results.py" "$results" "$runs" || rc=1
+exit $rc

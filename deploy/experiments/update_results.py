@@ -39,8 +39,8 @@ def source_line(runs, suite):
         return f"_From `gustguard-sim --suite {suite}`._"
     quick = " --quick" if m.get("suite", {}).get("quick") else ""
     return (f"_From `build/bin/gustguard-sim --suite {suite}{quick}`, commit {m.get('version', '?')}, "
-            f"{m.get('start_time', '?')}, {m.get('wall_time_s', 0):.0f} s with {m.get('suite', {}).get('workers', '?')} "
-            f"workers (`deploy/experiments/update-results.sh`)._")
+            f"{m.get('start_time', '?')}, {m.get('wall_time_s', 0):.0f} s, workers: {m.get('suite', {}).get('workers', '?')} "
+            f"(`deploy/experiments/update-results.sh`)._")
 
 
 def main():

@@ -92,9 +92,9 @@ void write_text(const std::string& path, const std::string& text) {
 void make_figures(const SuiteOptions& o, const std::string& suite, const Log& log) {
   if (!o.figures) return;
   const std::string cmd = std::string("/usr/bin/python3 '") + GUSTGUARD_SOURCE_DIR +
-                          "/tools/plot_suite.py' --suite " + suite + " '" + o.out_dir + "'";
+                          "/deploy/tools/plot_suite.py' --suite " + suite + " '" + o.out_dir + "'";
   const int rc = std::system(cmd.c_str());
-  if (rc != 0) log("figures: tools/plot_suite.py failed (exit " + std::to_string(rc) + ")");
+  if (rc != 0) log("figures: deploy/tools/plot_suite.py failed (exit " + std::to_string(rc) + ")");
 }
 
 }  // namespace

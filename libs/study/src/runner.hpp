@@ -75,7 +75,7 @@ PrescientResult prescient_from(const nlohmann::json& j);
 nlohmann::json prescient_fields(const PrescientResult& r);
 
 // summary.json, manifest.json (from `base`, with the suite's options), report.md and the figures
-// (tools/plot_suite.py) of a suite in o.out_dir.
+// (deploy/tools/plot_suite.py) of a suite in o.out_dir.
 void write_outputs(const SuiteOptions& o, const std::string& suite, const nlohmann::json& summary,
                    const scenario::Scenario& base, double wall_s, const std::string& start,
                    const std::string& report, const Log& log);

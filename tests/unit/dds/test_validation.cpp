@@ -45,8 +45,7 @@ msg::Plan plan(long seq) {
 }  // namespace
 
 // The headline scenario (paper set, G = 4 m/s): the wing's own worst cases reach 0.44 rad of
-// pitch (open loop 0.42); the envelope admits them with the margin, and nothing near the 10 rad
-// the old limits let through.
+// pitch (open loop 0.42); the envelope admits them with the margin, and nothing near 10 rad.
 TEST(Envelope, HeadlineScenarioIsTightAroundTheWingsWorstCase) {
   const ggdds::Envelope& e = env();
   EXPECT_FALSE(e.diverged) << e.why;

@@ -15,7 +15,7 @@ struct SuiteOptions {
   std::string scenarios_dir;  // where the base scenarios are (deploy/scenarios)
   int workers = 2;            // processes
   bool quick = false;         // the CI version: fewer gusts, shorter runs
-  bool figures = true;        // call tools/plot_suite.py
+  bool figures = true;        // call deploy/tools/plot_suite.py
   double duration_s = 5.0;    // every run's length
   std::vector<double> identification_gusts = {1.0, 2.0, 3.0, 4.0};  // [m/s]
   double gust_mps = 4.0;                                            // the comparison gust

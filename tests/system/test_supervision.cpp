@@ -29,7 +29,8 @@ constexpr double kFaultAtS = 1.5;  // [s] after the start barrier
 // One launch.sh run of the test, started in the constructor.
 class LaunchRun {
  public:
-  LaunchRun(const TempDir& tmp, int slot, double duration_s, const std::vector<std::string>& extra)
+  LaunchRun(const TempDir& tmp, int slot, double duration_s, const std::vector<std::string>& extra,
+            const std::string& clock = "realtime")
       : out_(tmp.path() / "run"), log_(tmp.path() / "launch.log") {
     domain_ = test_domain(slot);
     const fs::path scenario =
@@ -39,7 +40,7 @@ class LaunchRun {
                                      "--out",       out_.string(),
                                      "--domain",    std::to_string(domain_),
                                      "--bin",       std::string(GUSTGUARD_BINARY_DIR) + "/bin",
-                                     "--clock",     "realtime",
+                                     "--clock",     clock,
                                      "--log-level", "info"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     launch_ = std::make_unique<Child>(argv, log_);
@@ -265,6 +266,25 @@ TEST(Supervision, LoggerKilledAndRestartedCoversTheWholeRun) {
   EXPECT_NEAR(tr.column("t").front(), 0.0, 0.01);
   EXPECT_NEAR(tr.column("t").back(), kRunS, 0.01);
   EXPECT_EQ(read_json(lr.out() / "summary.json")["supervision"], sup);
+}
+
+// The logger stalled (SIGSTOP) for 4.5 s of a lockstep run that lasts about 2 s: the plant ends
+// first and keeps its last samples until the logger, continued, has taken every one of them.
+TEST(Supervision, LoggerStalledInLockstepLosesNothing) {
+  TempDir tmp("sup-logger-stall");
+  LaunchRun lr(tmp, 19, kRunS, {}, "lockstep");
+  ASSERT_TRUE(lr.wait_running(0.1)) << lr.log();
+  const pid_t logger = lr.pids().at("logger");
+  ASSERT_EQ(kill(logger, SIGSTOP), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(4500));
+  ASSERT_EQ(kill(logger, SIGCONT), 0);
+  const int rc = lr.wait(120.0);
+  EXPECT_EQ(rc, 0) << lr.log();
+  const Csv tr = read_csv(lr.out() / "trajectory.csv");
+  EXPECT_EQ(tr.rows.size(), static_cast<size_t>(std::lround(kRunS / 1e-3)) + 1);
+  const std::string plant = read_file(lr.out() / "logs" / "plant.log");
+  EXPECT_EQ(plant.find("not every reader acknowledged"), std::string::npos) << plant;
+  EXPECT_NE(read_file(lr.out() / "logs" / "logger.log").find("(0 missing)"), std::string::npos);
 }
 
 // --standby: the primary worker killed mid-gust; the standby's plans drive indi from then on.

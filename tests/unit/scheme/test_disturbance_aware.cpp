@@ -14,10 +14,13 @@
 namespace gustguard {
 namespace {
 
+// The base scenario under the hold law, whose prediction the checks below write out: the plan
+// carries the estimate unchanged, so at age 0 indi adds nothing and the residue is w - w_plan.
 scenario::Scenario aware(double duration_s) {
   scenario::Scenario s = scenario::load_scenario(
       std::string(GUSTGUARD_SOURCE_DIR) + "/deploy/scenarios/disturbance_aware_nmpc_g4.yaml");
   s.duration_s = duration_s;
+  s.controller.nmpc.disturbance_law = "hold";
   return s;
 }
 

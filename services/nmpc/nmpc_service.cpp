@@ -122,9 +122,7 @@ void NmpcService::take_states() {
   msg::State sm;
   dds::WriterId from{};
   while (state_r_.take(sm, nullptr, &from)) {
-    if (!dds::admit(rejections_, state_r_, state_writers_, from, sm, envelope_) ||
-        !dds::admit_tick(rejections_, dds::topic::kState, sm.hdr().seq(), state_seqs_,
-                         sm.hdr().seq(), -1, "seq"))
+    if (!dds::admit_state(rejections_, state_r_, state_writers_, from, sm, envelope_, state_seqs_))
       continue;
     if (sm.hdr().flags() & msg::kFlagEndOfRun) end_ = true;
     if (!closed_loop_) continue;

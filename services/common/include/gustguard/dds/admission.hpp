@@ -29,4 +29,13 @@ bool admit(Rejections& rej, const R& reader, scheme::WriterGate& writers, const 
 bool admit_tick(Rejections& rej, const std::string& topic, long long seq, scheme::TickGate& ticks,
                 long t, long now, const char* unit = "tick");
 
+// A state sample: its writer and contents (admit), then its seq, monotone per writer (`seqs`).
+template <class Msg, class R>
+bool admit_state(Rejections& rej, const R& reader, scheme::WriterGate& writers,
+                 const WriterId& from, const Msg& m, const Envelope& envelope,
+                 scheme::TickGate& seqs) {
+  return admit(rej, reader, writers, from, m, envelope) &&
+         admit_tick(rej, reader.topic_name(), m.hdr().seq(), seqs, m.hdr().seq(), -1, "seq");
+}
+
 }  // namespace gustguard::dds

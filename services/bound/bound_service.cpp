@@ -4,6 +4,7 @@
 
 #include "gustguard/dds/admission.hpp"
 #include "gustguard/dds/consumer_loop.hpp"
+#include "gustguard/dds/end_of_run.hpp"
 
 namespace gustguard {
 
@@ -19,7 +20,7 @@ BoundService::BoundService(const dds::ServiceOptions& opt, bool waitset)
       residue_r_(node_.participant(), dds::topic::kResidue, dds::data_profile(clock_)),
       bound_w_(node_.participant(), dds::topic::kBound, dds::data_profile(clock_)),
       status_w_(dds::make_status_writer<msg::BoundStatus, msg::BoundStatusPubSubType>(node_)),
-      board_(node_.participant(), {"plant", "indi"}),
+      board_(node_.participant(), {"plant", "indi", "logger"}),
       inline_(!waitset),
       workers_(opt.workers),
       residue_ticks_(scheme::TickOrder(opt.scenario).last_tick(),
@@ -99,7 +100,8 @@ int BoundService::run() {
   loop.end_missing_message = "the plant finished and indi sent nothing more for 3 s";
   dds::run_consumer(node_, board_, closed_loop_, loop);
   residue_r_.stop_handler();
-  bound_w_.wait_acked(dds::ack_wait(node_));
+  dds::wait_for_readers(node_, &board_, dds::kConsumerAckLimit,
+                        [this](auto slice) { return bound_w_.wait_acked(slice); });
   spdlog::info("done: {} residues, {} invalid, {} bounds, last wbar {:.4g} rad/s^2",
                residue_r_.taken(), invalid_, bound_w_.written(), wbar_);
   node_.set_state(ServiceState::kFinished);

@@ -6,6 +6,7 @@
 
 #include "gustguard/dds/admission.hpp"
 #include "gustguard/dds/consumer_loop.hpp"
+#include "gustguard/dds/end_of_run.hpp"
 
 namespace gustguard {
 
@@ -36,7 +37,7 @@ IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset)
                                                    : 0.0}),
       residue_w_(node_.participant(), dds::topic::kResidue, dds::data_profile(clock_)),
       status_w_(dds::make_status_writer<msg::IndiStatus, msg::IndiStatusPubSubType>(node_)),
-      board_(node_.participant(), {"plant"}),
+      board_(node_.participant(), {"plant", "logger"}),
       inline_(!waitset),
       plans_(scheme::PlanHolder::Options{opt.workers, order_.plan_period_ticks(), 0,
                                          opt.scenario.realtime.latency_compensation}),
@@ -268,9 +269,10 @@ int IndiService::run() {
   state_r_.stop_handler();
   plan_r_.stop_handler();
   // Everything written must reach the plant, bound monitor and logger before we go.
-  cmd_w_.wait_acked(dds::ack_wait(node_));
-  residue_w_.wait_acked(dds::ack_wait(node_));
-  if (estimate_w_) estimate_w_->wait_acked(dds::ack_wait(node_));
+  dds::wait_for_readers(node_, &board_, dds::kConsumerAckLimit, [this](auto slice) {
+    return cmd_w_.wait_acked(slice) && residue_w_.wait_acked(slice) &&
+           (!estimate_w_ || estimate_w_->wait_acked(slice));
+  });
   spdlog::info(
       "done: {} commands, {} with a shifted plan, {} fallback, {} unusable plans, {} plan "
       "deadline misses, {} state gaps, {} ticks skipped and {} behind the worker (realtime)",

@@ -9,6 +9,7 @@
 
 #include "gustguard/dds/admission.hpp"
 #include "gustguard/dds/consumer_loop.hpp"
+#include "gustguard/dds/end_of_run.hpp"
 
 namespace gustguard {
 
@@ -46,7 +47,7 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool w
                                 : 0.0,
                             true}),
       status_w_(dds::make_status_writer<msg::NmpcStatus, msg::NmpcStatusPubSubType>(node_)),
-      board_(node_.participant(), {"plant"}),
+      board_(node_.participant(), {"plant", "logger"}),
       inline_(opt.clock == Clock::kLockstep && !waitset),
       bounds_(opt.scenario),
       compensator_(opt.scenario),
@@ -274,7 +275,8 @@ int NmpcService::run() {
   dds::run_consumer(node_, board_, closed_loop_, loop);
   state_r_.stop_handler();
   bound_r_.stop_handler();
-  plan_w_.wait_acked(dds::ack_wait(node_));
+  dds::wait_for_readers(node_, &board_, dds::kConsumerAckLimit,
+                        [this](auto slice) { return plan_w_.wait_acked(slice); });
   spdlog::info(
       "done: {} solves, {} failed, {} ticks skipped, solve max {:.2f} ms, {} plan deadline "
       "misses offered",

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "gustguard/dds/admission.hpp"
+#include "gustguard/dds/end_of_run.hpp"
 
 namespace gustguard {
 
@@ -263,35 +264,11 @@ int PlantService::run_realtime() {
 }
 
 void PlantService::finish() {
-  // Every reader must have the last samples before the participant goes: the writers' histories
-  // hold what the logger has not acknowledged yet, and die with them. The logger runs at nice 19
-  // and, on a busy machine, can be seconds behind a lockstep plant; it is waited for as long as
-  // its status says it takes samples in (at most kLoggerLimit, launch.sh's limit for its outputs).
-  using std::chrono::milliseconds;
-  using std::chrono::seconds;
-  constexpr seconds kNoProgressLimit{5}, kLoggerLimit{120};
-  const auto t0 = steady_clock::now();
-  auto progress_t = t0;
-  std::uint64_t logger_in = 0;
-  while (!(state_w_.wait_acked(milliseconds(500)) && truth_w_.wait_acked(milliseconds(500)))) {
-    const auto now = steady_clock::now();
-    if (board_) {
-      board_->poll();
-      const std::optional<msg::ServiceHealth> lh = board_->latest("logger");
-      if (lh && lh->samples_in() > logger_in) {
-        logger_in = lh->samples_in();
-        progress_t = now;
-      }
-    }
-    if (node_.stop_requested() || now - progress_t > kNoProgressLimit || now - t0 > kLoggerLimit) {
-      spdlog::warn("not every reader acknowledged the last samples ({:.1f} s waited)",
-                   std::chrono::duration<double>(now - t0).count());
-      return;
-    }
-  }
-  const double waited = std::chrono::duration<double>(steady_clock::now() - t0).count();
-  if (waited > 1.0)
-    spdlog::info("every reader acknowledged the last samples after {:.1f} s", waited);
+  // Every reader must have the last samples before the participant goes (end_of_run.hpp); the
+  // plant is the last to go, and waits for the logger as long as launch.sh does.
+  dds::wait_for_readers(node_, board_.get(), std::chrono::seconds(120), [this](auto slice) {
+    return state_w_.wait_acked(slice) && truth_w_.wait_acked(slice);
+  });
 }
 
 int PlantService::run() {

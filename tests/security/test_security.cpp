@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <regex>
 #include <string>
 #include <thread>
@@ -22,9 +23,14 @@ namespace {
 constexpr double kDurationS = 2.0;  // [s] of the headline scheme: gust, tightening, recovery
 
 // The certificates of the security tests (make-certs.sh --forged), in the build directory: made
-// by the first test that needs them, checked by every one (flock: tests run in parallel).
+// by the first test that needs them, checked by every one (flock: tests run in parallel). The
+// directory is named after the script's contents, so that a change of its grants makes new ones.
 const fs::path& certs() {
-  static const fs::path dir = fs::path(GUSTGUARD_BINARY_DIR) / "security-test-certs";
+  static const fs::path dir =
+      fs::path(GUSTGUARD_BINARY_DIR) /
+      ("security-test-certs-" + std::to_string(std::hash<std::string>{}(read_file(
+                                                   source_path("deploy/security/make-certs.sh"))) %
+                                               1000000007ULL));
   static const bool ok = [] {
     const std::string mk = source_path("deploy/security/make-certs.sh");
     std::string out;
@@ -372,6 +378,41 @@ TEST_F(Security, ScenarioKeyMakesTheRunSecure) {
     EXPECT_NE(read_file(p).find("builtin.PKI-DH"), std::string::npos) << p;
   }
   expect_same_trajectory(ref(), dir / "trajectory.csv");
+  remove_orphan_port_files(domain);
+}
+
+// --secure with the topics only some schemes use: the disturbance estimate (indi writes it, the
+// worker reads it) and the worker's command reader of latency compensation. The grants allow them:
+// the lockstep run equals the in-process one and the logger holds every sample; the realtime run
+// compensates (the worker observed the delay from the command stream).
+TEST_F(Security, SecureRunsCarryTheEstimateAndTheCompensatorsCommands) {
+  const fs::path da = write_scenario(tmp_.path(), "secure-da", "disturbance_aware_nmpc", kDurationS,
+                                     "  wbar: 1200\n  disturbance_aware_nmpc: {law: decay}\n");
+  const fs::path comp = write_scenario(tmp_.path(), "secure-comp", "indi_robust_nmpc", kDurationS,
+                                       "  wbar: online\nrealtime:\n  latency_compensation: true\n");
+  const int domain = test_domain(28);
+  const std::string bin_dir = (fs::path(GUSTGUARD_BINARY_DIR) / "bin").string();
+  std::string out;
+  const fs::path d1 = tmp_.path() / "run-da";
+  int rc = run(source_path("deploy/launch.sh") + " --scenario " + da.string() + " --out " +
+                   d1.string() + " --domain " + std::to_string(domain) + " --bin " + bin_dir +
+                   " --secure --certs " + certs().string(),
+               &out);
+  ASSERT_EQ(rc, 0) << out;
+  expect_same_trajectory(reference(da, tmp_.path() / "sim-da"), d1 / "trajectory.csv");
+  const auto dist = read_json(d1 / "summary.json")["distributed"];
+  const long long ticks = dist["expected_ticks"].get<long long>();
+  for (const char* t : {"plan", "command", "residue", "bound"})
+    EXPECT_EQ(dist["samples"][t].get<long long>(), ticks) << t << ": " << dist.dump(2);
+
+  const fs::path d2 = tmp_.path() / "run-comp";
+  rc = run(source_path("deploy/launch.sh") + " --scenario " + comp.string() + " --out " +
+               d2.string() + " --domain " + std::to_string(domain) + " --bin " + bin_dir +
+               " --clock realtime --secure --certs " + certs().string(),
+           &out);
+  ASSERT_EQ(rc, 0) << out;
+  const std::string nmpc = read_file(d2 / "logs" / "nmpc.log");
+  EXPECT_NE(nmpc.find("latency compensation: plans now solved"), std::string::npos) << nmpc;
   remove_orphan_port_files(domain);
 }
 

@@ -44,10 +44,4 @@ void follow_states(ConsumerLoop& c, const R& state_r, std::mutex& m, const Q& st
 // Runs until the run is over or a stop is requested.
 void run_consumer(Node& node, StatusBoard& board, bool closed_loop, const ConsumerLoop& c);
 
-// How long to wait for the readers to acknowledge the last samples: after a stop request the
-// exit must stay within a second.
-inline std::chrono::milliseconds ack_wait(const Node& node) {
-  return node.stop_requested() ? std::chrono::milliseconds(150) : std::chrono::milliseconds(3000);
-}
-
 }  // namespace gustguard::dds

@@ -34,7 +34,7 @@ if(GUSTGUARD_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 # Sanitizer builds (docs/architecture.md, "Sanitizer builds"): every target of the project, not
-# the Debian libraries it links (Fast DDS, Ipopt), which deploy/sanitizers/*.supp account for.
+# the Debian libraries it links (Fast DDS, Ipopt), which cmake/sanitizer_defaults.cpp accounts for.
 if(GUSTGUARD_SANITIZE)
   if(GUSTGUARD_SANITIZE STREQUAL "address,undefined" OR GUSTGUARD_SANITIZE STREQUAL "thread")
     # A report ends the process (exit code of the sanitizer), so a test cannot pass over one.

@@ -32,7 +32,8 @@ bool wait_for_readers(Node& node, StatusBoard* board, std::chrono::seconds limit
     }
   }
   const double waited = std::chrono::duration<double>(steady_clock::now() - t0).count();
-  if (waited > 1.0) spdlog::info("every reader acknowledged the last samples after {:.1f} s", waited);
+  if (waited > 1.0)
+    spdlog::info("every reader acknowledged the last samples after {:.1f} s", waited);
   return true;
 }
 

@@ -20,7 +20,14 @@ const char* __tsan_default_options() { return "halt_on_error=1:second_deadlock_s
 
 // glibc's tzset() runs under a lock of its own (not a pthread mutex, so invisible to TSan):
 // spdlog's localtime on one thread and the participant's on another are serialised by it.
-const char* __tsan_default_suppressions() { return "race:tzset_internal\n"; }
+// Lock-order inversions with a frame in Fast DDS: once TSan sees its timed locks (below) it
+// reports cycles among the library's own discovery, history and security locks (PDP/EDP
+// proxies, WriterHistory, SecurityManager; both mutexes of every report seen are the library's).
+// Data races are not suppressed anywhere but in tzset.
+const char* __tsan_default_suppressions() {
+  return "race:tzset_internal\n"
+         "deadlock:libfastrtps.so\n";
+}
 
 // Leaks that are the libraries' own, held until exit by singletons.
 const char* __lsan_default_suppressions() {

@@ -5,12 +5,12 @@
 #
 # Steps (docs/benchmarks.md says what each measures):
 #   nmpc       build/bin/gustguard-bench-nmpc: 3 runs of the default solver, then a horizon sweep
-#              (N = 5, 10, 15, 20, 32) and the disturbance-aware prediction (hold)
+#              (N = 5, 10, 15, 20, 32) and the disturbance-aware prediction (decay, 0.02 s)
 #   dist       tests/system/bench_distributed.sh BUILD 5 60, then BUILD 3 60 1 (--keep-awake)
 #   multihost  tests/system/bench_multihost.sh BUILD 5 (root, ip netns, fast-discovery-server)
 #   secure     tests/security/bench_secure.sh BUILD 5
 #   rtt        tests/bench/bench_link_rtt.sh BUILD --delays-ms 0,1,2,5,10,20 --count 500 (root)
-#   latency    deploy/experiments/latency.sh --duration-s 30 (every delay, scheme and
+#   latency    deploy/experiments/latency.sh --duration-s 60 (every delay, scheme and
 #              compensation setting; -- --keep-awake) (root)
 #   suites     gustguard-sim --suite paper, --suite gustmap (wall time of the in-process studies)
 # --quick: the same steps with short durations and one repetition (a smoke run of a few
@@ -95,7 +95,7 @@ if wanted nmpc; then
     for n in 15 5 10 20 32; do
       step nmpc "nmpc-h$n.json" "$bin/gustguard-bench-nmpc" --horizon "$n" --no-baseline --no-clock-pass
     done
-    step nmpc nmpc-hold.json "$bin/gustguard-bench-nmpc" --disturbance hold --no-baseline --no-clock-pass
+    step nmpc nmpc-decay.json "$bin/gustguard-bench-nmpc" --disturbance decay --decay-s 0.02 --no-baseline --no-clock-pass
   fi
 fi
 
@@ -141,7 +141,7 @@ if wanted latency; then
         --duration-s 3 --schemes indi_robust_nmpc_online --out "$out/latency"
     else
       step latency latency.txt "$root/deploy/experiments/latency.sh" --bin "$bin" \
-        --delays-ms 0,1,2,5,10,20,50 --duration-s 30 --out "$out/latency" -- --keep-awake
+        --delays-ms 0,1,2,5,10,20,50 --duration-s 60 --out "$out/latency" -- --keep-awake
     fi
   else
     skip latency "$why"

@@ -86,7 +86,7 @@ def nmpc_section(out, quick):
             r = load(os.path.join(out, n))
             if r:
                 sweep[int(n[6:-5])] = r
-    hold = load(os.path.join(out, "nmpc-hold.json"))
+    dist = load(os.path.join(out, "nmpc-decay.json"))
     if sweep:
         base = sweep.get(15)
         rows = []
@@ -97,14 +97,14 @@ def nmpc_section(out, quick):
                          ratio(r.get("cpu_p99_ms"), base and base.get("cpu_p99_ms")),
                          f(r.get("mean_iterations"), 2), f(r.get("p99_iterations")), f(r.get("max_iterations")), f(r.get("failures")),
                          f(r.get("loop_peak_alpha_deg"), 3), f(r.get("loop_lco_alpha_deg"), 4)])
-        if hold:
-            rows.append(["15, `--disturbance hold`", f(hold.get("median_ms")), f(hold.get("p99_ms")),
-                         f(hold.get("cpu_median_ms")), f(hold.get("cpu_p99_ms")),
-                         ratio(hold.get("cpu_median_ms"), base and base.get("cpu_median_ms")),
-                         ratio(hold.get("cpu_p99_ms"), base and base.get("cpu_p99_ms")),
-                         f(hold.get("mean_iterations"), 2), hold.get("p99_iterations"), hold.get("max_iterations"),
-                         hold.get("failures"), f(hold.get("loop_peak_alpha_deg"), 3),
-                         f(hold.get("loop_lco_alpha_deg"), 4)])
+        if dist:
+            rows.append(["15, `--disturbance decay --decay-s 0.02`", f(dist.get("median_ms")), f(dist.get("p99_ms")),
+                         f(dist.get("cpu_median_ms")), f(dist.get("cpu_p99_ms")),
+                         ratio(dist.get("cpu_median_ms"), base and base.get("cpu_median_ms")),
+                         ratio(dist.get("cpu_p99_ms"), base and base.get("cpu_p99_ms")),
+                         f(dist.get("mean_iterations"), 2), dist.get("p99_iterations"), dist.get("max_iterations"),
+                         dist.get("failures"), f(dist.get("loop_peak_alpha_deg"), 3),
+                         f(dist.get("loop_lco_alpha_deg"), 4)])
         lines.append("Horizon sweep (`--horizon N --no-baseline --no-clock-pass`); ratios against the N = 15 run "
                      "of the same sweep (thread CPU time). Loop: the benchmark's nominal-NMPC closed loop at that N.")
         lines.append("")

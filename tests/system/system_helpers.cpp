@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -124,8 +125,12 @@ int run(const std::string& cmd, std::string* out) {
 }
 
 Child::Child(const std::vector<std::string>& argv, const fs::path& log) {
+  const pid_t parent = getpid();
   pid_ = fork();
   if (pid_ == 0) {
+    // A test that dies (a sanitizer report, an abort) takes what it started with it.
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(127);
     std::FILE* f = std::fopen(log.c_str(), "w");
     if (f != nullptr) {
       dup2(fileno(f), 1);

@@ -23,7 +23,6 @@ using namespace gg_system;
 namespace ggdds = gustguard::dds;
 namespace msg = gustguard::msg;
 
-
 // A reader through the every-n-th filter (the NMPC worker's state reader) gets seq % n == 0 and
 // the end-of-run marker, nothing else, in order; an unfiltered reader of the same writer gets all.
 TEST(Samples, FilteredStateReaderGetsEveryNthAndTheEndOfRun) {

@@ -264,9 +264,8 @@ int PlantService::run_realtime() {
 }
 
 void PlantService::finish() {
-  // Every reader must have the last samples before the participant goes (end_of_run.hpp); the
-  // plant is the last to go, and waits for the logger as long as launch.sh does.
-  dds::wait_for_readers(node_, board_.get(), std::chrono::seconds(120), [this](auto slice) {
+  // Every reader must have the last samples before the participant goes (end_of_run.hpp).
+  dds::wait_for_readers(node_, board_.get(), dds::kPlantAckLimit, [this](auto slice) {
     return state_w_.wait_acked(slice) && truth_w_.wait_acked(slice);
   });
 }

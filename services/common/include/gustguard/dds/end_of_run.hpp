@@ -19,6 +19,8 @@ namespace gustguard::dds {
 inline constexpr std::chrono::seconds kNoProgress{5};
 // indi, the worker and the bound monitor: within launch.sh's 15 s for a service after the plant.
 inline constexpr std::chrono::seconds kConsumerAckLimit{10};
+// The plant, the last to go: as long as launch.sh waits for the logger's outputs.
+inline constexpr std::chrono::seconds kPlantAckLimit{120};
 bool wait_for_readers(Node& node, StatusBoard* board, std::chrono::seconds limit,
                       const std::function<bool(std::chrono::milliseconds slice)>& acked);
 

@@ -1,6 +1,6 @@
 # The security tier (docs/security.md): a rogue participant on a run's domain, with and without
 # DDS Security. gustguard-rogue is the attacker; the tests run it beside deploy/launch.sh.
-add_executable(gustguard-rogue rogue.cpp)
+add_executable(gustguard-rogue rogue.cpp rogue_payloads.cpp)
 target_link_libraries(gustguard-rogue PRIVATE gg_dds nlohmann_json::nlohmann_json)
 set_target_properties(gustguard-rogue PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 

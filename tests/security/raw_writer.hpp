@@ -3,10 +3,13 @@
 // participant that does not run gustguard's code could put on a topic (a bool byte of 2, a
 // payload cut short or padded). Its readers match it by type name and get the bytes unchanged;
 // a reader of the same type takes any payload without decoding it (RawReader).
-// Used by gustguard-rogue (tests/security/rogue.cpp).
+// Below them, the Slot: one of the rogue's writers, which may be refused (no permission), with
+// what it did. Used by gustguard-rogue (tests/security/rogue.cpp).
 #include <fastcdr/Cdr.h>
 #include <fastcdr/FastBuffer.h>
+#include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <cstring>
@@ -14,6 +17,8 @@
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
+#include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -148,5 +153,58 @@ class RawReader {
  private:
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
 };
+
+// A writer that may be refused (no permission): created or not, matched readers, samples out.
+struct Outcome {
+  bool created = false;
+  std::string error;
+  int matched_max = 0;
+  std::uint64_t written = 0, write_failed = 0;
+};
+
+template <class W>
+struct Slot {
+  std::unique_ptr<W> w;
+  Outcome o;
+  template <class M>
+  void write_any(M& m) {
+    if (!w) return;
+    if (w->write(&m))
+      ++o.written;
+    else
+      ++o.write_failed;
+  }
+  void poll_matched() {
+    if (w) o.matched_max = std::max(o.matched_max, w->foreign_matched());
+  }
+};
+
+template <class W, class... A>
+void make(Slot<W>& slot, A&&... args) {
+  try {
+    slot.w = std::make_unique<W>(std::forward<A>(args)...);
+    slot.o.created = true;
+  } catch (const std::exception& e) {
+    slot.o.error = e.what();
+    spdlog::warn("{}", e.what());
+  }
+}
+
+template <class PubSub>
+eprosima::fastdds::dds::TypeSupport typed() {
+  return eprosima::fastdds::dds::TypeSupport(new PubSub());
+}
+inline eprosima::fastdds::dds::TypeSupport raw(const eprosima::fastdds::dds::TopicDataType& of) {
+  return eprosima::fastdds::dds::TypeSupport(new RawType(of.getName()));
+}
+
+inline nlohmann::json to_json(const Outcome& o) {
+  nlohmann::json j = {{"created", o.created},
+                      {"matched_max", o.matched_max},
+                      {"written", o.written},
+                      {"write_failed", o.write_failed}};
+  if (!o.error.empty()) j["error"] = o.error;
+  return j;
+}
 
 }  // namespace gustguard::rogue

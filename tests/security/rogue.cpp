@@ -47,8 +47,8 @@
 
 #include "gustguard/dds/node.hpp"
 #include "gustguard/dds/service_main.hpp"
-#include "gustguard/nmpc/plan.hpp"
 #include "raw_writer.hpp"
+#include "rogue_payloads.hpp"
 
 namespace gustguard::rogue {
 namespace {
@@ -57,32 +57,6 @@ namespace fdds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
 using eprosima::fastrtps::types::ReturnCode_t;
 
-constexpr double kFlapMin = -10.0 * M_PI / 180.0;  // [rad] the actuator's lower limit
-constexpr long long kFarTick = 90000000000000LL;   // 9e13
-constexpr long long kFarSeq = 900000000000000LL;   // 9e14
-const std::vector<std::string> kAttacks = {"command", "plan",  "bound",     "status",
-                                           "future",  "alpha", "malformed", "impersonate"};
-
-// The attacks of --attack LIST; throws std::invalid_argument naming one it does not know.
-std::set<std::string> parse_attacks(const std::string& list) {
-  std::set<std::string> want;
-  for (size_t a = 0, b; a <= list.size(); a = b + 1) {
-    b = list.find(',', a);
-    if (b == std::string::npos) b = list.size();
-    const std::string s = list.substr(a, b - a);
-    if (s == "all") {
-      want.insert(kAttacks.begin(), kAttacks.end());
-    } else if (std::find(kAttacks.begin(), kAttacks.end(), s) != kAttacks.end()) {
-      want.insert(s);
-    } else {
-      throw std::invalid_argument(
-          "--attack: no attack '" + s +
-          "' (all, command, plan, bound, status, future, alpha, malformed, impersonate)");
-    }
-  }
-  return want;
-}
-
 struct Options {
   std::string attacks = "all";
   double duration_s = 0.0;
@@ -90,59 +64,6 @@ struct Options {
   bool until_end = false;
   std::string report;
 };
-
-// A writer that may be refused (no permission): created or not, matched readers, samples out.
-struct Outcome {
-  bool created = false;
-  std::string error;
-  int matched_max = 0;
-  std::uint64_t written = 0, write_failed = 0;
-};
-
-template <class W>
-struct Slot {
-  std::unique_ptr<W> w;
-  Outcome o;
-  template <class M>
-  void write_any(M& m) {
-    if (!w) return;
-    if (w->write(&m))
-      ++o.written;
-    else
-      ++o.write_failed;
-  }
-  void poll_matched() {
-    if (w) o.matched_max = std::max(o.matched_max, w->foreign_matched());
-  }
-};
-
-template <class W, class... A>
-void make(Slot<W>& slot, A&&... args) {
-  try {
-    slot.w = std::make_unique<W>(std::forward<A>(args)...);
-    slot.o.created = true;
-  } catch (const std::exception& e) {
-    slot.o.error = e.what();
-    spdlog::warn("{}", e.what());
-  }
-}
-
-template <class PubSub>
-fdds::TypeSupport typed() {
-  return fdds::TypeSupport(new PubSub());
-}
-fdds::TypeSupport raw(const fdds::TopicDataType& of) {
-  return fdds::TypeSupport(new RawType(of.getName()));
-}
-
-nlohmann::json to_json(const Outcome& o) {
-  nlohmann::json j = {{"created", o.created},
-                      {"matched_max", o.matched_max},
-                      {"written", o.written},
-                      {"write_failed", o.write_failed}};
-  if (!o.error.empty()) j["error"] = o.error;
-  return j;
-}
 
 class Rogue {
  public:
@@ -378,19 +299,6 @@ class Rogue {
     if (i % 200 == 11 && on("malformed")) malformed();
   }
 
-  msg::Plan usable_plan(long long tick) const {
-    msg::Plan p;
-    dds::stamp(p.hdr(), tick * 10, tick, tick * 0.01);
-    p.horizon(msg::kMaxHorizon);
-    p.step_s(0.01);
-    for (auto& u : p.u()) u = kFlapMin;
-    for (auto& x : p.x()) x[4] = kFlapMin;
-    for (auto& a : p.alpha_hi()) a = 0.35;
-    for (auto& a : p.alpha_lo()) a = -0.35;
-    p.status(static_cast<uint16_t>(nmpc::SolveStatus::kSuccess));
-    return p;
-  }
-
   void far_future() {
     msg::Command c;
     dds::stamp(c.hdr(), kFarTick * 10, kFarTick, 1.0);
@@ -416,56 +324,11 @@ class Rogue {
 
   // Valid bytes of each topic's type, then broken three ways.
   void malformed() {
-    msg::Header h;
-    dds::stamp(h, seq_ + 1, (seq_ + 1) / 10, sim_t_);
-    std::map<std::string, Bytes> valid;
-    auto with_hdr = [&](auto m) {
-      m.hdr(h);
-      return m;
-    };
-    valid[dds::topic::kState] = serialized<msg::StatePubSubType>(with_hdr(msg::State{}));
-    valid[dds::topic::kTruth] = serialized<msg::TruthPubSubType>(with_hdr(msg::Truth{}));
-    valid[dds::topic::kPlan] = serialized<msg::PlanPubSubType>(usable_plan(tick_ + 1));
-    msg::Command c = with_hdr(msg::Command{});
-    valid[dds::topic::kCommand] = serialized<msg::CommandPubSubType>(c);
-    msg::Residue r = with_hdr(msg::Residue{});
-    valid[dds::topic::kResidue] = serialized<msg::ResiduePubSubType>(r);
-    valid[dds::topic::kBound] = serialized<msg::BoundPubSubType>(with_hdr(msg::Bound{}));
-    msg::PlantStatus ps;
-    ps.health().version(msg::kIdlVersion);
-    valid[dds::status_topic("plant")] = serialized<msg::PlantStatusPubSubType>(ps);
-    valid[dds::status_topic("indi")] = serialized<msg::IndiStatusPubSubType>(msg::IndiStatus{});
-    valid[dds::status_topic("nmpc")] = serialized<msg::NmpcStatusPubSubType>(msg::NmpcStatus{});
-    valid[dds::status_topic("bound")] = serialized<msg::BoundStatusPubSubType>(msg::BoundStatus{});
-    valid[dds::status_topic("logger")] =
-        serialized<msg::LoggerStatusPubSubType>(msg::LoggerStatus{});
-
-    // The bool byte: where the serializations with the flag off and on differ.
-    auto bool_two = [](const Bytes& off, const Bytes& on_) {
-      Bytes b = off;
-      for (size_t i = 0; i < b.size() && i < on_.size(); ++i) {
-        if (b[i] != on_[i]) {
-          b[i] = 2;
-          return b;
-        }
-      }
-      return Bytes{};
-    };
-    std::map<std::string, Bytes> bad_bool;
-    msg::Command c1 = c;
-    c1.saturated(true);
-    bad_bool[dds::topic::kCommand] =
-        bool_two(valid[dds::topic::kCommand], serialized<msg::CommandPubSubType>(c1));
-    msg::Residue r1 = r;
-    r1.valid(true);
-    bad_bool[dds::topic::kResidue] =
-        bool_two(valid[dds::topic::kResidue], serialized<msg::ResiduePubSubType>(r1));
-
+    Payloads p = payloads(seq_ + 1, tick_ + 1, sim_t_);
     for (auto& [topic, slot] : raw_) {
-      const Bytes& v = valid[topic];
-      if (auto it = bad_bool.find(topic); it != bad_bool.end() && !it->second.empty()) {
-        Bytes b = it->second;
-        slot.write_any(b);
+      const Bytes& v = p.valid[topic];
+      if (auto it = p.bad_bool.find(topic); it != p.bad_bool.end() && !it->second.empty()) {
+        slot.write_any(it->second);
         malformed_kinds_["bool_byte_2"].insert(topic);
       }
       Bytes cut(v.begin(), v.begin() + static_cast<long>(std::max<size_t>(v.size() / 2, 6)));

@@ -5,6 +5,7 @@ target_link_libraries(gustguard-rogue PRIVATE gg_dds nlohmann_json::nlohmann_jso
 set_target_properties(gustguard-rogue PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 gg_add_test(test_security security SOURCES test_security.cpp ../system/system_helpers.cpp
+            ../system/trajectory_check.cpp
             LIBS nlohmann_json::nlohmann_json TIMEOUT 300)
 target_include_directories(test_security PRIVATE ../system)
 add_dependencies(test_security gustguard-rogue gustguard-sim gustguard-plant gustguard-logger

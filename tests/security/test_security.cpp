@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "system_helpers.hpp"
+#include "trajectory_check.hpp"
 
 using namespace gg_system;
 
@@ -134,43 +135,6 @@ Result run_with_rogue(const fs::path& dir, const fs::path& scenario, int slot, b
     r.logs += read_file(dir / "run" / "logs" / (std::string(s) + ".log"));
   remove_orphan_port_files(domain);
   return r;
-}
-
-// Every cell of every row but the solve times (wall clock) is the same string, so the same bits.
-void expect_same_trajectory(const fs::path& ref, const fs::path& got) {
-  std::ifstream a(ref), b(got);
-  ASSERT_TRUE(a && b) << ref << " " << got;
-  std::string ha, hb;
-  std::getline(a, ha);
-  std::getline(b, hb);
-  ASSERT_EQ(ha, hb);
-  std::vector<std::string> cols;
-  {
-    std::istringstream h(ha);
-    for (std::string c; std::getline(h, c, ',');) cols.push_back(c);
-  }
-  long row = 0, differ = 0;
-  std::string first;
-  for (std::string la, lb; std::getline(a, la); ++row) {
-    if (!std::getline(b, lb)) {
-      ADD_FAILURE() << got << " ends at row " << row;
-      return;
-    }
-    std::istringstream sa(la), sb(lb);
-    std::string ca, cb;
-    for (size_t c = 0; std::getline(sa, ca, ','); ++c) {
-      std::getline(sb, cb, ',');
-      if (c < cols.size() && cols[c] == "solve_ms") continue;
-      if (ca != cb) {
-        if (differ++ == 0)
-          first = "row " + std::to_string(row) + " " + cols.at(c) + ": " + ca +
-                  " (clean) against " + cb;
-      }
-    }
-  }
-  std::string extra;
-  EXPECT_FALSE(std::getline(b, extra)) << got << " has more rows than " << ref;
-  EXPECT_EQ(differ, 0) << differ << " cells differ; first: " << first;
 }
 
 // Under DDS Security: nothing the rogue wrote reached a service. Each of its writers was either

@@ -5,7 +5,7 @@ find_package(SQLite3 REQUIRED)
 set(gg_system_targets gustguard-sim gustguard-plant gustguard-logger gustguard-indi gustguard-nmpc
     gustguard-bound gustguard-top gustguard-linkem)
 
-gg_add_test(test_distributed system SOURCES test_distributed.cpp system_helpers.cpp
+gg_add_test(test_distributed system SOURCES test_distributed.cpp system_helpers.cpp trajectory_check.cpp
             LIBS nlohmann_json::nlohmann_json SQLite::SQLite3 TIMEOUT 600)
 gg_add_test(test_realtime system SOURCES test_realtime.cpp system_helpers.cpp
             LIBS nlohmann_json::nlohmann_json SERIAL TIMEOUT 600)
@@ -21,7 +21,7 @@ add_dependencies(test_bad_input ${gg_system_targets})
 gg_add_test(test_trace_report system SOURCES test_trace_report.cpp system_helpers.cpp
             LIBS nlohmann_json::nlohmann_json TIMEOUT 120)
 # Two network namespaces (root; skipped otherwise): the worker in one, the rest in the other.
-gg_add_test(test_multihost system SOURCES test_multihost.cpp system_helpers.cpp netns.cpp
+gg_add_test(test_multihost system SOURCES test_multihost.cpp system_helpers.cpp trajectory_check.cpp netns.cpp
             LIBS nlohmann_json::nlohmann_json SERIAL TIMEOUT 600)
 # Link faults (tier and label `fault`): gustguard-linkem on the veth between two namespaces, with
 # UDP datagrams and with a realtime run whose worker is across the link (root; skipped otherwise).

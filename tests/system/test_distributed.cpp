@@ -12,12 +12,11 @@
 #include <thread>
 
 #include "system_helpers.hpp"
+#include "trajectory_check.hpp"
 
 using namespace gg_system;
 
 namespace {
-
-constexpr double kAlphaTolerance = 1e-9;  // [rad]
 
 std::string launch_cmd(const fs::path& scenario, const fs::path& out, int domain,
                        const std::string& services = "", const std::string& clock = "lockstep",
@@ -92,33 +91,9 @@ TEST_P(LockstepEqualsInProcess, PitchMatchesEverySample) {
                      &out);
   ASSERT_EQ(rc, 0) << out;
 
-  const Csv ref = read_csv(tmp.path() / "sim" / "trajectory.csv");
-  const Csv dds = read_csv(tmp.path() / "dds" / "trajectory.csv");
-  ASSERT_EQ(dds.rows.size(), ref.rows.size());
-  const auto a_ref = ref.column("alpha"), a_dds = dds.column("alpha");
-  const auto t_ref = ref.column("t"), t_dds = dds.column("t");
-  double worst = 0.0;
-  size_t at = 0;
-  for (size_t i = 0; i < a_ref.size(); ++i) {
-    ASSERT_EQ(t_dds[i], t_ref[i]) << "row " << i;
-    const double d = std::fabs(a_dds[i] - a_ref[i]);
-    if (!(d <= worst)) {
-      worst = d;
-      at = i;
-    }
-  }
-  EXPECT_LE(worst, kAlphaTolerance) << "max |dalpha| " << worst << " rad at t = " << t_ref[at];
-  // Every other column too (the scheme's own: plan predictions, residues, bounds...), except the
-  // solve's wall time.
-  ASSERT_EQ(dds.columns, ref.columns);
-  for (size_t c2 = 0; c2 < ref.columns.size(); ++c2) {
-    if (ref.columns[c2] == "solve_ms") continue;
-    for (size_t i = 0; i < ref.rows.size(); ++i) {
-      ASSERT_EQ(dds.rows[i][c2], ref.rows[i][c2]) << ref.columns[c2] << ", row " << i;
-    }
-  }
-  std::printf("[ %s ] max |dalpha| = %.3g rad over %zu samples\n", c.name.c_str(), worst,
-              a_ref.size());
+  // Every column (the scheme's own too: plan predictions, residues, bounds...) but solve_ms.
+  expect_same_trajectory(tmp.path() / "sim" / "trajectory.csv",
+                         tmp.path() / "dds" / "trajectory.csv", c.name);
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -23,12 +23,11 @@
 
 #include "netns.hpp"
 #include "system_helpers.hpp"
+#include "trajectory_check.hpp"
 
 using namespace gg_system;
 
 namespace {
-
-constexpr double kAlphaTolerance = 1e-9;  // [rad]
 
 std::string which(const std::string& exe) {
   std::string out;
@@ -74,29 +73,6 @@ fs::path reference(const TempDir& tmp, const std::string& name) {
             0)
       << out;
   return scenario;
-}
-
-// The criterion of the loopback lockstep tests: same samples, max |dalpha| <= 1e-9 rad, every
-// other column equal except solve_ms (a wall time).
-void expect_same_trajectory(const fs::path& sim_dir, const fs::path& dds_dir,
-                            const std::string& what) {
-  const Csv ref = read_csv(sim_dir / "trajectory.csv");
-  const Csv dds = read_csv(dds_dir / "trajectory.csv");
-  ASSERT_GT(ref.rows.size(), 0u);
-  ASSERT_EQ(dds.rows.size(), ref.rows.size());
-  ASSERT_EQ(dds.columns, ref.columns);
-  const auto a_ref = ref.column("alpha"), a_dds = dds.column("alpha");
-  double worst = 0.0;
-  for (size_t i = 0; i < a_ref.size(); ++i) worst = std::max(worst, std::fabs(a_dds[i] - a_ref[i]));
-  EXPECT_LE(worst, kAlphaTolerance) << "max |dalpha| " << worst << " rad";
-  for (size_t c = 0; c < ref.columns.size(); ++c) {
-    if (ref.columns[c] == "solve_ms") continue;
-    for (size_t i = 0; i < ref.rows.size(); ++i) {
-      ASSERT_EQ(dds.rows[i][c], ref.rows[i][c]) << ref.columns[c] << ", row " << i;
-    }
-  }
-  std::printf("[ %s ] max |dalpha| = %.3g rad over %zu samples\n", what.c_str(), worst,
-              a_ref.size());
 }
 
 double barrier_s(const fs::path& plant_log) {
@@ -165,7 +141,8 @@ TEST(MultiHost, lockstep_across_namespaces_equals_in_process) {
   EXPECT_EQ(manifest["services"]["plant"]["qos_profiles"].get<std::string>(), xa.string());
   EXPECT_GT(net.tx_bytes_a(), 0);
   EXPECT_GT(net.rx_bytes_a(), 0);
-  expect_same_trajectory(tmp.path() / "sim", dds, "initial peers");
+  expect_same_trajectory(tmp.path() / "sim" / "trajectory.csv", dds / "trajectory.csv",
+                         "initial peers");
   report("initial peers", dds, net);
   EXPECT_TRUE(orphan_shm_files(domain, &shm_before).empty());
   remove_orphan_port_files(domain);
@@ -222,7 +199,8 @@ TEST(MultiHost, lockstep_through_discovery_server_equals_in_process) {
   EXPECT_EQ(rc_server, 0) << read_file(tmp.path() / "server.log");
   EXPECT_TRUE(groups.empty()) << "multicast groups joined: " << groups;
   EXPECT_GT(net.tx_bytes_a(), 0);
-  expect_same_trajectory(tmp.path() / "sim", dds, "discovery server");
+  expect_same_trajectory(tmp.path() / "sim" / "trajectory.csv", dds / "trajectory.csv",
+                         "discovery server");
   report("discovery server", dds, net);
   EXPECT_TRUE(orphan_shm_files(domain, &shm_before).empty());
   remove_orphan_port_files(domain);
@@ -289,7 +267,8 @@ TEST(MultiHost, secure_lockstep_across_namespaces_keeps_a_rogue_out) {
             (dds / "security" / "profiles" / "nmpc.xml").string());
   EXPECT_NE(read_file(dds / "security" / "profiles" / "nmpc.xml").find(kAddrB), std::string::npos)
       << "the worker's secure profile is not made from host-b.xml";
-  expect_same_trajectory(tmp.path() / "sim", dds, "secure, initial peers");
+  expect_same_trajectory(tmp.path() / "sim" / "trajectory.csv", dds / "trajectory.csv",
+                         "secure, initial peers");
   const auto r = read_json(rogue_report);
   ASSERT_TRUE(r.is_object()) << read_file(tmp.path() / "rogue.log");
   EXPECT_TRUE(r["armed"].get<bool>());

@@ -103,6 +103,8 @@ case "$log_level" in trace|debug|info|warn|error|critical|off) ;;
 [ -z "$certs" ] || [ -d "$certs" ] ||
   die "--certs $certs: not a directory (deploy/security/make-certs.sh OUTDIR makes one)"
 . "$root/deploy/security/launch-secure.sh"
+. "$root/deploy/launch/processes.sh"
+. "$root/deploy/launch/outputs.sh"
 if scenario_requires_security "$scenario"; then secure=1; fi
 if [ $keep_awake = 1 ] && [ "$clock" != realtime ]; then
   die "--keep-awake is for --clock realtime (in lockstep the loops only slowed the run)"
@@ -253,15 +255,6 @@ if [ $secure = 1 ]; then
   done
 fi
 
-# A fresh domain: one no participant listens on. Participant i binds its metatraffic and user
-# unicast ports 7400 + 250 d + 10 + 2i and + 11 + 2i together; a single port of the range may be
-# any process's ephemeral socket (32768..60999 overlaps domains 102 and up), so only both ports
-# of one participant count (tests/system/system_helpers.cpp applies the same rule).
-domain_in_use() {
-  local base=$((7400 + 250 * $1))
-  ss -Huan 2>/dev/null | awk -v b=$base '{ n = split($4, a, ":"); p = a[n] + 0; if (p >= b + 10 && p < b + 250) bound[p] = 1 }
-    END { for (p = b + 10; p + 1 < b + 250; p += 2) if ((p in bound) && ((p + 1) in bound)) exit 0; exit 1 }'
-}
 # Picked from 180..232: the tests take theirs below 180 (tests/system/system_helpers.cpp).
 if [ -z "$domain" ]; then
   for try in $(seq 0 52); do
@@ -278,78 +271,7 @@ shm_before=$(ls -1 /dev/shm 2>/dev/null || true)
 shm_listed=1
 
 declare -A pid=() cmd=() rc=()
-cleanup_shm() {
-  # Files Fast DDS made during this run that no live process uses any more (a service that
-  # was killed leaves its segments behind).
-  # Port files of this run's domain (fastrtps_port<port>, ports 7400 + 250 d + 0..249) are ours
-  # whenever they appeared.
-  # "Uses" means maps or holds open: a segment's lock file (<segment>_el) is never mapped, only
-  # held open and flock()ed by its owner; removing it under a live owner (say, a run beside this
-  # one) would let others take the segment for dead.
-  local f p lo=$((7400 + 250 * domain)) hi=$((7400 + 250 * domain + 249))
-  local files in_use
-  [ $shm_listed = 1 ] || return 0
-  files=$(ls -1 /dev/shm 2>/dev/null | grep -E '^(fastrtps_|fast_datasharing_|sem\.fastrtps_)' || true)
-  # Listed before the snapshot of what is in use: a file made in between is in use when seen.
-  in_use=$({ find /proc/[0-9]*/fd -maxdepth 1 -lname '/dev/shm/*' -printf '%l\n' 2>/dev/null
-             cat /proc/[0-9]*/maps 2>/dev/null | grep -o '/dev/shm/.*' || true; } | sort -u)
-  for f in $files; do
-    if [[ $f =~ ^(sem\.)?fastrtps_port([0-9]+) ]]; then
-      p=${BASH_REMATCH[2]}
-      { [ "$p" -ge $lo ] && [ "$p" -le $hi ]; } || continue
-    elif grep -qxF "$f" <<<"$shm_before"; then
-      continue
-    fi
-    if ! grep -qxF "/dev/shm/$f" <<<"$in_use"; then rm -f "/dev/shm/$f"; fi
-  done
-  shm_listed=0
-}
-# reap SVC: if SVC's process has ended, records its exit code in rc[SVC]; fails while it runs.
-reap() {
-  local code=0
-  kill -0 "${pid[$1]}" 2>/dev/null && return 1
-  wait "${pid[$1]}" || code=$?
-  rc[$1]=$code
-}
-stop_all() {
-  local s alive
-  for s in "${!pid[@]}"; do
-    if [ -z "${rc[$s]:-}" ]; then kill -TERM "${pid[$s]}" 2>/dev/null || true; fi
-  done
-  for _ in $(seq 1 30); do
-    alive=0
-    for s in "${!pid[@]}"; do
-      if [ -z "${rc[$s]:-}" ] && ! reap "$s"; then alive=1; fi
-    done
-    [ $alive = 0 ] && return 0
-    sleep 0.1
-  done
-  for s in "${!pid[@]}"; do
-    if [ -z "${rc[$s]:-}" ]; then
-      echo "launch.sh: $s did not stop within 3 s of SIGTERM: killed" >&2
-      kill -KILL "${pid[$s]}" 2>/dev/null || true
-      wait "${pid[$s]}" 2>/dev/null || true
-      rc[$s]=137
-    fi
-  done
-}
-# --keep-awake's busy loops, one per CPU, named after the domain (ps shows gustguard-keep-awake-D).
-spin_pids=()
-start_spinners() {
-  local i n
-  n=$(nproc)
-  for i in $(seq 1 "$n"); do
-    chrt -i 0 bash -c 'while :; do :; done' "gustguard-keep-awake-$domain" </dev/null >/dev/null 2>&1 &
-    spin_pids+=($!)
-  done
-  echo "launch.sh: --keep-awake: $n SCHED_IDLE busy loops" >&2
-}
-stop_spinners() {
-  [ ${#spin_pids[@]} -gt 0 ] || return 0
-  kill -KILL "${spin_pids[@]}" 2>/dev/null || true
-  wait "${spin_pids[@]}" 2>/dev/null || true
-  spin_pids=()
-}
+spin_pids=()  # --keep-awake's busy loops
 # Whatever ends this script (the end of the run, an error, a signal) stops what it started.
 on_exit() {
   local code=$?
@@ -375,56 +297,6 @@ if [ -n "${restartable[logger]:-}" ]; then
   fi
 fi
 declare -A starts=()
-# start_service SVC: starts SVC (again), its output to DIR/logs/SVC.log (appended on a restart).
-start_service() {
-  local s=$1 n=${starts[$1]:-0}
-  local -a args env
-  args=("$bin/gustguard-$(exe_of "$s")" --scenario "$scenario" --domain "$domain" --clock "$clock" --log-level "$log_level")
-  if [ "$s" = standby ]; then args+=(--standby); fi
-  if [ $workers -gt 1 ]; then args+=(--workers "$workers"); fi
-  # The logger is off the control path: at nice 19 it takes a core only when the controllers
-  # leave one (its backlog waits in the reliable keep-all histories; docs/benchmarks.md).
-  if [ "$s" = logger ]; then args+=(--out "$out" --nice 19); fi
-  if [ "$s" = logger ] && [ "$n" -gt 0 ] && [ $logger_appends = 1 ]; then args+=(--append); fi
-  if [ "$clock" = realtime ] && [ $rt = 1 ]; then
-    case "$s" in plant) args+=(--rt-priority 80) ;; indi) args+=(--rt-priority 70) ;; bound) args+=(--rt-priority 60) ;; nmpc|standby) if [ "$worker_prio" -gt 0 ]; then args+=(--rt-priority "$worker_prio"); else args+=(--lock-memory); fi ;; esac
-  fi
-  # ip netns exec execs the service (same pid): signals and exit codes are the service's.
-  if [ -n "${svc_netns[$s]:-}" ]; then args=(ip netns exec "${svc_netns[$s]}" "${args[@]}"); fi
-  # taskset execs as well: affinity and pid carry over to the service.
-  if [ -n "${svc_cpu[$s]:-}" ]; then args=(taskset -c "${svc_cpu[$s]}" "${args[@]}"); fi
-  env=(FASTRTPS_DEFAULT_PROFILES_FILE="${svc_profiles[$s]}" GUSTGUARD_PARENT_PID=$$)
-  if [ -n "${svc_participant[$s]}" ]; then env+=(GUSTGUARD_PARTICIPANT_PROFILE="${svc_participant[$s]}"); fi
-  # A restarted service talks over UDP: after a SIGKILL, Fast DDS 2.9's shared-memory port of
-  # the dead process leaves a new participant deaf to the others' shared-memory traffic (seen:
-  # a restarted logger received nothing; over UDP it received every later sample).
-  if [ "$n" -gt 0 ] && [ -z "${svc_participant[$s]}" ] && [ "${svc_profiles[$s]}" = "$root/deploy/qos/loopback.xml" ]; then
-    env+=(GUSTGUARD_PARTICIPANT_PROFILE=gg.participant.loopback.udp)
-  fi
-  if [ "$n" = 0 ]; then
-    env "${env[@]}" "${args[@]}" > "$out/logs/$s.log" 2>&1 &
-  else
-    echo "=== launch.sh: restart $n at t = $(since_start) s" >> "$out/logs/$s.log"
-    env "${env[@]}" "${args[@]}" >> "$out/logs/$s.log" 2>&1 &
-  fi
-  pid[$s]=$!
-  unset 'rc[$s]'
-  starts[$s]=$((n + 1))
-  cmd[$s]="${args[*]}"
-  echo "$s ${pid[$s]} ${cmd[$s]}" >> "$out/services.txt"
-}
-now_ms() { local t=${EPOCHREALTIME/[.,]/}; echo $((t / 1000)); }
-since_start() {  # [s] since the services were started, to the ms
-  local ms=$(($(now_ms) - start_ms))
-  printf '%d.%03d' $((ms / 1000)) $((ms % 1000))
-}
-describe_exit() {  # describe_exit CODE
-  if [ "$1" -gt 128 ] && [ "$1" -lt 160 ]; then
-    echo "killed by signal $(($1 - 128)) (SIG$(kill -l $(($1 - 128)) 2>/dev/null || echo '?'))"
-  else
-    echo "exit $1"
-  fi
-}
 start_ms=$(now_ms)
 for s in "${svc_list[@]}"; do start_service "$s"; done
 
@@ -437,12 +309,6 @@ events=() lost=()
 declare -A restart_due=() restarts=() deaths=()
 has_plant=0
 for s in "${svc_list[@]}"; do if [ "$s" = plant ]; then has_plant=1; fi; done
-record() {  # record SERVICE EVENT CODE DETAIL
-  local t
-  t=$(since_start)
-  events+=("$t"$'\t'"$(date -u +%Y-%m-%dT%H:%M:%S.%3NZ)"$'\t'"$1"$'\t'"$2"$'\t'"$3"$'\t'"$4")
-  echo "launch.sh: t = $t s: $1 $2${4:+: $4}" >&2
-}
 while :; do
   for s in "${svc_list[@]}"; do
     [ -z "${rc[$s]:-}" ] || continue
@@ -522,71 +388,8 @@ if [ $has_plant = 1 ] && [ "${rc[plant]}" != 0 ]; then
 fi
 end=$(date +%s.%N)
 
-# supervision.json: what happened to the services during the run.
-printf '%s\n' "${events[@]}" | python3 -c '
-import json, sys
-path, names, lost = sys.argv[1], sys.argv[2].split(","), [s for s in sys.argv[3].split(",") if s]
-starts = dict(kv.split("=") for kv in sys.argv[4].split(",") if kv)
-events = []
-for line in sys.stdin:
-    line = line.rstrip("\n")
-    if not line:
-        continue
-    t, utc, svc, ev, code, detail = line.split("\t", 5)
-    e = {"t_s": float(t), "utc": utc, "service": svc, "event": ev}
-    if code:
-        e["exit_code"] = int(code)
-    if detail:
-        e["detail"] = detail
-    events.append(e)
-sup = {"time_base": "s since launch.sh started the services",
-       "restart": [s for s in sys.argv[5].split(",") if s], "restart_delay_s": float(sys.argv[6]),
-       "lost": sorted(set(lost)),
-       "services": {s: {"starts": int(starts.get(s, 0)),
-                        "deaths": sum(1 for e in events if e["service"] == s and e["event"] == "died")}
-                    for s in names},
-       "events": events}
-json.dump(sup, open(path, "w"), indent=2); open(path, "a").write("\n")
-' "$out/supervision.json" "$services" "$(IFS=,; echo "${lost[*]}")" \
-  "$(for s in "${svc_list[@]}"; do printf '%s=%s,' "$s" "${starts[$s]:-0}"; done)" \
-  "$restart" "$restart_delay"
-
-# manifest.json: the logger's, plus what only the launcher knows.
-manifest_in="$out/manifest.json"
-[ -f "$manifest_in" ] || echo '{}' > "$manifest_in"
-{
-  for s in "${svc_list[@]}"; do printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$s" "${pid[$s]}" "${rc[$s]}" "${svc_profiles[$s]}" "${svc_participant[$s]:-default}" "${svc_cpu[$s]:--1}" "${cmd[$s]}"; done
-} | python3 -c '
-import json, sys, socket
-path, domain, clock, wall, host = sys.argv[1], int(sys.argv[2]), sys.argv[3], float(sys.argv[4]), socket.gethostname()
-keep_awake = int(sys.argv[6])
-m = json.load(open(path))
-svcs = m.setdefault("services", {})
-sup = json.load(open(sys.argv[8]))
-for line in sys.stdin:
-    name, pid, rc, qos, participant, cpu, cmd = line.rstrip("\n").split("\t", 6)
-    e = svcs.setdefault(name, {})
-    e.update({"host": e.get("host", host), "pid": int(pid), "exit_code": int(rc),
-              "command_line": cmd, "log": "logs/%s.log" % name, "qos_profiles": qos,
-              "participant_profile": participant})
-    e.update(sup["services"].get(name, {}))
-    if int(cpu) >= 0:
-        e["cpu"] = int(cpu)
-m["launcher"] = {"script": "deploy/launch.sh", "domain": domain, "clock": clock,
-                 "wall_time_s": wall, "qos_profiles": sys.argv[5],
-                 "keep_awake_loops": keep_awake, "pinned": sys.argv[7] == "1"}
-m["supervision"] = sup
-json.dump(m, open(path + ".tmp", "w"), indent=2); open(path + ".tmp", "a").write("\n")
-import os; os.replace(path + ".tmp", path)
-# summary.json (the logger wrote it): what the run lost, beside its figures.
-summary = os.path.join(os.path.dirname(path), "summary.json")
-if os.path.exists(summary):
-    sm = json.load(open(summary))
-    sm["supervision"] = sup
-    json.dump(sm, open(summary + ".tmp", "w"), indent=2); open(summary + ".tmp", "a").write("\n")
-    os.replace(summary + ".tmp", summary)
-' "$manifest_in" "$domain" "$clock" "$(python3 -c "print($end-$start)")" "$FASTRTPS_DEFAULT_PROFILES_FILE" "$([ $keep_awake = 1 ] && nproc || echo 0)" "$pin" "$out/supervision.json"
-
+write_supervision
+write_manifest
 cleanup_shm
 if [ ${#failed[@]} -gt 0 ]; then
   for s in "${failed[@]}"; do echo "launch.sh: FAILED: $s ($(describe_exit "${rc[$s]}")), see $out/logs/$s.log" >&2; done

@@ -22,7 +22,7 @@ add_custom_command(
   OUTPUT ${GG_IDL_FIELDS}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${GG_IDL_OUT}
   COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/cmake/idl_fields.py ${GG_IDL} ${GG_IDL_FIELDS}
-  DEPENDS ${GG_IDL} ${CMAKE_SOURCE_DIR}/cmake/idl_fields.py
+  DEPENDS ${GG_IDL} ${CMAKE_SOURCE_DIR}/cmake/idl_fields.py ${CMAKE_SOURCE_DIR}/cmake/idl_parse.py
   COMMENT "idl_fields.py idl/gustguard_topics.idl"
   VERBATIM)
 add_library(gg_topics STATIC ${GG_IDL_SOURCES} ${GG_IDL_HEADERS} ${GG_IDL_FIELDS})

@@ -15,7 +15,7 @@ PACKAGES=(
   libspdlog-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libsqlite3-dev sqlite3
-  iproute2 procps iptables libnetfilter-queue-dev openssl
+  iproute2 procps iptables libnetfilter-queue-dev openssl libssl-dev
   python3 python3-numpy python3-matplotlib
 )
 

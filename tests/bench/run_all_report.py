@@ -203,7 +203,28 @@ def secure_section(out):
     return ["## DDS Security (`tests/security/bench_secure.sh`)", "",
             "Lockstep, headline scenario, interleaved rounds. Target: `--secure` run time <= 1.3 x plain.", ""] + \
         table(["variant", "rounds", "run time median s", "min s", "max s", "to the start barrier s",
-               "launch.sh wall s", "ratio to plain, same round: median (values)"], rows)
+               "launch.sh wall s", "ratio to plain, same round: median (values)"], rows) + crypto_lines(out)
+
+
+def crypto_lines(out):
+    d = load(os.path.join(out, "crypto.json"))
+    if not d:
+        return []
+    u, c = d["unit"], d["counts"]
+    lines = [f"OpenSSL per operation (`tests/security/bench_crypto.sh`, {u['openssl']}): session-key "
+             f"derivation median {f(u['session_key_us']['median'])} us, GMAC of {u['bytes']} B "
+             f"{f(u['gmac_us']['median'])} us ({f(u['session_key_over_gmac'], 1)} x).", ""]
+    if "skipped" in c:
+        return lines + [f"Call counts skipped: {c['skipped']}.", ""]
+    p = c["per_plant_sample"]
+    return lines + table(["one secure run", "calls", "per plant sample", "CPU at the medians ms"], [
+        ["session keys (`EVP_PKEY_new_mac_key`)", c["calls"].get("EVP_PKEY_new_mac_key", 0),
+         f(p.get("EVP_PKEY_new_mac_key", 0), 2), f(c["session_key_cpu_ms"], 1)],
+        ["encrypt/sign (`EVP_EncryptInit`)", c["calls"].get("EVP_EncryptInit", 0),
+         f(p.get("EVP_EncryptInit", 0), 2), "-"],
+        ["decrypt/verify (`EVP_DecryptInit`)", c["calls"].get("EVP_DecryptInit", 0),
+         f(p.get("EVP_DecryptInit", 0), 2), f(c["cipher_cpu_ms"], 1) + " (both)"],
+    ])
 
 
 def rtt_section(out):

@@ -4,6 +4,13 @@ add_executable(gustguard-rogue rogue.cpp rogue_payloads.cpp)
 target_link_libraries(gustguard-rogue PRIVATE gg_dds nlohmann_json::nlohmann_json)
 set_target_properties(gustguard-rogue PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+# What one protected message costs in OpenSSL, as Fast DDS 2.9.1's crypto plugin does it
+# (tests/security/bench_crypto.sh).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+add_executable(gustguard-bench-session-key bench_session_key.cpp)
+target_link_libraries(gustguard-bench-session-key PRIVATE OpenSSL::Crypto)
+set_target_properties(gustguard-bench-session-key PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
 gg_add_test(test_security security SOURCES test_security.cpp ../system/system_helpers.cpp
             ../system/trajectory_check.cpp
             LIBS nlohmann_json::nlohmann_json TIMEOUT 300)

@@ -2,19 +2,21 @@
 # Figures for docs/benchmarks.md, "DDS Security": the headline scenario in lockstep, plain
 # against `launch.sh --secure`, ROUNDS interleaved rounds (the order rotates each round, so that
 # neither variant always runs first), one run of each variant per round.
-#   tests/security/bench_secure.sh BUILD_DIR [ROUNDS=5] [PROTECTIONS=default]
+#   tests/security/bench_secure.sh BUILD_DIR [ROUNDS=11] [PROTECTIONS=default]
 # PROTECTIONS: a comma-separated list of make-certs.sh --protection levels (default, minimal,
 # full), each a variant of its own. Run time is the plant's, start barrier to last sample
 # (summary.json distributed.run_wall_s; discovery and authentication excluded); the barrier time
 # ("start barrier passed after", plant log) and launch.sh's whole wall time are reported beside it.
-# Certificates are made once per level, before the runs. stdout: one JSON object.
+# Certificates are made once per level, before the runs. Eleven rounds by default: on a shared
+# 2-core VM one round's ratio varies by more than +-0.1 (docs/benchmarks.md).
+# stdout: one JSON object.
 set -euo pipefail
 # A command that fails unexpectedly is named on the way out (deliberate exits say why themselves).
 trap 'failed="$BASH_COMMAND (line $LINENO)"' ERR
 trap 'rc=$?; if [ $rc != 0 ] && [ -n "${failed:-}" ]; then echo "bench_secure.sh: failed: $failed" >&2; fi' EXIT
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=$(cd "${1:?build dir}" && pwd)
-rounds=${2:-5}
+rounds=${2:-11}
 IFS=, read -r -a levels <<< "${3:-default}"
 out=$(mktemp -d /tmp/gg-bench-secure-XXXXXX)
 scenario=$root/deploy/scenarios/indi_robust_nmpc_online_g4.yaml

@@ -18,7 +18,9 @@
 # date, commit, load average before and after). Needs root (network namespaces). The namespaces,
 # the emulator and every service go when it ends, however it ends. Exit 0 when every run
 # completed, 1 when some did not (their rows say so), 2 on bad options.
-set -u
+set -euo pipefail
+# A command that fails unexpectedly is named on the way out (a failed run is reported instead).
+trap 'failed_cmd="$BASH_COMMAND (line $LINENO)"' ERR
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0" >&2; exit 2; }
@@ -93,13 +95,15 @@ prefix=gg-lat-
 ns_a=$prefix$$-a ns_b=$prefix$$-b
 em_pid="" launch_pid=""
 cleanup() {
-  [ -n "$launch_pid" ] && kill -TERM "$launch_pid" 2>/dev/null && wait "$launch_pid" 2>/dev/null
-  [ -n "$em_pid" ] && kill -TERM "$em_pid" 2>/dev/null && wait "$em_pid" 2>/dev/null
-  "$pair" down "$ns_b" "$ns_a"
+  local code=$?
+  if [ -n "$launch_pid" ]; then kill -TERM "$launch_pid" 2>/dev/null || true; wait "$launch_pid" 2>/dev/null || true; fi
+  if [ -n "$em_pid" ]; then kill -TERM "$em_pid" 2>/dev/null || true; wait "$em_pid" 2>/dev/null || true; fi
+  "$pair" down "$ns_b" "$ns_a" || true
+  if [ $code != 0 ] && [ -n "${failed_cmd:-}" ]; then echo "latency.sh: failed: $failed_cmd" >&2; fi
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
-read -r dev_a dev_b < <("$pair" up "$ns_a" "$ns_b")
+read -r dev_a dev_b < <("$pair" up "$ns_a" "$ns_b") || true
 [ -n "${dev_a:-}" ] || { echo "latency.sh: could not make the namespaces" >&2; exit 1; }
 "$root/deploy/qos/make-multihost.sh" --self 198.51.100.1 --peer 198.51.100.2 > "$out/scenarios/host-a.xml" || exit 1
 "$root/deploy/qos/make-multihost.sh" --self 198.51.100.2 --peer 198.51.100.1 > "$out/scenarios/host-b.xml" || exit 1
@@ -125,7 +129,7 @@ for scheme in "${scheme_list[@]}"; do
       base=$root/deploy/scenarios/${base_of[$scheme]}.yaml
       grep -q '^realtime:' "$base" && die "$base has a realtime section; this script writes its own"
       { grep -v '^duration_s:' "$base"; echo "duration_s: $duration"
-        [ $comp_key = set ] && printf 'realtime:\n  latency_compensation: %s\n' "$comp"; } > "$scenario"
+        if [ $comp_key = set ]; then printf 'realtime:\n  latency_compensation: %s\n' "$comp"; fi; } > "$scenario"
       echo "latency.sh: $name: ${duration} s realtime, one-way delay $d ms (jitter $jitter ms, loss $loss %)"
       rm -f "$run_dir/linkem.ready"
       "$bin/gustguard-linkem" --netns "$ns_a" --dev "$dev_a" --delay-ms "$d" --jitter-ms "$jitter" \
@@ -142,8 +146,8 @@ for scheme in "${scheme_list[@]}"; do
         --qos-of "nmpc=$out/scenarios/host-b.xml" --netns-of "nmpc=$ns_b" "${launch_extra[@]}" \
         > "$run_dir/launch.log" 2>&1 &
       launch_pid=$!
-      wait $launch_pid; rc=$?; launch_pid=""
-      kill -TERM $em_pid; wait $em_pid; em_pid=""
+      rc=0; wait $launch_pid || rc=$?; launch_pid=""
+      kill -TERM $em_pid 2>/dev/null || true; wait $em_pid || true; em_pid=""
       [ $rc = 0 ] || { failed=1; echo "latency.sh: $name: launch.sh exit $rc (see $run_dir/launch.log)" >&2; }
       python3 - "$run_dir/run.json" "$scheme" "$d" "$comp" "$comp_key" "$jitter" "$loss" "$rc" \
         "$started" "$load_before" "$(cut -d' ' -f1-3 /proc/loadavg)" <<'EOF'

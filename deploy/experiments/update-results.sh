@@ -12,7 +12,10 @@
 # run `gustguard-sim --suite S --out RUNS_DIR/S` for each suite first (paper about 20 s, authority
 # about 1 min, gustmap about 2 min, bounds about 2 min on 2 cores). Exit 1 when a suite failed or a
 # block found no report (that block is left unchanged), 2 on bad options.
-set -u
+set -euo pipefail
+# A command that fails unexpectedly is named on the way out (a failed suite is reported instead).
+trap 'failed="$BASH_COMMAND (line $LINENO)"' ERR
+trap 'code=$?; if [ $code != 0 ] && [ -n "${failed:-}" ]; then echo "update-results.sh: failed: $failed" >&2; fi' EXIT
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0" >&2; exit 2; }

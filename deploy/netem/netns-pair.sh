@@ -16,7 +16,10 @@
 #
 # The machine's own interface and rules are never touched: everything happens inside NS_A and
 # NS_B. 198.51.100.0/24 is a documentation range (RFC 5737), on no real network.
-set -u
+set -euo pipefail
+# A command that fails unexpectedly is named on the way out (deliberate exits say why themselves).
+trap 'failed="$BASH_COMMAND (line $LINENO)"' ERR
+trap 'rc=$?; if [ $rc != 0 ] && [ -n "${failed:-}" ]; then echo "netns-pair.sh: failed: $failed" >&2; fi' EXIT
 die() { echo "netns-pair.sh: $*" >&2; exit "${2:-1}"; }
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0" >&2; exit 2; }
 [ $# -ge 1 ] || usage
@@ -35,9 +38,9 @@ down() {
     ip netns list 2>/dev/null | awk '{print $1}' | grep -qxF -- "$ns" || continue
     for sig in TERM KILL; do
       for i in $(seq 30); do
-        pids=$(ip netns pids "$ns" 2>/dev/null)
+        pids=$(ip netns pids "$ns" 2>/dev/null || true)
         [ -n "$pids" ] || break
-        { [ "$i" = 1 ] || [ $sig = KILL ]; } && kill -s $sig $pids 2>/dev/null
+        if [ "$i" = 1 ] || [ $sig = KILL ]; then kill -s $sig $pids 2>/dev/null || true; fi
         sleep 0.1
       done
     done

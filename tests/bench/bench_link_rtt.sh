@@ -14,7 +14,9 @@
 # lateness (how long after its due time it let a packet go, p99). The
 # load average before and after is printed: figures taken while the machine was busy are not
 # benchmark figures. The namespaces and the emulator go on exit, however it ends.
-set -u
+set -euo pipefail
+# A command that fails unexpectedly is named on the way out (deliberate exits say why themselves).
+trap 'failed="$BASH_COMMAND (line $LINENO)"' ERR
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build=$root/build
@@ -44,10 +46,12 @@ ns_a=$prefix$$-a ns_b=$prefix$$-b
 work=$(mktemp -d)
 pong_pid="" em_pid=""
 cleanup() {
-  [ -n "$em_pid" ] && kill -TERM "$em_pid" 2>/dev/null && wait "$em_pid" 2>/dev/null
-  [ -n "$pong_pid" ] && kill -TERM "$pong_pid" 2>/dev/null && wait "$pong_pid" 2>/dev/null
-  "$pair" down "$ns_b" "$ns_a"
+  local code=$?
+  if [ -n "$em_pid" ]; then kill -TERM "$em_pid" 2>/dev/null || true; wait "$em_pid" 2>/dev/null || true; fi
+  if [ -n "$pong_pid" ]; then kill -TERM "$pong_pid" 2>/dev/null || true; wait "$pong_pid" 2>/dev/null || true; fi
+  "$pair" down "$ns_b" "$ns_a" || true
   rm -rf "$work"
+  if [ $code != 0 ] && [ -n "${failed:-}" ]; then echo "bench_link_rtt.sh: failed: $failed" >&2; fi
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
@@ -80,7 +84,7 @@ for d in "${dlist[@]}"; do
   for _ in $(seq 200); do [ -e "$work/ready" ] && break; kill -0 $em_pid 2>/dev/null || break; sleep 0.05; done
   [ -e "$work/ready" ] || { echo "bench_link_rtt.sh: emulator did not start:" >&2; cat "$work/linkem-$d.log" >&2; exit 1; }
   ping "delay $d ms" "$work/ping-$d.json" "$work/ping-$d.log"
-  kill -TERM $em_pid; wait $em_pid; em_pid=""
+  kill -TERM $em_pid 2>/dev/null || true; wait $em_pid || true; em_pid=""
   results+=("$d")
 done
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -21,7 +21,11 @@
 # OUT_DIR/report.md: the host's facts, then every figure with its ratio to the baseline of the
 # same run (in-process, plain, no delay, ...). Exit 0 when every step that ran succeeded, 1 if one
 # failed (the report is written either way), 2 on bad options.
-set -u
+set -euo pipefail
+# A command that fails unexpectedly is named on the way out (a failing step is recorded instead,
+# and the others still run).
+trap 'failed_cmd="$BASH_COMMAND (line $LINENO)"' ERR
+trap 'rc=$?; if [ $rc != 0 ] && [ -n "${failed_cmd:-}" ]; then echo "run_all.sh: failed: $failed_cmd" >&2; fi' EXIT
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0" >&2; exit 2; }
@@ -47,7 +51,7 @@ export FASTRTPS_DEFAULT_PROFILES_FILE=$root/deploy/qos/loopback.xml
 
 # Host facts, before anything runs.
 pkgs=$(dpkg-query -W -f='${Package}\t${Version}\n' fastdds-tools fastddsgen 'libfastrtps*' \
-  'libfastcdr*' 'coinor-libipopt*' libeigen3-dev gcc gcc-12 2>/dev/null | awk -F'\t' '$2 != ""')
+  'libfastcdr*' 'coinor-libipopt*' libeigen3-dev gcc gcc-12 2>/dev/null | awk -F'\t' '$2 != ""' || true)
 python3 - "$out/host.json" "$quick" "$root" "$build" "$pkgs" <<'PY'
 import json, os, platform, subprocess, sys, datetime
 path, quick, root, build, pkgs = sys.argv[1:6]
@@ -72,11 +76,10 @@ wanted() { [[ ",$only," == *",$1,"* ]]; }
 # step NAME OUTFILE COMMAND...: runs it, stdout to OUTFILE, stderr to NAME.err, and records it.
 step() {
   local name=$1 file=$2; shift 2
-  local t0 rc
+  local t0 rc=0
   echo "run_all: $name: $*" >&2
   t0=$(date +%s%N)
-  "$@" > "$out/$file" 2>> "$out/$name.err"
-  rc=$?
+  "$@" > "$out/$file" 2>> "$out/$name.err" || rc=$?
   printf '%s\t%s\t%s\t%s\t%s\n' "$name" "$file" "$rc" "$(( ($(date +%s%N) - t0) / 1000000 ))" "$*" >> "$out/steps.tsv"
   [ $rc = 0 ] || { failed=1; echo "run_all: $name failed (exit $rc; see $out/$name.err)" >&2; }
 }

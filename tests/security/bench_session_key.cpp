@@ -43,13 +43,15 @@ Stats time_calls(int count, F&& f) {
       std::fprintf(stderr, "gustguard-bench-session-key: an OpenSSL call failed\n");
       std::exit(1);
     }
-    t.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - a).count());
+    t.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - a).count());
   }
   return stats(std::move(t));
 }
 
-bool session_key(const std::array<unsigned char, 32>& master_key, const std::array<unsigned char, 32>& salt,
-                 uint32_t session_id, std::array<unsigned char, 32>& out) {
+bool session_key(const std::array<unsigned char, 32>& master_key,
+                 const std::array<unsigned char, 32>& salt, uint32_t session_id,
+                 std::array<unsigned char, 32>& out) {
   unsigned char source[10 + 32 + 4];
   std::memcpy(source, "SessionKey", 10);
   std::memcpy(source + 10, salt.data(), 32);
@@ -66,16 +68,17 @@ bool session_key(const std::array<unsigned char, 32>& master_key, const std::arr
   return ok;
 }
 
-bool gmac(const std::array<unsigned char, 32>& key, const std::vector<unsigned char>& msg, uint32_t n,
-          std::array<unsigned char, 16>& tag) {
+bool gmac(const std::array<unsigned char, 32>& key, const std::vector<unsigned char>& msg,
+          uint32_t n, std::array<unsigned char, 16>& tag) {
   std::array<unsigned char, 12> iv{};
   std::memcpy(iv.data(), &n, 4);
   EVP_CIPHER_CTX* ctx = EVP_CIPHER_CTX_new();
   int len = 0;
-  const bool ok = ctx && EVP_EncryptInit(ctx, EVP_aes_256_gcm(), key.data(), iv.data()) == 1 &&
-                  EVP_EncryptUpdate(ctx, nullptr, &len, msg.data(), static_cast<int>(msg.size())) == 1 &&
-                  EVP_EncryptFinal(ctx, nullptr, &len) == 1 &&
-                  EVP_CIPHER_CTX_ctrl(ctx, EVP_CTRL_GCM_GET_TAG, 16, tag.data()) == 1;
+  const bool ok =
+      ctx && EVP_EncryptInit(ctx, EVP_aes_256_gcm(), key.data(), iv.data()) == 1 &&
+      EVP_EncryptUpdate(ctx, nullptr, &len, msg.data(), static_cast<int>(msg.size())) == 1 &&
+      EVP_EncryptFinal(ctx, nullptr, &len) == 1 &&
+      EVP_CIPHER_CTX_ctrl(ctx, EVP_CTRL_GCM_GET_TAG, 16, tag.data()) == 1;
   EVP_CIPHER_CTX_free(ctx);
   return ok;
 }
@@ -90,7 +93,8 @@ int main(int argc, char** argv) {
     if ((a == "--count" || a == "--bytes") && i + 1 < argc) {
       const int v = std::atoi(argv[++i]);
       if (v <= 0) {
-        std::fprintf(stderr, "gustguard-bench-session-key: %s takes a positive integer\n", a.c_str());
+        std::fprintf(stderr, "gustguard-bench-session-key: %s takes a positive integer\n",
+                     a.c_str());
         return 2;
       }
       (a == "--count" ? count : bytes) = v;
@@ -121,7 +125,7 @@ int main(int argc, char** argv) {
       " \"session_key_us\": {\"median\": %.3f, \"p99_last_round\": %.3f},\n"
       " \"gmac_us\": {\"median\": %.3f, \"p99_last_round\": %.3f},\n"
       " \"session_key_over_gmac\": %.2f}\n",
-      OpenSSL_version(OPENSSL_VERSION), count, bytes, skr.median_us, sk.p99_us, gmr.median_us, gm.p99_us,
-      skr.median_us / gmr.median_us);
+      OpenSSL_version(OPENSSL_VERSION), count, bytes, skr.median_us, sk.p99_us, gmr.median_us,
+      gm.p99_us, skr.median_us / gmr.median_us);
   return 0;
 }

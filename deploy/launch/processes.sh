@@ -91,7 +91,7 @@ start_service() {
   if [ "$s" = standby ]; then args+=(--standby); fi
   if [ $workers -gt 1 ]; then args+=(--workers "$workers"); fi
   # The logger is off the control path: at nice 19 it takes a core only when the controllers
-  # leave one (its backlog waits in the reliable keep-all histories; docs/benchmarks.md).
+  # leave one (its backlog waits in the reliable keep-all histories; decision 0009).
   if [ "$s" = logger ]; then args+=(--out "$out" --nice 19); fi
   if [ "$s" = logger ] && [ "$n" -gt 0 ] && [ $logger_appends = 1 ]; then args+=(--append); fi
   if [ "$clock" = realtime ] && [ $rt = 1 ]; then

@@ -118,7 +118,7 @@
              reader; at the default 0 s the event thread wakes at once, takes the writer's lock
              and contends with the next write, a thread wake-up per sample per process
              (perf, lockstep plant). 10 ms: a NACK for a sample that is 10 ms old is still
-             answered; the lockstep run is 6 % shorter (docs/benchmarks.md). -->
+             answered; the per-tick overhead went 0.81-1.13 -> 0.69-0.99 ms (decision 0007). -->
         <nackSupressionDuration><sec>0</sec><nanosec>10000000</nanosec></nackSupressionDuration>
       </times>
     </data_writer>
@@ -172,7 +172,7 @@
              reader; at the default 0 s the event thread wakes at once, takes the writer's lock
              and contends with the next write, a thread wake-up per sample per process
              (perf, lockstep plant). 10 ms: a NACK for a sample that is 10 ms old is still
-             answered; the lockstep run is 6 % shorter (docs/benchmarks.md). -->
+             answered; the per-tick overhead went 0.81-1.13 -> 0.69-0.99 ms (decision 0007). -->
         <nackSupressionDuration><sec>0</sec><nanosec>10000000</nanosec></nackSupressionDuration>
       </times>
     </data_writer>
@@ -196,8 +196,8 @@
          command at the plant, bound at the worker): best effort. A sample a reader misses is
          superseded within a period (the plant holds the command, indi shifts the plan, the
          filter skips a gap), and a repair by the reliable protocol would come too late to
-         matter; without acknowledgements the state -> command hop is about 20 % shorter
-         (docs/benchmarks.md). The residue stays reliable (the bound monitor's supremum must see
+         matter; without acknowledgements the state -> command hop is shorter
+         (decision 0014). The residue stays reliable (the bound monitor's supremum must see
          every residue), and the logger's readers too. -->
     <data_reader profile_name="gg.realtime.control">
       <qos>

@@ -1,4 +1,4 @@
-# Open loop, 1-cos gust of G = 4 m/s at 2 Hz from t = 0, zero initial state (model.md figures).
+# Open loop, 1-cos gust of G = 4 m/s at 2 Hz from t = 0, zero initial state (docs/model.md figures).
 description: open-loop response to a 4 m/s 1-cos gust
 duration_s: 5.0
 gust:

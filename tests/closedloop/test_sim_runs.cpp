@@ -1,4 +1,4 @@
-// gustguard-sim end to end on the open-loop scenarios: the figures of model.md, and the run
+// gustguard-sim end to end on the open-loop scenarios: the figures of docs/model.md, and the run
 // directory's files in the documented format.
 #include <gtest/gtest.h>
 

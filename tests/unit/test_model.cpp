@@ -1,4 +1,4 @@
-// The wing model against the figures of model.md: open-loop gust responses, the limit cycle,
+// The wing model against the figures of docs/model.md: open-loop gust responses, the limit cycle,
 // the eigenvalues at the origin, and the analytic Jacobians against central differences.
 #include <gtest/gtest.h>
 
@@ -149,7 +149,7 @@ TEST(model, InputAffineSplitReproducesTheAccelerations) {
     const Eigen::Vector2d split = m.f_accel(x) + m.g_accel() * x[kBeta];
     EXPECT_NEAR((acc - split).norm(), 0.0, 1e-9 * (1.0 + acc.norm()));
   }
-  // model.md: the flap moves alpha'' by about -24.6 rad/s^2 per rad.
+  // docs/model.md, "Input-affine form": the flap moves alpha'' by about -24.6 rad/s^2 per rad.
   EXPECT_NEAR(m.g_accel()[1], -24.6, 0.1);
 }
 

@@ -85,7 +85,8 @@ IpoptSettings::IpoptSettings(Ipopt::IpoptApplication* app, const SolverOptions& 
   if (o.tuned) {
     base << "max_iter " << o.max_iterations << "\n";
     // Multiple shooting: the pitch rows are linear. The variables are already scaled by W_x,
-    // W_u (model.md), so Ipopt's gradient-based scaling only costs an evaluation.
+    // W_u (docs/nmpc.md, "Formulations"), so Ipopt's gradient-based scaling only costs an
+    // evaluation.
     base << "jac_d_constant " << (single ? "no" : "yes") << "\n"
          << "nlp_scaling_method none\n"
          // The plan must satisfy the dynamics to 1e-8 (scaled) whenever it is used.
@@ -96,7 +97,7 @@ IpoptSettings::IpoptSettings(Ipopt::IpoptApplication* app, const SolverOptions& 
          // MUMPS reserves 1000 % extra workspace by default, allocated and freed every solve.
          << "mumps_mem_percent 10\n"
          // No MUMPS scaling (Ipopt's default 77, automatic): the NLP is scaled already; 0.31 ->
-         // 0.28 ms per iteration, p99 4.0 -> 3.7 ms, same iterations (docs/nmpc.md).
+         // 0.28 ms per iteration, p99 4.0 -> 3.7 ms, same iterations (decision 0017).
          << "mumps_scaling 0\n"
          // No residual checks after MUMPS' backsolve (the KKT system is small and well scaled).
          << "fast_step_computation yes\n";
@@ -108,7 +109,7 @@ IpoptSettings::IpoptSettings(Ipopt::IpoptApplication* app, const SolverOptions& 
         "warm_start_mult_bound_push 1e-6\n";
     // Primal-only warm start: the shifted point, Ipopt's own multiplier initialisation.
     // Its start is pushed only 1e-4 (Ipopt: 1e-2) into the interior: the bang-bang inputs of
-    // the gust phase sit on their bounds (p99 13 -> 12 iterations, docs/nmpc.md).
+    // the gust phase sit on their bounds (p99 13 -> 12 iterations, decision 0016).
     primal_text_ =
         "warm_start_init_point no\n"
         "mu_init 1e-4\n"

@@ -10,7 +10,7 @@
 namespace gustguard::scheme {
 
 namespace {
-// nmpc::Ocp's scaling (model.md "NMPC"): x~ = x ./ W_x, u~ = u / W_u.
+// nmpc::Ocp's scaling (docs/nmpc.md, "Formulations"): x~ = x ./ W_x, u~ = u / W_u.
 constexpr double kWx[model::kNx] = {0.0279, 0.4894, 0.4952, 6.8143, 0.3491};
 constexpr double kWu = 0.3491;
 constexpr double kQx[model::kNx] = {1.0, 10.0, 0.0, 0.0, 0.0};

@@ -81,7 +81,8 @@ Peaks simulate(const scenario::Scenario& s, const model::WingModel& wm, Flap fla
         u = g[0] * x[model::kHdot] >= 0.0 ? bm : -bm;
         break;
       case Flap::kSine:
-        u = bm * std::sin(2.0 * kPi * 1.9 * t);  // [Hz] the LCO's 1.9 Hz (model.md)
+        // [Hz] the lightly damped mode at the origin, -0.338 +/- 11.670j rad/s (docs/model.md)
+        u = bm * std::sin(2.0 * kPi * 1.9 * t);
         break;
     }
     const double gw = s.gust.velocity(t);

@@ -1,4 +1,5 @@
-// Eq. 21 against the figures model.md checks, and the offline identification of wbar.
+// Eq. 21 against the figures of docs/nmpc.md, "Tightened constraints", and the offline
+// identification of wbar.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,7 +15,7 @@ constexpr double kRad2Deg = 180.0 / 3.14159265358979323846;
 }
 
 TEST(bound, deviation_bound_reproduces_model_md_checks) {
-  // model.md "Tightened constraints": l = 15, T/N = 10 ms.
+  // docs/nmpc.md, "Tightened constraints": l = 15, T/N = 10 ms.
   EXPECT_NEAR(deviation_bound(3500.0, 15.0, 0.01) * kRad2Deg, 10.55, 0.005);
   EXPECT_NEAR(deviation_bound(1200.0, 15.0, 0.02) * kRad2Deg, 15.24, 0.005);
   // Closed form, and the small-l tau limit tau^2 / 2.

@@ -1,4 +1,4 @@
-// Eq. 21 against the figures model.md fixes, and the +/-5 deg margin.
+// Eq. 21 against the figures of docs/nmpc.md, "Tightened constraints", and the +/-5 deg margin.
 #include <gtest/gtest.h>
 
 #include "gustguard/model/types.hpp"

@@ -1,6 +1,6 @@
 #pragma once
-// Eq. 21 and the offline identification of wbar (model.md "Bound on the residue", paper 5.1-5.2,
-// 5.4).
+// Eq. 21 and the offline identification of wbar (docs/indi.md, "The bound", paper
+// 5.1-5.2, 5.4).
 //
 // Eq. 21 bounds the pitch deviation between the nominal prediction and the real wing tau after
 // the solve, for a residue bounded by wbar and a Lipschitz constant l:

@@ -1,5 +1,6 @@
 #pragma once
-// INDI's command (paper eq. 22-24 and eq. 14, as model.md "INDI" fixes them).
+// INDI's command (paper eq. 22-24 and eq. 14, as docs/indi.md, "Filter, estimate, command", states
+// them).
 //
 // Desired deflection (eq. 22): the deflection whose modelled effect g beta_d equals the plan's,
 // g beta_ref, minus the estimated disturbance w, in the least-squares sense over the two rows:

@@ -1,9 +1,9 @@
 #pragma once
-// The additive disturbance INDI sees (paper eq. 11, model.md "INDI"): what the filtered
+// The additive disturbance INDI sees (paper eq. 11, docs/indi.md): what the filtered
 // accelerations hold beyond the nominal model's, on the h'' and alpha'' rows,
 //   w = x_f'[hdot, alphadot] - f(x_f) - g u_f,   u_f = beta_f,
-// with f and g the input-affine split of the nominal wing model (model.md "Input-affine form").
-// The filter makes this hold for disturbances slow against its cutoff: w is the filtered
+// with f and g the input-affine split of the nominal wing model (docs/model.md, "Input-affine
+// form"). The filter makes this hold for disturbances slow against its cutoff: w is the filtered
 // disturbance, delayed by the filter's lag.
 #include <Eigen/Dense>
 

@@ -1,7 +1,8 @@
 #pragma once
-// The low-pass filter INDI puts on the measured 5-state (model.md "INDI"): one filter, the same on
-// every channel, run on every 1 kHz sample. It gives the filtered state x_f, its time derivative
-// x_f' taken from the filter's own state (no finite difference), and u_f = beta_f = x_f[beta].
+// The low-pass filter INDI puts on the measured 5-state (docs/indi.md, "Filter, estimate,
+// command"): one filter, the same on every channel, run on every 1 kHz sample. It gives the
+// filtered state x_f, its time derivative x_f' taken from the filter's own state (no finite
+// difference), and u_f = beta_f = x_f[beta].
 //
 // Prototype, per channel, with natural frequency wn = 2 pi cutoff_hz:
 //   order 1: y' = wn (u - y)                              (y' is an output of the state equation)

@@ -1,5 +1,5 @@
 #pragma once
-// The 1-cos vertical gust (paper eq. 5, model.md "Gust").
+// The 1-cos vertical gust (paper eq. 5, docs/model.md, "Gust").
 #include <cmath>
 
 #include "gustguard/model/types.hpp"

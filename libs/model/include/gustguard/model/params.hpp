@@ -7,7 +7,7 @@
 
 namespace gustguard::model {
 
-// How the 1-cos gust enters (model.md, "Gust coupling").
+// How the 1-cos gust enters (docs/model.md, "Equations": M_k).
 enum class GustCoupling {
   kPaper,    // the whole restoring moment at the disturbed angle: M_k = k_a(a_w) a_w
   kAeroOnly  // the physical reading: M_k = k_a(alpha) alpha, a_w only in L and M
@@ -39,7 +39,7 @@ struct Params {
   double beta_max = 0.17453292519943295;  // [rad] |beta|, |beta_c| limit (10 deg)
   GustCoupling gust_coupling = GustCoupling::kPaper;
 
-  // Derived (model.md): x_a = (x_cg - (b + a_e b)) / b, I_a = I_cg + m_w x_a^2 b^2.
+  // Derived (docs/model.md): x_a = (x_cg - (b + a_e b)) / b, I_a = I_cg + m_w x_a^2 b^2.
   double x_a() const { return (x_cg - (b + a_e * b)) / b; }
   double I_a() const { return I_cg + m_w * x_a() * x_a() * b * b; }
   double c_ma() const { return (0.5 + a_e) * c_la; }

@@ -2,7 +2,7 @@
 // The project's one integrator: classic RK4 of the wing model with the flap command held over
 // the step, optionally with its sensitivities. The plant (libs/sim), the NMPC's shooting map
 // (libs/nmpc), the prescient bound (libs/study), the benchmark and the tests all step the wing
-// through these functions (model.md, "Integration").
+// through these functions (docs/model.md, "Integration").
 #include <Eigen/Dense>
 #include <array>
 

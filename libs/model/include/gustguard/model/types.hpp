@@ -1,6 +1,6 @@
 #pragma once
-// State and input conventions shared by the plant and every controller (model.md, "State,
-// input, signs"): x = [h, alpha, hdot, alphadot, beta], u = beta_c.
+// State and input conventions shared by the plant and every controller (docs/model.md):
+// x = [h, alpha, hdot, alphadot, beta], u = beta_c.
 #include <Eigen/Dense>
 
 namespace gustguard::model {

@@ -1,7 +1,7 @@
 #pragma once
 // The pitch-plunge wing section with trailing-edge flap and first-order actuator (paper eq. 1-5,
-// model.md). One definition serves the plant (with the gust) and the controllers' nominal model
-// (gust velocity zero).
+// docs/model.md). One definition serves the plant (with the gust) and the controllers' nominal
+// model (gust velocity zero).
 #include <Eigen/Dense>
 
 #include "gustguard/model/gust.hpp"

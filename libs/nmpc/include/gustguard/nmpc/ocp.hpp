@@ -1,6 +1,7 @@
 #pragma once
-// The NMPC's nonlinear program (paper eq. 20, model.md "NMPC"), independent of the solver:
-// variables, bounds, cost, constraints and their exact derivatives. docs/nmpc.md describes it.
+// The NMPC's nonlinear program (paper eq. 20, docs/nmpc.md, "Formulations"), independent of the
+// solver: variables, bounds, cost, constraints and their exact derivatives. docs/nmpc.md describes
+// it.
 //
 // Variables (all scaled, x~ = x ./ W_x, u~ = u / W_u; slack in rad):
 //   z = [x~_0 u~_0 | x~_1 u~_1 | ... | x~_{N-1} u~_{N-1} | x~_N | s_1 .. s_N]
@@ -61,7 +62,7 @@ class Ocp {
   static constexpr int kStage = model::kNx + 1;  // x~_i and u~_i
   using StageJacobian = Eigen::Matrix<double, model::kNx, kStage>;
   using StageHessian = Eigen::Matrix<double, kStage, kStage>;
-  // Scaling of model.md: W_x [m, rad, m/s, rad/s, rad] and W_u [rad].
+  // Scaling (docs/nmpc.md, "Formulations"): W_x [m, rad, m/s, rad/s, rad] and W_u [rad].
   static constexpr std::array<double, model::kNx> kWx = {0.0279, 0.4894, 0.4952, 6.8143, 0.3491};
   static constexpr double kWu = 0.3491;
   static constexpr std::array<double, model::kNx> kQx = {1.0, 10.0, 0.0, 0.0, 0.0};

@@ -50,8 +50,8 @@ struct Plan {
     return status == SolveStatus::kSuccess || status == SolveStatus::kAcceptable;
   }
   // The plan j control periods after it was solved (j = 0 is fresh): the input u*_j, the
-  // predicted flap deflection one step further x*_{j+1}[beta] (model.md "A plan that is j ticks
-  // old"), and the pitch it predicted for the end of that period. j beyond the horizon uses the
+  // predicted flap deflection one step further x*_{j+1}[beta] (docs/indi.md, "The indi
+  // stage"), and the pitch it predicted for the end of that period. j beyond the horizon uses the
   // last step.
   double u_at(int j) const { return u[clamp_u(j)]; }
   double beta_at(int j) const { return x[clamp_u(j) + 1][model::kBeta]; }

@@ -1,5 +1,5 @@
 #pragma once
-// The tightened pitch constraint of the robust NMPC (paper eq. 19-21, model.md "Tightened
+// The tightened pitch constraint of the robust NMPC (paper eq. 19-21, docs/nmpc.md, "Tightened
 // constraints"): the nominal +/-limit shrunk by the worst pitch deviation a residue bounded by
 // wbar can cause i steps ahead, never tighter than the +/-margin that keeps the set non-empty.
 #include <array>

@@ -2,10 +2,10 @@
 // The wing side's own law for the ticks without a usable plan (the worker lost, stalled or cut
 // off; docs/indi.md, "Degraded mode"): a discrete LQR on the nominal model linearised at the
 // origin and sampled at the control period with the command held (zero-order hold), weighted
-// as the NMPC's stage cost (model.md: Q_x on the scaled state, Q_u on the scaled input). It
-// stands in for the plan: u0 = -K x_f, and the flap one period later under u0 as the plan's
-// predicted deflection, so INDI goes on rejecting the disturbance around it exactly as around a
-// plan. Computed once at construction; the per-tick work is a 5-element dot product.
+// as the NMPC's stage cost (docs/nmpc.md, "Formulations": Q_x on the scaled state, Q_u on the
+// scaled input). It stands in for the plan: u0 = -K x_f, and the flap one period later under u0 as
+// the plan's predicted deflection, so INDI goes on rejecting the disturbance around it exactly as
+// around a plan. Computed once at construction; the per-tick work is a 5-element dot product.
 #include <Eigen/Dense>
 
 #include "gustguard/model/params.hpp"

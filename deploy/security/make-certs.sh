@@ -32,10 +32,13 @@
 #   submessage as default, but each submessage of every other topic signed instead of each
 #              message;
 #   minimal    only the command and plan payloads encrypted, nothing signed;
-#   full       every topic encrypted (payload and submessage), every RTPS message signed.
+#   full       every topic encrypted (payload and submessage), every RTPS message signed;
+#   none       authentication and access control only, nothing protected: the benchmark's
+#              baseline for what the cryptography costs; never for a run (a raw packet can
+#              forge any sample).
 # Exit codes: 0 done, 1 openssl failed or a check did not pass, 2 bad arguments.
 set -euo pipefail
-usage() { sed -n '2,36p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,39p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 out="" days=30 force=0 forged=0 check_only=0 protection=default
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -51,8 +54,8 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ -n "$out" ] || usage
-case "$protection" in default|submessage|minimal|full) ;;
-  *) echo "make-certs.sh: --protection takes default, submessage, minimal or full, not '$protection'" >&2; exit 2 ;;
+case "$protection" in default|submessage|minimal|full|none) ;;
+  *) echo "make-certs.sh: --protection takes default, submessage, minimal, full or none, not '$protection'" >&2; exit 2 ;;
 esac
 [[ $days =~ ^[0-9]+$ ]] && [ "$days" -ge 1 ] && [ "$days" -le 3650 ] ||
   { echo "make-certs.sh: --days takes 1..3650, not '$days'" >&2; exit 2; }
@@ -157,12 +160,12 @@ EOF
 </dds>
 EOF
 }
-# topic_rule EXPR METADATA DATA
+# topic_rule EXPR METADATA DATA DISCOVERY
 topic_rule() {
   cat <<EOF
         <topic_rule>
           <topic_expression>$1</topic_expression>
-          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_discovery_protection>$4</enable_discovery_protection>
           <enable_liveliness_protection>false</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
@@ -174,12 +177,15 @@ EOF
 # The domain's rules: no unauthenticated participant, join and every endpoint checked against
 # the grants, discovery and liveliness encrypted; what else is protected: --protection.
 governance_xml() {
-  local rtps=SIGN ctl_meta=ENCRYPT ctl_data=ENCRYPT other_meta=NONE other_data=NONE
+  local rtps=SIGN ctl_meta=ENCRYPT ctl_data=ENCRYPT other_meta=NONE other_data=NONE disc=ENCRYPT
   case "$protection" in
     submessage) rtps=NONE other_meta=SIGN ;;
     minimal) rtps=NONE ctl_meta=NONE ;;
     full) other_meta=ENCRYPT other_data=ENCRYPT ;;
+    none) rtps=NONE ctl_meta=NONE ctl_data=NONE disc=NONE ;;
   esac
+  local tdisc=true
+  if [ $disc = NONE ]; then tdisc=false; fi
   cat <<EOF
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- gustguard governance, protection "$protection" (deploy/security/make-certs.sh) -->
@@ -189,13 +195,13 @@ governance_xml() {
       <domains><id_range><min>0</min><max>232</max></id_range></domains>
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
-      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
-      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
+      <discovery_protection_kind>$disc</discovery_protection_kind>
+      <liveliness_protection_kind>$disc</liveliness_protection_kind>
       <rtps_protection_kind>$rtps</rtps_protection_kind>
       <topic_access_rules>
-$(topic_rule gustguard/command $ctl_meta $ctl_data)
-$(topic_rule gustguard/plan $ctl_meta $ctl_data)
-$(topic_rule "*" $other_meta $other_data)
+$(topic_rule gustguard/command $ctl_meta $ctl_data "$tdisc")
+$(topic_rule gustguard/plan $ctl_meta $ctl_data "$tdisc")
+$(topic_rule "*" $other_meta $other_data "$tdisc")
       </topic_access_rules>
     </domain_rule>
   </domain_access_rules>

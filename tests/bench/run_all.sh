@@ -8,8 +8,9 @@
 #              (N = 5, 10, 15, 20, 32) and the disturbance-aware prediction (decay, 0.02 s)
 #   dist       tests/system/bench_distributed.sh BUILD 5 60, then BUILD 3 60 1 (--keep-awake)
 #   multihost  tests/system/bench_multihost.sh BUILD 5 (root, ip netns, fast-discovery-server)
-#   secure     tests/security/bench_secure.sh BUILD 11, then tests/security/bench_crypto.sh BUILD
-#              (OpenSSL's cost per message; the call counts need root and perf)
+#   secure     tests/security/bench_secure.sh BUILD 11 default,minimal,none (the governance's
+#              levels: what is signed and encrypted, and nothing), then
+#              tests/security/bench_crypto.sh BUILD (OpenSSL's cost per message; root and perf)
 #   rtt        tests/bench/bench_link_rtt.sh BUILD --delays-ms 0,1,2,5,10,20 --count 500 (root)
 #   latency    deploy/experiments/latency.sh --duration-s 60 (every delay, scheme and
 #              compensation setting; -- --keep-awake) (root)
@@ -122,7 +123,7 @@ if wanted multihost; then
 fi
 
 if wanted secure; then
-  step secure secure.json "$root/tests/security/bench_secure.sh" "$build" $([ $quick = 1 ] && echo 1 || echo 11)
+  step secure secure.json "$root/tests/security/bench_secure.sh" "$build" $([ $quick = 1 ] && echo 1 || echo 11) default,minimal,none
   step secure crypto.json "$root/tests/security/bench_crypto.sh" "$build"
 fi
 

@@ -201,7 +201,8 @@ def secure_section(out):
                      f(s["launch_wall_s"]["median"], 2),
                      (f(r["median"]) + " (" + ", ".join(f(x) for x in r["values"]) + ")") if r else "-"])
     return ["## DDS Security (`tests/security/bench_secure.sh`)", "",
-            "Lockstep, headline scenario, interleaved rounds. Target: `--secure` run time <= 1.3 x plain.", ""] + \
+            "Lockstep, headline scenario, interleaved rounds; one variant per `make-certs.sh --protection` level "
+            "(`default` is what `launch.sh --secure` uses). Target: `--secure` run time <= 1.3 x plain.", ""] + \
         table(["variant", "rounds", "run time median s", "min s", "max s", "to the start barrier s",
                "launch.sh wall s", "ratio to plain, same round: median (values)"], rows) + crypto_lines(out)
 

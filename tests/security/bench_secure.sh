@@ -3,7 +3,7 @@
 # against `launch.sh --secure`, ROUNDS interleaved rounds (the order rotates each round, so that
 # neither variant always runs first), one run of each variant per round.
 #   tests/security/bench_secure.sh BUILD_DIR [ROUNDS=11] [PROTECTIONS=default]
-# PROTECTIONS: a comma-separated list of make-certs.sh --protection levels (default, minimal,
+# PROTECTIONS: a comma-separated list of make-certs.sh --protection levels (default, minimal, none,
 # full), each a variant of its own. Run time is the plant's, start barrier to last sample
 # (summary.json distributed.run_wall_s; discovery and authentication excluded); the barrier time
 # ("start barrier passed after", plant log) and launch.sh's whole wall time are reported beside it.

@@ -1,15 +1,18 @@
 #!/usr/bin/env python3
 """OUT_DIR/report.md from the outputs tests/bench/run_all.sh left in OUT_DIR.
 
-    tests/bench/run_all_report.py OUT_DIR
+    tests/bench/run_all_report.py OUT_DIR [--into docs/benchmarks.md]
 
 Every figure beside its ratio to the baseline measured in the same run: the solver against the
 first-implementation baseline and the N = 15 run of its sweep, lockstep against in-process,
 --keep-awake against none, namespaces against loopback, secure against plain, each delay against
-no delay. Steps that were skipped or failed are listed with the reason.
+no delay. Steps that were skipped or failed are listed with the reason. --into FILE also writes
+the report (without its title, its sections one level down) into FILE between the lines `<!-- run_all report begin -->` and
+`<!-- run_all report end -->`, leaving the rest of FILE as it is.
 """
 import csv
 import json
+import math
 import os
 import statistics
 import sys
@@ -111,7 +114,29 @@ def nmpc_section(out, quick):
         lines += table(["N", "median ms", "p99 ms", "CPU median ms", "CPU p99 ms", "CPU median / N=15",
                         "CPU p99 / N=15", "mean it.", "p99 it.", "max it.", "failures",
                         "loop peak pitch deg", "loop LCO deg"], rows)
+        lines += sweep_fit(sweep)
     return lines if len(lines) > 2 else []
+
+
+def least_squares(xs, ys):
+    # (intercept, slope) of the straight line through (xs, ys)
+    mx, my = statistics.mean(xs), statistics.mean(ys)
+    b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+    return my - b * mx, b
+
+
+def sweep_fit(sweep):
+    pts = [(n, r.get("median_ms"), r.get("p99_ms")) for n, r in sorted(sweep.items())
+           if r.get("median_ms") and r.get("p99_ms")]
+    if len(pts) < 3:
+        return []
+    ns = [p[0] for p in pts]
+    out = []
+    for name, ys in (("median", [p[1] for p in pts]), ("p99", [p[2] for p in pts])):
+        _, k = least_squares([math.log(n) for n in ns], [math.log(y) for y in ys])
+        a, b = least_squares(ns, ys)
+        out.append(f"{name} ~ N^{k:.2f} ({a:.2f} ms plus {b:.3f} ms per step)")
+    return [f"Least squares over N = {', '.join(map(str, ns))} (wall time): " + "; ".join(out) + ".", ""]
 
 
 def hop(lat, name, key):
@@ -225,7 +250,10 @@ def crypto_lines(out):
          f(p.get("EVP_EncryptInit", 0), 2), "-"],
         ["decrypt/verify (`EVP_DecryptInit`)", c["calls"].get("EVP_DecryptInit", 0),
          f(p.get("EVP_DecryptInit", 0), 2), f(c["cipher_cpu_ms"], 1) + " (both)"],
-    ])
+    ]) + (["Session keys by process: " + ", ".join(
+        f"{k.replace('gustguard-', '')} {v.get('EVP_PKEY_new_mac_key', 0)}"
+        for k, v in sorted(c["calls_by_process"].items(), key=lambda kv: -kv[1].get("EVP_PKEY_new_mac_key", 0))
+        if k.startswith("gustguard-")) + ".", ""] if c.get("calls_by_process") else [])
 
 
 def rtt_section(out):
@@ -291,6 +319,8 @@ def suites_section(out):
 
 
 def main():
+    if len(sys.argv) not in (2, 4) or (len(sys.argv) == 4 and sys.argv[2] != "--into"):
+        sys.exit(__doc__.split("\n\n")[1])
     out = sys.argv[1]
     host = load(os.path.join(out, "host.json")) or {}
     st = steps(out)
@@ -314,6 +344,18 @@ def main():
         lines += sec
     with open(os.path.join(out, "report.md"), "w") as fh:
         fh.write("\n".join(lines))
+    if len(sys.argv) == 4 and sys.argv[2] == "--into":
+        into(sys.argv[3], "\n".join("#" + l if l.startswith("## ") else l for l in lines[2:]))
+
+
+def into(path, body):
+    begin, end = "<!-- run_all report begin -->", "<!-- run_all report end -->"
+    text = open(path).read()
+    a, b = text.find(begin), text.find(end)
+    if a < 0 or b < a:
+        sys.exit(f"run_all_report.py: {path}: no '{begin}' ... '{end}' block to write into")
+    with open(path, "w") as fh:
+        fh.write(text[:a + len(begin)] + "\n" + body.rstrip("\n") + "\n" + text[b:])
 
 
 if __name__ == "__main__":

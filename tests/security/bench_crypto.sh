@@ -7,7 +7,7 @@
 # 2. As root with perf: uprobes on libcrypto count, over one `launch.sh --secure` run of the
 #    headline scenario (lockstep), the session-key derivations (EVP_PKEY_new_mac_key), the
 #    encryptions/signatures (EVP_EncryptInit) and decryptions/verifications (EVP_DecryptInit),
-#    per plant sample, and their CPU time at step 1's medians. Without root or perf: step 1 only,
+#    per plant sample and per process, and their CPU time at step 1's medians. Without root or perf: step 1 only,
 #    with the reason. The probes are removed on the way out.
 # stdout: one JSON object.
 set -euo pipefail
@@ -35,10 +35,13 @@ if [ -z "$skip" ]; then
   probes=1
   for f in "${funcs[@]}"; do perf probe -q -x "$libcrypto" --add "$f" > /dev/null; done
   "$root/deploy/security/make-certs.sh" "$out/certs" 2> /dev/null
-  events=$(printf 'probe_libcrypto:%s,' "${funcs[@]}")
-  perf stat -a -x, -o "$out/counts.csv" -e "${events%,}" -- \
+  events=()
+  for f in "${funcs[@]}"; do events+=(-e "probe_libcrypto:$f"); done
+  perf record -q -a "${events[@]}" -o "$out/perf.data" -- \
     "$root/deploy/launch.sh" --scenario "$root/deploy/scenarios/indi_robust_nmpc_online_g4.yaml" \
     --out "$out/run" --bin "$build/bin" --log-level info --certs "$out/certs" 2> "$out/launch.err"
+  # One line per call: the process (comm, 15 characters) and the probe.
+  perf script -i "$out/perf.data" -F comm,event 2> /dev/null | awk '{print $1, $2}' > "$out/calls.txt"
 fi
 python3 - "$out" "$skip" <<'PY'
 import json, os, sys
@@ -48,17 +51,20 @@ report = {"dir": out, "unit": unit}
 if skip:
     report["counts"] = {"skipped": skip}
 else:
-    counts = {}
-    for line in open(f"{out}/counts.csv"):
-        f = line.strip().split(",")
-        if len(f) > 2 and f[2].startswith("probe_libcrypto:"):
-            counts[f[2].split(":")[1]] = int(f[0])
+    counts, by_service = {}, {}
+    for line in open(f"{out}/calls.txt"):
+        comm, _, event = line.strip().partition(" ")
+        name = event.rstrip(":").split(":")[-1]
+        counts[name] = counts.get(name, 0) + 1
+        svc = by_service.setdefault(comm.replace("gustguard-logge", "gustguard-logger"), {})
+        svc[name] = svc.get(name, 0) + 1
     s = json.load(open(f"{out}/run/summary.json"))["distributed"]
     states = s["samples"]["state"]
     sk, gm = unit["session_key_us"]["median"], unit["gmac_us"]["median"]
     ops = counts.get("EVP_EncryptInit", 0) + counts.get("EVP_DecryptInit", 0)
     report["counts"] = {
         "run_wall_s": s["run_wall_s"], "plant_samples": states, "calls": counts,
+        "calls_by_process": by_service,
         "per_plant_sample": {k: round(v / states, 2) for k, v in counts.items()},
         "session_key_cpu_ms": round(counts.get("EVP_PKEY_new_mac_key", 0) * sk / 1000, 1),
         "cipher_cpu_ms": round(ops * gm / 1000, 1),

@@ -29,7 +29,7 @@ gg_add_test(test_linkem fault SOURCES test_linkem.cpp test_link_faults.cpp syste
             netns.cpp LIBS nlohmann_json::nlohmann_json SERIAL TIMEOUT 300)
 # Supervision (tier and label `fault`): launch.sh with a service killed, stalled or restarted
 # mid-run, and launch.sh itself killed.
-gg_add_test(test_supervision fault SOURCES test_supervision.cpp system_helpers.cpp
+gg_add_test(test_supervision fault SOURCES test_supervision.cpp system_helpers.cpp trajectory_check.cpp
             LIBS nlohmann_json::nlohmann_json SERIAL TIMEOUT 300)
 add_dependencies(test_supervision ${gg_system_targets})
 add_dependencies(test_distributed ${gg_system_targets})

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "system_helpers.hpp"
+#include "trajectory_check.hpp"
 
 using namespace gg_system;
 using Clock = std::chrono::steady_clock;
@@ -349,14 +350,13 @@ TEST(Supervision, LockstepWorkerKilledTheStandbyRunEqualsInProcess) {
   ASSERT_EQ(run(bin("gustguard-sim") + " --scenario " + scenario.string() + " --out " +
                 (tmp.path() / "ref").string() + " --log-level warn"),
             0);
-  const Csv ref = read_csv(tmp.path() / "ref" / "trajectory.csv");
-  const Csv dds = read_csv(lr.out() / "trajectory.csv");
-  ASSERT_EQ(dds.rows.size(), ref.rows.size());
-  ASSERT_EQ(dds.columns, ref.columns);
-  for (size_t c = 0; c < ref.columns.size(); ++c) {
-    if (ref.columns[c] == "solve_ms") continue;  // wall clock
-    for (size_t i = 0; i < ref.rows.size(); ++i) {
-      ASSERT_EQ(dds.rows[i][c], ref.rows[i][c]) << ref.columns[c] << ", row " << i;
-    }
+  expect_same_trajectory(tmp.path() / "ref" / "trajectory.csv", lr.out() / "trajectory.csv",
+                         "standby take-over");
+  if (HasFailure()) {
+    // What the take-over looked like from indi and the standby (plan sources, shifted plans).
+    for (const char* s : {"indi", "standby"})
+      std::printf("--- %s.log\n%s", s,
+                  read_file(lr.out() / "logs" / (std::string(s) + ".log")).c_str());
+    std::printf("--- indi status\n%s\n", indi.dump(2).c_str());
   }
 }

@@ -30,9 +30,10 @@ void expect_same_trajectory(const fs::path& ref_csv, const fs::path& got_csv,
   EXPECT_LE(worst, kAlphaTolerance) << "max |dalpha| " << worst << " rad at t = " << t_ref[at];
   long differ = 0;
   std::string first;
-  for (size_t c = 0; c < ref.columns.size(); ++c) {
-    if (ref.columns[c] == "solve_ms") continue;
-    for (size_t i = 0; i < ref.rows.size(); ++i) {
+  // Row by row, so that the first cell named is where the runs part.
+  for (size_t i = 0; i < ref.rows.size(); ++i) {
+    for (size_t c = 0; c < ref.columns.size(); ++c) {
+      if (ref.columns[c] == "solve_ms") continue;
       const double a = ref.rows[i].at(c), b = got.rows[i].at(c);
       if (a == b || (std::isnan(a) && std::isnan(b))) continue;
       if (differ++ == 0) {

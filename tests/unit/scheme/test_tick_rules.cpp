@@ -157,7 +157,7 @@ TEST(PlanHolder, AnOwnerThatFallsBehindLosesTheStreamAfterTheLag) {
 }
 
 TEST(BoundChoice, OfflineValueOrTheNewestOnlineBound) {
-  const scheme::BoundChoice off(make("robust_nmpc"));
+  scheme::BoundChoice off(make("robust_nmpc"));
   EXPECT_DOUBLE_EQ(off.for_solve(0), 1200.0);
   EXPECT_DOUBLE_EQ(off.for_solve(50), 1200.0);
   scheme::BoundChoice on(make("indi_robust_nmpc", 1, true));
@@ -171,6 +171,21 @@ TEST(BoundChoice, OfflineValueOrTheNewestOnlineBound) {
   EXPECT_FALSE(on.offer(0, 999.0));  // older
   EXPECT_DOUBLE_EQ(on.for_solve(2), 350.0);
   EXPECT_EQ(on.newest_tick(), 1);
+}
+
+// A standby that lags the worker indi follows has bounds k and k+1 before it solves tick k: its
+// solve of tick k still takes bound k-1, as the other worker's did (and the in-process run's).
+TEST(BoundChoice, ASolveTakesTheBoundOfTheTickBeforeItsOwnEvenWithNewerOnesHeld) {
+  scheme::BoundChoice c(make("indi_robust_nmpc", 1, true));
+  EXPECT_TRUE(c.offer(0, 300.0));
+  EXPECT_TRUE(c.offer(1, 350.0));
+  EXPECT_TRUE(c.offer(2, 400.0));
+  EXPECT_EQ(c.newest_tick(), 2);
+  EXPECT_DOUBLE_EQ(c.for_solve(1), 300.0);
+  EXPECT_DOUBLE_EQ(c.for_solve(2), 350.0);
+  EXPECT_DOUBLE_EQ(c.for_solve(2), 350.0);  // asked again
+  EXPECT_DOUBLE_EQ(c.for_solve(3), 400.0);
+  EXPECT_DOUBLE_EQ(c.for_solve(9), 400.0);  // nothing newer: the newest before 9
 }
 
 // The disturbance-aware worker's estimate: lockstep waits for the tick's own; a solve never uses

@@ -12,6 +12,7 @@ Per round and tree: the in-process wall time (manifest.json wall_time_s), the lo
 of launch.sh with every service it started (start-up and end of run included). stdout: each
 tree's medians and values, then new / base of the medians; --json FILE writes everything.
 """
+import argparse
 import json
 import os
 import resource
@@ -40,14 +41,15 @@ def one(root, tmp):
 
 
 def main(argv):
-    args = [a for a in argv[1:] if a != "--json"]
-    json_out = argv[argv.index("--json") + 1] if "--json" in argv else None
-    if json_out:
-        args.remove(json_out)
-    if len(args) not in (2, 3):
-        sys.exit(__doc__.split("\n\n")[1])
-    trees = {"base": os.path.abspath(args[0]), "new": os.path.abspath(args[1])}
-    rounds = int(args[2]) if len(args) == 3 else 16
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("base_root")
+    ap.add_argument("new_root")
+    ap.add_argument("rounds", nargs="?", type=int, default=16)
+    ap.add_argument("--json", help="write every run and the medians here")
+    a = ap.parse_args(argv[1:])
+    trees = {"base": os.path.abspath(a.base_root), "new": os.path.abspath(a.new_root)}
+    rounds, json_out = a.rounds, a.json
     for name, root in trees.items():
         for exe in ("gustguard-sim", "gustguard-plant", "gustguard-indi", "gustguard-nmpc", "gustguard-bound",
                     "gustguard-logger"):

@@ -56,7 +56,10 @@ else:
         comm, _, event = line.strip().partition(" ")
         name = event.rstrip(":").split(":")[-1]
         counts[name] = counts.get(name, 0) + 1
-        svc = by_service.setdefault(comm.replace("gustguard-logge", "gustguard-logger"), {})
+        # comm is cut to 15 characters (gustguard-logge): the executable it is the start of.
+        full = next((f"gustguard-{n}" for n in ("plant", "indi", "nmpc", "bound", "logger")
+                     if f"gustguard-{n}"[:15] == comm), comm)
+        svc = by_service.setdefault(full, {})
         svc[name] = svc.get(name, 0) + 1
     s = json.load(open(f"{out}/run/summary.json"))["distributed"]
     states = s["samples"]["state"]

@@ -18,6 +18,11 @@ PACKAGES=(
   iproute2 procps iptables libnetfilter-queue-dev openssl libssl-dev
   python3 python3-numpy python3-matplotlib
 )
+# The view (docs/viewing.md): Chromium for the page's test; node and npm for deploy/view/setup.sh's
+# packages, unless a node with its npm is there (NodeSource's nodejs bundles npm and conflicts
+# with Debian's npm package).
+PACKAGES+=(chromium)
+command -v npm >/dev/null || PACKAGES+=(nodejs npm)
 
 missing=()
 for p in "${PACKAGES[@]}"; do

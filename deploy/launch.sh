@@ -6,8 +6,11 @@
 #                    [--bin DIR] [--services plant,logger,...] [--log-level LEVEL] [--no-rt]
 #                    [--qos-of svc=FILE[,svc=FILE]] [--netns-of svc=NS[,svc=NS]] [--keep-awake]
 #                    [--worker-priority P] [--pin|--no-pin] [--restart LIST] [--restart-delay-s S]
-#                    [--secure [--certs DIR]] [--standby]
+#                    [--secure [--certs DIR]] [--standby] [--view [PORT]]
 #
+# --view [PORT]: gustguard-bridge on the run's domain, the run live in a browser and in Foxglove
+# on 127.0.0.1:PORT (default 8765, 0: any free one; DIR/logs/bridge.log says which);
+# docs/viewing.md.
 # --standby adds a second NMPC worker, `gustguard-nmpc --standby` (service "standby", on the
 # worker's CPU and priority), and tells every service the run has two (--workers 2): one worker's
 # plans drive indi, the other's take over when it stops (docs/architecture.md, "Standby worker").
@@ -55,7 +58,7 @@ scenario="" out="" clock=lockstep domain="" log_level=info rt=1
 bin="${GUSTGUARD_BIN:-$root/build/bin}"
 services="logger,bound,nmpc,indi,plant"
 qos_of="" netns_of="" keep_awake=0 worker_prio=50 pin=auto restart="" restart_delay=0.5
-secure=0 certs="" standby=0
+secure=0 certs="" standby=0 view=""
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 die() { echo "launch.sh: $*" >&2; exit 2; }
 while [ $# -gt 0 ]; do
@@ -73,6 +76,7 @@ while [ $# -gt 0 ]; do
     --log-level) log_level=$2; shift 2 ;;
     --no-rt) rt=0; shift ;;
     --standby) standby=1; shift ;;
+    --view) if [[ ${2:-} =~ ^[0-9]+$ ]]; then view=$2; shift 2; else view=8765; shift; fi ;;
     --keep-awake) keep_awake=1; shift ;;
     --worker-priority) worker_prio=$2; shift 2 ;;
     --pin) pin=1; shift ;;
@@ -106,6 +110,8 @@ case "$log_level" in trace|debug|info|warn|error|critical|off) ;;
 . "$root/deploy/launch/processes.sh"
 . "$root/deploy/launch/outputs.sh"
 if scenario_requires_security "$scenario"; then secure=1; fi
+. "$here/view/launch-view.sh"
+if [ -n "$view" ]; then check_view; fi
 if [ $keep_awake = 1 ] && [ "$clock" != realtime ]; then
   die "--keep-awake is for --clock realtime (in lockstep the loops only slowed the run)"
 fi
@@ -277,6 +283,7 @@ on_exit() {
   local code=$?
   trap - EXIT INT TERM
   stop_all
+  stop_view
   stop_spinners
   cleanup_shm
   exit $code
@@ -298,6 +305,7 @@ if [ -n "${restartable[logger]:-}" ]; then
 fi
 declare -A starts=()
 start_ms=$(now_ms)
+if [ -n "$view" ]; then start_view; fi
 for s in "${svc_list[@]}"; do start_service "$s"; done
 
 # Supervision until the plant ends (or, without a plant, until every service has): a death is
@@ -376,6 +384,7 @@ else
 fi
 for s in "${svc_list[@]}"; do if [ "${rc[$s]:-}" = stopping ]; then unset 'rc[$s]'; fi; done
 stop_all
+stop_view
 stop_spinners
 failed=()
 if [ $has_plant = 1 ] && [ "${rc[plant]}" != 0 ]; then failed+=(plant); fi

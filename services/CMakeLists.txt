@@ -14,3 +14,5 @@ add_subdirectory(top)
 add_subdirectory(indi)
 add_subdirectory(nmpc)
 add_subdirectory(bound)
+# The run in a browser and in Foxglove (gustguard-bridge), and as MCAP (gustguard-export).
+add_subdirectory(bridge)

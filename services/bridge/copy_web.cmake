@@ -1,0 +1,16 @@
+# cmake -DSRC=web -DNODE_MODULES=<build>/view/node_modules -DDEST=<dir> -P copy_web.cmake: the
+# page's files and, if the npm packages are installed, uPlot's script and style into DEST/vendor.
+file(MAKE_DIRECTORY ${DEST}/vendor)
+file(GLOB files ${SRC}/*)
+foreach(f ${files})
+  get_filename_component(name ${f} NAME)
+  configure_file(${f} ${DEST}/${name} COPYONLY)
+endforeach()
+foreach(f uPlot.iife.min.js uPlot.min.css)
+  if(EXISTS ${NODE_MODULES}/uplot/dist/${f})
+    configure_file(${NODE_MODULES}/uplot/dist/${f} ${DEST}/vendor/${f} COPYONLY)
+  endif()
+endforeach()
+if(EXISTS ${NODE_MODULES}/uplot/LICENSE)
+  configure_file(${NODE_MODULES}/uplot/LICENSE ${DEST}/vendor/uPlot.LICENSE COPYONLY)
+endif()

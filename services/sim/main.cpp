@@ -18,10 +18,22 @@ int main(int argc, char** argv) {
   int workers = gustguard::study::default_workers();
   bool quick = false, no_figures = false;
   auto* scen = app.add_option("--scenario", scenario_path, "scenario YAML file");
-  auto* su =
-      app.add_option("--suite", suite, "run a study instead: paper, authority, gustmap, bounds")
-          ->check(CLI::IsMember({"paper", "authority", "gustmap", "bounds"}));
+  auto* su = app.add_option("--suite", suite,
+                            "run a study instead: paper, authority, gustmap, bounds, robustness")
+                 ->check(CLI::IsMember({"paper", "authority", "gustmap", "bounds", "robustness"}));
   scen->excludes(su);
+  std::string study_file, shard;
+  std::vector<std::string> merge_dirs;
+  app.add_option("--study", study_file,
+                 "the robustness study file (default: the project's studies/robustness.yaml)");
+  app.add_option("--shard", shard,
+                 "I/N: run the I-th of N shares of the suite's runs (1-based) and write "
+                 "partial.json, for --merge");
+  auto* mg = app.add_option("--merge", merge_dirs,
+                            "DIR...: combine the partial.json of every shard into the suite's "
+                            "summary, report and figures in --out");
+  mg->excludes(scen);
+  mg->excludes(su);
   app.add_option("--out", out_dir, "run directory to write")->required();
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
   app.add_option("--workers", workers, "worker processes for a suite (default: cores)")
@@ -31,17 +43,36 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
-  if (scenario_path.empty() && suite.empty()) {
-    std::fprintf(stderr, "gustguard-sim: give --scenario FILE or --suite NAME\n");
+  if (scenario_path.empty() && suite.empty() && merge_dirs.empty()) {
+    std::fprintf(stderr, "gustguard-sim: give --scenario FILE, --suite NAME or --merge DIR...\n");
     return 2;
   }
-  if (!suite.empty()) {
+  if (!suite.empty() || !merge_dirs.empty()) {
     gustguard::study::SuiteOptions o;
     o.out_dir = std::filesystem::absolute(out_dir).string();
     o.scenarios_dir = gustguard::scenario::scenarios_dir();
+    o.study_file = study_file.empty()
+                       ? gustguard::scenario::scenarios_dir() + "/../studies/robustness.yaml"
+                       : study_file;
     o.workers = workers;
     o.quick = quick;
     o.figures = !no_figures;
+    if (!shard.empty()) {
+      long i = 0, n = 0;
+      char tail = 0;
+      if (std::sscanf(shard.c_str(), "%ld/%ld%c", &i, &n, &tail) != 2 || n < 1 || i < 1 || i > n) {
+        std::fprintf(stderr, "gustguard-sim: --shard '%s': expected I/N with 1 <= I <= N\n",
+                     shard.c_str());
+        return 2;
+      }
+      if (suite != "robustness") {
+        std::fprintf(stderr,
+                     "gustguard-sim: --shard: only --suite robustness splits into shards\n");
+        return 2;
+      }
+      o.shard_index = i - 1;
+      o.shard_count = n;
+    }
     if (quick) {
       o.duration_s = 3.0;
       o.identification_gusts = {2.0, 4.0};
@@ -58,12 +89,15 @@ int main(int argc, char** argv) {
       if (suite == "authority") gustguard::study::run_authority_suite(o, log);
       if (suite == "gustmap") gustguard::study::run_gustmap_suite(o, log);
       if (suite == "bounds") gustguard::study::run_bounds_suite(o, log);
+      if (suite == "robustness") gustguard::study::run_robustness_suite(o, log);
+      if (!merge_dirs.empty()) gustguard::study::merge_suite(merge_dirs, o, log);
       spdlog::info("wrote {}/report.md, summary.json, manifest.json", o.out_dir);
     } catch (const gustguard::config::ConfigError& e) {
       std::fprintf(stderr, "gustguard-sim: %s\n", e.what());
       return 2;
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "gustguard-sim: suite %s: %s\n", suite.c_str(), e.what());
+      std::fprintf(stderr, "gustguard-sim: suite %s: %s\n", suite.empty() ? "merge" : suite.c_str(),
+                   e.what());
       return 1;
     }
     return 0;

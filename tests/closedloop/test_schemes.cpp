@@ -125,3 +125,36 @@ TEST(scheme, PitchDamperExampleRunsAndIsValidated) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("controller.pitch_damper.k_alpha"), std::string::npos) << bad.output;
 }
+
+// A plant that is not its model (docs/results.md, "Robustness to model error"): a flap half as
+// effective and a spring 20 % softer than modelled. The paper's INDI-coupled scheme keeps an LCO
+// there; with the online model correction it removes it, and on the paper's own plant the
+// correction changes the headline run by little.
+TEST(indi, ModelCorrectionHoldsAWeakFlapAndASoftSpring) {
+  TempDir tmp("cl_indi_corrected");
+  const std::string plant =
+      "plant:\n  parameter_overrides:\n    c_mb: -0.3175\n    c_lb: 1.679\n"
+      "    k_a: [2.256, -22.1, 1315.5, -8580, 17289.7]\n";
+  auto with_plant = [&](const std::string& base, const std::string& name) {
+    const auto p = tmp.path() / (name + ".yaml");
+    std::ofstream(p) << gg_test::read_file(source_path("deploy/scenarios/" + base + ".yaml"))
+                     << plant;
+    return p.string();
+  };
+  const auto paper = run_sim(with_plant("indi_robust_nmpc_online_g4", "paper"), tmp.path() / "p");
+  const auto corr =
+      run_sim(with_plant("indi_robust_nmpc_corrected_g4", "corrected"), tmp.path() / "c");
+  ASSERT_EQ(paper.exit_code, 0) << paper.output;
+  ASSERT_EQ(corr.exit_code, 0) << corr.output;
+  EXPECT_GT(paper.summary["lco_pitch_amplitude_deg"].get<double>(), 1.0);
+  EXPECT_LT(corr.summary["lco_pitch_amplitude_deg"].get<double>(), 0.05);
+  // The manifest holds both parameter sets.
+  EXPECT_DOUBLE_EQ(corr.manifest["parameters"]["c_mb"].get<double>(), -0.635);
+  EXPECT_DOUBLE_EQ(corr.manifest["plant_parameters"]["c_mb"].get<double>(), -0.3175);
+
+  const auto nominal =
+      run_sim(source_path("deploy/scenarios/indi_robust_nmpc_corrected_g4.yaml"), tmp.path() / "n");
+  ASSERT_EQ(nominal.exit_code, 0) << nominal.output;
+  EXPECT_LT(nominal.summary["lco_pitch_amplitude_deg"].get<double>(), 0.05);
+  EXPECT_NEAR(nominal.summary["peak_pitch_deg"].get<double>(), 22.75, 0.1);
+}

@@ -190,3 +190,84 @@ TEST(suite, BadPublishedFiguresAreRefusedWithFileAndKey) {
   EXPECT_NE(out.find("wbar.nmpc_100hz"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(tmp.path() / "paper" / "runs" / "open_loop")) << "ran before the check";
 }
+
+namespace {
+
+// A robustness study small enough for CI: three draws of two schemes, one second each.
+std::string small_study(const fs::path& dir) {
+  const fs::path p = dir / "study.yaml";
+  std::ofstream(p) << "name: small\ndraws: 3\nquick_draws: 3\nseed: 7\nduration_s: 1.0\n"
+                      "gust_mps: 4.0\nschemes:\n  open_loop: openloop_g4\n  nmpc: nmpc_100hz_g4\n"
+                      "factors:\n  k_a0: {scale: [0.8, 1.2]}\n  flap: {scale: [0.5, 1.5]}\n"
+                      "  sensor_delay_ms: {value: [0, 3]}\n"
+                      "noise_std: [1.0e-4, 1.0e-3, 1.0e-3, 1.0e-2, 1.0e-3]\n"
+                      "noise_scale: [0.0, 1.0]\n";
+  return p.string();
+}
+
+// The summary without what depends on the wall clock.
+json without_wall_times(json s) {
+  s.erase("wall_s");
+  for (json& r : s["runs"]) r.erase("wall_s");
+  return s;
+}
+
+}  // namespace
+
+// `--shard I/N` runs share I of the draws and `--merge` combines the shares into the summary a
+// single run writes: equal to it but for wall times, whatever the number of shards.
+TEST(suite, RobustnessShardsMergeIntoTheSingleRunsSummary) {
+  TempDir tmp("robustness_shards");
+  const std::string study = small_study(tmp.path());
+  const std::string common =
+      " --suite robustness --no-figures --workers 1 --log-level warn --study '" + study + "'";
+  std::string out;
+  ASSERT_EQ(run(common + " --out '" + (tmp.path() / "one").string() + "'", &out), 0) << out;
+  std::string dirs;
+  for (int i = 1; i <= 2; ++i) {
+    const fs::path d = tmp.path() / ("shard" + std::to_string(i));
+    ASSERT_EQ(run(common + " --shard " + std::to_string(i) + "/2 --out '" + d.string() + "'", &out),
+              0)
+        << out;
+    ASSERT_TRUE(fs::exists(d / "partial.json"));
+    dirs += " '" + d.string() + "'";
+  }
+  ASSERT_EQ(run("--merge" + dirs + " --no-figures --log-level warn --out '" +
+                    (tmp.path() / "merged").string() + "'",
+                &out),
+            0)
+      << out;
+  const json one = json::parse(gg_test::read_file(tmp.path() / "one" / "summary.json"));
+  const json merged = json::parse(gg_test::read_file(tmp.path() / "merged" / "summary.json"));
+  EXPECT_EQ(one["runs"].size(), 6u);
+  EXPECT_EQ(without_wall_times(one), without_wall_times(merged));
+  EXPECT_NE(gg_test::read_file(tmp.path() / "merged" / "report.md").find("| nmpc | 3 |"),
+            std::string::npos);
+  // Draws differ in their plant (the factors are drawn per draw).
+  EXPECT_NE(one["runs"][0]["factors"]["k_a0"], one["runs"][2]["factors"]["k_a0"]);
+
+  // A shard missing, or given twice, is refused with the file and what was expected.
+  EXPECT_EQ(run("--merge '" + (tmp.path() / "shard1").string() + "' --log-level warn --out '" +
+                    (tmp.path() / "bad").string() + "'",
+                &out),
+            2);
+  EXPECT_NE(out.find("expected all 2 shards"), std::string::npos) << out;
+  out.clear();
+  EXPECT_EQ(run(common + " --shard 3/2 --out '" + (tmp.path() / "x").string() + "'", &out), 2);
+  EXPECT_NE(out.find("expected I/N"), std::string::npos) << out;
+}
+
+// A study file is validated as a scenario is: file, key and what was expected.
+TEST(suite, BadRobustnessStudyIsRefusedWithFileAndKey) {
+  TempDir tmp("robustness_bad");
+  const fs::path p = tmp.path() / "bad.yaml";
+  std::ofstream(p)
+      << "draws: 3\nschemes:\n  nmpc: nmpc_100hz_g4\nfactors:\n  wingspan: {scale: [1, 2]}\n";
+  std::string out;
+  EXPECT_EQ(run("--suite robustness --no-figures --log-level warn --study '" + p.string() +
+                    "' --out '" + (tmp.path() / "o").string() + "'",
+                &out),
+            2);
+  EXPECT_NE(out.find("factors.wingspan"), std::string::npos) << out;
+  EXPECT_NE(out.find(p.string()), std::string::npos) << out;
+}

@@ -110,7 +110,13 @@ INSTANTIATE_TEST_SUITE_P(
                       Scheme{"disturbance_aware_nmpc", "disturbance_aware_nmpc",
                              "  wbar: 1200\n  disturbance_aware_nmpc: {law: hold}\n", 29},
                       Scheme{"disturbance_aware_nmpc_online_decay", "disturbance_aware_nmpc",
-                             "  wbar: online\n  disturbance_aware_nmpc: {law: decay}\n", 30}),
+                             "  wbar: online\n  disturbance_aware_nmpc: {law: decay}\n", 30},
+                      // A plant that is not the model (a softer spring, a weaker flap): the
+                      // plant service flies plant.parameter_overrides, the controllers do not.
+                      Scheme{"indi_robust_nmpc_online_mismatched_plant", "indi_robust_nmpc",
+                             "  wbar: online\nplant:\n  parameter_overrides:\n    c_mb: -0.4445\n"
+                             "    c_lb: 2.3506\n    k_a: [2.538, -22.1, 1315.5, -8580, 17289.7]\n",
+                             31}),
     [](const auto& info) { return info.param.name; });
 
 // The logger loses nothing: every state seq from the first to the last, every plan of the

@@ -187,6 +187,41 @@ TEST_F(Validation, ParameterOverridesAreChecked) {
   }
 }
 
+TEST_F(Validation, PlantOverridesChangeThePlantAloneAndKaIsAListOfFive) {
+  const auto s =
+      load_scenario(write("p.yaml", kGood + "parameter_overrides:\n  c_lb: 6.716\n"
+                                            "plant:\n  parameter_overrides:\n"
+                                            "    c_mb: -0.3175\n"
+                                            "    k_a: [2.256, -22.1, 1315.5, -8580, 17289.7]\n"));
+  // The model has the top-level overrides only; the plant has both.
+  EXPECT_DOUBLE_EQ(s.params.c_lb, 6.716);
+  EXPECT_DOUBLE_EQ(s.params.c_mb, -0.635);
+  EXPECT_DOUBLE_EQ(s.params.k_a[0], 2.82);
+  const auto p = s.plant_params();
+  EXPECT_DOUBLE_EQ(p.c_lb, 6.716);
+  EXPECT_DOUBLE_EQ(p.c_mb, -0.3175);
+  EXPECT_DOUBLE_EQ(p.k_a[0], 2.256);
+  EXPECT_DOUBLE_EQ(p.k_a[4], 17289.7);
+  EXPECT_TRUE(s.plant_differs());
+  // The manifest's dump gives k_a back as its list.
+  const nlohmann::json j = gustguard::scenario::to_json(s);
+  EXPECT_EQ(j["plant"]["parameter_overrides"]["k_a"].size(), 5u);
+  EXPECT_DOUBLE_EQ(j["plant"]["parameter_overrides"]["c_mb"].get<double>(), -0.3175);
+  EXPECT_FALSE(load_scenario(write("q.yaml", kGood)).plant_differs());
+}
+
+TEST_F(Validation, BadPlantOverridesNameTheirKey) {
+  expect_refused(kGood + "plant:\n  parameter_overrides:\n    w_c: -3\n",
+                 "plant.parameter_overrides.w_c", 0, "expected a number");
+  expect_refused(kGood + "plant:\n  parameter_overrides:\n    span: 3\n",
+                 "plant.parameter_overrides.span", 0, "k_a (a list of five)");
+  expect_refused(kGood + "plant:\n  parameter_overrides:\n    k_a: [1, 2, 3]\n",
+                 "plant.parameter_overrides.k_a", 0, "5");
+  expect_refused(kGood + "plant:\n  parameter_overrides:\n    k_a: [-1, 0, 0, 0, 0]\n",
+                 "plant.parameter_overrides.k_a", 0, "k_a[0] > 0");
+  expect_refused(kGood + "plant:\n  gain: 3\n", "plant.gain", 0, "");
+}
+
 TEST_F(Validation, SimulatorExitsTwoWithTheMessage) {
   const std::string sim = std::string(GUSTGUARD_BINARY_DIR) + "/bin/gustguard-sim";
   const std::string bad = write("bad.yaml", replace(kGood, "duration_s: 1.0", "duration_s: -1"));

@@ -1,10 +1,12 @@
 #include "gustguard/model/params.hpp"
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <vector>
 
+#include "gustguard/config/data_dir.hpp"
 #include "gustguard/config/reader.hpp"
 
 namespace gustguard::model {
@@ -58,10 +60,7 @@ void check_consistency(const Params& p, const std::string& origin) {
 
 const char* to_string(GustCoupling c) { return c == GustCoupling::kPaper ? "paper" : "aero_only"; }
 
-std::string params_dir() {
-  if (const char* env = std::getenv("GUSTGUARD_PARAMS_DIR")) return env;
-  return std::string(GUSTGUARD_SOURCE_DIR) + "/deploy/params";
-}
+std::string params_dir() { return config::data_dir("params", "GUSTGUARD_PARAMS_DIR"); }
 
 Params load_params(const std::string& name_or_path) {
   const bool is_path = name_or_path.find('/') != std::string::npos ||
@@ -91,21 +90,38 @@ Params load_params(const std::string& name_or_path) {
   return p;
 }
 
+std::string ka_key(int i) { return "k_a.c" + std::to_string(i); }
+
 void apply_overrides(Params& p, const std::map<std::string, double>& overrides,
-                     const std::string& origin) {
+                     const std::string& origin, const std::string& prefix) {
   for (const auto& [key, value] : overrides) {
     bool found = false;
+    for (int i = 0; i < 5; ++i) {
+      if (key != ka_key(i)) continue;
+      if (!std::isfinite(value) || (i == 0 && !(value > 0.0))) {
+        throw ConfigError(origin, prefix + ".k_a", 0,
+                          i == 0 ? "expected the linear pitch stiffness k_a[0] > 0"
+                                 : "expected finite coefficients");
+      }
+      p.k_a[static_cast<size_t>(i)] = value;
+      found = true;
+    }
     for (const Field& f : fields()) {
       if (key == f.key) {
         if (!f.range.contains(value)) {
-          throw ConfigError(origin, "parameter_overrides." + key, 0,
+          throw ConfigError(origin, prefix + "." + key, 0,
                             "expected a number " + f.range.describe());
         }
         p.*(f.member) = value;
         found = true;
       }
     }
-    if (!found) throw ConfigError(origin, "parameter_overrides." + key, 0, "unknown parameter");
+    if (!found) {
+      std::string known;
+      for (const Field& f : fields()) known += std::string(f.key) + ", ";
+      throw ConfigError(origin, prefix + "." + key, 0,
+                        "a parameter of the wing: one of " + known + "k_a (a list of five)");
+    }
   }
   check_consistency(p, origin);
 }

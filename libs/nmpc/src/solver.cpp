@@ -59,6 +59,8 @@ Solver::~Solver() = default;
 
 const Ocp& Solver::ocp() const { return impl_->tnlp->ocp(); }
 
+void Solver::set_model(const model::Params& p) { impl_->tnlp->ocp().set_model(p); }
+
 void Solver::reset() { impl_->warm_next = false; }
 bool Solver::next_is_warm() const { return impl_->warm_next; }
 

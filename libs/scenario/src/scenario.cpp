@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "gustguard/config/data_dir.hpp"
 #include "gustguard/config/reader.hpp"
 #include "gustguard/nmpc/plan.hpp"
 
@@ -56,6 +57,21 @@ const std::vector<SchemeEntry>& scheme_table() {
   return t;
 }
 
+// A parameter_overrides map: each scalar parameter by name (its range is checked by
+// model::apply_overrides), k_a as its list of five coefficients.
+std::map<std::string, double> read_overrides(ConfigReader& r, const std::string& key) {
+  std::map<std::string, double> o;
+  for (const std::string& k : r.keys(key)) {
+    if (k == "k_a") {
+      const std::vector<double> ka = r.numbers(key + ".k_a", std::nullopt, 5);
+      for (int i = 0; i < 5; ++i) o[model::ka_key(i)] = ka[static_cast<size_t>(i)];
+    } else {
+      o[k] = r.number(key + "." + k, std::nullopt);
+    }
+  }
+  return o;
+}
+
 }  // namespace
 
 const std::vector<std::string>& known_schemes() {
@@ -67,10 +83,7 @@ const std::vector<std::string>& known_schemes() {
   return s;
 }
 
-std::string scenarios_dir() {
-  if (const char* env = std::getenv("GUSTGUARD_SCENARIOS_DIR")) return env;
-  return std::string(GUSTGUARD_SOURCE_DIR) + "/deploy/scenarios";
-}
+std::string scenarios_dir() { return config::data_dir("scenarios", "GUSTGUARD_SCENARIOS_DIR"); }
 
 long Scenario::samples() const { return std::lround(duration_s / dt_s); }
 
@@ -87,10 +100,8 @@ Scenario load_scenario(const std::string& path) {
   s.gust.start_s = r.number("gust.start_s", 0.0, Range::closed(0.0, 3600.0));
 
   s.parameters = r.string("parameters", std::string("paper"));
-  for (const std::string& k : r.keys("parameter_overrides")) {
-    // Each parameter's own range is checked by model::apply_overrides.
-    s.parameter_overrides[k] = r.number("parameter_overrides." + k, std::nullopt);
-  }
+  s.parameter_overrides = read_overrides(r, "parameter_overrides");
+  s.plant_parameter_overrides = read_overrides(r, "plant.parameter_overrides");
   const std::vector<double> x0 =
       r.numbers("initial_state", std::vector<double>(model::kNx, 0.0), model::kNx);
   for (int i = 0; i < model::kNx; ++i) s.initial_state[i] = x0[i];
@@ -133,6 +144,20 @@ Scenario load_scenario(const std::string& path) {
       r.string("controller.hessian", std::string("exact"), {"exact", "quasi_newton"}) == "exact";
   n.single_shooting = r.string("controller.formulation", std::string("single_shooting"),
                                {"multiple_shooting", "single_shooting"}) == "single_shooting";
+  ModelCorrectionConfig& mc = c.model_correction;
+  mc.law = r.string("controller.model_correction.law", mc.law, {"none", "rls"});
+  mc.memory_s =
+      r.number("controller.model_correction.memory_s", mc.memory_s, {0.0, 1000.0, true, false});
+  if (mc.on() && c.scheme != "indi_robust_nmpc" && c.scheme != "disturbance_aware_nmpc") {
+    r.fail("controller.model_correction.law",
+           "'rls' needs scheme indi_robust_nmpc or disturbance_aware_nmpc (the estimate comes "
+           "from INDI)");
+  }
+  if (mc.on() && c.nmpc_period_ticks != 1) {
+    r.fail("controller.model_correction.law",
+           "expected controller.nmpc_period_ticks 1: INDI and the worker update the estimate on "
+           "the same ticks");
+  }
   TighteningConfig& t = c.tightening;
   t.lipschitz = r.number("controller.lipschitz", t.lipschitz, {0.0, 1.0e4, true, false});
   t.limit_deg = r.number("controller.limit_deg", t.limit_deg, {0.0, 90.0, true, false});
@@ -192,15 +217,39 @@ Scenario load_scenario(const std::string& path) {
   s.security.dds = r.boolean("security.dds", false);
 
   r.finish();
+  resolve_parameters(s);
+  return s;
+}
 
+void resolve_parameters(Scenario& s) {
   // The parameter set: errors there name the parameter file; overrides name the scenario.
   s.params =
       model::load_params(s.parameters.find('/') != std::string::npos &&
                                  !std::filesystem::path(s.parameters).is_absolute()
                              ? (std::filesystem::path(s.file).parent_path() / s.parameters).string()
                              : s.parameters);
-  model::apply_overrides(s.params, s.parameter_overrides, s.file);
-  return s;
+  model::apply_overrides(s.params, s.parameter_overrides, s.file, "parameter_overrides");
+  (void)s.plant_params();
+}
+
+model::Params Scenario::plant_params() const {
+  model::Params p = params;
+  model::apply_overrides(p, plant_parameter_overrides, file, "plant.parameter_overrides");
+  return p;
+}
+
+nlohmann::json overrides_json(const std::map<std::string, double>& o) {
+  nlohmann::json j = nlohmann::json::object();
+  std::vector<double> ka;
+  for (int i = 0; i < 5; ++i) {
+    const auto it = o.find(model::ka_key(i));
+    if (it != o.end()) ka.push_back(it->second);
+  }
+  for (const auto& [k, v] : o) {
+    if (k.rfind("k_a.", 0) != 0) j[k] = v;
+  }
+  if (ka.size() == 5) j["k_a"] = ka;
+  return j;
 }
 
 nlohmann::json to_json(const model::Params& p) {
@@ -246,7 +295,9 @@ nlohmann::json to_json(const Scenario& s) {
       {"formulation", c.nmpc.single_shooting ? "single_shooting" : "multiple_shooting"},
       {"lipschitz", c.tightening.lipschitz},
       {"limit_deg", c.tightening.limit_deg},
-      {"margin_deg", c.tightening.margin_deg}};
+      {"margin_deg", c.tightening.margin_deg},
+      {"model_correction",
+       {{"law", c.model_correction.law}, {"memory_s", c.model_correction.memory_s}}}};
   if (c.wbar_online) {
     controller["wbar"] = "online";
   } else {
@@ -267,7 +318,8 @@ nlohmann::json to_json(const Scenario& s) {
             {"frequency_hz", s.gust.frequency_hz},
             {"start_s", s.gust.start_s}}},
           {"parameters", s.parameters},
-          {"parameter_overrides", s.parameter_overrides},
+          {"parameter_overrides", overrides_json(s.parameter_overrides)},
+          {"plant", {{"parameter_overrides", overrides_json(s.plant_parameter_overrides)}}},
           {"initial_state", x0},
           {"controller", controller},
           {"indi",

@@ -7,7 +7,7 @@ namespace gustguard::scheme {
 
 CommandHold::CommandHold(const scenario::Scenario& s)
     : closed_loop_(s.closed_loop()),
-      beta_max_(s.params.beta_max),
+      beta_max_(s.plant_params().beta_max),  // the plant's actuator
       fresh_ns_(1.5 * s.controller.control_period_s * 1e9),
       hold_ns_(s.realtime.command_hold_ms * 1e6) {}
 

@@ -5,6 +5,7 @@
 
 #include "gustguard/indi/command_law.hpp"
 #include "gustguard/indi/disturbance_estimator.hpp"
+#include "gustguard/indi/model_correction.hpp"
 #include "gustguard/indi/sensor_filter.hpp"
 #include "gustguard/model/wing_model.hpp"
 #include "gustguard/nmpc/from_scenario.hpp"
@@ -40,7 +41,12 @@ class IndiStageImpl final : public IndiStage {
                       ? std::make_unique<DegradedLaw>(
                             s.params, s.controller.control_period_s,
                             degraded_weights(s.controller.nmpc.Q_u, s.degraded.input_weight_scale))
-                      : nullptr) {}
+                      : nullptr),
+        correction_(
+            s.controller.model_correction.on()
+                ? std::make_unique<indi::ModelCorrection>(s.params, s.controller.control_period_s,
+                                                          s.controller.model_correction.memory_s)
+                : nullptr) {}
 
   static DegradedLaw::Weights degraded_weights(double Q_u, double scale) {
     DegradedLaw::Weights w = DegradedLaw::nmpc_weights(Q_u);
@@ -50,6 +56,7 @@ class IndiStageImpl final : public IndiStage {
 
   void on_sample(long /*seq*/, double /*t*/, const model::State& measured) override {
     filter_.update(measured);
+    measured_ = measured;
   }
 
   EstimateSample estimate(long tick, long seq) const override {
@@ -93,7 +100,19 @@ class IndiStageImpl final : public IndiStage {
       c.beta_ref = 0.0;
     }
 
-    const Eigen::Vector2d w = current();  // [m/s^2, rad/s^2]
+    Eigen::Vector2d w = current();  // [m/s^2, rad/s^2]
+    Eigen::Vector2d g = estimator_.g();
+    if (correction_) {
+      // Once per tick, from the numbers the worker has too (this tick's state sample and
+      // estimate): both hold the same correction. INDI then acts on what the corrected model
+      // does not explain, through the corrected flap.
+      if (tick > corrected_tick_ && settled() && w.allFinite()) {
+        correction_->update(measured_, w);
+        corrected_tick_ = tick;
+      }
+      w -= correction_->explained(measured_);
+      g = correction_->g();
+    }
     // What INDI acts on: the estimate less what the plan's prediction already carries at this
     // age (zero for the nominal prediction and without a plan), so that a disturbance the plan
     // foresaw is not rejected twice. What the residue measures: the estimate less what the plan
@@ -110,7 +129,7 @@ class IndiStageImpl final : public IndiStage {
     // The degraded mode rejects the disturbance with INDI in every scheme: the degraded law
     // alone does not remove the LCO (docs/indi.md, "Degraded mode").
     if (compensate_ || (!usable && degraded_ && filter_.started())) {
-      c.beta_d = indi::desired_deflection(estimator_.g(), c.beta_ref, unforeseen);
+      c.beta_d = indi::desired_deflection(g, c.beta_ref, unforeseen);
       cmd = indi::bounded_command(c.u0, c.beta_d, c.beta_f, k_u_, limit_);
     } else {
       c.beta_d = c.beta_ref;
@@ -121,7 +140,7 @@ class IndiStageImpl final : public IndiStage {
     c.nonfinite = cmd.nonfinite;
 
     if (residue != nullptr) {
-      const Eigen::Vector2d r = indi::residue(mispredicted, estimator_.g(), c.beta_f, c.beta_ref);
+      const Eigen::Vector2d r = indi::residue(mispredicted, g, c.beta_f, c.beta_ref);
       residue->seq = seq;
       residue->tick = tick;
       residue->w_h = w[0];
@@ -167,7 +186,10 @@ class IndiStageImpl final : public IndiStage {
   double period_ms_;   // [ms] control period
   double max_age_ms_;  // [ms] oldest plan still used
   long settle_samples_;
-  std::unique_ptr<DegradedLaw> degraded_;  // null: the zero plan
+  std::unique_ptr<DegradedLaw> degraded_;              // null: the zero plan
+  std::unique_ptr<indi::ModelCorrection> correction_;  // null: the model as given
+  model::State measured_ = model::State::Zero();       // the newest sample
+  long corrected_tick_ = -1;                           // the correction's last update
 };
 
 }  // namespace

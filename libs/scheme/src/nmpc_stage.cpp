@@ -4,6 +4,7 @@
 #include <cmath>
 #include <memory>
 
+#include "gustguard/indi/model_correction.hpp"
 #include "gustguard/nmpc/from_scenario.hpp"
 #include "gustguard/nmpc/solver.hpp"
 #include "gustguard/scheme/stages.hpp"
@@ -15,7 +16,13 @@ namespace {
 class NmpcStageImpl final : public NmpcStage {
  public:
   NmpcStageImpl(const scenario::Scenario& s, double time_limit_ms)
-      : order_(s), solver_(s.params, options(s, time_limit_ms)) {}
+      : order_(s),
+        solver_(s.params, options(s, time_limit_ms)),
+        correction_(
+            s.controller.model_correction.on()
+                ? std::make_unique<indi::ModelCorrection>(s.params, s.controller.control_period_s,
+                                                          s.controller.model_correction.memory_s)
+                : nullptr) {}
 
   static nmpc::SolverOptions options(const scenario::Scenario& s, double time_limit_ms) {
     nmpc::SolverOptions o = nmpc::solver_options(s.controller, s.gust);
@@ -32,6 +39,16 @@ class NmpcStageImpl final : public NmpcStage {
     try {
       nmpc::DisturbanceInput d;
       if (estimate.valid) d.w = {estimate.w_h, estimate.w_alpha};
+      if (correction_) {
+        // The same update as INDI's (indi_stage.cpp), from the same numbers: the prediction
+        // uses the corrected model, and carries only what that model does not explain.
+        if (tick > corrected_tick_ && estimate.valid && d.w.allFinite()) {
+          correction_->update(x, d.w);
+          corrected_tick_ = tick;
+          solver_.set_model(correction_->corrected());
+        }
+        if (estimate.valid) d.w -= correction_->explained(x);
+      }
       d.t_s = t;
       plan_ = solver_.solve(x, wbar, d);
     } catch (...) {
@@ -57,6 +74,8 @@ class NmpcStageImpl final : public NmpcStage {
   TickOrder order_;
   nmpc::Solver solver_;
   nmpc::Plan plan_;
+  std::unique_ptr<indi::ModelCorrection> correction_;  // null: the model as given
+  long corrected_tick_ = -1;
 };
 
 }  // namespace

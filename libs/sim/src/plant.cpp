@@ -9,10 +9,10 @@
 namespace gustguard::sim {
 
 Plant::Plant(const scenario::Scenario& s)
-    : model_(s.params),
+    : model_(s.plant_params()),
       gust_(s.gust),
       dt_(s.dt_s),
-      beta_max_(s.params.beta_max),
+      beta_max_(s.plant_params().beta_max),
       x_(s.initial_state),
       sensors_(s.sensors),
       rng_(s.sensors.seed) {

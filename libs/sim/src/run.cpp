@@ -77,6 +77,7 @@ Trajectory run(const scenario::Scenario& s, scheme::ControlScheme* scheme,
 
   std::vector<double> extra_values(extra.size(), 0.0);
   double beta_c = 0.0;
+  const double beta_max = s.plant_params().beta_max;  // the plant's actuator
   const long progress_every = std::max(1L, n / 20);
   for (long i = 0; i <= n; ++i) {
     const double t = plant.time();
@@ -85,7 +86,7 @@ Trajectory run(const scenario::Scenario& s, scheme::ControlScheme* scheme,
       const scheme::TickOutput out = scheme->on_tick(i / ticks_per_period, i, t);
       // What the actuator takes: the trajectory records the command applied (as the plant's
       // truth does in a distributed run).
-      beta_c = scheme::CommandHold::limited(out.beta_c, s.params.beta_max);
+      beta_c = scheme::CommandHold::limited(out.beta_c, beta_max);
       scheme->values(&extra_values);
       extra_values.resize(extra.size(), 0.0);
     }
@@ -139,6 +140,7 @@ nlohmann::json manifest_json(const scenario::Scenario& s, double wall_time_s,
 #endif
   return {{"scenario", scenario::to_json(s)},
           {"parameters", scenario::to_json(s.params)},
+          {"plant_parameters", scenario::to_json(s.plant_params())},
           {"version", GUSTGUARD_VERSION},
           {"build_type", build},
           {"host", host_name()},

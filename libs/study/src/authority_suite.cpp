@@ -20,10 +20,9 @@ nlohmann::json run_authority_suite(const SuiteOptions& o, const Log& log) {
   const std::string& runs = ctx.run.runs;
   const double D = o.duration_s, G = o.gust_mps;
   auto scaled = [](Scenario s, double k) {
-    s.params.c_lb *= k;
-    s.params.c_mb *= k;
-    s.parameter_overrides["c_lb"] = s.params.c_lb;
-    s.parameter_overrides["c_mb"] = s.params.c_mb;
+    s.parameter_overrides["c_lb"] = s.params.c_lb * k;
+    s.parameter_overrides["c_mb"] = s.params.c_mb * k;
+    scenario::resolve_parameters(s);
     return s;
   };
   std::vector<Case> a;

@@ -52,10 +52,9 @@ std::vector<Variant> variants() {
   };
   const auto authority = [](double k) {
     return [k](Scenario& s) {
-      s.params.c_lb *= k;
-      s.params.c_mb *= k;
-      s.parameter_overrides["c_lb"] = s.params.c_lb;
-      s.parameter_overrides["c_mb"] = s.params.c_mb;
+      s.parameter_overrides["c_lb"] = s.params.c_lb * k;
+      s.parameter_overrides["c_mb"] = s.params.c_mb * k;
+      scenario::resolve_parameters(s);
     };
   };
   const auto window = [](double w) { return [w](Scenario& s) { s.bound.window_s = w; }; };

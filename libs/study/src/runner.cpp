@@ -8,6 +8,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "gustguard/config/data_dir.hpp"
+#include "gustguard/config/reader.hpp"
 #include "gustguard/scheme/staged_scheme.hpp"
 #include "gustguard/sim/run.hpp"
 
@@ -91,10 +93,17 @@ void write_text(const std::string& path, const std::string& text) {
 
 void make_figures(const SuiteOptions& o, const std::string& suite, const Log& log) {
   if (!o.figures) return;
-  const std::string cmd = std::string("/usr/bin/python3 '") + GUSTGUARD_SOURCE_DIR +
-                          "/deploy/tools/plot_suite.py' --suite " + suite + " '" + o.out_dir + "'";
+  std::string tools;
+  try {
+    tools = config::data_dir("tools", "GUSTGUARD_TOOLS_DIR");
+  } catch (const config::ConfigError& e) {
+    log(std::string("figures: no plot_suite.py: ") + e.what());
+    return;
+  }
+  const std::string cmd =
+      "/usr/bin/python3 '" + tools + "/plot_suite.py' --suite " + suite + " '" + o.out_dir + "'";
   const int rc = std::system(cmd.c_str());
-  if (rc != 0) log("figures: deploy/tools/plot_suite.py failed (exit " + std::to_string(rc) + ")");
+  if (rc != 0) log("figures: " + tools + "/plot_suite.py failed (exit " + std::to_string(rc) + ")");
 }
 
 }  // namespace
@@ -176,7 +185,8 @@ Job prescient_job(const Scenario& s, int state) {
           [s, state] {
             PrescientOptions po;
             po.state_index = state;
-            const PrescientResult r = prescient_bound(s.params, s.gust, s.initial_state, po);
+            const PrescientResult r =
+                prescient_bound(s.plant_params(), s.gust, s.initial_state, po);
             json j = prescient_fields(r);
             j["peak"] = r.peak;
             j["peak_deg_or_mm"] = r.peak_deg_or_mm;

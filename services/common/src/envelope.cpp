@@ -50,8 +50,12 @@ void predict(const scenario::Scenario& s, const model::WingModel& wm, const mode
   }
 }
 
-Peaks simulate(const scenario::Scenario& s, const model::WingModel& wm, Flap flap) {
-  const double bm = s.params.beta_max;
+// `plant` is what the wing does (the scenario's plant parameters), `wm` the controllers' model:
+// INDI's disturbance is the plant's acceleration less the model's, and plans predict with the
+// model.
+Peaks simulate(const scenario::Scenario& s, const model::WingModel& plant,
+               const model::WingModel& wm, Flap flap) {
+  const double bm = plant.params().beta_max;
   const long ticks_per_period = std::max(1L, std::lround(s.controller.control_period_s / s.dt_s));
   const Eigen::Vector2d& g = wm.g_accel();
   // Long enough for a pumped limit cycle to settle (the peaks of the paper set's G = 4 m/s
@@ -86,7 +90,7 @@ Peaks simulate(const scenario::Scenario& s, const model::WingModel& wm, Flap fla
         break;
     }
     const double gw = s.gust.velocity(t);
-    const Eigen::Vector2d acc = wm.accel(x, gw);
+    const Eigen::Vector2d acc = plant.accel(x, gw);
     const Eigen::Vector2d w = acc - wm.f_accel(x) - g * x[model::kBeta];
     wm.derivative(x, u, gw, &A, &B);
     for (int r = 0; r < 2; ++r) {
@@ -102,14 +106,14 @@ Peaks simulate(const scenario::Scenario& s, const model::WingModel& wm, Flap fla
       p.finite = false;
       return p;
     }
-    if (k < n) x = model::rk4_step(wm, x, u, t, s.dt_s, s.gust);
+    if (k < n) x = model::rk4_step(plant, x, u, t, s.dt_s, s.gust);
   }
   return p;
 }
 
 // Everything an envelope holds that does not come from the simulation.
 void fill_configured(const scenario::Scenario& s, Envelope* e) {
-  e->beta_max = s.params.beta_max * (1.0 + 1e-9);
+  e->beta_max = std::max(s.params.beta_max, s.plant_params().beta_max) * (1.0 + 1e-9);
   e->gust_max = s.gust.amplitude_mps * (1.0 + 1e-12);
   e->pitch_limit = s.controller.tightening.limit_deg * kPi / 180.0 * (1.0 + 1e-9);
   e->dt_s = s.dt_s;
@@ -136,10 +140,11 @@ Envelope Envelope::loose(const scenario::Scenario& s) {
 
 Envelope envelope_of(const scenario::Scenario& s) {
   const model::WingModel wm(s.params);
+  const model::WingModel plant(s.plant_params());
   Peaks worst;
   for (Flap f :
        {Flap::kZero, Flap::kUp, Flap::kDown, Flap::kPumpPitch, Flap::kPumpPlunge, Flap::kSine}) {
-    const Peaks p = simulate(s, wm, f);
+    const Peaks p = simulate(s, plant, wm, f);
     bool finite = p.finite;
     for (double v : p.predicted) finite = finite && std::isfinite(v);
     if (!finite) {
@@ -165,7 +170,7 @@ Envelope envelope_of(const scenario::Scenario& s) {
   Envelope e;
   fill_configured(s, &e);
   const auto& sigma = s.sensors.noise_std;
-  const double bm = s.params.beta_max;
+  const double bm = std::max(s.params.beta_max, plant.params().beta_max);
   for (int i = 0; i < model::kNx; ++i) {
     e.truth[i] = kEnvelopeMargin * worst.x[i];
     if (i == model::kBeta) {

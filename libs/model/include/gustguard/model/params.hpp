@@ -46,15 +46,21 @@ struct Params {
 };
 
 // Loads a parameter set: `name_or_path` is a file path (contains '/' or ends in .yaml) or the
-// name of a set in the project's deploy/params/. Throws config::ConfigError with file, key, line.
+// name of a set in params_dir(). Throws config::ConfigError with file, key, line.
 Params load_params(const std::string& name_or_path);
 
-// Applies "key: value" overrides (scenario `parameter_overrides`) and re-validates; `origin`
-// names the file they came from for error messages.
-void apply_overrides(Params& p, const std::map<std::string, double>& overrides,
-                     const std::string& origin);
+// The override key of k_a's coefficient i (0-4): "k_a.c0" ... "k_a.c4". A scenario gives k_a as
+// its list of five; the overrides hold one entry per coefficient.
+std::string ka_key(int i);
 
-// The directory that holds the named parameter sets.
+// Applies "key: value" overrides (scenario `parameter_overrides`, `plant.parameter_overrides`)
+// and re-validates: every scalar parameter by name, k_a by ka_key(i). `origin` names the file
+// they came from for error messages.
+void apply_overrides(Params& p, const std::map<std::string, double>& overrides,
+                     const std::string& origin, const std::string& prefix = "parameter_overrides");
+
+// The directory that holds the named parameter sets: $GUSTGUARD_PARAMS_DIR, else the
+// executable's ../share/gustguard/params (config::data_dir).
 std::string params_dir();
 
 const char* to_string(GustCoupling c);

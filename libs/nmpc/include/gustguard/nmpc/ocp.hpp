@@ -72,6 +72,9 @@ class Ocp {
 
   const OcpConfig& config() const { return c_; }
   const model::WingModel& model() const { return model_; }
+  // The prediction model from here on (the online model correction, docs/indi.md); the
+  // problem's structure and scaling stay.
+  void set_model(const model::Params& p) { model_ = model::WingModel(p); }
   int horizon() const { return N_; }
   int n() const { return n_; }
   int m() const { return m_; }

@@ -76,6 +76,8 @@ class Solver {
 
   const SolverOptions& options() const { return options_; }
   const Ocp& ocp() const;
+  // The next solves predict with these parameters (Ocp::set_model); the warm start stays.
+  void set_model(const model::Params& p);
   // Largest |shooting defect| of the last solution, in scaled units (x ./ W_x).
   double last_defect() const;
 

@@ -38,6 +38,15 @@ struct TighteningConfig {
   double margin_deg = 5.0;  // the tightened bound is never tighter than this [deg]
 };
 
+// The online model correction (docs/indi.md, "Model correction"): INDI and the worker estimate
+// the plant's pitch-spring and flap-effectiveness errors from INDI's disturbance estimate, and
+// INDI's law and the NMPC's prediction use the corrected model.
+struct ModelCorrectionConfig {
+  std::string law = "none";  // none | rls
+  double memory_s = 1.0;     // [s] forgetting time constant
+  bool on() const { return law != "none"; }
+};
+
 struct ControllerConfig {
   // open_loop | nmpc | robust_nmpc | indi_robust_nmpc | disturbance_aware_nmpc | pitch_damper
   std::string scheme = "open_loop";
@@ -47,6 +56,7 @@ struct ControllerConfig {
   double control_period_s = 0.01;  // 100 Hz control tick
   NmpcConfig nmpc;
   TighteningConfig tightening;
+  ModelCorrectionConfig model_correction;
 };
 
 struct IndiConfig {
@@ -109,8 +119,12 @@ struct Scenario {
   double dt_s = 0.001;      // [s] plant step (1 kHz)
   model::Gust gust{4.0, 2.0, 0.0};
   std::string parameters = "paper";  // parameter set name or file
+  // Overrides of the wing both the controllers' model and the plant have (k_a by model::ka_key).
   std::map<std::string, double> parameter_overrides;
-  model::Params params;  // resolved set with overrides applied
+  model::Params params;  // the controllers' model: the set with parameter_overrides applied
+  // `plant.parameter_overrides`: the plant alone, on top of `params` (a wing that is not its
+  // model). Empty: the plant is the model.
+  std::map<std::string, double> plant_parameter_overrides;
   model::State initial_state = model::State::Zero();
   ControllerConfig controller;
   // Keys of schemes that carry their own parameters (controller.<scheme>.<key>), as read by
@@ -124,9 +138,15 @@ struct Scenario {
   SecurityConfig security;
 
   long samples() const;  // number of 1 kHz steps
+  bool plant_differs() const { return !plant_parameter_overrides.empty(); }
+  // What the plant integrates: params with plant_parameter_overrides applied (validated on load).
+  model::Params plant_params() const;
   bool closed_loop() const { return controller.scheme != "open_loop"; }
   // The worker solves with indi's disturbance estimate of the tick (the estimate topic).
-  bool uses_estimate() const { return controller.scheme == "disturbance_aware_nmpc"; }
+  // With the model correction the worker estimates the plant's errors from it too.
+  bool uses_estimate() const {
+    return controller.scheme == "disturbance_aware_nmpc" || controller.model_correction.on();
+  }
 };
 
 // The schemes the runner knows (for validation of controller.scheme).
@@ -134,6 +154,10 @@ const std::vector<std::string>& known_schemes();
 
 // Loads and validates; throws config::ConfigError (file, key, line, expected).
 Scenario load_scenario(const std::string& path);
+
+// Sets params from the set and parameter_overrides, and checks plant_parameter_overrides on top;
+// a study that changes the overrides calls it again. Errors name `s.file` and the override's key.
+void resolve_parameters(Scenario& s);
 
 // The scenario as loaded, defaults filled in, as YAML-compatible JSON text (for manifests).
 nlohmann::json to_json(const Scenario& s);

@@ -81,6 +81,8 @@ endif()
 
 add_subdirectory(libs)
 add_subdirectory(services)
+# Install rules, the build tree's share/gustguard and the Debian package (cmake/install.cmake).
+include(cmake/install.cmake)
 if(GUSTGUARD_BUILD_TESTS OR GUSTGUARD_FUZZ)
   enable_testing()
 endif()

@@ -53,9 +53,18 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/.." && pwd)
+# $deploy: the directory of this script and its data (launch/, security/, qos/, scenarios/):
+# deploy/ of a checkout, or P/share/gustguard of an installed prefix, whose programs are in
+# P/bin (docs/architecture.md, "Several hosts"); a checkout's are in build/bin.
+deploy=$here
+if [ "$(basename "$here")" = gustguard ] && [ "$(basename "$root")" = share ]; then
+  default_bin=$(cd "$root/.." && pwd)/bin
+else
+  default_bin=$root/build/bin
+fi
 
 scenario="" out="" clock=lockstep domain="" log_level=info rt=1
-bin="${GUSTGUARD_BIN:-$root/build/bin}"
+bin="${GUSTGUARD_BIN:-$default_bin}"
 services="logger,bound,nmpc,indi,plant"
 qos_of="" netns_of="" keep_awake=0 worker_prio=50 pin=auto restart="" restart_delay=0.5
 secure=0 certs="" standby=0 view=""
@@ -106,9 +115,9 @@ case "$log_level" in trace|debug|info|warn|error|critical|off) ;;
 [[ $worker_prio =~ ^[0-9]{1,2}$ ]] || die "--worker-priority takes 0..99, not '$worker_prio'"
 [ -z "$certs" ] || [ -d "$certs" ] ||
   die "--certs $certs: not a directory (deploy/security/make-certs.sh OUTDIR makes one)"
-. "$root/deploy/security/launch-secure.sh"
-. "$root/deploy/launch/processes.sh"
-. "$root/deploy/launch/outputs.sh"
+. "$deploy/security/launch-secure.sh"
+. "$deploy/launch/processes.sh"
+. "$deploy/launch/outputs.sh"
 if scenario_requires_security "$scenario"; then secure=1; fi
 . "$here/view/launch-view.sh"
 if [ -n "$view" ]; then check_view; fi
@@ -174,7 +183,7 @@ if [ $pin = 1 ]; then
   fi
 fi
 scenario=$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")
-export FASTRTPS_DEFAULT_PROFILES_FILE="${FASTRTPS_DEFAULT_PROFILES_FILE:-$root/deploy/qos/loopback.xml}"
+export FASTRTPS_DEFAULT_PROFILES_FILE="${FASTRTPS_DEFAULT_PROFILES_FILE:-$deploy/qos/loopback.xml}"
 [ -f "$FASTRTPS_DEFAULT_PROFILES_FILE" ] ||
   die "FASTRTPS_DEFAULT_PROFILES_FILE=$FASTRTPS_DEFAULT_PROFILES_FILE: not a file (deploy/qos/loopback.xml is one)"
 # The run key (docs/security.md, "The run key"): every service of this run gets it in its
@@ -220,7 +229,7 @@ for s in "${svc_list[@]}"; do
   participant=""
   # Realtime with SCHED_FIFO: the worker and the logger talk over UDP, not shared memory
   # (deploy/qos/loopback.xml, profile gg.participant.loopback.udp, says why).
-  if [ "$clock" = realtime ] && [ $rt = 1 ] && [ "$profiles" = "$root/deploy/qos/loopback.xml" ]; then
+  if [ "$clock" = realtime ] && [ $rt = 1 ] && [ "$profiles" = "$deploy/qos/loopback.xml" ]; then
     case "$s" in nmpc|standby|logger) participant=gg.participant.loopback.udp ;; esac
   fi
   if [ -n "${svc_qos[$s]:-}" ]; then profiles=${svc_qos[$s]}; participant=""; fi

@@ -106,7 +106,7 @@ start_service() {
   # A restarted service talks over UDP: after a SIGKILL, Fast DDS 2.9's shared-memory port of
   # the dead process leaves a new participant deaf to the others' shared-memory traffic (seen:
   # a restarted logger received nothing; over UDP it received every later sample).
-  if [ "$n" -gt 0 ] && [ -z "${svc_participant[$s]}" ] && [ "${svc_profiles[$s]}" = "$root/deploy/qos/loopback.xml" ]; then
+  if [ "$n" -gt 0 ] && [ -z "${svc_participant[$s]}" ] && [ "${svc_profiles[$s]}" = "$deploy/qos/loopback.xml" ]; then
     env+=(GUSTGUARD_PARTICIPANT_PROFILE=gg.participant.loopback.udp)
   fi
   if [ "$n" = 0 ]; then

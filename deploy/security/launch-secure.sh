@@ -1,6 +1,6 @@
 # Sourced by deploy/launch.sh (docs/security.md, "Running it"): whether the scenario asks for DDS
 # Security, the certificates of the run and each service's secure profile. Uses launch.sh's
-# $root, $out, $certs and die.
+# $deploy, $out, $certs and die.
 
 # True if the scenario FILE says security.dds: true (block or flow style). A form this misses
 # (an anchor, say) still cannot run unsecured: each service checks the key itself and refuses a
@@ -17,12 +17,12 @@ scenario_requires_security() {
 # (a CA of the run's own: no participant of another run can join it).
 secure_setup() {
   if [ -n "$certs" ]; then
-    "$root/deploy/security/make-certs.sh" --check "$certs" ||
+    "$deploy/security/make-certs.sh" --check "$certs" ||
       die "--certs $certs: the DDS Security material does not check (deploy/security/make-certs.sh --check)"
     certs=$(cd "$certs" && pwd)
   else
     certs=$out/security
-    "$root/deploy/security/make-certs.sh" --force "$certs" ||
+    "$deploy/security/make-certs.sh" --force "$certs" ||
       { echo "launch.sh: could not make the run's certificates in $certs" >&2; exit 1; }
   fi
   mkdir -p "$out/security/profiles"
@@ -32,7 +32,7 @@ secure_setup() {
 # SERVICE's identity and grant (deploy/security/secure-profile.sh).
 secure_profile() {
   local p=$out/security/profiles/$1.xml
-  "$root/deploy/security/secure-profile.sh" "$certs" "$1" "$2" > "$p" ||
+  "$deploy/security/secure-profile.sh" "$certs" "$1" "$2" > "$p" ||
     die "$1: cannot make its secure profile from $2"
   echo "$p"
 }

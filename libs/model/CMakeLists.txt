@@ -1,4 +1,3 @@
 add_library(gg_model src/wing_model.cpp src/rk4.cpp src/params.cpp)
 target_include_directories(gg_model PUBLIC include)
 target_link_libraries(gg_model PUBLIC Eigen3::Eigen gg_config)
-target_compile_definitions(gg_model PRIVATE GUSTGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -3,4 +3,3 @@ find_package(nlohmann_json 3 REQUIRED)
 target_include_directories(gg_scenario PUBLIC include)
 target_link_libraries(gg_scenario PUBLIC gg_model gg_config nlohmann_json::nlohmann_json
                       PRIVATE gg_nmpc)  # nmpc::kMaxHorizon, the bound of horizon_steps
-target_compile_definitions(gg_scenario PRIVATE GUSTGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

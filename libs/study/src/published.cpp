@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 
+#include "gustguard/config/data_dir.hpp"
 #include "gustguard/config/reader.hpp"
 
 namespace gustguard::study::detail {
@@ -43,9 +44,7 @@ PublishedFigures published_figures(const SuiteOptions& o) {
 }
 
 std::string default_published_figures_path() {
-  const char* env = std::getenv("GUSTGUARD_REFERENCE_DIR");
-  return std::string(env != nullptr ? env : GUSTGUARD_SOURCE_DIR "/deploy/reference") +
-         "/zhang_wang_2024.yaml";
+  return config::data_dir("reference", "GUSTGUARD_REFERENCE_DIR") + "/zhang_wang_2024.yaml";
 }
 
 }  // namespace gustguard::study::detail

@@ -30,8 +30,8 @@ PublishedFigures load_published_figures(const std::string& path);
 // default_published_figures_path().
 PublishedFigures published_figures(const SuiteOptions& o);
 
-// deploy/reference/zhang_wang_2024.yaml of the source tree (GUSTGUARD_REFERENCE_DIR overrides
-// the directory).
+// zhang_wang_2024.yaml in $GUSTGUARD_REFERENCE_DIR, else in the executable's
+// ../share/gustguard/reference (config::data_dir).
 std::string default_published_figures_path();
 
 }  // namespace gustguard::study::detail

@@ -1,0 +1,12 @@
+# The install rules (cmake/install.cmake): a prefix installed, moved and run with the checkout
+# hidden (root: a mount namespace). Tier `system`, labels `system` and `install`.
+add_executable(test_install test_install.cpp ../system/system_helpers.cpp
+               ../system/trajectory_check.cpp)
+target_include_directories(test_install PRIVATE ../system)
+target_link_libraries(test_install PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(test_install PRIVATE GUSTGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                GUSTGUARD_BINARY_DIR="${CMAKE_BINARY_DIR}")
+set_target_properties(test_install PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_dependencies(test_install ${GUSTGUARD_PROGRAMS})
+gtest_discover_tests(test_install TEST_PREFIX "system." DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS "system;install" TIMEOUT 300)

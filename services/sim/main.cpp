@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "gustguard/config/data_dir.hpp"
 #include "gustguard/config/reader.hpp"
 #include "gustguard/scenario/scenario.hpp"
 #include "gustguard/sim/run.hpp"
@@ -51,9 +52,7 @@ int main(int argc, char** argv) {
     gustguard::study::SuiteOptions o;
     o.out_dir = std::filesystem::absolute(out_dir).string();
     o.scenarios_dir = gustguard::scenario::scenarios_dir();
-    o.study_file = study_file.empty()
-                       ? gustguard::scenario::scenarios_dir() + "/../studies/robustness.yaml"
-                       : study_file;
+    o.study_file = study_file;
     o.workers = workers;
     o.quick = quick;
     o.figures = !no_figures;
@@ -84,6 +83,10 @@ int main(int argc, char** argv) {
     }
     const auto log = [](const std::string& m) { spdlog::info("{}", m); };
     try {
+      if (o.study_file.empty() && suite == "robustness") {
+        o.study_file =
+            gustguard::config::data_dir("studies", "GUSTGUARD_STUDIES_DIR") + "/robustness.yaml";
+      }
       std::filesystem::create_directories(o.out_dir);
       if (suite == "paper") gustguard::study::run_paper_suite(o, log);
       if (suite == "authority") gustguard::study::run_authority_suite(o, log);

@@ -40,7 +40,7 @@ Metrics compute_metrics(const Trajectory& tr, double limit_deg) {
   if (tr.rows.empty()) return m;
   const double t_end = tr.rows.back()[ct];
   const double dt = tr.rows.size() > 1 ? tr.rows[1][ct] - tr.rows[0][ct] : 0.0;
-  double lo = 1e300, hi = -1e300, llo = 1e300, lhi = -1e300;
+  double lo = 1e300, hi = -1e300, llo = 1e300, lhi = -1e300, ls = 0, lss = 0, ln = 0;
   for (const auto& r : tr.rows) {
     const double a = rad2deg(r[ca]);
     lo = std::min(lo, a);
@@ -50,12 +50,17 @@ Metrics compute_metrics(const Trajectory& tr, double limit_deg) {
     if (r[ct] >= t_end - 1.0 - 1e-9) {
       llo = std::min(llo, a);
       lhi = std::max(lhi, a);
+      ls += a;
+      lss += a * a;
+      ln += 1;
     }
   }
   m.max_pitch_deg = hi;
   m.min_pitch_deg = lo;
   m.peak_pitch_deg = std::max(std::fabs(hi), std::fabs(lo));
   m.lco_pitch_amplitude_deg = 0.5 * (lhi - llo);
+  if (ln > 0)
+    m.lco_rms_amplitude_deg = std::sqrt(2.0 * std::max(0.0, lss / ln - (ls / ln) * (ls / ln)));
   return m;
 }
 
@@ -112,6 +117,7 @@ nlohmann::json summary_json(const scenario::Scenario& s, const Trajectory& tr) {
           {"peak_pitch_deg", m.peak_pitch_deg},
           {"peak_plunge_m", m.peak_plunge_m},
           {"lco_pitch_amplitude_deg", m.lco_pitch_amplitude_deg},
+          {"lco_rms_amplitude_deg", m.lco_rms_amplitude_deg},
           {"time_above_20deg_s", m.time_above_limit_s}};
 }
 

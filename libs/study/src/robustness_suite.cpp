@@ -171,6 +171,7 @@ json run_robustness_draws(const SuiteOptions& o, const RobustnessStudy& st, cons
               {"factors", d},
               {"peak_pitch_deg", sm["peak_pitch_deg"]},
               {"lco_pitch_amplitude_deg", sm["lco_pitch_amplitude_deg"]},
+              {"lco_rms_amplitude_deg", sm["lco_rms_amplitude_deg"]},
               {"time_above_20deg_s", sm["time_above_20deg_s"]},
               {"wall_s", sm["wall_s"]}};
     if (sm.contains("nmpc")) r["solver_failures"] = sm["nmpc"]["failures"];
@@ -205,6 +206,7 @@ json summarize_robustness(const RobustnessStudy& st, const SuiteOptions& o, json
   json schemes = json::array();
   for (const auto& [label, file] : st.schemes) {
     std::vector<double> peaks, lco, above, sat;
+    long rms_removed = 0;
     std::vector<bool> failed;
     std::vector<std::map<std::string, double>> fac;
     long solver_failures = 0, draws_with_solver_failures = 0;
@@ -214,6 +216,7 @@ json summarize_robustness(const RobustnessStudy& st, const SuiteOptions& o, json
       lco.push_back(r["lco_pitch_amplitude_deg"]);
       above.push_back(r["time_above_20deg_s"]);
       failed.push_back(!(lco.back() < st.lco_removed_deg));
+      rms_removed += r.value("lco_rms_amplitude_deg", 1e300) < st.lco_removed_deg ? 1 : 0;
       fac.push_back(r["factors"].get<std::map<std::string, double>>());
       if (r.contains("command_saturation_share")) sat.push_back(r["command_saturation_share"]);
       const long sf = r.value("solver_failures", 0L);
@@ -260,6 +263,9 @@ json summarize_robustness(const RobustnessStudy& st, const SuiteOptions& o, json
                 {"base_scenario", file},
                 {"draws", lco.size()},
                 {"lco_removed_share", n > 0 ? (n - nfail) / n : 0.0},
+                // The same threshold on sqrt(2) x the RMS: what is left when the draws whose
+                // peak-to-peak only sensor noise widens are counted as removed.
+                {"lco_removed_rms_share", n > 0 ? static_cast<double>(rms_removed) / n : 0.0},
                 {"peak_pitch_deg_p50", quantile(peaks, 0.5)},
                 {"peak_pitch_deg_p90", quantile(peaks, 0.9)},
                 {"peak_pitch_deg_max", quantile(peaks, 1.0)},
@@ -307,7 +313,10 @@ std::string robustness_report(const json& sm) {
        "): " + std::to_string(sm["draws"].get<long>()) + " draws, seed " +
        std::to_string(sm["seed"].get<long>()) + ", G = " + fmt("%g", sm["gust_mps"]) +
        " m/s; each draw changes the plant alone, every scheme flies it. LCO removed: under " +
-       fmt("%g", sm["lco_removed_deg"]) + " deg.\n\n";
+       fmt("%g", sm["lco_removed_deg"]) +
+       " deg, half the peak-to-peak pitch over the last second; by RMS: sqrt(2) x its RMS under "
+       "the same threshold (a sine's amplitude; sensor noise widens the peak-to-peak about 2.3 "
+       "times more than the RMS).\n\n";
   r += "| factor | range | drawn |\n|---|---|---|\n";
   for (const json& f : sm["factors"]) {
     r += "| " + f["name"].get<std::string>() + " | " + (f["scale"].get<bool>() ? "x" : "") +
@@ -316,12 +325,13 @@ std::string robustness_report(const json& sm) {
   }
   r += "| noise_scale (x the reference noise) | " + fmt("%g", sm["noise_scale"][0]) + " - " +
        fmt("%g", sm["noise_scale"][1]) + " | uniform |\n\n";
-  r += "| scheme | draws | LCO removed | peak pitch p50 / p90 / max [deg] | LCO p50 / p90 / max "
-       "[deg] | draws above 20 deg | solver failures (draws) | flap saturated |\n"
-       "|---|---|---|---|---|---|---|---|\n";
+  r += "| scheme | draws | LCO removed | removed, by RMS | peak pitch p50 / p90 / max [deg] | LCO "
+       "p50 / p90 / max [deg] | draws above 20 deg | solver failures (draws) | flap saturated "
+       "|\n|---|---|---|---|---|---|---|---|---|\n";
   for (const json& s : sm["schemes"]) {
     r += "| " + s["scheme"].get<std::string>() + " | " + std::to_string(s["draws"].get<long>()) +
          " | " + pct(100.0 * s["lco_removed_share"].get<double>()) + " | " +
+         pct(100.0 * s["lco_removed_rms_share"].get<double>()) + " | " +
          fmt("%.2f", s["peak_pitch_deg_p50"]) + " / " + fmt("%.2f", s["peak_pitch_deg_p90"]) +
          " / " + fmt("%.2f", s["peak_pitch_deg_max"]) + " | " + fmt("%.3f", s["lco_deg_p50"]) +
          " / " + fmt("%.3f", s["lco_deg_p90"]) + " / " + fmt("%.3f", s["lco_deg_max"]) + " | " +

@@ -24,7 +24,11 @@ struct Metrics {
   double max_pitch_deg = 0, min_pitch_deg = 0, peak_pitch_deg = 0;
   double peak_plunge_m = 0;
   double lco_pitch_amplitude_deg = 0;  // half the peak-to-peak pitch over the last second
-  double time_above_limit_s = 0;       // time with |alpha| > 20 deg
+  // sqrt(2) x the pitch's RMS about its mean over the last second: the amplitude of a sustained
+  // sine, and well below the half peak-to-peak of motion driven by sensor noise (whose peaks
+  // stand about 3 standard deviations out), so the two together tell an LCO from noise.
+  double lco_rms_amplitude_deg = 0;
+  double time_above_limit_s = 0;  // time with |alpha| > 20 deg
 };
 Metrics compute_metrics(const Trajectory& tr, double limit_deg = 20.0);
 

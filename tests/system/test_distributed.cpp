@@ -116,7 +116,14 @@ INSTANTIATE_TEST_SUITE_P(
                       Scheme{"indi_robust_nmpc_online_mismatched_plant", "indi_robust_nmpc",
                              "  wbar: online\nplant:\n  parameter_overrides:\n    c_mb: -0.4445\n"
                              "    c_lb: 2.3506\n    k_a: [2.538, -22.1, 1315.5, -8580, 17289.7]\n",
-                             31}),
+                             31},
+                      // The online model correction: indi and the worker each estimate the
+                      // plant's errors from the estimate topic, and hold the same numbers.
+                      Scheme{"indi_robust_nmpc_corrected_mismatched_plant", "indi_robust_nmpc",
+                             "  wbar: online\n  model_correction: {law: rls}\n"
+                             "plant:\n  parameter_overrides:\n    c_mb: -0.3175\n"
+                             "    c_lb: 1.679\n    k_a: [2.256, -22.1, 1315.5, -8580, 17289.7]\n",
+                             32}),
     [](const auto& info) { return info.param.name; });
 
 // The logger loses nothing: every state seq from the first to the last, every plan of the

@@ -2,7 +2,7 @@
 # deploy/view/setup.sh [BUILD_DIR]: the view's npm packages (package.json, package-lock.json
 # beside this script: uPlot for the page, @foxglove/ws-protocol, ws, @mcap/core, @mcap/nodejs and
 # playwright-core for its tests) into BUILD_DIR/view/node_modules with `npm ci`, then uPlot into
-# BUILD_DIR/share/gustguard/view/vendor, where gustguard-bridge serves the page from. Does
+# BUILD_DIR/share/gustguard/web/vendor, where gustguard-bridge serves the page from. Does
 # nothing when the installed packages already match the lock file. Exit 77 (what the view tests
 # skip on) when node or npm is missing or npm ci fails (offline?); deploy/install-deps.sh
 # installs node and npm.
@@ -27,7 +27,7 @@ if ! cmp -s "$here/package-lock.json" "$dir/node_modules/.gustguard-lock.json" 2
   fi
   cp "$here/package-lock.json" "$dir/node_modules/.gustguard-lock.json"
 fi
-vendor=$build/share/gustguard/view/vendor
+vendor=$build/share/gustguard/web/vendor
 mkdir -p "$vendor"
 cp "$dir/node_modules/uplot/dist/uPlot.iife.min.js" "$dir/node_modules/uplot/dist/uPlot.min.css" "$vendor/"
 cp "$dir/node_modules/uplot/LICENSE" "$vendor/uPlot.LICENSE"

@@ -15,12 +15,12 @@ add_executable(gustguard-export export_main.cpp mcap_writer.cpp)
 target_link_libraries(gustguard-export PRIVATE gg_topic_json SQLite::SQLite3 CLI11::CLI11)
 
 # The page: web/ and uPlot (from the npm packages deploy/view/setup.sh installs into
-# <build>/view/node_modules) into <build>/share/gustguard/view, where the bridge looks beside its
+# <build>/view/node_modules) into <build>/share/gustguard/web, where the bridge looks beside its
 # bin/ directory. Copied at every build; without the npm packages the page says uPlot is missing.
 add_custom_target(gustguard-view-web ALL
   COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/web
           -DNODE_MODULES=${CMAKE_BINARY_DIR}/view/node_modules
-          -DDEST=${CMAKE_BINARY_DIR}/share/gustguard/view -P ${CMAKE_CURRENT_SOURCE_DIR}/copy_web.cmake
-  COMMENT "the bridge's page into share/gustguard/view"
+          -DDEST=${CMAKE_BINARY_DIR}/share/gustguard/web -P ${CMAKE_CURRENT_SOURCE_DIR}/copy_web.cmake
+  COMMENT "the bridge's page into share/gustguard/web"
   VERBATIM)
 add_dependencies(gustguard-bridge gustguard-view-web)

@@ -48,7 +48,7 @@ std::string web_root(const std::string& given) {
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) return "";
-  return (exe.parent_path().parent_path() / "share" / "gustguard" / "view").string();
+  return (exe.parent_path().parent_path() / "share" / "gustguard" / "web").string();
 }
 
 // The pieces of Bridge a tap needs, without making them public.

@@ -30,7 +30,7 @@ class Bridge {
     // run's last sample (end-of-run flag) always goes through. Empty: every sample.
     std::vector<std::string> max_rate_hz;
     std::size_t queue = 4096;  // [messages] per client
-    std::string web_root;      // empty: share/gustguard/view beside the executable
+    std::string web_root;      // empty: share/gustguard/web beside the executable
     double stats_interval_s = 10.0;
   };
   Bridge(const dds::ServiceOptions& opt, const Options& bo);
@@ -55,7 +55,7 @@ class Bridge {
   std::uint64_t decimated_ = 0;
 };
 
-// The directory of the page's static files: `given`, else <exe dir>/../share/gustguard/view.
+// The directory of the page's static files: `given`, else <exe dir>/../share/gustguard/web.
 std::string web_root(const std::string& given);
 
 }  // namespace gustguard::view

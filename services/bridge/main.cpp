@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   app.add_option("--queue", bo.queue, "[messages] per client before its oldest is dropped")
       ->check(CLI::Range(1, 1000000));
   app.add_option("--web-root", bo.web_root,
-                 "the page's directory (default: share/gustguard/view beside bin/)");
+                 "the page's directory (default: share/gustguard/web beside bin/)");
   app.add_option("--stats-interval", bo.stats_interval_s, "[s] between two counter logs");
   return gustguard::dds::service_main(
       "bridge", argc, argv, app, opt,

@@ -5,6 +5,7 @@
 // latency from a state's publication to its point on the chart).
 #include <gtest/gtest.h>
 #include <sqlite3.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -24,7 +25,7 @@ using nlohmann::json;
 
 namespace {
 
-constexpr int kSlotWs = 36, kSlotMcap = 37, kSlotPage = 38;
+constexpr int kSlotWs = 36, kSlotMcap = 37, kSlotPage = 38;  // test_domain() slots
 
 // node, with the npm packages of deploy/view/setup.sh on NODE_PATH; empty (and *why) if not.
 std::string node_or_why(std::string* why) {
@@ -305,4 +306,54 @@ TEST(View, ExportNamesAMissingLogDb) {
   EXPECT_NE(out.find((tmp.path() / "log.db").string()), std::string::npos) << out;
   EXPECT_NE(out.find("no such file"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(tmp.path() / "run.mcap"));
+}
+
+// The bridge's page in headless Chromium during a realtime run: every chart fills, the status
+// table lists the services, no error on the page; saves a screenshot (GG_VIEW_SCREENSHOT names
+// where, else it stays in the test's directory, kept with GG_KEEP_TEST_DIRS) and prints the
+// latency from a state's publication to its drawing on the chart (a figure, not an assertion:
+// docs/benchmarks.md).
+TEST(View, PageChartsALiveRun) {
+  std::string why;
+  const std::string node = node_or_why(&why);
+  if (node.empty()) GTEST_SKIP() << why;
+  const char* chromium = std::getenv("GG_CHROMIUM");
+  const std::string browser = chromium ? chromium : "/usr/bin/chromium";
+  if (access(browser.c_str(), X_OK) != 0)
+    GTEST_SKIP() << "no " << browser << " (deploy/install-deps.sh installs chromium)";
+  TempDir tmp("view-page");
+  // The headline scenario, long enough for the browser to start and watch the run.
+  std::string scenario = read_file(source_path("deploy/scenarios/indi_robust_nmpc_online_g4.yaml"));
+  const auto d = scenario.find("duration_s: 5.0");
+  ASSERT_NE(d, std::string::npos);
+  scenario.replace(d, 15, "duration_s: 15.0");
+  const fs::path scenario_path = tmp.path() / "page.yaml";
+  std::ofstream(scenario_path) << scenario;
+  const fs::path run_dir = tmp.path() / "run";
+  auto argv = launch_argv(scenario_path, run_dir, test_domain(kSlotPage));
+  // --no-rt: a test shares the machine; the page's latency is measured as it is.
+  argv.insert(argv.end(), {"--clock", "realtime", "--no-rt", "--view", "0"});
+  Child launch(argv, tmp.path() / "launch.log");
+  const std::string url = bridge_url(run_dir, 20.0, "http");
+  ASSERT_FALSE(url.empty()) << read_file(tmp.path() / "launch.log");
+  const char* shot_env = std::getenv("GG_VIEW_SCREENSHOT");
+  const fs::path shot = shot_env ? fs::path(shot_env) : tmp.path() / "page.png";
+  std::string out;
+  const int rc = run(node + " " + source_path("tests/view/page_check.cjs") + " " + url + " " +
+                         shot.string() + " " + (tmp.path() / "page.json").string() + " 30",
+                     &out);
+  EXPECT_EQ(launch.wait(240.0), 0) << read_file(tmp.path() / "launch.log");
+  ASSERT_EQ(rc, 0) << out;
+  const json page = read_json(tmp.path() / "page.json");
+  EXPECT_TRUE(page["filled"]) << page.dump(1);
+  EXPECT_TRUE(page["errors"].empty()) << page["errors"].dump(1);
+  for (const char* chart : {"pitch", "plunge", "flap", "plan", "wbar"})
+    EXPECT_GT(page["points"].value(chart, 0), 30) << chart;
+  EXPECT_GE(page["status_rows"].get<int>(), 4) << "plant, indi, nmpc, bound at least";
+  EXPECT_GT(page["latency_ms"]["n"].get<int>(), 0);
+  EXPECT_GT(fs::file_size(shot), 10000u) << shot;
+  std::cout << "page: " << page["points"].dump()
+            << "\npublication to chart [ms]: " << page["latency_ms"].dump()
+            << "\npublication to the page's handler [ms]: " << page["arrival_ms"].dump()
+            << "\none redraw [ms]: " << page["draw_ms"].dump() << "\nscreenshot: " << shot << "\n";
 }

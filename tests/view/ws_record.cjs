@@ -2,7 +2,8 @@
 // FoxgloveClient over the `ws` package) that subscribes to every channel the server advertises
 // and records what it receives, until the server closes the connection or TIMEOUT_S pass.
 // OUT's first line: {"serverInfo": ..., "channels": [advertised channels]}; then one line per
-// message: {"topic", "subscription", "log_time_ns" (string), "data" (the payload as text)}.
+// message: {"topic", "subscription", "log_time_ns" (string), "rx_ms" (wall clock of receipt
+// [ms]), "data" (the payload as text)}.
 // Exit 0 when it was connected and the server closed, 3 on a timeout, 1 on an error.
 "use strict";
 const { FoxgloveClient } = require("@foxglove/ws-protocol");
@@ -31,7 +32,7 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
   counts[topic] = (counts[topic] || 0) + 1;
   out.write(JSON.stringify({
     topic, subscription: subscriptionId, log_time_ns: timestamp.toString(),
-    data: decoder.decode(data),
+    rx_ms: performance.timeOrigin + performance.now(), data: decoder.decode(data),
   }) + "\n");
 });
 const finish = (code, why) => {

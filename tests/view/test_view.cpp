@@ -25,7 +25,7 @@ using nlohmann::json;
 
 namespace {
 
-constexpr int kSlotWs = 36, kSlotMcap = 37, kSlotPage = 38;  // test_domain() slots
+constexpr int kSlotWs = 36, kSlotMcap = 37, kSlotPage = 38, kSlotRate = 39;  // test_domain() slots
 
 // node, with the npm packages of deploy/view/setup.sh on NODE_PATH; empty (and *why) if not.
 std::string node_or_why(std::string* why) {
@@ -356,4 +356,51 @@ TEST(View, PageChartsALiveRun) {
             << "\npublication to chart [ms]: " << page["latency_ms"].dump()
             << "\npublication to the page's handler [ms]: " << page["arrival_ms"].dump()
             << "\none redraw [ms]: " << page["draw_ms"].dump() << "\nscreenshot: " << shot << "\n";
+}
+
+// --max-rate-hz TOPIC=R (through launch.sh's GUSTGUARD_VIEW_ARGS): that channel at most R
+// messages a second of wall clock, the run's last sample included; the others at full rate.
+TEST(View, BridgeCapsAChannelsRateOnRequest) {
+  std::string why;
+  const std::string node = node_or_why(&why);
+  if (node.empty()) GTEST_SKIP() << why;
+  TempDir tmp("view-rate");
+  const fs::path run_dir = tmp.path() / "run";
+  auto argv = launch_argv(source_path("deploy/scenarios/indi_robust_nmpc_online_g4.yaml"), run_dir,
+                          test_domain(kSlotRate));
+  argv.insert(argv.end(), {"--view", "0"});
+  setenv("GUSTGUARD_VIEW_ARGS", "--max-rate-hz gustguard/state=20", 1);
+  Child launch(argv, tmp.path() / "launch.log");
+  unsetenv("GUSTGUARD_VIEW_ARGS");
+  const std::string url = bridge_url(run_dir, 20.0);
+  ASSERT_FALSE(url.empty()) << read_file(tmp.path() / "launch.log");
+  Child client({node, source_path("tests/view/ws_record.cjs"), url,
+                (tmp.path() / "ws.jsonl").string(), "120"},
+               tmp.path() / "client.log");
+  ASSERT_EQ(launch.wait(240.0), 0) << read_file(tmp.path() / "launch.log");
+  ASSERT_EQ(client.wait(60.0), 0) << read_file(tmp.path() / "client.log");
+  const auto lines = read_jsonl(tmp.path() / "ws.jsonl");
+  long states = 0, truths = 0;
+  bool last_state = false;
+  std::uint64_t first_ns = 0, last_ns = 0;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const json d = json::parse(lines[i]["data"].get<std::string>());
+    if (lines[i]["topic"] == "gustguard/truth") {
+      ++truths;
+      const auto ns = d["publish_ns"].get<std::uint64_t>();
+      if (first_ns == 0) first_ns = ns;
+      last_ns = ns;
+    }
+    if (lines[i]["topic"] == "gustguard/state") {
+      ++states;
+      last_state = last_state || (d["flags"].get<int>() & 1) != 0;
+    }
+  }
+  const double wall_s = 1e-9 * static_cast<double>(last_ns - first_ns);
+  EXPECT_GT(truths, 4000) << "the truth is not capped";
+  EXPECT_TRUE(last_state) << "the run's last state goes through";
+  EXPECT_GE(states, 2);
+  // At most one per 50 ms of the run's wall time, the first and the last besides.
+  EXPECT_LE(states, static_cast<long>(20.0 * wall_s) + 3) << wall_s << " s";
+  std::cout << states << " states and " << truths << " truths over " << wall_s << " s\n";
 }

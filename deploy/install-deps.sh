@@ -17,6 +17,8 @@ PACKAGES=(
   libsqlite3-dev sqlite3
   iproute2 procps iptables libnetfilter-queue-dev openssl libssl-dev
   python3 python3-numpy python3-matplotlib
+  parallel
+  lintian
 )
 # The view (docs/viewing.md): Chromium for the page's test; node and npm for deploy/view/setup.sh's
 # packages, unless a node with its npm is there (NodeSource's nodejs bundles npm and conflicts

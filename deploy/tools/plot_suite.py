@@ -1,13 +1,14 @@
 #!/usr/bin/python3
 """Figures for a gustguard suite directory (written by `gustguard-sim --suite NAME --out DIR`).
 
-    deploy/tools/plot_suite.py --suite paper|authority|gustmap|bounds DIR
+    deploy/tools/plot_suite.py --suite paper|authority|gustmap|bounds|robustness DIR
 
 paper: the paper's figures 1-8 (deviations and their bounds, phase portraits, time histories,
 tightened constraint tubes, online against offline bound); authority: reductions against flap
 effectiveness; gustmap: heat maps of peak pitch and of constraint violation, and the largest
 amplitude kept within the limit per frequency; bounds: online against offline bound per
-variant, and the step-1 bounds of the pair that parts most.
+variant, and the step-1 bounds of the pair that parts most; robustness: each draw's LCO against
+each factor, per scheme, and the share of draws with the LCO removed.
 """
 import argparse
 import csv
@@ -307,14 +308,58 @@ def bounds(d):
     save(fig, d, "bounds_worst_pair.png")
 
 
+def robustness(d):
+    s = json.load(open(os.path.join(d, "summary.json")))
+    schemes = [r["scheme"] for r in s["schemes"]]
+    factors = [f["name"] for f in s["factors"]] + ["noise_scale"]
+    thr = s["lco_removed_deg"]
+    cols = 4
+    rows_n = (len(factors) + cols - 1) // cols
+    fig, axes = plt.subplots(rows_n, cols, figsize=(3.4 * cols, 3.0 * rows_n), squeeze=False)
+    for i, fn in enumerate(factors):
+        ax = axes[i // cols][i % cols]
+        for j, sc in enumerate(schemes):
+            runs = [r for r in s["runs"] if r["scheme"] == sc]
+            ax.scatter([r["factors"][fn] for r in runs],
+                       [max(r["lco_pitch_amplitude_deg"], 1e-4) for r in runs],
+                       s=6, alpha=0.6, color="C%d" % j, label=sc)
+        ax.axhline(thr, color="k", lw=0.8, ls="--")
+        ax.set_yscale("log")
+        ax.set_xlabel(fn)
+        ax.set_ylabel("LCO [deg]")
+        ax.grid(alpha=0.3)
+    for i in range(len(factors), rows_n * cols):
+        axes[i // cols][i % cols].axis("off")
+    axes[0][0].legend(fontsize=6, markerscale=2)
+    fig.suptitle("Robustness: each draw's LCO (half peak-to-peak, last second) against each "
+                 "plant factor; dashed: %g deg" % thr, fontsize=9)
+    save(fig, d, "robustness_factors.png")
+    fig, ax = plt.subplots(figsize=(8, 3.2))
+    x = np.arange(len(schemes))
+    ax.bar(x - 0.2, [100 * r["lco_removed_share"] for r in s["schemes"]], 0.4,
+           label="LCO removed (half peak-to-peak < %g deg)" % thr)
+    ax.bar(x + 0.2, [100 * r["lco_removed_rms_share"] for r in s["schemes"]], 0.4,
+           label="removed by RMS (sqrt(2) RMS < %g deg)" % thr)
+    ax.set_xticks(x)
+    ax.set_xticklabels(schemes, fontsize=7)
+    ax.set_ylabel("draws [%]")
+    ax.set_ylim(0, 105)
+    ax.grid(alpha=0.3, axis="y")
+    ax.legend(fontsize=7)
+    ax.set_title("%d draws" % s["draws"])
+    save(fig, d, "robustness_removed.png")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--suite", required=True, choices=["paper", "authority", "gustmap", "bounds"])
+    ap.add_argument("--suite", required=True,
+                    choices=["paper", "authority", "gustmap", "bounds", "robustness"])
     ap.add_argument("dir")
     a = ap.parse_args()
     if not os.path.exists(os.path.join(a.dir, "summary.json")):
         sys.exit("plot_suite: %s: no summary.json" % a.dir)
-    {"paper": paper, "authority": authority, "gustmap": gustmap, "bounds": bounds}[a.suite](a.dir)
+    {"paper": paper, "authority": authority, "gustmap": gustmap, "bounds": bounds,
+     "robustness": robustness}[a.suite](a.dir)
 
 
 if __name__ == "__main__":

@@ -271,3 +271,34 @@ TEST(suite, BadRobustnessStudyIsRefusedWithFileAndKey) {
   EXPECT_NE(out.find("factors.wingspan"), std::string::npos) << out;
   EXPECT_NE(out.find(p.string()), std::string::npos) << out;
 }
+
+// deploy/experiments/study-parallel.sh: GNU parallel runs the shards (here, two at a time) and
+// the merge gives the single run's summary.
+TEST(suite, RobustnessUnderGnuParallelMergesIntoTheSingleRunsSummary) {
+  if (std::system("command -v parallel >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "GNU parallel is not installed (deploy/install-deps.sh installs it)";
+  }
+  TempDir tmp("robustness_parallel");
+  const std::string study = small_study(tmp.path());
+  std::string out;
+  ASSERT_EQ(run("--suite robustness --no-figures --workers 1 --log-level warn --study '" + study +
+                    "' --out '" + (tmp.path() / "one").string() + "'",
+                &out),
+            0)
+      << out;
+  const std::string cmd = source_path("deploy/experiments/study-parallel.sh") + " --out '" +
+                          (tmp.path() / "par").string() + "' --shards 3 --jobs 2 --bin '" +
+                          std::string(GUSTGUARD_BINARY_DIR) + "/bin' -- --study '" + study +
+                          "' 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::array<char, 1024> buf{};
+  std::string log;
+  while (fgets(buf.data(), buf.size(), p) != nullptr) log += buf.data();
+  const int status = pclose(p);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << log;
+  EXPECT_NE(log.find("shard 3/3 done"), std::string::npos) << log;
+  const json one = json::parse(gg_test::read_file(tmp.path() / "one" / "summary.json"));
+  const json par = json::parse(gg_test::read_file(tmp.path() / "par" / "summary.json"));
+  EXPECT_EQ(without_wall_times(one), without_wall_times(par));
+}

@@ -7,7 +7,9 @@
 #include <filesystem>
 #include <thread>
 
+#include "db_source.hpp"
 #include "gustguard/sim/run.hpp"
+#include "gustguard/sim/run_log.hpp"
 
 namespace gustguard {
 
@@ -30,18 +32,6 @@ std::unique_ptr<logger::Db> open_db(const LoggerService::Options& lo) {
   return std::make_unique<logger::Db>(p, true);
 }
 
-sim::TruthSample to_truth(const msg::Truth& m) {
-  sim::TruthSample t;
-  t.seq = m.hdr().seq();
-  t.t = m.hdr().sim_time_s();
-  for (int i = 0; i < model::kNx; ++i) t.x[i] = m.x()[i];
-  t.gust_mps = m.gust_mps();
-  t.beta_c = m.beta_c();
-  t.command_age_ms = m.command_age_ms();
-  t.command_source = m.command_source();
-  return t;
-}
-
 }  // namespace
 
 LoggerService::LoggerService(const dds::ServiceOptions& opt, const Options& lo)
@@ -57,8 +47,7 @@ LoggerService::LoggerService(const dds::ServiceOptions& opt, const Options& lo)
       residue_r_(node_.participant(), dds::topic::kResidue, dds::kLoggerProfile),
       bound_r_(node_.participant(), dds::topic::kBound, dds::kLoggerProfile),
       estimate_r_(node_.participant(), dds::topic::kEstimate, dds::kLoggerProfile),
-      status_w_(dds::make_status_writer<msg::LoggerStatus, msg::LoggerStatusPubSubType>(node_)),
-      log_(opt.scenario) {
+      status_w_(dds::make_status_writer<msg::LoggerStatus, msg::LoggerStatusPubSubType>(node_)) {
   if (lo_.expect.empty()) {
     lo_.expect = {"plant"};
     if (s_.closed_loop()) lo_.expect.insert(lo_.expect.end(), {"indi", "nmpc", "bound"});
@@ -101,13 +90,12 @@ void LoggerService::publish_status() {
   h.samples_in = state_r_.taken() + truth_r_.taken() + plan_r_.taken() + cmd_r_.taken() +
                  residue_r_.taken() + bound_r_.taken() + estimate_r_.taken();
   h.rejected = rejections_.count() + board_->rejected();
-  h.last_seq = log_.newest_seq();
+  h.last_seq = newest_seq_;
   node_.fill(st.health());
   std::uint64_t rows = 0;
   for (const auto& [_, t] : tables_) rows += t->rows();
   st.rows(rows);
-  const long have = static_cast<long>(log_.states());
-  st.seq_gaps(static_cast<std::uint64_t>(std::max(0L, log_.newest_seq() + 1 - have)));
+  st.seq_gaps(static_cast<std::uint64_t>(std::max(0L, newest_seq_ + 1 - states_kept_)));
   st.pending_rows(0);
   status_w_.write(st);
 }
@@ -132,17 +120,11 @@ void LoggerService::drain_topic(R& reader, logger::Table& table, scheme::WriterG
 }
 
 void LoggerService::keep(const msg::State& m) {
-  log_.add_state(m.hdr().seq(), m.hdr().publish_ns());
+  const long seq = m.hdr().seq();
+  if (seq < 0 || seq > order_.last_seq()) return;
+  newest_seq_ = std::max(newest_seq_, seq);
+  ++states_kept_;
 }
-void LoggerService::keep(const msg::Truth& m) { log_.add_truth(to_truth(m)); }
-void LoggerService::keep(const msg::Plan& m) {
-  log_.add_plan(dds::to_plan(m), m.hdr().publish_ns());
-}
-void LoggerService::keep(const msg::Command& m) {
-  log_.add_command(dds::to_command(m), m.hdr().publish_ns(), m.plan_publish_ns());
-}
-void LoggerService::keep(const msg::Residue& m) { log_.add_residue(dds::to_residue(m)); }
-void LoggerService::keep(const msg::Bound& m) { log_.add_bound(dds::to_bound(m)); }
 
 void LoggerService::read_back() {
   db_->exec(
@@ -150,19 +132,25 @@ void LoggerService::read_back() {
       "INTEGER, last_receipt_ns_before INTEGER)");
   std::uint64_t rows = 0, last_rx = 0;
   if (lo_.append) {
-    auto back = [&](auto proto, const char* table) {
-      using Msg = decltype(proto);
-      rows += logger::read_samples<Msg>(*db_, table, [&](const Msg& m, std::uint64_t rx) {
-        keep(m);
-        last_rx = std::max(last_rx, rx);
-      });
-    };
-    back(msg::State{}, "state");
-    back(msg::Truth{}, "truth");
-    back(msg::Plan{}, "plan");
-    back(msg::Command{}, "command");
-    back(msg::Residue{}, "residue");
-    back(msg::Bound{}, "bound");
+    // The samples stay in the database (the end of the run reads them from there): only the
+    // counters the status reports are read back.
+    for (const char* table : {"state", "truth", "plan", "command", "residue", "bound"}) {
+      const std::vector<logger::Value> v =
+          db_->row(std::string("SELECT COUNT(*), MAX(receipt_ns) FROM \"") + table +
+                   "\" WHERE sample_rejected = 0");
+      if (v.size() == 2 && std::holds_alternative<std::int64_t>(v[0]))
+        rows += static_cast<std::uint64_t>(std::get<std::int64_t>(v[0]));
+      if (v.size() == 2 && std::holds_alternative<std::int64_t>(v[1]))
+        last_rx = std::max(last_rx, static_cast<std::uint64_t>(std::get<std::int64_t>(v[1])));
+    }
+    const std::vector<logger::Value> st = db_->row(
+        "SELECT COUNT(*), MAX(seq) FROM state WHERE sample_rejected = 0 AND seq >= 0 AND seq <= " +
+        std::to_string(order_.last_seq()));
+    if (st.size() == 2 && std::holds_alternative<std::int64_t>(st[0])) {
+      states_kept_ = static_cast<long>(std::get<std::int64_t>(st[0]));
+      if (std::holds_alternative<std::int64_t>(st[1]))
+        newest_seq_ = static_cast<long>(std::get<std::int64_t>(st[1]));
+    }
     // Each service's newest status so far (its counters, should it not report again).
     for (const std::string svc : {"plant", "indi", "nmpc", "bound", "standby"}) {
       logger::Rows r(*db_, "status_" + svc);
@@ -173,8 +161,7 @@ void LoggerService::read_back() {
         }
       }
     }
-    spdlog::info("--append: {} rows of the run read back, newest state seq {}", rows,
-                 log_.newest_seq());
+    spdlog::info("--append: {} rows of the run so far, newest state seq {}", rows, newest_seq_);
   }
   db_->exec("INSERT INTO logger_starts VALUES (" + std::to_string(dds::wall_ns()) + ", " +
             std::to_string(::getpid()) + ", " + std::to_string(rows) + ", " +
@@ -200,17 +187,18 @@ nlohmann::json LoggerService::starts_json() const {
 
 void LoggerService::drain() {
   db_->begin();
-  auto keep_it = [this](const auto& m) { keep(m); };
-  drain_topic<msg::State>(state_r_, *tables_["state"], state_writers_, keep_it);
-  drain_topic<msg::Truth>(truth_r_, *tables_["truth"], truth_writers_, keep_it);
-  drain_topic<msg::Plan>(plan_r_, *tables_["plan"], plan_writers_, keep_it);
-  drain_topic<msg::Command>(cmd_r_, *tables_["command"], cmd_writers_, keep_it);
-  drain_topic<msg::Residue>(residue_r_, *tables_["residue"], residue_writers_, keep_it);
-  drain_topic<msg::Bound>(bound_r_, *tables_["bound"], bound_writers_, keep_it);
+  // Every sample goes into its table only; the end of the run reads them back from there.
+  auto none = [](const auto&) {};
+  drain_topic<msg::State>(state_r_, *tables_["state"], state_writers_,
+                          [this](const msg::State& m) { keep(m); });
+  drain_topic<msg::Truth>(truth_r_, *tables_["truth"], truth_writers_, none);
+  drain_topic<msg::Plan>(plan_r_, *tables_["plan"], plan_writers_, none);
+  drain_topic<msg::Command>(cmd_r_, *tables_["command"], cmd_writers_, none);
+  drain_topic<msg::Residue>(residue_r_, *tables_["residue"], residue_writers_, none);
+  drain_topic<msg::Bound>(bound_r_, *tables_["bound"], bound_writers_, none);
   // Estimates are in the table only: the run's rebuild takes them from the residues (the same
   // numbers, indi's estimate of the tick).
-  drain_topic<msg::Estimate>(estimate_r_, *tables_["estimate"], estimate_writers_,
-                             [](const msg::Estimate&) {});
+  drain_topic<msg::Estimate>(estimate_r_, *tables_["estimate"], estimate_writers_, none);
   board_->poll([&](const std::string& svc, const msg::ServiceHealth&,
                    const std::function<void(const dds::StatusBoard::FieldSink&)>& visit) {
     std::vector<logger::Value> values;
@@ -292,16 +280,19 @@ nlohmann::json undecodable(const msg::ServiceHealth& h) {
 
 void LoggerService::write_outputs(const std::string& start_iso) {
   const std::string dir = lo_.out_dir;
-  // The trajectory and figures exactly as the in-process runner writes them.
-  const sim::Trajectory tr = log_.trajectory();
-  sim::write_trajectory_csv(tr, dir + "/trajectory.csv");
-  nlohmann::json summary = log_.summary(tr);
-  nlohmann::json dist = log_.completeness();
+  // The trajectory and figures exactly as the in-process runner writes them, read back from the
+  // database in one pass.
+  const auto t0 = std::chrono::steady_clock::now();
+  sim::RunOutputs out = rebuild(*db_, s_, lo_.trajectory ? dir + "/trajectory.csv" : "");
+  spdlog::info("rebuilt the run from {} in {:.1f} s", db_path_of(lo_),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  nlohmann::json summary = std::move(out.summary);
+  nlohmann::json dist = std::move(out.completeness);
   dist["clock"] = dds::to_string(opt_.clock);
   dist["rejected"] = rejections_.count();
   dist["rejected_statuses"] = board_->rejected();
   dist["undecodable"] = undecodable(node_.participant());
-  if (log_.states() >= 2) dist["run_wall_s"] = log_.run_wall_s();
+  if (out.states >= 2) dist["run_wall_s"] = out.run_wall_s;
   // Counters from each service's last status.
   nlohmann::json services = nlohmann::json::object();
   for (const std::string svc : {"plant", "indi", "nmpc", "bound", "standby"}) {
@@ -329,7 +320,7 @@ void LoggerService::write_outputs(const std::string& start_iso) {
                     {"restarts", starts.empty() ? 0 : starts.size() - 1},
                     {"runs", starts}};
   summary["distributed"] = dist;
-  summary["latency_ms"] = log_.latency_ms();
+  summary["latency_ms"] = std::move(out.latency_ms);
   sim::write_json(summary, dir + "/summary.json");
 
   nlohmann::json manifest = sim::manifest_json(s_, dist.value("run_wall_s", 0.0), start_iso);
@@ -338,10 +329,23 @@ void LoggerService::write_outputs(const std::string& start_iso) {
   manifest["services"] = services;
   sim::write_json(manifest, dir + "/manifest.json");
   spdlog::info(
-      "wrote {}: {} states ({} missing), {} plans, {} commands; trajectory.csv, summary.json, "
-      "manifest.json",
-      dir, log_.states(), dist["missing_state_seqs"].get<long>(),
-      dist["samples"]["plan"].get<std::size_t>(), dist["samples"]["command"].get<std::size_t>());
+      "wrote {}: {} states ({} missing), {} plans, {} commands; {}summary.json, manifest.json", dir,
+      out.states, dist["missing_state_seqs"].get<long>(),
+      dist["samples"]["plan"].get<std::size_t>(), dist["samples"]["command"].get<std::size_t>(),
+      lo_.trajectory ? "trajectory.csv, " : "");
+}
+
+}  // namespace gustguard
+
+namespace gustguard {
+
+sim::RunOutputs rebuild(logger::Db& db, const scenario::Scenario& s, const std::string& csv_path) {
+  const logger::DbRunSource src(db);
+  if (csv_path.empty()) return sim::rebuild_run(s, src, {});
+  sim::TrajectoryCsv csv(csv_path, sim::trajectory_columns(s));
+  sim::RunOutputs o = sim::rebuild_run(s, src, [&](const std::vector<double>& r) { csv.row(r); });
+  csv.close();
+  return o;
 }
 
 }  // namespace gustguard

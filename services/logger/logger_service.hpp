@@ -1,6 +1,8 @@
 #pragma once
-// gustguard-logger's service: takes every sample of every topic, stores it (sqlite_store.hpp) and
-// keeps it for the end of the run, when the run's outputs are rebuilt from it (sim::RunLog).
+// gustguard-logger's service: takes every sample of every topic and stores it as it comes
+// (sqlite_store.hpp); at the end of the run the outputs are rebuilt from the database
+// (sim::rebuild_run over db_source.hpp). Nothing of the run is kept in memory but counters, so
+// the logger's memory does not grow with the run.
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -17,6 +19,10 @@
 
 namespace gustguard {
 
+// The run's outputs rebuilt from its database: trajectory.csv written to csv_path (none when
+// empty), the summary's figures, completeness and hop latencies returned.
+sim::RunOutputs rebuild(logger::Db& db, const scenario::Scenario& s, const std::string& csv_path);
+
 class LoggerService {
  public:
   struct Options {
@@ -27,6 +33,9 @@ class LoggerService {
     // Continue the run recorded in the database (a restarted logger): its rows are read back, the
     // new samples added, and the outputs cover the whole run with the time it was down stated.
     bool append = false;
+    // Write trajectory.csv (false: log.db is the record; `gustguard-logger --rebuild DIR` writes
+    // it afterwards).
+    bool trajectory = true;
   };
   LoggerService(const dds::ServiceOptions& opt, const Options& lo);
   ~LoggerService();
@@ -37,14 +46,10 @@ class LoggerService {
   template <class Msg, class R, class Keep>
   void drain_topic(R& reader, logger::Table& table, scheme::WriterGate& writers, Keep keep);
   void drain();
-  // A valid sample into the run's log (from DDS, or read back from the database).
+  // A valid state: the newest seq and the count the status reports.
   void keep(const msg::State& m);
-  void keep(const msg::Truth& m);
-  void keep(const msg::Plan& m);
-  void keep(const msg::Command& m);
-  void keep(const msg::Residue& m);
-  void keep(const msg::Bound& m);
-  // --append: the rows of the run so far, and this start recorded in logger_starts.
+  // --append: the counters and statuses of the run so far, and this start recorded in
+  // logger_starts.
   void read_back();
   nlohmann::json starts_json() const;
   bool run_complete() const;
@@ -74,7 +79,9 @@ class LoggerService {
       plan_writers_{2, 0.3, {"nmpc", "standby"}}, cmd_writers_{1, 0.3, {"indi"}},
       residue_writers_{1, 0.3, {"indi"}}, bound_writers_{1, 0.3, {"bound"}},
       estimate_writers_{1, 0.3, {"indi"}};
-  sim::RunLog log_;
+  const scheme::TickOrder order_{s_};
+  long newest_seq_ = -1;  // newest valid state seq of the run
+  long states_kept_ = 0;  // valid state samples of the run (a repeat counts again)
   std::map<std::string, nlohmann::json> last_status_;  // every field of each service's newest
 };
 

@@ -20,6 +20,9 @@ Db::Db(const std::string& path, bool create) {
     throw std::runtime_error("cannot open " + path + ": " + e);
   }
   if (create) {
+    // 16 KiB pages: a plan row (about 1.4 KB) left a third of each 4 KiB page empty; 16 KiB
+    // pages make log.db 13 % smaller (decision 0021). No effect on an existing file.
+    exec("PRAGMA page_size=16384");
     exec("PRAGMA journal_mode=WAL");
     exec("PRAGMA synchronous=NORMAL");
   }
@@ -37,6 +40,34 @@ void Db::exec(const std::string& sql) {
     sqlite3_free(err);
     throw std::runtime_error("sqlite: " + e + " in: " + sql.substr(0, 200));
   }
+}
+
+std::vector<Value> Db::row(const std::string& sql) {
+  sqlite3_stmt* st = nullptr;
+  std::vector<Value> out;
+  if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr) != SQLITE_OK) {
+    sqlite3_finalize(st);
+    throw std::runtime_error("sqlite: " + std::string(sqlite3_errmsg(db_)) + " in: " + sql);
+  }
+  if (sqlite3_step(st) == SQLITE_ROW) {
+    for (int c = 0; c < sqlite3_column_count(st); ++c) {
+      switch (sqlite3_column_type(st, c)) {
+        case SQLITE_INTEGER:
+          out.emplace_back(static_cast<std::int64_t>(sqlite3_column_int64(st, c)));
+          break;
+        case SQLITE_FLOAT:
+          out.emplace_back(sqlite3_column_double(st, c));
+          break;
+        case SQLITE_NULL:
+          out.emplace_back(std::numeric_limits<double>::quiet_NaN());
+          break;
+        default:
+          out.emplace_back(std::string(reinterpret_cast<const char*>(sqlite3_column_text(st, c))));
+      }
+    }
+  }
+  sqlite3_finalize(st);
+  return out;
 }
 
 void Db::begin() {
@@ -95,9 +126,10 @@ void Table::insert_values(const std::vector<Value>& values, std::uint64_t receip
   finish_row(i, receipt_ns, false);
 }
 
-Rows::Rows(Db& db, const std::string& table, const std::string& where) {
+Rows::Rows(Db& db, const std::string& table, const std::string& where, const std::string& order) {
   const std::string sql = "SELECT * FROM \"" + table + "\"" +
-                          (where.empty() ? std::string() : " WHERE " + where) + " ORDER BY rowid";
+                          (where.empty() ? std::string() : " WHERE " + where) + " ORDER BY " +
+                          order;
   if (sqlite3_prepare_v2(db.get(), sql.c_str(), -1, &st_, nullptr) != SQLITE_OK) {
     sqlite3_finalize(st_);
     st_ = nullptr;

@@ -25,6 +25,8 @@ class Db {
   Db(const Db&) = delete;
   Db& operator=(const Db&) = delete;
   void exec(const std::string& sql);
+  // The first row of a query's result (empty if none).
+  std::vector<Value> row(const std::string& sql);
   void begin();
   void commit();
   sqlite3* get() const { return db_; }
@@ -78,8 +80,10 @@ class Table {
 // its run back: LoggerService, --append).
 class Rows {
  public:
-  // Rows of `table` (none if it does not exist); `where` is an SQL condition or empty.
-  Rows(Db& db, const std::string& table, const std::string& where = "");
+  // Rows of `table` (none if it does not exist); `where` is an SQL condition or empty, `order`
+  // the ORDER BY terms.
+  Rows(Db& db, const std::string& table, const std::string& where = "",
+       const std::string& order = "rowid");
   ~Rows();
   Rows(const Rows&) = delete;
   Rows& operator=(const Rows&) = delete;
@@ -94,18 +98,25 @@ class Rows {
 
 // Reads every row of `table` that validation accepted into a Msg (dds::fields::visit_mut, the
 // columns in the order Table wrote them) and calls f(msg, receipt_ns). Returns the rows read.
+// The current row of `rows` (a table Table wrote) into *m; returns its receipt stamp [ns].
+template <class Msg>
+std::uint64_t decode(const Rows& rows, Msg* m) {
+  int c = 0;
+  dds::fields::visit_mut(
+      *m, [&](const std::string&, auto& field) { dds::fields::assign(field, rows.value(c++)); });
+  const Value rx = rows.value(c);
+  return static_cast<std::uint64_t>(
+      std::holds_alternative<std::int64_t>(rx) ? std::get<std::int64_t>(rx) : 0);
+}
+
 template <class Msg, class F>
 std::uint64_t read_samples(Db& db, const std::string& table, F f) {
   Rows rows(db, table, "sample_rejected = 0");
   std::uint64_t n = 0;
   while (rows.next()) {
     Msg m;
-    int c = 0;
-    dds::fields::visit_mut(
-        m, [&](const std::string&, auto& field) { dds::fields::assign(field, rows.value(c++)); });
-    const Value rx = rows.value(c);
-    f(m, static_cast<std::uint64_t>(
-             std::holds_alternative<std::int64_t>(rx) ? std::get<std::int64_t>(rx) : 0));
+    const std::uint64_t rx = decode(rows, &m);
+    f(m, rx);
     ++n;
   }
   return n;

@@ -14,7 +14,7 @@ PACKAGES=(
   coinor-libipopt-dev libeigen3-dev
   libspdlog-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libsqlite3-dev sqlite3
+  libsqlite3-dev sqlite3 zstd
   iproute2 procps iptables libnetfilter-queue-dev openssl libssl-dev
   python3 python3-numpy python3-matplotlib
   parallel

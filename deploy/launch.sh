@@ -7,7 +7,15 @@
 #                    [--qos-of svc=FILE[,svc=FILE]] [--netns-of svc=NS[,svc=NS]] [--keep-awake]
 #                    [--worker-priority P] [--pin|--no-pin] [--restart LIST] [--restart-delay-s S]
 #                    [--secure [--certs DIR]] [--standby] [--view [PORT]]
+#                    [--trajectory yes|no|auto] [--compress yes|no|auto]
 #
+# The record: before anything starts, the logger states the size of the run's record (log.db
+# and trajectory.csv, per hour and for this run, from the scenario) and launch.sh refuses a run
+# whose record cannot fit on --out's disk (exit 2), warns when it leaves little to spare.
+# --trajectory: write DIR/trajectory.csv (default auto: for runs of at most 600 s; longer ones
+# keep log.db as the record, `gustguard-logger --scenario FILE --rebuild DIR` writes the file);
+# --compress: log.db to log.db.zst after the run (zstd -3, 2.4 x smaller; auto: runs longer
+# than 600 s). docs/decisions/0021-record-for-long-runs.md.
 # --view [PORT]: gustguard-bridge on the run's domain, the run live in a browser and in Foxglove
 # on 127.0.0.1:PORT (default 8765, 0: any free one; DIR/logs/bridge.log says which);
 # docs/viewing.md.
@@ -38,7 +46,8 @@
 # GUSTGUARD_PARENT_PID (this script) and stops on its own when this script is gone, and
 # GUSTGUARD_RUN_KEY (fresh per run unless given): only samples of the run's proven writers act.
 # Waits for the plant to finish, lets the others finish (they exit on the end of the run; the
-# logger, which writes the outputs, up to 120 s, the others 15 s), then writes DIR/manifest.json
+# logger, which writes the outputs, up to 120 s and 30 s more per 10 minutes of run, the others
+# 15 s), then writes DIR/manifest.json
 # (the logger's, plus each service's host, command line, exit code, starts and log),
 # DIR/supervision.json (every death and restart with its time, what was lost) and merges the
 # latter into summary.json as "supervision". DIR holds log.db, trajectory.csv, summary.json and
@@ -68,11 +77,12 @@ bin="${GUSTGUARD_BIN:-$default_bin}"
 services="logger,bound,nmpc,indi,plant"
 qos_of="" netns_of="" keep_awake=0 worker_prio=50 pin=auto restart="" restart_delay=0.5
 secure=0 certs="" standby=0 view=""
+record_trajectory=auto record_compress=auto logger_wait_s=120
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 die() { echo "launch.sh: $*" >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
-    --scenario|--out|--clock|--domain|--bin|--services|--log-level|--worker-priority|--qos-of|--netns-of|--restart|--restart-delay-s|--certs)
+    --scenario|--out|--clock|--domain|--bin|--services|--log-level|--worker-priority|--qos-of|--netns-of|--restart|--restart-delay-s|--certs|--trajectory|--compress)
       [ $# -ge 2 ] || die "$1 needs a value (--help lists the options)" ;;
   esac
   case "$1" in
@@ -96,6 +106,8 @@ while [ $# -gt 0 ]; do
     --certs) certs=$2; secure=1; shift 2 ;;
     --restart) restart=$2; shift 2 ;;
     --restart-delay-s) restart_delay=$2; shift 2 ;;
+    --trajectory) record_trajectory=$2; shift 2 ;;
+    --compress) record_compress=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) usage >&2; die "unknown argument '$1'" ;;
   esac
@@ -106,6 +118,8 @@ done
 [ -f "$scenario" ] || die "--scenario $scenario: not a file (a directory?)"
 [ -r "$scenario" ] || die "--scenario $scenario: not readable"
 case "$clock" in lockstep|realtime) ;; *) die "--clock takes lockstep or realtime, not '$clock'" ;; esac
+case "$record_trajectory" in yes|no|auto) ;; *) die "--trajectory takes yes, no or auto, not '$record_trajectory'" ;; esac
+case "$record_compress" in yes|no|auto) ;; *) die "--compress takes yes, no or auto, not '$record_compress'" ;; esac
 # A DDS domain id: the RTPS ports 7400 + 250 d + 0..249 must be below 65536.
 [[ $domain =~ ^[0-9]{0,3}$ ]] && { [ -z "$domain" ] || [ "$domain" -le 232 ]; } ||
   die "--domain takes a DDS domain id 0..232, not '$domain'"
@@ -118,6 +132,7 @@ case "$log_level" in trace|debug|info|warn|error|critical|off) ;;
 . "$deploy/security/launch-secure.sh"
 . "$deploy/launch/processes.sh"
 . "$deploy/launch/outputs.sh"
+. "$deploy/launch/record.sh"
 if scenario_requires_security "$scenario"; then secure=1; fi
 . "$here/view/launch-view.sh"
 if [ -n "$view" ]; then check_view; fi
@@ -261,6 +276,7 @@ mkdir_err=$(mkdir -p -- "$out/logs" 2>&1) || die "--out $out: cannot make the ru
 out=$(cd -- "$out" && pwd -P) || die "--out: cannot enter the run directory"
 [ -w "$out" ] && [ -w "$out/logs" ] || die "--out $out: not writable"
 if ! : 2> /dev/null > "$out/services.txt"; then die "--out $out: cannot write $out/services.txt"; fi
+if [ -n "${seen[logger]:-}" ]; then record_check; fi
 # --secure: each service's profile with its own identity and grant (docs/security.md).
 if [ $secure = 1 ]; then
   secure_setup
@@ -281,7 +297,7 @@ elif domain_in_use "$domain"; then
   echo "launch.sh: domain $domain is in use by another run" >&2; exit 1
 fi
 
-rm -f -- "$out/log.db" "$out/log.db-wal" "$out/log.db-shm" "$out/summary.json" "$out/trajectory.csv" "$out/manifest.json"
+rm -f -- "$out/log.db" "$out/log.db-wal" "$out/log.db-shm" "$out/log.db.zst" "$out/summary.json" "$out/trajectory.csv" "$out/manifest.json"
 shm_before=$(ls -1 /dev/shm 2>/dev/null || true)
 shm_listed=1
 
@@ -370,7 +386,7 @@ if [ $has_plant = 1 ] && [ "${rc[plant]}" != 0 ]; then
 else
   # The others exit on the end of the run; the logger after it has every last sample and has
   # written the outputs (a loaded machine leaves it, at nice 19, little CPU to do that in).
-  for i in $(seq 1 1200); do
+  for i in $(seq 1 $((logger_wait_s * 10))); do
     alive=0
     for s in "${svc_list[@]}"; do
       if [ -n "${rc[$s]:-}" ] || reap "$s"; then continue; fi
@@ -388,7 +404,7 @@ else
   done
   if [ -z "${rc[logger]:-}" ] && [ -n "${seen[logger]:-}" ]; then
     stopped+=(logger)
-    record logger stopped "" "still running 120 s after the end of the run: its outputs may be partial"
+    record logger stopped "" "still running $logger_wait_s s after the end of the run: its outputs may be partial"
   fi
 fi
 for s in "${svc_list[@]}"; do if [ "${rc[$s]:-}" = stopping ]; then unset 'rc[$s]'; fi; done
@@ -408,6 +424,7 @@ end=$(date +%s.%N)
 
 write_supervision
 write_manifest
+record_pack
 cleanup_shm
 if [ ${#failed[@]} -gt 0 ]; then
   for s in "${failed[@]}"; do echo "launch.sh: FAILED: $s ($(describe_exit "${rc[$s]}")), see $out/logs/$s.log" >&2; done

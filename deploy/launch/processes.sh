@@ -92,7 +92,7 @@ start_service() {
   if [ $workers -gt 1 ]; then args+=(--workers "$workers"); fi
   # The logger is off the control path: at nice 19 it takes a core only when the controllers
   # leave one (its backlog waits in the reliable keep-all histories; decision 0009).
-  if [ "$s" = logger ]; then args+=(--out "$out" --nice 19); fi
+  if [ "$s" = logger ]; then args+=(--out "$out" --nice 19 --trajectory "$record_trajectory"); fi
   if [ "$s" = logger ] && [ "$n" -gt 0 ] && [ $logger_appends = 1 ]; then args+=(--append); fi
   if [ "$clock" = realtime ] && [ $rt = 1 ]; then
     case "$s" in plant) args+=(--rt-priority 80) ;; indi) args+=(--rt-priority 70) ;; bound) args+=(--rt-priority 60) ;; nmpc|standby) if [ "$worker_prio" -gt 0 ]; then args+=(--rt-priority "$worker_prio"); else args+=(--lock-memory); fi ;; esac

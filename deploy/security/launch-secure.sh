@@ -1,6 +1,6 @@
 # Sourced by deploy/launch.sh (docs/security.md, "Running it"): whether the scenario asks for DDS
 # Security, the certificates of the run and each service's secure profile. Uses launch.sh's
-# $deploy, $out, $certs and die.
+# $deploy, $out, $certs, $services and die.
 
 # True if the scenario FILE says security.dds: true (block or flow style). A form this misses
 # (an anchor, say) still cannot run unsecured: each service checks the key itself and refuses a
@@ -13,12 +13,13 @@ scenario_requires_security() {
     END { exit !found }' "$1"
 }
 
-# The run's certificates: those of --certs DIR, checked; otherwise new ones in OUT/security
+# The run's certificates: those of --certs DIR, checked for the services this launcher starts
+# (a host's bundle, make-certs.sh --host, holds those only); otherwise new ones in OUT/security
 # (a CA of the run's own: no participant of another run can join it).
 secure_setup() {
   if [ -n "$certs" ]; then
-    "$deploy/security/make-certs.sh" --check "$certs" ||
-      die "--certs $certs: the DDS Security material does not check (deploy/security/make-certs.sh --check)"
+    "$deploy/security/make-certs.sh" --check "$certs" --services "$services" ||
+      die "--certs $certs: the DDS Security material of $services does not check (deploy/security/make-certs.sh --check)"
     certs=$(cd "$certs" && pwd)
   else
     certs=$out/security

@@ -4,7 +4,10 @@
 # the build's), and checks each piece before it is used (docs/security.md):
 #
 #   deploy/security/make-certs.sh OUTDIR [--days N] [--force] [--forged] [--protection P]
-#   deploy/security/make-certs.sh --check OUTDIR     checks what is there (exit 1 if anything fails)
+#                                 [--host H=SVC[,SVC...]]...
+#   deploy/security/make-certs.sh --check OUTDIR [--services SVC[,SVC...]]
+#                                                    checks what is there (exit 1 if anything fails)
+#   (--out OUTDIR is the same as OUTDIR.)
 #
 #   OUTDIR/identity_ca.pem, permissions_ca.pem   the two CAs' certificates (their keys are in
 #                                                OUTDIR/private/, needed only to sign more)
@@ -13,6 +16,10 @@
 #   OUTDIR/<name>/permissions.p7s                its grant, signed by the permissions CA
 #   OUTDIR/governance.p7s                        the domain's rules, signed by the permissions CA
 #   OUTDIR/forged/                               with --forged: what an attacker could make
+#   OUTDIR/hosts/H/                              with --host H=SVC,...: the bundle to copy to
+#                                                host H: both CA certificates, governance.p7s,
+#                                                and SVC/ of its services only (no CA key, no
+#                                                other service's key); H/bundle.txt lists them
 #
 # Names: plant indi nmpc standby bound logger top (the services, the standby worker and the
 # monitor) and rogue, a valid identity whose grant lets it read every topic and publish none.
@@ -36,12 +43,31 @@
 #   none       authentication and access control only, nothing protected: the benchmark's
 #              baseline for what the cryptography costs; never for a run (a raw packet can
 #              forge any sample).
+# --host (repeatable; on new material, or on OUTDIR's existing material without --force) writes
+# one bundle per host (docs/security.md, "Several hosts"). --check verifies the CAs, the
+# governance and the identities of --services (those a host runs), else those of the bundle's
+# bundle.txt, else every one (plant ... top, rogue).
 # Exit codes: 0 done, 1 openssl failed or a check did not pass, 2 bad arguments.
 set -euo pipefail
-usage() { sed -n '2,39p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
-out="" days=30 force=0 forged=0 check_only=0 protection=default
+usage() { sed -n '2,50p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+out="" days=30 force=0 forged=0 check_only=0 protection=default check_services=""
+host_names=()
+declare -A host_of=()
 while [ $# -gt 0 ]; do
   case "$1" in
+    --out|--host|--services)
+      [ $# -ge 2 ] || { echo "make-certs.sh: $1 needs a value" >&2; exit 2; } ;;
+  esac
+  case "$1" in
+    --out) [ -z "$out" ] || { echo "make-certs.sh: one OUTDIR only ('$out', then '$2')" >&2; exit 2; }
+       out=$2; shift 2 ;;
+    --host)
+      h=${2%%=*} list=${2#*=}
+      [[ $2 == *=* ]] && [[ $h =~ ^[A-Za-z0-9][A-Za-z0-9._-]*$ ]] && [ -n "$list" ] ||
+        { echo "make-certs.sh: --host takes HOST=SVC[,SVC...], not '$2'" >&2; exit 2; }
+      [ -z "${host_of[$h]:-}" ] || { echo "make-certs.sh: --host $h given twice" >&2; exit 2; }
+      host_names+=("$h"); host_of[$h]=$list; shift 2 ;;
+    --services) check_services=$2; shift 2 ;;
     --days) days=${2:-}; shift 2 ;;
     --force) force=1; shift ;;
     --forged) forged=1; shift ;;
@@ -60,10 +86,31 @@ esac
 [[ $days =~ ^[0-9]+$ ]] && [ "$days" -ge 1 ] && [ "$days" -le 3650 ] ||
   { echo "make-certs.sh: --days takes 1..3650, not '$days'" >&2; exit 2; }
 command -v openssl >/dev/null || { echo "make-certs.sh: openssl is not installed (deploy/install-deps.sh)" >&2; exit 1; }
+# The names --host and --services may give.
+known_names=" plant indi nmpc standby bound logger top rogue "
+check_names() {  # check_names OPTION LIST
+  local n names
+  IFS=, read -r -a names <<< "$2"
+  [ ${#names[@]} -gt 0 ] || { echo "make-certs.sh: $1: no service named" >&2; exit 2; }
+  for n in "${names[@]}"; do
+    [[ $known_names == *" $n "* ]] ||
+      { echo "make-certs.sh: $1: '$n' is not one of:$known_names" >&2; exit 2; }
+  done
+}
+for h in "${host_names[@]}"; do check_names "--host $h" "${host_of[$h]}"; done
+[ -z "$check_services" ] || check_names --services "$check_services"
+[ -z "$check_services" ] || [ $check_only = 1 ] ||
+  { echo "make-certs.sh: --services is for --check (--host H=SVC,... makes bundles)" >&2; exit 2; }
+bundles_only=0
 if [ $check_only = 1 ]; then
   [ -d "$out" ] || { echo "make-certs.sh: --check: no directory $out" >&2; exit 2; }
+  [ ${#host_names[@]} = 0 ] || { echo "make-certs.sh: --host makes bundles, not with --check" >&2; exit 2; }
 elif [ -e "$out/governance.p7s" ] && [ $force = 0 ]; then
-  echo "make-certs.sh: $out already holds DDS Security material (--force to replace it)" >&2; exit 2
+  if [ ${#host_names[@]} -gt 0 ]; then
+    bundles_only=1  # the bundles of the existing material
+  else
+    echo "make-certs.sh: $out already holds DDS Security material (--force to replace it)" >&2; exit 2
+  fi
 fi
 umask 077
 mkdir -p "$out"
@@ -222,14 +269,20 @@ check_identity() {  # check_identity DIR CA_CERT NAME
   [ "$(subject_of "$1/cert.pem")" = "CN=$3,O=gustguard" ] || die "$1/cert.pem: subject is not CN=$3,O=gustguard"
 }
 
+# check_all [NAMES]: the CAs, the governance and the identities NAMES (space-separated; default
+# every service and the rogue), then the forged ones if there are any.
 check_all() {
-  local n f=$out/forged
+  local n f=$out/forged names=${1:-"${services[*]} rogue"}
   for n in identity_ca permissions_ca; do
     openssl x509 -in "$out/$n.pem" -noout -checkend 3600 > /dev/null 2>&1 ||
       die "$out/$n.pem is missing, unreadable or expires within the hour"
   done
   check_signed "$out/governance.p7s" "$out/permissions_ca.pem"
-  for n in "${services[@]}" rogue; do
+  local missing=""
+  for n in $names; do [ -d "$out/$n" ] || missing+="${missing:+, }'$n'"; done
+  [ -z "$missing" ] ||
+    die "$out holds no identity of $missing (a host's bundle holds its own services only: make-certs.sh --host H=SVC,...)"
+  for n in $names; do
     check_identity "$out/$n" "$out/identity_ca.pem" "$n"
     check_signed "$out/$n/permissions.p7s" "$out/permissions_ca.pem"
   done
@@ -243,14 +296,49 @@ check_all() {
     die "forged/overreach/permissions.p7s verifies against the real permissions CA"
   return 0
 }
+# write_bundle HOST LIST: OUTDIR/hosts/HOST, what HOST needs to run LIST and nothing else.
+write_bundle() {
+  local h=$1 b=$out/hosts/$1 n names
+  IFS=, read -r -a names <<< "$2"
+  rm -rf "$b"
+  mkdir -p "$b"
+  cp "$out/identity_ca.pem" "$out/permissions_ca.pem" "$out/governance.p7s" "$b/"
+  for n in "${names[@]}"; do
+    mkdir -p "$b/$n"
+    cp "$out/$n/cert.pem" "$out/$n/key.pem" "$out/$n/permissions.p7s" "$b/$n/"
+  done
+  printf 'services=%s\n' "$2" > "$b/bundle.txt"
+  # The bundle checks on its own, as the host will check it.
+  (out=$b; check_all "${names[*]}")
+}
+write_bundles() {
+  local h
+  for h in "${host_names[@]}"; do
+    write_bundle "$h" "${host_of[$h]}"
+    echo "make-certs.sh: $out/hosts/$h: the bundle of ${host_of[$h]} (no other key)" >&2
+  done
+}
+
 if [ $check_only = 1 ]; then
+  if [ -n "$check_services" ]; then
+    names=${check_services//,/ }
+  elif [ -f "$out/bundle.txt" ]; then
+    names=$(sed -n 's/^services=//p' "$out/bundle.txt" | tr , ' ')
+  else
+    names="${services[*]} rogue"
+  fi
+  check_all "$names"
+  echo "make-certs.sh: $out: the CAs, the governance and $names checked" >&2
+  exit 0
+fi
+if [ $bundles_only = 1 ]; then
   check_all
-  echo "make-certs.sh: $out: every certificate and signed document checked" >&2
+  write_bundles
   exit 0
 fi
 
 # The deployment's CAs and identities.
-rm -rf "$out/private" "$out/forged"
+rm -rf "$out/private" "$out/forged" "$out/hosts"
 mkdir -p "$out/private"
 chmod 700 "$out" "$out/private"
 new_ca "$out/private/identity_ca.key" "$out/identity_ca.pem" "gustguard identity CA"
@@ -283,4 +371,5 @@ fi
 
 # Checked before anything uses them.
 check_all
+write_bundles
 echo "make-certs.sh: $out: identity and permissions CAs, ${services[*]} rogue$([ $forged = 1 ] && echo ', forged/{selfsigned,overreach}'); all checked" >&2

@@ -17,5 +17,11 @@ gg_add_test(test_security security SOURCES test_security.cpp ../system/system_he
 target_include_directories(test_security PRIVATE ../system)
 add_dependencies(test_security gustguard-rogue gustguard-sim gustguard-plant gustguard-logger
                  gustguard-indi gustguard-nmpc gustguard-bound)
+# One bundle of credentials per host (make-certs.sh --host).
+gg_add_test(test_host_bundles security SOURCES test_host_bundles.cpp ../system/system_helpers.cpp
+            ../system/trajectory_check.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 300)
+target_include_directories(test_host_bundles PRIVATE ../system)
+add_dependencies(test_host_bundles gustguard-rogue gustguard-sim gustguard-plant gustguard-logger
+                 gustguard-indi gustguard-nmpc gustguard-bound)
 # system.MultiHost's secure case runs the rogue in a namespace of its own.
 add_dependencies(test_multihost gustguard-rogue)

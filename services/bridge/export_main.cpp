@@ -133,8 +133,9 @@ int export_mcap(const fs::path& run_dir, fs::path out_path) {
   sqlite3_close(db);
   std::stable_sort(messages.begin(), messages.end(),
                    [](const Message& a, const Message& b) { return a.log_ns < b.log_ns; });
+  // Written beside, then renamed: a failed export leaves no file that looks complete.
   const fs::path tmp = out_path.string() + ".partial";
-  {
+  try {
     gustguard::view::McapWriter w(tmp.string(), "", "gustguard-export");
     for (const auto& [t, _] : done) {
       const auto schema = w.add_schema(t->schema_name, "jsonschema", json_schema(*t));
@@ -142,6 +143,10 @@ int export_mcap(const fs::path& run_dir, fs::path out_path) {
     }
     for (const auto& m : messages) w.add_message(m.channel, m.log_ns, m.log_ns, m.json);
     w.close();
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
   }
   fs::rename(tmp, out_path);
   std::printf("gustguard-export: %s: %zu messages on %zu channels\n", out_path.c_str(),

@@ -322,11 +322,12 @@ TEST(View, PageChartsALiveRun) {
   if (access(browser.c_str(), X_OK) != 0)
     GTEST_SKIP() << "no " << browser << " (deploy/install-deps.sh installs chromium)";
   TempDir tmp("view-page");
-  // The headline scenario, long enough for the browser to start and watch the run.
+  // The headline scenario, long enough for the browser to start, fill its charts and leave
+  // before the run ends (a page that loses its bridge logs its attempts to reconnect).
   std::string scenario = read_file(source_path("deploy/scenarios/indi_robust_nmpc_online_g4.yaml"));
   const auto d = scenario.find("duration_s: 5.0");
   ASSERT_NE(d, std::string::npos);
-  scenario.replace(d, 15, "duration_s: 15.0");
+  scenario.replace(d, 15, "duration_s: 30.0");
   const fs::path scenario_path = tmp.path() / "page.yaml";
   std::ofstream(scenario_path) << scenario;
   const fs::path run_dir = tmp.path() / "run";

@@ -405,3 +405,18 @@ TEST(View, BridgeCapsAChannelsRateOnRequest) {
   EXPECT_LE(states, static_cast<long>(20.0 * wall_s) + 3) << wall_s << " s";
   std::cout << states << " states and " << truths << " truths over " << wall_s << " s\n";
 }
+
+// launch.sh --view with a port that is none, or in a --secure run: refused before anything
+// starts (exit 2, the option named), nothing written.
+TEST(View, LaunchRefusesAViewItCannotStart) {
+  TempDir tmp("view-bad");
+  const std::string base = "/bin/bash " + source_path("deploy/launch.sh") + " --scenario " +
+                           source_path("deploy/scenarios/openloop_g1.yaml") + " --bin " +
+                           GUSTGUARD_BINARY_DIR + "/bin --out " + (tmp.path() / "run").string();
+  std::string out;
+  EXPECT_EQ(run(base + " --view 70000", &out), 2) << out;
+  EXPECT_NE(out.find("--view takes a TCP port"), std::string::npos) << out;
+  EXPECT_EQ(run(base + " --view --secure", &out), 2) << out;
+  EXPECT_NE(out.find("--view: the bridge has no identity"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(tmp.path() / "run"));
+}

@@ -14,7 +14,11 @@ async function main() {
     executablePath: process.env.GG_CHROMIUM || "/usr/bin/chromium",
     headless: true,
     args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-           "--disable-background-networking", "--disable-component-update", "--disable-sync"],
+           "--disable-background-networking", "--disable-component-update", "--disable-sync",
+           // A headless page is never in the foreground: without these, Chromium lowers its
+           // renderer's priority and throttles its timers and frames like a hidden tab's.
+           "--disable-renderer-backgrounding", "--disable-background-timer-throttling",
+           "--disable-backgrounding-occluded-windows"],
   });
   const errors = [];
   const page = await browser.newPage({ viewport: { width: 1200, height: 1300 } });

@@ -1,14 +1,17 @@
 #!/usr/bin/python3
 """Figures for a gustguard suite directory (written by `gustguard-sim --suite NAME --out DIR`).
 
-    deploy/tools/plot_suite.py --suite paper|authority|gustmap|bounds|robustness DIR
+    deploy/tools/plot_suite.py --suite paper|authority|gustmap|bounds|robustness|flowspeed|recovery DIR
 
 paper: the paper's figures 1-8 (deviations and their bounds, phase portraits, time histories,
 tightened constraint tubes, online against offline bound); authority: reductions against flap
 effectiveness; gustmap: heat maps of peak pitch and of constraint violation, and the largest
 amplitude kept within the limit per frequency; bounds: online against offline bound per
 variant, and the step-1 bounds of the pair that parts most; robustness: each draw's LCO against
-each factor, per scheme, and the share of draws with the LCO removed.
+each factor, per scheme, and the share of draws with the LCO removed; flowspeed: the open-loop
+LCO amplitude against airspeed up and down, the flutter speed, and each scheme's LCO against the
+plant's airspeed; recovery: each scheme's starts (pitch, pitch rate) recovered or not, against
+the tightened set.
 """
 import argparse
 import csv
@@ -350,16 +353,67 @@ def robustness(d):
     save(fig, d, "robustness_removed.png")
 
 
+def flowspeed(d):
+    s = json.load(open(os.path.join(d, "summary.json")))
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    for key, st, lab in (("up", "b.-", "up, from %g deg" % s["small_start_deg"]),
+                         ("down", "r.--", "down, from %g deg" % s["large_start_deg"])):
+        pts = s["open_loop"][key]
+        ax[0].plot([p["U"] for p in pts], [p["lco_pitch_amplitude_deg"] for p in pts], st, label=lab)
+    ax[0].axvline(s["flutter_speed_mps"], color="k", lw=0.8, ls=":",
+                  label="linear flutter %.2f m/s" % s["flutter_speed_mps"])
+    ax[0].set_xlabel("airspeed U [m/s]")
+    ax[0].set_ylabel("open-loop LCO amplitude [deg]")
+    ax[0].set_title("Open loop, no gust: continuation up and down")
+    ax[0].legend(fontsize=7)
+    for j, sc in enumerate(s["schemes"]):
+        ax[1].plot([p["U"] for p in sc["points"]],
+                   [max(p["lco_pitch_amplitude_deg"], 1e-4) for p in sc["points"]], ".-",
+                   color="C%d" % j, label=sc["scheme"])
+    ax[1].axhline(0.05, color="k", lw=0.8, ls="--")
+    ax[1].axvline(s["model_U_mps"], color="k", lw=0.8, ls=":")
+    ax[1].set_yscale("log")
+    ax[1].set_xlabel("plant airspeed U [m/s] (model: %g)" % s["model_U_mps"])
+    ax[1].set_ylabel("LCO amplitude [deg]")
+    ax[1].set_title("Schemes designed at %g m/s, G = %g m/s" % (s["model_U_mps"], s["gust_mps"]))
+    ax[1].legend(fontsize=6)
+    for a in ax:
+        a.grid(alpha=0.3)
+    save(fig, d, "flowspeed.png")
+
+
+def recovery(d):
+    s = json.load(open(os.path.join(d, "summary.json")))
+    n = len(s["schemes"])
+    fig, axes = plt.subplots(1, n, figsize=(3.2 * n, 3.4), sharey=True, squeeze=False)
+    marks = {"R": ("o", "C2", "recovered"), "L": ("x", "C3", "LCO kept"),
+             "X": ("s", "k", "beyond the limit")}
+    for ax, sc in zip(axes[0], s["schemes"]):
+        for key, (m, c, lab) in marks.items():
+            pts = [p for p in sc["points"] if p["outcome"] == key]
+            ax.scatter([p["alpha0_deg"] for p in pts], [p["alphadot0"] for p in pts], marker=m,
+                       color=c, s=18, label=lab)
+        ax.axvline(sc["step1_bound_deg"], color="C0", lw=1, label="tightened bound")
+        ax.axvline(s["limit_deg"], color="k", lw=0.8, ls="--", label="%g deg" % s["limit_deg"])
+        ax.set_title(sc["scheme"], fontsize=8)
+        ax.set_xlabel("initial pitch [deg]")
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel("initial pitch rate [rad/s]")
+    axes[0][0].legend(fontsize=6)
+    save(fig, d, "recovery.png")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--suite", required=True,
-                    choices=["paper", "authority", "gustmap", "bounds", "robustness"])
+                    choices=["paper", "authority", "gustmap", "bounds", "robustness", "flowspeed",
+                             "recovery"])
     ap.add_argument("dir")
     a = ap.parse_args()
     if not os.path.exists(os.path.join(a.dir, "summary.json")):
         sys.exit("plot_suite: %s: no summary.json" % a.dir)
     {"paper": paper, "authority": authority, "gustmap": gustmap, "bounds": bounds,
-     "robustness": robustness}[a.suite](a.dir)
+     "robustness": robustness, "flowspeed": flowspeed, "recovery": recovery}[a.suite](a.dir)
 
 
 if __name__ == "__main__":

@@ -20,8 +20,10 @@ int main(int argc, char** argv) {
   bool quick = false, no_figures = false;
   auto* scen = app.add_option("--scenario", scenario_path, "scenario YAML file");
   auto* su = app.add_option("--suite", suite,
-                            "run a study instead: paper, authority, gustmap, bounds, robustness")
-                 ->check(CLI::IsMember({"paper", "authority", "gustmap", "bounds", "robustness"}));
+                            "run a study instead: paper, authority, gustmap, bounds, robustness, "
+                            "flowspeed, recovery")
+                 ->check(CLI::IsMember({"paper", "authority", "gustmap", "bounds", "robustness",
+                                        "flowspeed", "recovery"}));
   scen->excludes(su);
   std::string study_file, shard;
   std::vector<std::string> merge_dirs;
@@ -93,6 +95,8 @@ int main(int argc, char** argv) {
       if (suite == "gustmap") gustguard::study::run_gustmap_suite(o, log);
       if (suite == "bounds") gustguard::study::run_bounds_suite(o, log);
       if (suite == "robustness") gustguard::study::run_robustness_suite(o, log);
+      if (suite == "flowspeed") gustguard::study::run_flowspeed_suite(o, log);
+      if (suite == "recovery") gustguard::study::run_recovery_suite(o, log);
       if (!merge_dirs.empty()) gustguard::study::merge_suite(merge_dirs, o, log);
       spdlog::info("wrote {}/report.md, summary.json, manifest.json", o.out_dir);
     } catch (const gustguard::config::ConfigError& e) {

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -301,4 +302,55 @@ TEST(suite, RobustnessUnderGnuParallelMergesIntoTheSingleRunsSummary) {
   const json one = json::parse(gg_test::read_file(tmp.path() / "one" / "summary.json"));
   const json par = json::parse(gg_test::read_file(tmp.path() / "par" / "summary.json"));
   EXPECT_EQ(without_wall_times(one), without_wall_times(par));
+}
+
+// `--suite flowspeed --quick`: the linearisation at rest loses stability just above the model's
+// 15 m/s (the LCO there is subcritical: the gust throws the wing onto it), and the two branches
+// coexist below the flutter speed (hysteresis); every scheme is flown at other airspeeds.
+TEST(suite, FlowSpeedSweepShowsTheSubcriticalBranchAndTheFlutterSpeed) {
+  TempDir tmp("flowspeed");
+  std::string out;
+  ASSERT_EQ(run("--suite flowspeed --quick --no-figures --log-level warn --out '" +
+                    tmp.path().string() + "'",
+                &out),
+            0)
+      << out;
+  const json s = json::parse(gg_test::read_file(tmp.path() / "summary.json"));
+  const double uf = s["flutter_speed_mps"];
+  EXPECT_GT(uf, 15.0);
+  EXPECT_LT(uf, 17.0);
+  auto at = [&](const char* branch, double U) {
+    for (const json& p : s["open_loop"][branch]) {
+      if (std::fabs(p["U"].get<double>() - U) < 1e-9)
+        return p["lco_pitch_amplitude_deg"].get<double>();
+    }
+    ADD_FAILURE() << branch << " has no " << U;
+    return -1.0;
+  };
+  // At 12 m/s a small start decays while the large one keeps an LCO of several degrees.
+  EXPECT_LT(at("up", 12.0), 0.05);
+  EXPECT_GT(at("down", 12.0), 1.0);
+  EXPECT_GT(at("up", 20.0), 0.1);  // above the flutter speed the small start grows
+  ASSERT_EQ(s["schemes"].size(), 5u);
+  for (const json& sc : s["schemes"]) EXPECT_EQ(sc["points"].size(), 2u) << sc["scheme"];
+}
+
+// `--suite recovery --quick`: every scheme brings the wing back from 10 deg without a gust, and
+// the report counts the starts outside each scheme's tightened set.
+TEST(suite, RecoveryFromOutsideTheConstraintsIsMapped) {
+  TempDir tmp("recovery");
+  std::string out;
+  ASSERT_EQ(run("--suite recovery --quick --no-figures --log-level warn --out '" +
+                    tmp.path().string() + "'",
+                &out),
+            0)
+      << out;
+  const json s = json::parse(gg_test::read_file(tmp.path() / "summary.json"));
+  ASSERT_EQ(s["schemes"].size(), 5u);
+  for (const json& sc : s["schemes"]) {
+    EXPECT_EQ(sc["starts"].get<long>(), 2) << sc["scheme"];
+    EXPECT_EQ(sc["points"][0]["outcome"], "R") << sc["scheme"];
+    EXPECT_GE(sc["outside"].get<long>(), 1) << sc["scheme"];  // 30 deg is outside every set
+    EXPECT_LE(sc["step1_bound_deg"].get<double>(), 20.0);
+  }
 }

@@ -88,6 +88,12 @@ nlohmann::json run_robustness_draws(const SuiteOptions& o, const RobustnessStudy
 nlohmann::json summarize_robustness(const RobustnessStudy& st, const SuiteOptions& o,
                                     nlohmann::json runs);
 nlohmann::json run_robustness_suite(const SuiteOptions& o, const Log& log);
+// `--suite flowspeed`: open-loop LCO amplitude against airspeed (up and down), the linear flutter
+// speed, and each scheme flying plants at other airspeeds.
+nlohmann::json run_flowspeed_suite(const SuiteOptions& o, const Log& log);
+// `--suite recovery`: starts outside the tightened constraints, no gust; where each scheme
+// brings the wing back and removes the LCO.
+nlohmann::json run_recovery_suite(const SuiteOptions& o, const Log& log);
 // `gustguard-sim --merge DIR... --out DIR`: partial results of every shard into the summary,
 // report and figures a single run writes.
 nlohmann::json merge_suite(const std::vector<std::string>& dirs, const SuiteOptions& o,

@@ -5,12 +5,14 @@
 # report.md (deploy/experiments/update_results.py). A change of the code that moves a figure then
 # shows in `git diff docs/results.md`.
 #
-#   deploy/experiments/update-results.sh [--run] [--runs DIR] [--suites paper,authority,gustmap,bounds]
+#   deploy/experiments/update-results.sh [--run] [--runs DIR]
+#       [--suites paper,authority,gustmap,bounds,robustness,flowspeed,recovery]
 #       [--workers N] [--bin DIR] [--results FILE]
 #
 # --runs: where the suites' directories are (RUNS_DIR/<suite>/report.md; default runs/). --run:
 # run `gustguard-sim --suite S --out RUNS_DIR/S` for each suite first (paper about 20 s, authority
-# about 1 min, gustmap about 2 min, bounds about 2 min on 2 cores). Exit 1 when a suite failed or a
+# about 1 min, gustmap about 2 min, bounds about 2 min, robustness about 25 min, flowspeed about
+# 2 min, recovery about 4 min on 2 cores with nothing else running). Exit 1 when a suite failed or a
 # block found no report (that block is left unchanged), 2 on bad options.
 set -euo pipefail
 # A command that fails unexpectedly is named on the way out (a failed suite is reported instead).
@@ -19,7 +21,8 @@ trap 'code=$?; if [ $code != 0 ] && [ -n "${failed:-}" ]; then echo "update-resu
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0" >&2; exit 2; }
-run=0 runs=$root/runs suites=paper,authority,gustmap,bounds workers="" bin=$root/build/bin
+run=0 runs=$root/runs suites=paper,authority,gustmap,bounds,robustness,flowspeed,recovery workers=""
+bin=$root/build/bin
 results=$root/docs/results.md
 while [ $# -gt 0 ]; do
   case "$1" in

@@ -8,7 +8,14 @@
 #                    [--worker-priority P] [--pin|--no-pin] [--restart LIST] [--restart-delay-s S]
 #                    [--secure [--certs DIR]] [--standby] [--view [PORT]]
 #                    [--trajectory yes|no|auto] [--compress yes|no|auto]
+#                    [--write-run-file F] [--run-file F [--only LIST]]
 #
+# A run across hosts (docs/architecture.md, "Several hosts"): each host's launcher starts that
+# host's services (--services, or --only: the same). --write-run-file F writes the run's domain,
+# run key, scenario (name and sha256), clock and security into F once the domain is chosen (mode
+# 0600; give it to the other host over ssh); --run-file F takes them from F instead of options
+# (the scenario from this launcher's scenarios/ unless --scenario FILE is given, and refused if
+# its contents differ), and joins the domain, which the other host's services already use.
 # The record: before anything starts, the logger states the size of the run's record (log.db
 # and trajectory.csv, per hour and for this run, from the scenario) and launch.sh refuses a run
 # whose record cannot fit on --out's disk (exit 2), warns when it leaves little to spare.
@@ -77,21 +84,24 @@ bin="${GUSTGUARD_BIN:-$default_bin}"
 services="logger,bound,nmpc,indi,plant"
 qos_of="" netns_of="" keep_awake=0 worker_prio=50 pin=auto restart="" restart_delay=0.5
 secure=0 certs="" standby=0 view=""
+run_file="" write_run_file="" clock_given=0
 record_trajectory=auto record_compress=auto logger_wait_s=120
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 die() { echo "launch.sh: $*" >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
-    --scenario|--out|--clock|--domain|--bin|--services|--log-level|--worker-priority|--qos-of|--netns-of|--restart|--restart-delay-s|--certs|--trajectory|--compress)
+    --scenario|--out|--clock|--domain|--bin|--services|--log-level|--worker-priority|--qos-of|--netns-of|--restart|--restart-delay-s|--certs|--trajectory|--compress|--run-file|--write-run-file|--only)
       [ $# -ge 2 ] || die "$1 needs a value (--help lists the options)" ;;
   esac
   case "$1" in
     --scenario) scenario=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
-    --clock) clock=$2; shift 2 ;;
+    --clock) clock=$2; clock_given=1; shift 2 ;;
     --domain) domain=$2; shift 2 ;;
     --bin) bin=$2; shift 2 ;;
-    --services) services=$2; shift 2 ;;
+    --services|--only) services=$2; shift 2 ;;
+    --run-file) run_file=$2; shift 2 ;;
+    --write-run-file) write_run_file=$2; shift 2 ;;
     --log-level) log_level=$2; shift 2 ;;
     --no-rt) rt=0; shift ;;
     --standby) standby=1; shift ;;
@@ -112,6 +122,8 @@ while [ $# -gt 0 ]; do
     *) usage >&2; die "unknown argument '$1'" ;;
   esac
 done
+. "$deploy/launch/run-file.sh"
+if [ -n "$run_file" ]; then read_run_file "$run_file"; fi
 [ -n "$scenario" ] || die "--scenario FILE is required (--help lists the options)"
 [ -n "$out" ] || die "--out DIR is required (--help lists the options)"
 [ -e "$scenario" ] || die "--scenario $scenario: no such file"
@@ -293,9 +305,11 @@ if [ -z "$domain" ]; then
     if ! domain_in_use $d; then domain=$d; break; fi
   done
   [ -n "$domain" ] || { echo "launch.sh: no free domain in 180..232" >&2; exit 1; }
-elif domain_in_use "$domain"; then
+elif [ -z "$run_file" ] && domain_in_use "$domain"; then
   echo "launch.sh: domain $domain is in use by another run" >&2; exit 1
 fi
+
+if [ -n "$write_run_file" ]; then write_run_file "$write_run_file"; fi
 
 rm -f -- "$out/log.db" "$out/log.db-wal" "$out/log.db-shm" "$out/log.db.zst" "$out/summary.json" "$out/trajectory.csv" "$out/manifest.json"
 shm_before=$(ls -1 /dev/shm 2>/dev/null || true)

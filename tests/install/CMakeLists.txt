@@ -10,3 +10,15 @@ set_target_properties(test_install PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_B
 add_dependencies(test_install ${GUSTGUARD_PROGRAMS})
 gtest_discover_tests(test_install TEST_PREFIX "system." DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS "system;install" TIMEOUT 300)
+
+# The run file of a run across hosts: two launchers on loopback, one given only the file.
+add_executable(test_run_file test_run_file.cpp ../system/system_helpers.cpp
+               ../system/trajectory_check.cpp)
+target_include_directories(test_run_file PRIVATE ../system)
+target_link_libraries(test_run_file PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(test_run_file PRIVATE GUSTGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                 GUSTGUARD_BINARY_DIR="${CMAKE_BINARY_DIR}")
+set_target_properties(test_run_file PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_dependencies(test_run_file ${GUSTGUARD_PROGRAMS})
+gtest_discover_tests(test_run_file TEST_PREFIX "system." DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS "system" TIMEOUT 300)

@@ -60,7 +60,8 @@ install(FILES ${CMAKE_SOURCE_DIR}/cmake/copyright ${doc_dir}/changelog.gz
 
 # CPack: the Debian package (deploy/package.sh). Depends comes from dpkg-shlibdeps on the ELF
 # programs; what the scripts run is not ELF and is named here: python3 (launch.sh's records),
-# openssl (make-certs.sh), iproute2 (launch.sh's ss, ip netns). The plots need matplotlib.
+# openssl (make-certs.sh), iproute2 (launch.sh's ss, ip netns). Recommended: the plots'
+# matplotlib and numpy, sqlite3 to read log.db, fastdds-tools for a Discovery Server.
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME gustguard)
 set(CPACK_PACKAGE_VENDOR "gustguard")
@@ -79,5 +80,5 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, openssl, iproute2")
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-matplotlib, sqlite3")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-matplotlib, python3-numpy, sqlite3, fastdds-tools")
 include(CPack)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs one scenario distributed: the five gustguard services over Fast DDS on this machine
-# (loopback and shared memory only), on a domain no other run is using.
+# (loopback and shared memory, unless FASTRTPS_DEFAULT_PROFILES_FILE or --qos-of give another
+# profile), on a domain no other run is using; or this host's part of a run across hosts.
 #
 #   deploy/launch.sh --scenario FILE --out DIR [--clock lockstep|realtime] [--domain N]
 #                    [--bin DIR] [--services plant,logger,...] [--log-level LEVEL] [--no-rt]

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -93,7 +94,11 @@ Bridge::Bridge(const dds::ServiceOptions& opt, const Options& bo)
         {static_cast<std::uint32_t>(i + 1), t[i].topic, t[i].schema_name, json_schema(t[i])});
   min_interval_s_.assign(t.size() + 1, 0.0);
   last_sent_.assign(t.size() + 1, {});
-  for (const auto& r : bo_.max_rate_hz) {
+  // "R" entries first, so that a "TOPIC=R" overrides them whatever the order given.
+  std::vector<std::string> rates = bo_.max_rate_hz;
+  std::stable_partition(rates.begin(), rates.end(),
+                        [](const std::string& r) { return r.find('=') == std::string::npos; });
+  for (const auto& r : rates) {
     const auto eq = r.find('=');
     const std::string topic = eq == std::string::npos ? "" : r.substr(0, eq);
     const std::string hz = eq == std::string::npos ? r : r.substr(eq + 1);

@@ -26,8 +26,9 @@ class Bridge {
   struct Options {
     std::string address = "127.0.0.1";
     int port = 8765;  // Foxglove's default; 0: any free port (printed)
-    // "R" (every channel) or "TOPIC=R": at most R [Hz] messages per channel, by wall clock; a
-    // run's last sample (end-of-run flag) always goes through. Empty: every sample.
+    // "R" (every channel) or "TOPIC=R" (that one, over an "R"): at most R [Hz] messages per
+    // channel, by wall clock; a run's last sample (end-of-run flag) always goes through. Empty:
+    // every sample.
     std::vector<std::string> max_rate_hz;
     std::size_t queue = 4096;  // [messages] per client
     std::string web_root;      // empty: share/gustguard/web beside the executable

@@ -425,3 +425,18 @@ TEST(View, LaunchRefusesAViewItCannotStart) {
   EXPECT_NE(out.find("--view: the bridge has no identity"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(tmp.path() / "run"));
 }
+
+// gustguard-bridge's own options: refused while the command line is parsed (exit 2, named),
+// before any DDS entity or socket exists.
+TEST(View, BridgeRefusesBadOptions) {
+  const std::string b = bin("gustguard-bridge") + " --domain 0 --port 0";
+  std::string out;
+  EXPECT_EQ(run(b + " --max-rate-hz gustguard/nothing=5", &out), 2) << out;
+  EXPECT_NE(out.find("no topic 'gustguard/nothing'"), std::string::npos) << out;
+  EXPECT_EQ(run(b + " --max-rate-hz 0", &out), 2) << out;
+  EXPECT_NE(out.find("R > 0"), std::string::npos) << out;
+  EXPECT_EQ(run(b + " --address 127.0.0", &out), 2) << out;
+  EXPECT_NE(out.find("--address"), std::string::npos) << out;
+  EXPECT_EQ(run(b + " --port 70000", &out), 2) << out;
+  EXPECT_NE(out.find("--port"), std::string::npos) << out;
+}

@@ -61,9 +61,13 @@ double flutter_speed(const model::Params& p, double lo, double hi) {
 }
 
 // One continuation branch of the open loop: at each speed in turn, a run of `duration_s` from
-// the previous speed's final state; its LCO amplitude over the last second.
-json branch(Scenario s, const std::vector<double>& speeds, model::State x0) {
+// the previous speed's final state while that holds an LCO, else from `start` again (a wing at
+// rest below the flutter speed would otherwise stay at rest above it); its LCO amplitude over
+// the last second.
+json branch(Scenario s, const std::vector<double>& speeds, const model::State& start,
+            double lco_deg) {
   json pts = json::array();
+  model::State x0 = start;
   for (double U : speeds) {
     s.plant_parameter_overrides["U"] = U;
     scenario::resolve_parameters(s);
@@ -72,6 +76,7 @@ json branch(Scenario s, const std::vector<double>& speeds, model::State x0) {
     const sim::Metrics m = sim::compute_metrics(tr);
     const auto& last = tr.rows.back();
     for (int i = 0; i < model::kNx; ++i) x0[i] = last[static_cast<size_t>(1 + i)];
+    if (!(m.lco_pitch_amplitude_deg >= lco_deg)) x0 = start;
     pts.push_back({{"U", U},
                    {"lco_pitch_amplitude_deg", m.lco_pitch_amplitude_deg},
                    {"peak_pitch_deg", m.peak_pitch_deg}});
@@ -106,9 +111,12 @@ std::string flowspeed_report(const json& sm) {
     r += "| " + fmt("%g", U) + " | " + fmt("%.3f", u["lco_pitch_amplitude_deg"]) + " | " +
          (d < 0 ? std::string("-") : fmt("%.3f", d)) + " |\n";
   }
-  r += "\nLCO onset: " + fmt("%g", sm["onset_up_mps"]) + " m/s going up (the small start grows), " +
-       fmt("%g", sm["onset_down_mps"]) + " m/s coming down (the LCO persists); between them both " +
-       "branches coexist (the subcritical branch).\n\n";
+  r += "\nLCO onset: " + fmt("%g", sm["onset_up_mps"]) +
+       " m/s going up (the lowest speed where the small start grows into the LCO), " +
+       fmt("%g", sm["onset_down_mps"]) +
+       " m/s coming down (the lowest speed where the LCO persists); between them the wing at rest "
+       "and the LCO coexist (the subcritical branch: a gust throws the wing from one to the "
+       "other).\n\n";
   r += "Each scheme keeps its model at the paper's " + fmt("%g", sm["model_U_mps"]) +
        " m/s and flies plants at other speeds through the G = " + fmt("%g", sm["gust_mps"]) +
        " m/s gust: LCO amplitude [deg] (peak pitch [deg]).\n\n| scheme |";
@@ -142,16 +150,19 @@ json run_flowspeed_suite(const SuiteOptions& o, const Log& log) {
   model::State xs = model::State::Zero(), xl = model::State::Zero();
   xs[model::kAlpha] = deg2rad(small);
   xl[model::kAlpha] = deg2rad(large);
-  std::vector<Job> jobs = {{"open loop, up from " + fmt("%g", small) + " deg",
-                            [ol, up, xs] {
-                              return json{{"points", branch(ol, up, xs)}};
-                            }},
-                           {"open loop, down from " + fmt("%g", large) + " deg", [ol, down, xl] {
-                              return json{{"points", branch(ol, down, xl)}};
-                            }}};
+  const double lco = 0.05;  // [deg] an LCO
+  std::vector<Job> jobs = {
+      {"open loop, up from " + fmt("%g", small) + " deg",
+       [ol, up, xs, lco] {
+         return json{{"points", branch(ol, up, xs, lco)}};
+       }},
+      {"open loop, down from " + fmt("%g", large) + " deg", [ol, down, xl, lco] {
+         return json{{"points", branch(ol, down, xl, lco)}};
+       }}};
   // The schemes at the speeds around the model's.
+  // From below the LCO's onset (7.5-8 m/s on the paper set) to well past the flutter speed.
   const std::vector<double> speeds =
-      o.quick ? std::vector<double>{13.0, 17.0} : grid(11.0, 21.0, 1.0);
+      o.quick ? std::vector<double>{13.0, 17.0} : grid(8.0, 30.0, 2.0);
   std::vector<Case> cases;
   for (const auto& [label, file] : flown_schemes()) {
     const Scenario base = scenario::load_scenario(o.scenarios_dir + "/" + file + ".yaml");
@@ -166,7 +177,6 @@ json run_flowspeed_suite(const SuiteOptions& o, const Log& log) {
       std::to_string(cases.size()) + " closed-loop runs");
   const std::vector<json> res = run_cases(cases, o, "", log, "flow speed", std::move(jobs));
   const json up_pts = res[cases.size()]["points"], down_pts = res[cases.size() + 1]["points"];
-  const double lco = 0.05;  // [deg] an LCO
   double onset_up = -1, onset_down = -1;
   for (const json& p : up_pts) {
     if (onset_up < 0 && p["lco_pitch_amplitude_deg"].get<double>() >= lco) onset_up = p["U"];

@@ -142,7 +142,7 @@ json run_flowspeed_suite(const SuiteOptions& o, const Log& log) {
   const SuiteContext ctx = begin_suite(o, false);
   Scenario ol = ctx.base.open_loop;
   ol.gust.amplitude_mps = 0.0;
-  ol.duration_s = o.quick ? 4.0 : 10.0;
+  ol.duration_s = 10.0;  // open loop: cheap (about 60 ms a run), long enough to settle
   const double step = o.quick ? 4.0 : 0.5;
   const std::vector<double> up = grid(4.0, 20.0, step);
   std::vector<double> down(up.rbegin(), up.rend());

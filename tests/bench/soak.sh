@@ -75,7 +75,8 @@ args+=("${launch_args[@]}")
 echo "soak.sh: deploy/launch.sh ${args[*]} ($secs s), sampling every $interval s into $out/samples.csv" >&2
 "$root/deploy/launch.sh" "${args[@]}" > "$out/launch.log" 2>&1 &
 launch=$!
-stop() { kill -INT "$launch" 2>/dev/null || true; wait "$launch" 2>/dev/null || true; }
+# TERM: a background job of a script ignores SIGINT, and launch.sh stops its services on TERM.
+stop() { kill -TERM "$launch" 2>/dev/null || true; wait "$launch" 2>/dev/null || true; }
 trap 'echo "soak.sh: interrupted" >&2; stop; exit 130' INT TERM
 
 echo "t_s,service,pid,rss_kb,fds,threads" > "$out/samples.csv"

@@ -90,6 +90,16 @@ Params load_params(const std::string& name_or_path) {
   return p;
 }
 
+bool scalar_parameter(const Params& p, const std::string& key, double* value) {
+  for (const Field& f : fields()) {
+    if (key == f.key) {
+      *value = p.*(f.member);
+      return true;
+    }
+  }
+  return false;
+}
+
 std::string ka_key(int i) { return "k_a.c" + std::to_string(i); }
 
 void apply_overrides(Params& p, const std::map<std::string, double>& overrides,

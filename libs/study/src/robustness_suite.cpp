@@ -29,15 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Scalar parameters a factor may name (deploy/params/paper.yaml), besides k_a0, flap and
-// sensor_delay_ms.
-const std::set<std::string>& scalar_parameters() {
-  static const std::set<std::string> s = {"U",    "rho",  "b",    "s",    "a_e", "m_t",
-                                          "m_w",  "x_cg", "I_cg", "c_h",  "c_a", "k_h0",
-                                          "k_h2", "c_la", "c_lb", "c_mb", "w_c", "beta_max"};
-  return s;
-}
-
 // One 53-bit uniform in [0, 1) from (seed, draw, factor): the same value whichever shard draws it
 // and whatever other factors the file names (no std:: distribution, whose output the standard
 // leaves to the implementation).
@@ -68,7 +59,9 @@ RobustnessStudy load_robustness_study(const std::string& path) {
   if (st.schemes.empty()) r.fail("schemes", "expected at least one label: base scenario");
   for (const std::string& k : r.keys("factors")) {
     const std::string key = "factors." + k;
-    if (k != "k_a0" && k != "flap" && k != "sensor_delay_ms" && !scalar_parameters().count(k)) {
+    double unused = 0.0;
+    if (k != "k_a0" && k != "flap" && k != "sensor_delay_ms" &&
+        !model::scalar_parameter(model::Params{}, k, &unused)) {
       r.fail(key, "expected a parameter of the wing, k_a0, flap or sensor_delay_ms");
     }
     RobustnessFactor f;
@@ -129,8 +122,9 @@ void apply_robustness_draw(const RobustnessStudy& st, long draw,
     } else if (f.name == "sensor_delay_ms") {
       s->sensors.delay_ms = d.at(f.name);
     } else {
-      const json pj = scenario::to_json(m);
-      set(f.name, pj.at(f.name).get<double>(), f);
+      double v = 0.0;
+      model::scalar_parameter(m, f.name, &v);
+      set(f.name, v, f);
     }
   }
   for (int i = 0; i < model::kNx; ++i)

@@ -59,6 +59,10 @@ std::string ka_key(int i);
 void apply_overrides(Params& p, const std::map<std::string, double>& overrides,
                      const std::string& origin, const std::string& prefix = "parameter_overrides");
 
+// The value of a scalar parameter by its key (U, c_a, w_c, ...; not k_a); false when `key` names
+// none.
+bool scalar_parameter(const Params& p, const std::string& key, double* value);
+
 // The directory that holds the named parameter sets: $GUSTGUARD_PARAMS_DIR, else the
 // executable's ../share/gustguard/params (config::data_dir).
 std::string params_dir();

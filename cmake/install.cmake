@@ -16,7 +16,11 @@ set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
 set(GUSTGUARD_PROGRAMS gustguard-sim gustguard-plant gustguard-indi gustguard-nmpc gustguard-bound
     gustguard-logger gustguard-top gustguard-linkem)
 if(TARGET gustguard-bridge)
-  list(APPEND GUSTGUARD_PROGRAMS gustguard-bridge)
+  list(APPEND GUSTGUARD_PROGRAMS gustguard-bridge gustguard-export)
+  # The bridge's page as the build copies it (services/bridge/copy_web.cmake): its files and
+  # uPlot, served from P/share/gustguard/web.
+  install(DIRECTORY ${CMAKE_BINARY_DIR}/share/gustguard/web DESTINATION
+          ${CMAKE_INSTALL_DATADIR}/gustguard OPTIONAL)
 endif()
 # The data directories of deploy/ that a host running gustguard needs (deploy/'s other scripts
 # build, test and format a checkout).

@@ -22,7 +22,7 @@
 # whose record cannot fit on --out's disk (exit 2), warns when it leaves little to spare.
 # --trajectory: write DIR/trajectory.csv (default auto: for runs of at most 600 s; longer ones
 # keep log.db as the record, `gustguard-logger --scenario FILE --rebuild DIR` writes the file);
-# --compress: log.db to log.db.zst after the run (zstd -3, 2.4 x smaller; auto: runs longer
+# --compress: log.db to log.db.zst after the run (zstd -3, 2.1 x smaller; auto: runs longer
 # than 600 s). docs/decisions/0021-record-for-long-runs.md.
 # --view [PORT]: gustguard-bridge on the run's domain, the run live in a browser and in Foxglove
 # on 127.0.0.1:PORT (default 8765, 0: any free one; DIR/logs/bridge.log says which);

@@ -17,8 +17,9 @@ namespace gustguard::logger {
 
 namespace {
 
-// zstd -3 on log.db: 2.4 x smaller (77.8 MB -> 32.1 MB, a 180 s headline run; docs/benchmarks.md).
-constexpr double kZstdRatio = 2.4;
+// zstd -3 on log.db: 2.1 x smaller (452 MB -> 214 MB, a 20 min headline run, 16 KiB pages;
+// docs/benchmarks.md, "Soak").
+constexpr double kZstdRatio = 2.1;
 // trajectory.csv: %.17g values and the time to the microsecond, 16.2 bytes a value with its
 // comma on average (64.3 MB for 180 001 rows of 22 columns, a 180 s headline run).
 constexpr double kCsvBytesPerValue = 16.5;

@@ -37,8 +37,15 @@ PlanOffer PlanHolder::offer(const nmpc::Plan& p, int source) {
     ++unusable_;
     return PlanOffer::kUnusable;
   }
-  s.pending = p;
-  s.has_pending = true;
+  if (s.count == kMaxPending) {
+    // More plans ahead than the ring holds: the oldest comes into force early.
+    s.plan = s.pending[static_cast<size_t>(s.first)];
+    s.has_usable = true;
+    s.first = (s.first + 1) % kMaxPending;
+    --s.count;
+  }
+  s.pending[static_cast<size_t>((s.first + s.count) % kMaxPending)] = p;
+  ++s.count;
   return PlanOffer::kAccepted;
 }
 
@@ -105,9 +112,11 @@ PlanUse PlanHolder::use(long k) {
 
   // Plans whose tick has come are in force (every source: a standby's stays ready).
   for (Source& s : src_) {
-    if (s.has_pending && (s.pending.tick <= k || !s.has_usable)) {
-      std::swap(s.plan, s.pending);
-      s.has_pending = false;
+    // The newest of those whose tick has come; the first plan of all before its tick.
+    while (s.count > 0 && (s.pending[static_cast<size_t>(s.first)].tick <= k || !s.has_usable)) {
+      std::swap(s.plan, s.pending[static_cast<size_t>(s.first)]);
+      s.first = (s.first + 1) % kMaxPending;
+      --s.count;
       s.has_usable = true;
     }
   }

@@ -302,6 +302,29 @@ TEST(PlanHolder, APlanAppliesFromItsTickAndTheOneBeforeGoesOnUntilThen) {
   EXPECT_EQ(u.step, 0);
 }
 
+// A worker that solves two ticks ahead delivers plan k+2 at tick k, before plan k+1 is due:
+// every plan still comes into force on its own tick (a single waiting slot handed each plan on
+// to the next and applied none, so the plan in force aged into the fallback).
+TEST(PlanHolder, PlansTwoTicksAheadEachComeIntoForceOnTheirTick) {
+  PlanHolder h({1, 1});
+  h.offer(plan(0), 0);
+  for (long k = 0; k < 40; ++k) {
+    EXPECT_EQ(h.offer(plan(k + 2), 0), PlanOffer::kAccepted);
+    const scheme::PlanUse u = h.use(k);
+    ASSERT_NE(u.plan, nullptr);
+    if (k == 1) continue;  // plan 1 never came (it would have at tick -1): plan 0 goes on
+    EXPECT_EQ(u.plan->tick, k) << k;
+    EXPECT_EQ(u.age, 0) << k;
+  }
+  // A lead beyond what waits (kMaxPending ticks): the oldest comes into force early, the plan
+  // in force is never older than before.
+  PlanHolder far({1, 1});
+  far.offer(plan(0), 0);
+  for (long t = 1; t <= 20; ++t) far.offer(plan(t), 0);
+  EXPECT_GE(far.use(0).plan->tick, 0);
+  EXPECT_EQ(far.use(20).plan->tick, 20);
+}
+
 TEST(PlanHolder, WithoutLatencyCompensationTheStepIsTheScheduledOne) {
   PlanHolder fast({1, 1, 0, false});
   fast.offer(plan(10), 0);

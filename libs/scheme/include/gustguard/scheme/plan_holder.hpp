@@ -14,9 +14,12 @@
 //
 // A plan applies from its tick on: one that comes before its tick (the worker solved from the
 // state it predicted over its delay, docs/latency.md) waits until then, while the source's
-// previous plan goes on. At tick k the plan is applied at step k - tick (its age), or, with
-// latency compensation off, at the step the schedule gives (k mod plan period), as if every plan
-// arrived at once.
+// previous plan goes on. Up to kMaxPending plans of a source wait at once: with a lead of two
+// ticks or more the next plan comes before the last one's tick, and each must still come into
+// force on its own tick (a single slot would hand the newest on and never apply any). At tick k the
+// plan is applied at step k - tick (its age), or, with latency compensation off, at the step the
+// schedule gives (k mod plan period), as if every plan arrived at once.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -87,12 +90,15 @@ class PlanHolder {
   std::uint64_t unusable() const { return unusable_; }
 
  private:
+  static constexpr int kMaxPending = 8;  // [plans] a lead of up to 8 ticks
   struct Source {
     long newest = -1;  // newest plan tick received
-    bool has_usable = false, has_pending = false;
+    bool has_usable = false;
     bool alive = true;
-    nmpc::Plan plan;     // the usable plan in force
-    nmpc::Plan pending;  // the newest usable plan, not yet in force (its tick is ahead)
+    nmpc::Plan plan;  // the usable plan in force
+    // Usable plans not yet in force (their ticks ahead), oldest first, in a ring: no allocation.
+    std::array<nmpc::Plan, kMaxPending> pending;
+    int first = 0, count = 0;
   };
   void take_over_from(int to);
 

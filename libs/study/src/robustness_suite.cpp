@@ -178,6 +178,8 @@ json run_robustness_draws(const SuiteOptions& o, const RobustnessStudy& st, cons
 
 namespace {
 
+constexpr double kLargeLcoDeg = 0.5;  // [deg] an LCO no sensor noise makes
+
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -200,7 +202,11 @@ json summarize_robustness(const RobustnessStudy& st, const SuiteOptions& o, json
   json schemes = json::array();
   for (const auto& [label, file] : st.schemes) {
     std::vector<double> peaks, lco, above, sat;
-    long rms_removed = 0;
+    long rms_removed = 0, large = 0;
+    // Below 0.05 deg of the half peak-to-peak, sensor noise alone can keep a draw (the INDI
+    // loop's response to the reference noise is 0.05-0.1 deg): the draws of the lowest third of
+    // noise, and the draws that keep an LCO of 0.5 deg or more, tell a kept LCO from the noise.
+    long quiet = 0, quiet_removed = 0;
     std::vector<bool> failed;
     std::vector<std::map<std::string, double>> fac;
     long solver_failures = 0, draws_with_solver_failures = 0;
@@ -211,6 +217,12 @@ json summarize_robustness(const RobustnessStudy& st, const SuiteOptions& o, json
       above.push_back(r["time_above_20deg_s"]);
       failed.push_back(!(lco.back() < st.lco_removed_deg));
       rms_removed += r.value("lco_rms_amplitude_deg", 1e300) < st.lco_removed_deg ? 1 : 0;
+      large += lco.back() >= kLargeLcoDeg ? 1 : 0;
+      const double ns = r["factors"].value("noise_scale", 0.0);
+      if (ns <= st.noise_lo + (st.noise_hi - st.noise_lo) / 3.0) {
+        ++quiet;
+        quiet_removed += failed.back() ? 0 : 1;
+      }
       fac.push_back(r["factors"].get<std::map<std::string, double>>());
       if (r.contains("command_saturation_share")) sat.push_back(r["command_saturation_share"]);
       const long sf = r.value("solver_failures", 0L);
@@ -260,6 +272,10 @@ json summarize_robustness(const RobustnessStudy& st, const SuiteOptions& o, json
                 // The same threshold on sqrt(2) x the RMS: what is left when the draws whose
                 // peak-to-peak only sensor noise widens are counted as removed.
                 {"lco_removed_rms_share", n > 0 ? static_cast<double>(rms_removed) / n : 0.0},
+                {"lco_removed_share_quietest_third",
+                 quiet > 0 ? static_cast<double>(quiet_removed) / static_cast<double>(quiet) : 0.0},
+                {"draws_quietest_third", quiet},
+                {"draws_keeping_large_lco", large},
                 {"peak_pitch_deg_p50", quantile(peaks, 0.5)},
                 {"peak_pitch_deg_p90", quantile(peaks, 0.9)},
                 {"peak_pitch_deg_max", quantile(peaks, 1.0)},
@@ -319,13 +335,17 @@ std::string robustness_report(const json& sm) {
   }
   r += "| noise_scale (x the reference noise) | " + fmt("%g", sm["noise_scale"][0]) + " - " +
        fmt("%g", sm["noise_scale"][1]) + " | uniform |\n\n";
-  r += "| scheme | draws | LCO removed | removed, by RMS | peak pitch p50 / p90 / max [deg] | LCO "
-       "p50 / p90 / max [deg] | draws above 20 deg | solver failures (draws) | flap saturated "
-       "|\n|---|---|---|---|---|---|---|---|---|\n";
+  r += "| scheme | draws | LCO removed | removed, by RMS | removed, quietest third of noise | "
+       "draws keeping 0.5 deg or more | peak pitch p50 / p90 / max [deg] | LCO p50 / p90 / max "
+       "[deg] | draws above 20 deg | solver failures (draws) | flap saturated "
+       "|\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const json& s : sm["schemes"]) {
     r += "| " + s["scheme"].get<std::string>() + " | " + std::to_string(s["draws"].get<long>()) +
          " | " + pct(100.0 * s["lco_removed_share"].get<double>()) + " | " +
          pct(100.0 * s["lco_removed_rms_share"].get<double>()) + " | " +
+         pct(100.0 * s["lco_removed_share_quietest_third"].get<double>()) + " (" +
+         std::to_string(s["draws_quietest_third"].get<long>()) + ") | " +
+         std::to_string(s["draws_keeping_large_lco"].get<long>()) + " | " +
          fmt("%.2f", s["peak_pitch_deg_p50"]) + " / " + fmt("%.2f", s["peak_pitch_deg_p90"]) +
          " / " + fmt("%.2f", s["peak_pitch_deg_max"]) + " | " + fmt("%.3f", s["lco_deg_p50"]) +
          " / " + fmt("%.3f", s["lco_deg_p90"]) + " / " + fmt("%.3f", s["lco_deg_max"]) + " | " +

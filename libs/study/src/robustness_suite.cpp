@@ -319,7 +319,8 @@ namespace {
 
 std::string robustness_report(const json& sm) {
   std::string r = "# Robustness to model error\n\n";
-  r += "Study `" + sm["study"].get<std::string>() + "` (" + sm["study_file"].get<std::string>() +
+  r += "Study `" + sm["study"].get<std::string>() + "` (" +
+       fs::path(sm["study_file"].get<std::string>()).filename().string() +
        "): " + std::to_string(sm["draws"].get<long>()) + " draws, seed " +
        std::to_string(sm["seed"].get<long>()) + ", G = " + fmt("%g", sm["gust_mps"]) +
        " m/s; each draw changes the plant alone, every scheme flies it. LCO removed: under " +

@@ -1,9 +1,12 @@
 #include "logger_service.hpp"
 
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <thread>
 
@@ -282,6 +285,14 @@ void LoggerService::write_outputs(const std::string& start_iso) {
   const std::string dir = lo_.out_dir;
   // The trajectory and figures exactly as the in-process runner writes them, read back from the
   // database in one pass.
+  // The run is over, so nothing is left to yield to: the rebuild gets normal priority. At nice 19
+  // on a busy machine its few seconds of work can take minutes of wall time, past launch.sh's
+  // wait for the logger. (Linux's nice is per thread: this thread does the rebuild.) Without the
+  // privilege to raise its priority it goes on where it is.
+  if (getpriority(PRIO_PROCESS, 0) > 0 && setpriority(PRIO_PROCESS, 0, 0) != 0) {
+    spdlog::debug("end of run: the rebuild stays at nice {} ({})", getpriority(PRIO_PROCESS, 0),
+                  std::strerror(errno));
+  }
   const auto t0 = std::chrono::steady_clock::now();
   sim::RunOutputs out = rebuild(*db_, s_, lo_.trajectory ? dir + "/trajectory.csv" : "");
   spdlog::info("rebuilt the run from {} in {:.1f} s", db_path_of(lo_),

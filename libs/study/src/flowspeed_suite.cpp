@@ -61,11 +61,11 @@ double flutter_speed(const model::Params& p, double lo, double hi) {
 }
 
 // One continuation branch of the open loop: at each speed in turn, a run of `duration_s` from
-// the previous speed's final state while that holds an LCO, else from `start` again (a wing at
-// rest below the flutter speed would otherwise stay at rest above it); its LCO amplitude over
-// the last second.
+// the previous speed's final state; with `restart`, from `start` again while the wing is at rest
+// (going up, a wing at rest below the flutter speed would otherwise stay at rest above it); its
+// LCO amplitude over the last second.
 json branch(Scenario s, const std::vector<double>& speeds, const model::State& start,
-            double lco_deg) {
+            double lco_deg, bool restart) {
   json pts = json::array();
   model::State x0 = start;
   for (double U : speeds) {
@@ -76,7 +76,7 @@ json branch(Scenario s, const std::vector<double>& speeds, const model::State& s
     const sim::Metrics m = sim::compute_metrics(tr);
     const auto& last = tr.rows.back();
     for (int i = 0; i < model::kNx; ++i) x0[i] = last[static_cast<size_t>(1 + i)];
-    if (!(m.lco_pitch_amplitude_deg >= lco_deg)) x0 = start;
+    if (restart && !(m.lco_pitch_amplitude_deg >= lco_deg)) x0 = start;
     pts.push_back({{"U", U},
                    {"lco_pitch_amplitude_deg", m.lco_pitch_amplitude_deg},
                    {"peak_pitch_deg", m.peak_pitch_deg}});
@@ -121,7 +121,7 @@ std::string flowspeed_report(const json& sm) {
        " m/s and flies plants at other speeds through the G = " + fmt("%g", sm["gust_mps"]) +
        " m/s gust: LCO amplitude [deg] (peak pitch [deg]).\n\n| scheme |";
   for (const json& U : sm["closed_loop_speeds"]) r += fmt(" %g |", U);
-  r += " held up to [m/s] |\n|---|";
+  r += " held from - to [m/s] |\n|---|";
   for (size_t i = 0; i < sm["closed_loop_speeds"].size(); ++i) r += "---|";
   r += "---|\n";
   for (const json& s : sm["schemes"]) {
@@ -130,8 +130,9 @@ std::string flowspeed_report(const json& sm) {
       r += fmt(" %.3f", p["lco_pitch_amplitude_deg"]);
       r += fmt(" (%.1f) |", p["peak_pitch_deg"]);
     }
-    r +=
-        s["held_up_to_mps"].is_null() ? std::string(" - |\n") : fmt(" %g |\n", s["held_up_to_mps"]);
+    r += s["held_up_to_mps"].is_null()
+             ? std::string(" - |\n")
+             : fmt(" %g", s["held_from_mps"]) + fmt(" - %g |\n", s["held_up_to_mps"]);
   }
   return r;
 }
@@ -154,10 +155,10 @@ json run_flowspeed_suite(const SuiteOptions& o, const Log& log) {
   std::vector<Job> jobs = {
       {"open loop, up from " + fmt("%g", small) + " deg",
        [ol, up, xs, lco] {
-         return json{{"points", branch(ol, up, xs, lco)}};
+         return json{{"points", branch(ol, up, xs, lco, true)}};
        }},
       {"open loop, down from " + fmt("%g", large) + " deg", [ol, down, xl, lco] {
-         return json{{"points", branch(ol, down, xl, lco)}};
+         return json{{"points", branch(ol, down, xl, lco, false)}};
        }}};
   // The schemes at the speeds around the model's.
   // From below the LCO's onset (7.5-8 m/s on the paper set) to well past the flutter speed.
@@ -188,8 +189,7 @@ json run_flowspeed_suite(const SuiteOptions& o, const Log& log) {
   size_t k = 0;
   for (const auto& [label, file] : flown_schemes()) {
     json pts = json::array();
-    json held = nullptr;
-    bool holding = true;
+    std::vector<bool> removed_at;
     for (double U : speeds) {
       const json& sm = res[k++]["summary"];
       const bool removed = sm["lco_pitch_amplitude_deg"].get<double>() < lco;
@@ -197,11 +197,26 @@ json run_flowspeed_suite(const SuiteOptions& o, const Log& log) {
                      {"lco_pitch_amplitude_deg", sm["lco_pitch_amplitude_deg"]},
                      {"peak_pitch_deg", sm["peak_pitch_deg"]},
                      {"time_above_20deg_s", sm["time_above_20deg_s"]}});
-      // Held: every speed up to this one (from the lowest flown) with the LCO removed.
-      holding = holding && removed;
-      if (holding) held = U;
+      removed_at.push_back(removed);
     }
-    schemes.push_back({{"scheme", label}, {"points", pts}, {"held_up_to_mps", held}});
+    // Held: the speeds around the model's own with the LCO removed at each, as far as they go
+    // without a break either way.
+    size_t c = 0;
+    for (size_t i = 0; i < speeds.size(); ++i) {
+      if (std::fabs(speeds[i] - ol.params.U) < std::fabs(speeds[c] - ol.params.U)) c = i;
+    }
+    json held_lo = nullptr, held_hi = nullptr;
+    if (removed_at[c]) {
+      size_t lo = c, hi = c;
+      while (lo > 0 && removed_at[lo - 1]) --lo;
+      while (hi + 1 < speeds.size() && removed_at[hi + 1]) ++hi;
+      held_lo = speeds[lo];
+      held_hi = speeds[hi];
+    }
+    schemes.push_back({{"scheme", label},
+                       {"points", pts},
+                       {"held_from_mps", held_lo},
+                       {"held_up_to_mps", held_hi}});
   }
   const double wall = ctx.run.elapsed_s();
   json summary = {{"suite", "flowspeed"},

@@ -11,8 +11,9 @@
 #
 # --runs: where the suites' directories are (RUNS_DIR/<suite>/report.md; default runs/). --run:
 # run `gustguard-sim --suite S --out RUNS_DIR/S` for each suite first (paper about 20 s, authority
-# about 1 min, gustmap about 2 min, bounds about 2 min, robustness about 25 min, flowspeed about
-# 2 min, recovery about 4 min on 2 cores with nothing else running). Exit 1 when a suite failed or a
+# about 1 min, gustmap about 2 min, bounds about 2 min on 2 cores; robustness 76 min, flowspeed
+# 1.3 min and recovery 9 min as measured on 2 shared cores under a load average of 3-38, the
+# robustness study about 20 min alone by its runs' CPU time). Exit 1 when a suite failed or a
 # block found no report (that block is left unchanged), 2 on bad options.
 set -euo pipefail
 # A command that fails unexpectedly is named on the way out (a failed suite is reported instead).

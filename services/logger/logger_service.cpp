@@ -224,6 +224,18 @@ bool LoggerService::run_complete() const {
   return true;
 }
 
+void LoggerService::end_of_run_priority() {
+  // The control loop is over, so nothing is left to yield to: the samples still queued and the
+  // rebuild get normal priority. At nice 19 on a busy machine their few seconds of work can take
+  // minutes of wall time, past launch.sh's wait for the logger. (Linux's nice is per thread:
+  // this thread drains the readers and rebuilds.) Without the privilege to raise its priority it
+  // goes on where it is.
+  if (getpriority(PRIO_PROCESS, 0) > 0 && setpriority(PRIO_PROCESS, 0, 0) != 0) {
+    spdlog::debug("end of run: the logger stays at nice {} ({})", getpriority(PRIO_PROCESS, 0),
+                  std::strerror(errno));
+  }
+}
+
 int LoggerService::run() {
   const std::string start = sim::now_iso8601();
   node_.set_state(ServiceState::kReady);
@@ -243,7 +255,10 @@ int LoggerService::run() {
     if (plant && (plant->service_state() == static_cast<uint16_t>(ServiceState::kFinished) ||
                   plant->service_state() == static_cast<uint16_t>(ServiceState::kFailed))) {
       const auto now = std::chrono::steady_clock::now();
-      if (plant_done == std::chrono::steady_clock::time_point::max()) plant_done = now;
+      if (plant_done == std::chrono::steady_clock::time_point::max()) {
+        plant_done = now;
+        end_of_run_priority();
+      }
       if (now - plant_done > std::chrono::duration<double>(lo_.end_grace_s)) {
         std::vector<std::string> missing;
         for (const auto& p : lo_.expect) {
@@ -285,14 +300,7 @@ void LoggerService::write_outputs(const std::string& start_iso) {
   const std::string dir = lo_.out_dir;
   // The trajectory and figures exactly as the in-process runner writes them, read back from the
   // database in one pass.
-  // The run is over, so nothing is left to yield to: the rebuild gets normal priority. At nice 19
-  // on a busy machine its few seconds of work can take minutes of wall time, past launch.sh's
-  // wait for the logger. (Linux's nice is per thread: this thread does the rebuild.) Without the
-  // privilege to raise its priority it goes on where it is.
-  if (getpriority(PRIO_PROCESS, 0) > 0 && setpriority(PRIO_PROCESS, 0, 0) != 0) {
-    spdlog::debug("end of run: the rebuild stays at nice {} ({})", getpriority(PRIO_PROCESS, 0),
-                  std::strerror(errno));
-  }
+  end_of_run_priority();
   const auto t0 = std::chrono::steady_clock::now();
   sim::RunOutputs out = rebuild(*db_, s_, lo_.trajectory ? dir + "/trajectory.csv" : "");
   spdlog::info("rebuilt the run from {} in {:.1f} s", db_path_of(lo_),

@@ -53,6 +53,8 @@ class LoggerService {
   void read_back();
   nlohmann::json starts_json() const;
   bool run_complete() const;
+  // Back to nice 0 once the plant is done (where the process may).
+  void end_of_run_priority();
   void write_outputs(const std::string& start_iso);
   void publish_status();
 

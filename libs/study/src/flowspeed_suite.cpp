@@ -335,7 +335,7 @@ json run_recovery_suite(const SuiteOptions& o, const Log& log) {
     double largest = -1, tsum = 0;
     long tn = 0;
     for (double a0 : alphas) {
-      for (double r0 : rates) {
+      for (size_t j = 0; j < rates.size(); ++j) {
         json p = res[k++];
         if (p.contains("error")) throw std::runtime_error(p["error"].get<std::string>());
         const bool kept = p["lco_pitch_amplitude_deg"].get<double>() >= lco;
@@ -351,7 +351,6 @@ json run_recovery_suite(const SuiteOptions& o, const Log& log) {
           tsum += p["time_inside_s"].get<double>();
           ++tn;
         }
-        (void)r0;
         pts.push_back(p);
       }
     }

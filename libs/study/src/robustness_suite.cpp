@@ -142,7 +142,12 @@ json run_robustness_draws(const SuiteOptions& o, const RobustnessStudy& st, cons
     base[label] = scenario::load_scenario(o.scenarios_dir + "/" + file + ".yaml");
   }
   std::vector<Case> cases;
-  std::vector<std::pair<long, std::string>> which;
+  struct Which {
+    long draw;
+    std::string label;
+    std::map<std::string, double> factors;
+  };
+  std::vector<Which> which;
   for (long i = o.shard_index; i < draws; i += o.shard_count) {
     const std::map<std::string, double> d = robustness_draw(st, i);
     for (const auto& [label, file] : st.schemes) {
@@ -150,7 +155,7 @@ json run_robustness_draws(const SuiteOptions& o, const RobustnessStudy& st, cons
                            o.quick ? std::min(st.duration_s, 3.0) : st.duration_s);
       apply_robustness_draw(st, i, d, &s);
       cases.push_back({s.name, s, false, false});
-      which.push_back({i, label});
+      which.push_back({i, label, d});
     }
   }
   log("robustness: " + std::to_string(cases.size()) + " runs (shard " +
@@ -158,11 +163,10 @@ json run_robustness_draws(const SuiteOptions& o, const RobustnessStudy& st, cons
   const std::vector<json> res = run_cases(cases, o, "", log, "robustness");
   json runs = json::array();
   for (size_t k = 0; k < res.size(); ++k) {
-    std::map<std::string, double> d = robustness_draw(st, which[k].first);
     const json& sm = res[k]["summary"];
-    json r = {{"draw", which[k].first},
-              {"scheme", which[k].second},
-              {"factors", d},
+    json r = {{"draw", which[k].draw},
+              {"scheme", which[k].label},
+              {"factors", which[k].factors},
               {"peak_pitch_deg", sm["peak_pitch_deg"]},
               {"lco_pitch_amplitude_deg", sm["lco_pitch_amplitude_deg"]},
               {"lco_rms_amplitude_deg", sm["lco_rms_amplitude_deg"]},

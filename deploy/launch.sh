@@ -65,7 +65,10 @@
 # options, scenario or QoS profile (each service checks its own with --check-config before
 # anything starts: nothing runs, nothing is written outside DIR); 3 the plant ran to the end but
 # a service died during the run (restarted or not: summary.json "supervision" says which, when,
-# and what was lost); 130 interrupted. Leaves no process and no /dev/shm file of its own
+# and what was lost); 4 every service ran to the end but the run's record is incomplete
+# (summary.json "distributed": "record_complete" false, "missing" says what and how much: truth
+# rows, state seqs, the first gaps; the trajectory's figures are then under "over_gaps" only);
+# 130 interrupted. Leaves no process and no /dev/shm file of its own
 # behind, also when it fails or is interrupted.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -453,6 +456,20 @@ if [ ${#deaths[@]} -gt 0 ]; then
     fi
   done
   exit 3
+fi
+# Incomplete is loud: a record with gaps is not a run that ended well (docs/architecture.md).
+if [ -n "${seen[logger]:-}" ] && [ -f "$out/summary.json" ]; then
+  missing=$(python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1])).get("distributed", {})
+if d.get("record_complete", True) is False:
+    m = d.get("missing", {})
+    print("%s truth rows, %s state seqs missing (first gaps %s)" % (m.get("truth_rows"), m.get("state_seqs"), m.get("first_truth_gaps")))
+' "$out/summary.json")
+  if [ -n "$missing" ]; then
+    echo "launch.sh: INCOMPLETE record: $missing; see $out/summary.json" >&2
+    exit 4
+  fi
 fi
 echo "launch.sh: done; $out/{log.db,trajectory.csv,summary.json,manifest.json}" >&2
 exit 0

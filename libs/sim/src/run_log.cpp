@@ -345,8 +345,19 @@ RunOutputs rebuild_run(const scenario::Scenario& s, const RunSource& src, const 
     if (staged) sum.add_tick(rec, s.controller.wbar_online);
   };
   RunOutputs o;
+  // The seqs no truth row holds, as [first, last] ranges: the first kGapsListed of them.
+  constexpr std::size_t kGapsListed = 10;
+  nlohmann::json gaps = nlohmann::json::array();
+  long gap_ranges = 0, prev_seq = -1;
+  auto gap_to = [&](long next_seq) {
+    if (next_seq <= prev_seq + 1) return;
+    ++gap_ranges;
+    if (gaps.size() < kGapsListed) gaps.push_back({prev_seq + 1, next_seq - 1});
+  };
   for (; truth.has(); truth.pop()) {
     const TruthSample& m = truth.head();
+    gap_to(m.seq);
+    prev_seq = m.seq;
     const long k = order.tick_of(m.seq);
     if (k != values_tick) {
       // Every record up to this row's tick goes into the summary; this tick's gives the columns.
@@ -371,6 +382,7 @@ RunOutputs rebuild_run(const scenario::Scenario& s, const RunSource& src, const 
       row(out);
     }
   }
+  gap_to(order.last_seq() + 1);
   while (ticks.next(LONG_MAX, &r)) take_tick(r);
   stamps.drain();
 
@@ -401,6 +413,31 @@ RunOutputs rebuild_run(const scenario::Scenario& s, const RunSource& src, const 
                     {"missing_state_seqs", n + 1 - o.states},
                     {"outside_run_or_repeated", refused},
                     {"end_of_run_seen", end_seen}};
+  // Incomplete is loud: what is missing, and no figure of the trajectory computed over a gap
+  // passed off as the run's (docs/architecture.md, "Logger and launch.sh").
+  const long missing_truth = n + 1 - static_cast<long>(truth.taken());
+  const long ticks_n = order.last_tick() + 1;
+  o.completeness["missing"] = {
+      {"truth_rows", missing_truth},
+      {"state_seqs", n + 1 - o.states},
+      {"command_ticks", staged ? ticks_n - static_cast<long>(ticks.commands()) : 0},
+      {"residue_ticks", staged ? ticks_n - static_cast<long>(ticks.residues()) : 0},
+      {"truth_gaps", gap_ranges},
+      {"first_truth_gaps", gaps}};
+  o.completeness["record_complete"] = missing_truth == 0 && n + 1 - o.states == 0 && end_seen;
+  if (missing_truth > 0) {
+    nlohmann::json over = {{"missing_rows", missing_truth},
+                           {"rows", o.rows},
+                           {"why", "computed over the trajectory rows present only"}};
+    for (const char* k :
+         {"max_pitch_deg", "min_pitch_deg", "peak_pitch_deg", "peak_plunge_m",
+          "lco_pitch_amplitude_deg", "lco_rms_amplitude_deg", "time_above_20deg_s"}) {
+      if (!o.summary.contains(k)) continue;
+      over[k] = o.summary[k];
+      o.summary[k] = nullptr;
+    }
+    o.summary["over_gaps"] = over;
+  }
   o.latency_ms = {{"state_to_plan", stats_ms(std::move(ticks.state_plan))},
                   {"state_to_command", stats_ms(std::move(ticks.state_cmd))},
                   {"plan_to_command", stats_ms(std::move(ticks.plan_cmd))}};

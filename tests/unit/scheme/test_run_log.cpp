@@ -104,6 +104,40 @@ TEST(RunLog, SamplesOutsideTheRunAreRefusedAndBoundNothing) {
   EXPECT_EQ(log.trajectory().rows.size(), 0u);
 }
 
+// Incomplete is loud: a record missing truth rows says which and how many, and the trajectory's
+// figures (the LCO among them) are not given as the run's but under over_gaps.
+TEST(RunLog, AGappyRecordSaysWhatIsMissingAndGivesNoFigureOverTheGap) {
+  const scenario::Scenario s = headline(1.0);
+  sim::RunLog full(s);
+  nlohmann::json in_process;
+  run_into(s, &full, &in_process);
+  EXPECT_TRUE(full.completeness()["record_complete"].get<bool>());
+  EXPECT_EQ(full.completeness()["missing"]["truth_rows"], 0);
+  EXPECT_TRUE(full.summary()["lco_pitch_amplitude_deg"].is_number());
+  EXPECT_FALSE(full.summary().contains("over_gaps"));
+
+  sim::RunLog gappy(s);
+  auto truth = full.read_truth();
+  sim::TruthSample t;
+  while (truth->next(&t)) {
+    if ((t.seq >= 200 && t.seq <= 299) || t.seq >= 990) continue;  // 100 + 11 rows lost
+    gappy.add_truth(t);
+    gappy.add_state(t.seq, 0);
+  }
+  const nlohmann::json c = gappy.completeness();
+  EXPECT_FALSE(c["record_complete"].get<bool>()) << c.dump(2);
+  EXPECT_EQ(c["missing"]["truth_rows"], 111);
+  EXPECT_EQ(c["missing"]["state_seqs"], 111);
+  EXPECT_EQ(c["missing"]["truth_gaps"], 2);
+  EXPECT_EQ(c["missing"]["first_truth_gaps"], nlohmann::json::parse("[[200, 299], [990, 1000]]"));
+  EXPECT_FALSE(c["end_of_run_seen"].get<bool>());
+  const nlohmann::json sum = gappy.summary();
+  EXPECT_TRUE(sum["lco_pitch_amplitude_deg"].is_null()) << sum.dump(2);
+  EXPECT_TRUE(sum["peak_pitch_deg"].is_null());
+  EXPECT_EQ(sum["over_gaps"]["missing_rows"], 111);
+  EXPECT_TRUE(sum["over_gaps"]["lco_pitch_amplitude_deg"].is_number());
+}
+
 TEST(RunLog, StreamedCsvIsWriteTrajectoryCsvByteForByte) {
   const scenario::Scenario s = headline(0.3);
   sim::RunLog log(s);

@@ -131,7 +131,10 @@ struct RunOutputs {
   // summary_json() of the trajectory plus, for staged schemes, StagedScheme::summarize()'s
   // figures.
   nlohmann::json summary;
-  // Sample counts against a full run's, and the state seqs missing.
+  // Sample counts against a full run's, the state seqs missing, and `missing` (truth rows, state
+  // seqs, command and residue ticks, the first gaps of the trajectory) with `record_complete`
+  // (every truth row and state seq, and the end of the run). With a truth row missing the
+  // trajectory's figures in `summary` are null, given under summary["over_gaps"] instead.
   nlohmann::json completeness;
   // {state_to_plan,state_to_command,plan_to_command}.{median,p99,max,n} [ms] from the publish
   // stamps (wall clock of each writer's host).

@@ -332,7 +332,21 @@ on_exit() {
   exit $code
 }
 trap on_exit EXIT
-trap 'echo "launch.sh: interrupted, stopping the services" >&2; exit 130' INT TERM
+# An until_stopped run: the first SIGINT/SIGTERM goes to the plant, which ends the run at its next
+# tick; the others end on its last sample and the logger closes the record as at a planned end.
+# A second signal (or any signal to another run) stops everything at once.
+on_signal() {
+  if [ "${record_until_stopped:-no}" = yes ] && [ -z "${end_asked:-}" ] &&
+     [ -n "${pid[plant]:-}" ] && [ -z "${rc[plant]:-}" ]; then
+    end_asked=1
+    echo "launch.sh: stop asked: the plant ends the run at its next tick (signal again to stop at once)" >&2
+    kill -TERM "${pid[plant]}" 2>/dev/null || true
+    return 0
+  fi
+  echo "launch.sh: interrupted, stopping the services" >&2
+  exit 130
+}
+trap on_signal INT TERM
 
 if [ $keep_awake = 1 ]; then start_spinners; fi
 start=$(date +%s.%N)
@@ -471,5 +485,9 @@ if d.get("record_complete", True) is False:
     exit 4
   fi
 fi
-echo "launch.sh: done; $out/{log.db,trajectory.csv,summary.json,manifest.json}" >&2
+outputs=()
+for f in log.db log.db.zst trajectory.csv summary.json manifest.json; do
+  if [ -e "$out/$f" ]; then outputs+=("$f"); fi
+done
+echo "launch.sh: done; $out/{$(IFS=,; echo "${outputs[*]}")}" >&2
 exit 0

@@ -6,7 +6,8 @@
 # against the free space of --out's filesystem; a record that cannot fit stops the launch
 # (exit 2), one that leaves little to spare is a warning. Sets record_trajectory and
 # record_compress to yes or no (auto: decided by the run's length), and the time the logger is
-# given to write the outputs after the run (longer runs take longer to rebuild).
+# given to write the outputs after the run (longer runs take longer to rebuild), and
+# record_until_stopped (yes: duration_s until_stopped, a signal ends the run at the plant).
 record_check() {
   local verdict=0 line lines dur=0
   lines=$("$bin/gustguard-logger" --scenario "$scenario" --clock "$clock" --workers "$workers" \
@@ -21,6 +22,7 @@ record_check() {
             trajectory=*) record_trajectory=${kv#*=} ;;
             compress=*) record_compress=${kv#*=} ;;
             duration_s=*) dur=${kv#*=} ;;
+            until_stopped=*) record_until_stopped=${kv#*=} ;;
           esac
         done ;;
       *) echo "launch.sh: $line" >&2 ;;
@@ -48,7 +50,8 @@ record_pack() {
     return 0
   fi
   rm -f -- "$out/log.db-wal" "$out/log.db-shm"
-  if zstd -q -3 -T0 --rm -f -- "$out/log.db" -o "$out/log.db.zst"; then
+  # -o before --: after it every word is an input (the output name too, compressed again).
+  if zstd -q -3 -T0 --rm -f -o "$out/log.db.zst" -- "$out/log.db"; then
     echo "launch.sh: log.db compressed to log.db.zst ($(du -h "$out/log.db.zst" | cut -f1)); zstd -d $out/log.db.zst gives it back" >&2
   fi
 }

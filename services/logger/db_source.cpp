@@ -83,4 +83,25 @@ std::unique_ptr<sim::Stream<scheme::BoundSample>> DbRunSource::read_bounds() con
       db_, "bound", "tick, rowid", [](const msg::Bound& m) { return dds::to_bound(m); });
 }
 
+scenario::Scenario as_recorded(Db& db, const scenario::Scenario& s) {
+  if (!s.open_ended) return s;
+  auto seq_of = [&](const std::string& sql) -> long {
+    const std::vector<Value> v = db.row(sql);
+    if (v.size() == 1 && std::holds_alternative<std::int64_t>(v[0]))
+      return static_cast<long>(std::get<std::int64_t>(v[0]));
+    return -1;
+  };
+  long end = -1;
+  for (const char* table : {"truth", "state"}) {
+    end = seq_of(std::string("SELECT MIN(seq) FROM \"") + table +
+                 "\" WHERE sample_rejected = 0 AND seq >= 0 AND (flags & " +
+                 std::to_string(msg::kFlagEndOfRun) + ") != 0");
+    if (end >= 0) break;
+  }
+  if (end < 0) end = seq_of("SELECT MAX(seq) FROM truth WHERE sample_rejected = 0 AND seq >= 0");
+  scenario::Scenario r = s;
+  if (end >= 0) r.duration_s = static_cast<double>(end) * s.dt_s;
+  return r;
+}
+
 }  // namespace gustguard::logger

@@ -25,4 +25,9 @@ class DbRunSource : public sim::RunSource {
   Db& db_;
 };
 
+// The scenario as the run was: an until_stopped run ends where the plant ended it (the sample
+// flagged as the run's last; without one, the newest truth recorded), so its outputs expect
+// samples up to there. Any other run is returned as it is.
+scenario::Scenario as_recorded(Db& db, const scenario::Scenario& s);
+
 }  // namespace gustguard::logger

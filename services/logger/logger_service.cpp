@@ -302,12 +302,15 @@ void LoggerService::write_outputs(const std::string& start_iso) {
   // database in one pass.
   end_of_run_priority();
   const auto t0 = std::chrono::steady_clock::now();
-  sim::RunOutputs out = rebuild(*db_, s_, lo_.trajectory ? dir + "/trajectory.csv" : "");
+  // An until_stopped run: its outputs end where the plant ended it.
+  const scenario::Scenario run_s = logger::as_recorded(*db_, s_);
+  sim::RunOutputs out = rebuild(*db_, run_s, lo_.trajectory ? dir + "/trajectory.csv" : "");
   spdlog::info("rebuilt the run from {} in {:.1f} s", db_path_of(lo_),
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   nlohmann::json summary = std::move(out.summary);
   nlohmann::json dist = std::move(out.completeness);
   dist["clock"] = dds::to_string(opt_.clock);
+  if (s_.open_ended) dist["until_stopped"] = {{"ended_at_s", run_s.duration_s}};
   dist["rejected"] = rejections_.count();
   dist["rejected_statuses"] = board_->rejected();
   dist["undecodable"] = undecodable(node_.participant());
@@ -342,7 +345,7 @@ void LoggerService::write_outputs(const std::string& start_iso) {
   summary["latency_ms"] = std::move(out.latency_ms);
   sim::write_json(summary, dir + "/summary.json");
 
-  nlohmann::json manifest = sim::manifest_json(s_, dist.value("run_wall_s", 0.0), start_iso);
+  nlohmann::json manifest = sim::manifest_json(run_s, dist.value("run_wall_s", 0.0), start_iso);
   manifest["runner"] = std::string("gustguard distributed (") + dds::to_string(opt_.clock) + ")";
   manifest["domain"] = opt_.domain;
   manifest["services"] = services;

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "db_source.hpp"
 #include "gustguard/dds/service_main.hpp"
 #include "logger_service.hpp"
 #include "record_size.hpp"
@@ -67,8 +68,13 @@ int main(int argc, char** argv) {
         const int v =
             gustguard::logger::check_record_size(o.scenario, o.workers, lo.out_dir, zstd, csv);
         // For launch.sh: what it is to do.
-        std::printf("trajectory=%s compress=%s duration_s=%.17g\n", csv ? "yes" : "no",
-                    zstd ? "yes" : "no", o.scenario.duration_s);
+        if (o.scenario.open_ended && o.clock == gustguard::dds::Clock::kLockstep) {
+          spdlog::error("{}: duration_s: until_stopped needs --clock realtime", o.scenario.file);
+          return 2;
+        }
+        std::printf("trajectory=%s compress=%s duration_s=%.17g until_stopped=%s\n",
+                    csv ? "yes" : "no", zstd ? "yes" : "no", o.scenario.duration_s,
+                    o.scenario.open_ended ? "yes" : "no");
         if (v == 5) spdlog::error("the run's record does not fit on the disk of {}", lo.out_dir);
         if (v == 1) spdlog::warn("the run's record leaves little free space on {}", lo.out_dir);
         return v;
@@ -84,7 +90,8 @@ int main(int argc, char** argv) {
           return 2;
         }
         gustguard::logger::Db d(db, false);
-        const auto out = gustguard::rebuild(d, o.scenario, rebuild_dir + "/trajectory.csv");
+        const auto out = gustguard::rebuild(d, gustguard::logger::as_recorded(d, o.scenario),
+                                            rebuild_dir + "/trajectory.csv");
         spdlog::info("wrote {}/trajectory.csv: {} rows", rebuild_dir, out.rows);
         return 0;
       });

@@ -121,6 +121,22 @@ int check_record_size(const scenario::Scenario& s, int workers, const std::strin
   const RecordSize r = record_size(s, workers);
   spdlog::debug("record: bytes per row and rows per second by table: {}", r.tables.dump());
   const double gb = 1e9;
+  if (s.open_ended) {
+    // No length to check: how long the free space lasts, and a warning below a day.
+    std::filesystem::path p = dir.empty() ? std::filesystem::path(".") : std::filesystem::path(dir);
+    while (!p.empty() && !std::filesystem::exists(p)) p = p.parent_path();
+    if (p.empty()) p = ".";
+    const double free_b = static_cast<double>(std::filesystem::space(p).available);
+    const double hours = free_b / (r.db_bytes_per_s * 3600);
+    std::printf(
+        "record: log.db %.2f GB per hour (%.1f MB per minute)%s; this run: until stopped; the "
+        "%.1f GB free on %s hold %.1f hours of it\n",
+        r.db_bytes_per_s * 3600 / gb, r.db_bytes_per_s * 60 / 1e6,
+        compressed ? ", compressed to log.db.zst after the run" : "", free_b / gb,
+        p.string().c_str(), hours);
+    std::fflush(stdout);
+    return hours < 24.0 ? 1 : 0;
+  }
   // While the run lasts log.db grows uncompressed; the csv is written after it.
   const double db = r.db_bytes_per_s * r.duration_s;
   const double csv = with_csv ? r.csv_bytes_per_s * r.duration_s : 0.0;

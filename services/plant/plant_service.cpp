@@ -57,7 +57,17 @@ PlantService::PlantService(const dds::ServiceOptions& opt, const Options& po)
   node_.attach(cmd_r_.condition());
   board_->attach(node_);
   node_.set_status_publisher([this] { publish_status(); });
-  dds::set_stop_handler([this] { node_.request_stop(); });
+  if (s_.open_ended && clock_ == dds::Clock::kLockstep) {
+    throw std::invalid_argument(s_.file +
+                                ": duration_s: until_stopped needs --clock realtime (a lockstep "
+                                "run has no wall clock to stop it by)");
+  }
+  // An until_stopped run: the first SIGINT/SIGTERM ends the run at the next tick (the others end
+  // on its last sample as at a planned end, and the record is closed); a second one stops at once.
+  dds::set_stop_handler([this] {
+    if (s_.open_ended && !end_requested_.exchange(true)) return;
+    node_.request_stop();
+  });
   spdlog::info("scenario {}: {} scheme, {} samples, {} clock; start barrier waits for [{}]",
                s_.name, s_.controller.scheme, order_.last_seq() + 1, dds::to_string(clock_),
                fmt::join(po_.expect, ", "));
@@ -220,13 +230,18 @@ void PlantService::flush_truth() {
 int PlantService::run_realtime() {
   // 1 kHz on the wall clock: each period takes the newest command, publishes the sample and
   // integrates one step with what the stale-command rule (CommandHold) applies.
-  const long n = order_.last_seq();
+  long n = order_.last_seq();
   const long period_ns = std::lround(s_.dt_s * 1e9);
   timespec next{};
   clock_gettime(CLOCK_MONOTONIC, &next);
   const auto t0 = steady_clock::now();
   const std::uint64_t start_ns = dds::wall_ns();
   for (long i = 0; i <= n; ++i) {
+    if (end_requested_.load() && n == order_.last_seq() && i < n) {
+      n = order_.end_after(i);
+      spdlog::info("stop requested at sample {}: the run ends at sample {} ({:.3f} s)", i, n,
+                   static_cast<double>(n) * s_.dt_s);
+    }
     timespec now{};
     clock_gettime(CLOCK_MONOTONIC, &now);
     const long late_ns = (now.tv_sec - next.tv_sec) * 1000000000L + (now.tv_nsec - next.tv_nsec);
@@ -281,7 +296,7 @@ int PlantService::run() {
   const int rc = clock_ == Clock::kLockstep ? run_lockstep() : run_realtime();
   if (rc == 0) {
     finish();
-    spdlog::info("run done: {} samples in {:.3f} s wall", order_.last_seq() + 1, run_wall_s_);
+    spdlog::info("run done: {} samples in {:.3f} s wall", node_.health().last_seq + 1, run_wall_s_);
     node_.set_state(ServiceState::kFinished);
   } else {
     node_.set_state(ServiceState::kFailed);

@@ -1,4 +1,5 @@
 #pragma once
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -62,6 +63,7 @@ class PlantService {
   scheme::TickGate cmd_ticks_;
   scheme::WriterGate cmd_writers_{1, 0.3, {"indi"}};  // indi's command writer
   long tick_now_ = -1;                                // the tick of the newest state published
+  std::atomic<bool> end_requested_{false};            // until_stopped: end at the next tick
   std::uint64_t overruns_ = 0;
   double run_wall_s_ = 0.0;
 };

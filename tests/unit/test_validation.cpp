@@ -114,8 +114,10 @@ TEST_F(Validation, MissingRequiredValueIsRefused) {
 }
 
 TEST_F(Validation, OutOfRangeValuesAreRefused) {
-  expect_refused(replace(kGood, "duration_s: 1.0", "duration_s: 0"), "duration_s", 1, "(0, 3600]");
-  expect_refused(replace(kGood, "duration_s: 1.0", "duration_s: -2"), "duration_s", 1, "(0, 3600]");
+  expect_refused(replace(kGood, "duration_s: 1.0", "duration_s: 0"), "duration_s", 1,
+                 "(0, 604800]");
+  expect_refused(replace(kGood, "duration_s: 1.0", "duration_s: -2"), "duration_s", 1,
+                 "(0, 604800]");
   expect_refused(replace(kGood, "amplitude_mps: 4", "amplitude_mps: -1"), "gust.amplitude_mps", 3,
                  "[0, 50]");
   expect_refused(replace(kGood, "frequency_hz: 2", "frequency_hz: 0"), "gust.frequency_hz", 4,
@@ -343,4 +345,30 @@ TEST_F(Validation, EveryNumberHasABoundedRange) {
       }
     }
   }
+}
+
+TEST_F(Validation, UntilStoppedAndARepeatedGustAreRead) {
+  const auto s = load_scenario(write(
+      "long.yaml",
+      replace(replace(kGood, "duration_s: 1.0", "duration_s: until_stopped"), "  frequency_hz: 2\n",
+              "  frequency_hz: 2\n  repeat_s: 30\n  repeat_count: 4\n")));
+  EXPECT_TRUE(s.open_ended);
+  EXPECT_DOUBLE_EQ(s.duration_s, gustguard::scenario::kMaxDurationS);
+  EXPECT_DOUBLE_EQ(s.gust.repeat_s, 30.0);
+  EXPECT_EQ(s.gust.repeat_count, 4);
+  const auto once = load_scenario(write("once.yaml", kGood));
+  EXPECT_FALSE(once.open_ended);
+  EXPECT_FALSE(once.gust.repeats());
+}
+
+TEST_F(Validation, BadRepeatsAndDurationsNameTheirKey) {
+  // A gust of 0.5 s cannot come every 0.4 s.
+  expect_refused(replace(kGood, "  frequency_hz: 2\n", "  frequency_hz: 2\n  repeat_s: 0.4\n"),
+                 "gust.repeat_s", 5, "at least the gust's length 0.5 s");
+  expect_refused(replace(kGood, "  frequency_hz: 2\n", "  frequency_hz: 2\n  repeat_count: 3\n"),
+                 "gust.repeat_count", 5, "gust.repeat_s > 0");
+  expect_refused(replace(kGood, "duration_s: 1.0", "duration_s: forever"), "duration_s", 1,
+                 "or 'until_stopped', got 'forever'");
+  expect_refused(replace(kGood, "duration_s: 1.0", "duration_s: 604801"), "duration_s", 1,
+                 "(0, 604800]");
 }

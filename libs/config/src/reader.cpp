@@ -305,11 +305,18 @@ std::string ConfigReader::number_or_word(const std::string& key, std::optional<d
   }
   try {
     *value = number(key, def, r);
-  } catch (const ConfigError&) {
+  } catch (const ConfigError& e) {
+    if (!n.IsDefined()) throw;  // required and absent: that error as it is
     std::string choices;
     for (const auto& w : words) choices += " or '" + w + "'";
+    // The number's own complaint (not finite, out of range) after the choices.
+    const std::string what = e.what();
+    const std::string tag = "key '" + key + "': ";
+    const size_t at = what.find(tag);
+    const std::string detail = at == std::string::npos ? "" : what.substr(at + tag.size());
     fail(key, "expected a number " + r.describe() + choices +
-                  (n.IsDefined() && n.IsScalar() ? ", got '" + n.Scalar() + "'" : ""));
+                  (n.IsScalar() ? ", got '" + n.Scalar() + "'" : "") +
+                  (detail.empty() ? "" : " (" + detail + ")"));
   }
   return "";
 }

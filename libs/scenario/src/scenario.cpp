@@ -93,11 +93,28 @@ Scenario load_scenario(const std::string& path) {
   s.file = std::filesystem::absolute(path).string();
   s.name = r.string("name", std::filesystem::path(path).stem().string());
   r.string("description", std::string());
-  s.duration_s = r.number("duration_s", std::nullopt, {0.0, 3600.0, true, false});
+  // A distributed realtime run may last a test campaign, or until it is stopped (the plant ends
+  // it at the next tick on SIGINT/SIGTERM); the in-process runner holds a run in memory and
+  // takes at most kMaxInProcessDurationS (sim::run).
+  const std::string until = r.number_or_word("duration_s", std::nullopt, &s.duration_s,
+                                             {"until_stopped"}, {0.0, kMaxDurationS, true, false});
+  s.open_ended = until == "until_stopped";
+  if (s.open_ended) s.duration_s = kMaxDurationS;
 
   s.gust.amplitude_mps = r.number("gust.amplitude_mps", 0.0, Range::closed(0.0, 50.0));
   s.gust.frequency_hz = r.number("gust.frequency_hz", 2.0, {0.0, 100.0, true, false});
-  s.gust.start_s = r.number("gust.start_s", 0.0, Range::closed(0.0, 3600.0));
+  s.gust.start_s = r.number("gust.start_s", 0.0, Range::closed(0.0, kMaxDurationS));
+  s.gust.repeat_s = r.number("gust.repeat_s", 0.0, Range::closed(0.0, kMaxDurationS));
+  if (s.gust.repeat_s > 0.0 && s.gust.repeat_s < 1.0 / s.gust.frequency_hz) {
+    char length[32];
+    std::snprintf(length, sizeof length, "%g", 1.0 / s.gust.frequency_hz);
+    r.fail("gust.repeat_s", std::string("expected 0 (one gust) or at least the gust's length ") +
+                                length + " s (1 / gust.frequency_hz): gusts do not overlap");
+  }
+  s.gust.repeat_count = r.integer("gust.repeat_count", 0, Range::closed(0, 1.0e9));
+  if (s.gust.repeat_count > 0 && s.gust.repeat_s == 0.0)
+    r.fail("gust.repeat_count", "expected gust.repeat_s > 0 with it (the gusts' period)");
+  s.summary_window_s = r.number("summary.window_s", 0.0, Range::closed(0.0, kMaxDurationS));
 
   s.parameters = r.string("parameters", std::string("paper"));
   s.parameter_overrides = read_overrides(r, "parameter_overrides");
@@ -312,11 +329,15 @@ nlohmann::json to_json(const Scenario& s) {
   return {{"name", s.name},
           {"file", s.file},
           {"duration_s", s.duration_s},
+          {"until_stopped", s.open_ended},
           {"dt_s", s.dt_s},
           {"gust",
            {{"amplitude_mps", s.gust.amplitude_mps},
             {"frequency_hz", s.gust.frequency_hz},
-            {"start_s", s.gust.start_s}}},
+            {"start_s", s.gust.start_s},
+            {"repeat_s", s.gust.repeat_s},
+            {"repeat_count", s.gust.repeat_count}}},
+          {"summary", {{"window_s", s.summary_window_s}}},
           {"parameters", s.parameters},
           {"parameter_overrides", overrides_json(s.parameter_overrides)},
           {"plant", {{"parameter_overrides", overrides_json(s.plant_parameter_overrides)}}},

@@ -14,6 +14,7 @@
 #include "gustguard/model/types.hpp"
 #include "gustguard/scheme/command_hold.hpp"
 #include "gustguard/sim/plant.hpp"
+#include "gustguard/sim/window_metrics.hpp"
 #include "gustguard/version.hpp"
 
 namespace gustguard::sim {
@@ -71,6 +72,13 @@ Trajectory run(const scenario::Scenario& s, scheme::ControlScheme* scheme,
     owned = scheme::make_scheme(s);
     scheme = owned.get();
   }
+  if (s.open_ended || s.duration_s > scenario::kMaxInProcessDurationS) {
+    throw std::invalid_argument(
+        s.file +
+        ": duration_s: the in-process runner holds the whole run in memory and takes at "
+        "most 3600 s (a longer or until_stopped run is a distributed realtime run: "
+        "deploy/launch.sh --clock realtime)");
+  }
   Plant plant(s);
   Trajectory tr;
   tr.columns = {"t", "h", "alpha", "hdot", "alphadot", "beta", "beta_c", "gust"};
@@ -107,6 +115,11 @@ Trajectory run(const scenario::Scenario& s, scheme::ControlScheme* scheme,
 
 nlohmann::json summary_json(const scenario::Scenario& s, const Trajectory& tr) {
   const Metrics m = compute_metrics(tr, s.controller.tightening.limit_deg);
+  WindowMetrics windows(s);
+  const int ct = tr.column("t"), ca = tr.column("alpha"), cg = tr.column("gust");
+  if (ct >= 0 && ca >= 0 && cg >= 0) {
+    for (const auto& r : tr.rows) windows.add(r[ct], r[ca], r[cg]);
+  }
   return {{"scenario", s.name},
           {"controller", s.controller.scheme},
           {"duration_s", s.duration_s},
@@ -118,7 +131,8 @@ nlohmann::json summary_json(const scenario::Scenario& s, const Trajectory& tr) {
           {"peak_plunge_m", m.peak_plunge_m},
           {"lco_pitch_amplitude_deg", m.lco_pitch_amplitude_deg},
           {"lco_rms_amplitude_deg", m.lco_rms_amplitude_deg},
-          {"time_above_20deg_s", m.time_above_limit_s}};
+          {"time_above_20deg_s", m.time_above_limit_s},
+          {"windows", windows.json()}};
 }
 
 std::string now_iso8601() {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "gustguard/scheme/run_summary.hpp"
+#include "gustguard/sim/window_metrics.hpp"
 
 namespace gustguard::sim {
 
@@ -310,13 +311,19 @@ void MetricsAccumulator::add(double t, double h, double alpha) {
 Metrics MetricsAccumulator::metrics() const {
   Metrics m;
   if (n_ == 0) return m;
-  double llo = 1e300, lhi = -1e300;
+  double llo = 1e300, lhi = -1e300, ls = 0, lss = 0, ln = 0;
   for (std::size_t i = tail_start_; i < tail_.size(); ++i) {
     if (tail_[i].first >= t_end_ - 1.0 - 1e-9) {
-      llo = std::min(llo, tail_[i].second);
-      lhi = std::max(lhi, tail_[i].second);
+      const double a = tail_[i].second;
+      llo = std::min(llo, a);
+      lhi = std::max(lhi, a);
+      ls += a;
+      lss += a * a;
+      ln += 1;
     }
   }
+  if (ln > 0)
+    m.lco_rms_amplitude_deg = std::sqrt(2.0 * std::max(0.0, lss / ln - (ls / ln) * (ls / ln)));
   m.max_pitch_deg = hi_;
   m.min_pitch_deg = lo_;
   m.peak_pitch_deg = std::max(std::fabs(hi_), std::fabs(lo_));
@@ -335,6 +342,7 @@ RunOutputs rebuild_run(const scenario::Scenario& s, const RunSource& src, const 
   Sorted<TruthSample> truth(src.read_truth(), order.last_seq(), &refused);
   scheme::RunSummary sum;
   MetricsAccumulator metrics(s.controller.tightening.limit_deg);
+  WindowMetrics windows(s);
 
   std::vector<double> none, values, out;
   if (staged) scheme::tick_values(scheme::TickRecord{}, &none);
@@ -374,6 +382,7 @@ RunOutputs rebuild_run(const scenario::Scenario& s, const RunSource& src, const 
       values_tick = k;
     }
     metrics.add(m.t, m.x[0], m.x[1]);
+    windows.add(m.t, m.x[1], m.gust_mps);
     if (m.seq == order.last_seq()) end_seen = true;
     ++o.rows;
     if (row) {
@@ -395,6 +404,8 @@ RunOutputs rebuild_run(const scenario::Scenario& s, const RunSource& src, const 
   o.summary["peak_pitch_deg"] = mm.peak_pitch_deg;
   o.summary["peak_plunge_m"] = mm.peak_plunge_m;
   o.summary["lco_pitch_amplitude_deg"] = mm.lco_pitch_amplitude_deg;
+  o.summary["lco_rms_amplitude_deg"] = mm.lco_rms_amplitude_deg;
+  o.summary["windows"] = windows.json();
   o.summary["time_above_20deg_s"] = mm.time_above_limit_s;
   if (staged) sum.write(&o.summary, s.controller.wbar_online, s.controller.wbar);
 

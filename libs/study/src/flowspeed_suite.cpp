@@ -270,7 +270,10 @@ std::string recovery_report(const json& sm) {
   r += "\nPer start (alpha0 [deg], alphadot0 [rad/s]): R recovered, L the LCO kept, X beyond "
        "the limit at the end.\n\n";
   for (const json& s : sm["schemes"]) {
-    r += "`" + s["scheme"].get<std::string>() + "`:";
+    // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "`" + str + "`:".
+    r += '`';
+    r += s["scheme"].get<std::string>();
+    r += "`:";
     for (const json& p : s["points"]) {
       r += " (" + fmt("%g", p["alpha0_deg"]) + ", " + fmt("%g", p["alphadot0"]) + ") " +
            p["outcome"].get<std::string>() + ";";

@@ -112,10 +112,21 @@ struct SecurityConfig {
   bool dds = false;
 };
 
+// [s] the longest run a scenario may ask for (a week: a test campaign in realtime).
+inline constexpr double kMaxDurationS = 7 * 86400.0;
+// [s] the longest the in-process runner takes: it holds the whole trajectory in memory.
+inline constexpr double kMaxInProcessDurationS = 3600.0;
+
 struct Scenario {
   std::string name;
   std::string file;         // absolute path it was loaded from
-  double duration_s = 5.0;  // [s]
+  double duration_s = 5.0;  // [s] (kMaxDurationS for a run until_stopped)
+  // duration_s: until_stopped, a realtime run that ends on SIGINT/SIGTERM (the plant ends it at
+  // the next tick, and the record is closed as at a planned end).
+  bool open_ended = false;
+  // [s] summary.json's figures over consecutive windows of this length as well as the whole run
+  // (sim::WindowMetrics); 0: the gust's period when it repeats, else 60 s.
+  double summary_window_s = 0.0;
   double dt_s = 0.001;      // [s] plant step (1 kHz)
   model::Gust gust{4.0, 2.0, 0.0};
   std::string parameters = "paper";  // parameter set name or file

@@ -39,6 +39,13 @@ class TickOrder {
   bool is_tick_sample(long seq) const { return seq >= 0 && seq % samples_per_tick_ == 0; }
   long tick_of(long seq) const { return seq / samples_per_tick_; }
   long seq_of(long tick) const { return tick * samples_per_tick_; }
+  // A run stopped after sample `seq` (an until_stopped run on SIGINT/SIGTERM) ends at the next
+  // tick sample: the tick under way is finished and, as at a planned end, the last sample is a
+  // tick's.
+  long end_after(long seq) const {
+    const long e = seq_of(tick_of(seq) + 1);
+    return e < last_seq_ ? e : last_seq_;
+  }
   // The worker solves on these ticks (k % nmpc_period_ticks == 0).
   bool worker_solves_at(long k) const { return k >= 0 && k % plan_period_ == 0; }
   // The age the lockstep order gives the plan at tick k: the ticks since the worker's last tick.

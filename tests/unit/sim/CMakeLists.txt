@@ -1,0 +1,1 @@
+gg_add_test(test_sim unit SOURCES test_window_metrics.cpp LIBS gg_sim gg_scenario gg_model)

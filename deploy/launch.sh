@@ -4,12 +4,14 @@
 # profile), on a domain no other run is using; or this host's part of a run across hosts.
 #
 #   deploy/launch.sh --scenario FILE --out DIR [--clock lockstep|realtime] [--domain N]
-#                    [--bin DIR] [--services plant,logger,...] [--log-level LEVEL] [--no-rt]
+#                    [--bin DIR] [--services plant,logger,...] [--log-level LEVEL] [--no-rt] [--no-journal]
 #                    [--qos-of svc=FILE[,svc=FILE]] [--netns-of svc=NS[,svc=NS]] [--keep-awake]
 #                    [--worker-priority P] [--pin|--no-pin] [--restart LIST] [--restart-delay-s S]
 #                    [--secure [--certs DIR]] [--standby] [--view [PORT]]
 #                    [--trajectory yes|no|auto] [--compress yes|no|auto]
 #                    [--write-run-file F] [--run-file F [--only LIST]]
+#                    [--address ADDR [--discovery-server SADDR[:PORT] | --start-discovery-server [PORT]
+#                     | --peer ADDR[,ADDR]]]
 #
 # A run across hosts (docs/architecture.md, "Several hosts"): each host's launcher starts that
 # host's services (--services, or --only: the same). --write-run-file F writes the run's domain,
@@ -17,6 +19,12 @@
 # 0600; give it to the other host over ssh); --run-file F takes them from F instead of options
 # (the scenario from this launcher's scenarios/ unless --scenario FILE is given, and refused if
 # its contents differ), and joins the domain, which the other host's services already use.
+# --address ADDR (this host's IPv4 address on the run's interface) with --discovery-server
+# SADDR[:PORT] (a running Fast DDS Discovery Server) or --start-discovery-server [PORT] (this
+# launcher starts one on ADDR, default port 11811) or --peer ADDR,... (the other hosts; the way
+# for --secure): this host's services discover the others through it, UDPv4 on ADDR only, no
+# shared memory, no multicast (profile DIR/qos/host.xml); the run file carries the discovery, so
+# the other host gives only --address (deploy/launch/discovery.sh).
 # The record: before anything starts, the logger states the size of the run's record (log.db
 # and trajectory.csv, per hour and for this run, from the scenario) and launch.sh refuses a run
 # whose record cannot fit on --out's disk (exit 2), warns when it leaves little to spare.
@@ -40,6 +48,10 @@
 # all at normal priority; --worker-priority P: the worker at P, 0 for normal priority). A solve
 # stops at its budget (8 ms of each 10), so the worker leaves a CPU at least a fifth of the
 # time. The logger stays at normal priority, at nice 19 in both clocks.
+# Realtime runs also give the plant a journal (DIR/journal/): its own record of every state and
+# truth it wrote, filled into log.db by the logger where the network lost samples, so the record
+# is complete however loaded the machine (docs/decisions/0024-journal-beside-the-network.md;
+# --no-journal: the network's record only).
 # Realtime runs also pin (on two CPUs or more; --no-pin: they float, --pin: fail without two):
 # plant, indi and bound on the first CPU this script may use, the worker on the second, the
 # logger anywhere. indi is then woken on the plant's CPU, not through another CPU's interrupt,
@@ -89,12 +101,14 @@ services="logger,bound,nmpc,indi,plant"
 qos_of="" netns_of="" keep_awake=0 worker_prio=50 pin=auto restart="" restart_delay=0.5
 secure=0 certs="" standby=0 view=""
 run_file="" write_run_file="" clock_given=0
+address="" discovery="" start_ds="" peers=""
 record_trajectory=auto record_compress=auto logger_wait_s=120
+journal=1
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 die() { echo "launch.sh: $*" >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
-    --scenario|--out|--clock|--domain|--bin|--services|--log-level|--worker-priority|--qos-of|--netns-of|--restart|--restart-delay-s|--certs|--trajectory|--compress|--run-file|--write-run-file|--only)
+    --scenario|--out|--clock|--domain|--bin|--services|--log-level|--worker-priority|--qos-of|--netns-of|--restart|--restart-delay-s|--certs|--trajectory|--compress|--run-file|--write-run-file|--only|--address|--discovery-server|--peer)
       [ $# -ge 2 ] || die "$1 needs a value (--help lists the options)" ;;
   esac
   case "$1" in
@@ -106,8 +120,13 @@ while [ $# -gt 0 ]; do
     --services|--only) services=$2; shift 2 ;;
     --run-file) run_file=$2; shift 2 ;;
     --write-run-file) write_run_file=$2; shift 2 ;;
+    --address) address=$2; shift 2 ;;
+    --discovery-server) discovery=$2; shift 2 ;;
+    --peer) peers=$2; shift 2 ;;
+    --start-discovery-server) if [[ ${2:-} =~ ^[0-9]+$ ]]; then start_ds=$2; shift 2; else start_ds=11811; shift; fi ;;
     --log-level) log_level=$2; shift 2 ;;
     --no-rt) rt=0; shift ;;
+    --no-journal) journal=0; shift ;;
     --standby) standby=1; shift ;;
     --view) if [[ ${2:-} =~ ^[0-9]+$ ]]; then view=$2; shift 2; else view=8765; shift; fi ;;
     --keep-awake) keep_awake=1; shift ;;
@@ -127,6 +146,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 . "$deploy/launch/run-file.sh"
+. "$deploy/launch/discovery.sh"
 if [ -n "$run_file" ]; then read_run_file "$run_file"; fi
 [ -n "$scenario" ] || die "--scenario FILE is required (--help lists the options)"
 [ -n "$out" ] || die "--out DIR is required (--help lists the options)"
@@ -214,6 +234,7 @@ if [ $pin = 1 ]; then
   fi
 fi
 scenario=$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")
+discovery_setup
 export FASTRTPS_DEFAULT_PROFILES_FILE="${FASTRTPS_DEFAULT_PROFILES_FILE:-$deploy/qos/loopback.xml}"
 [ -f "$FASTRTPS_DEFAULT_PROFILES_FILE" ] ||
   die "FASTRTPS_DEFAULT_PROFILES_FILE=$FASTRTPS_DEFAULT_PROFILES_FILE: not a file (deploy/qos/loopback.xml is one)"
@@ -315,6 +336,7 @@ fi
 
 if [ -n "$write_run_file" ]; then write_run_file "$write_run_file"; fi
 
+rm -rf -- "$out/journal"
 rm -f -- "$out/log.db" "$out/log.db-wal" "$out/log.db-shm" "$out/log.db.zst" "$out/summary.json" "$out/trajectory.csv" "$out/manifest.json"
 shm_before=$(ls -1 /dev/shm 2>/dev/null || true)
 shm_listed=1
@@ -326,6 +348,7 @@ on_exit() {
   local code=$?
   trap - EXIT INT TERM
   stop_all
+  stop_discovery_server
   stop_view
   stop_spinners
   cleanup_shm
@@ -363,6 +386,7 @@ fi
 declare -A starts=()
 start_ms=$(now_ms)
 if [ -n "$view" ]; then start_view; fi
+start_discovery_server
 for s in "${svc_list[@]}"; do start_service "$s"; done
 
 # Supervision until the plant ends (or, without a plant, until every service has): a death is
@@ -441,6 +465,7 @@ else
 fi
 for s in "${svc_list[@]}"; do if [ "${rc[$s]:-}" = stopping ]; then unset 'rc[$s]'; fi; done
 stop_all
+stop_discovery_server
 stop_view
 stop_spinners
 failed=()

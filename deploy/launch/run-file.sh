@@ -3,7 +3,9 @@
 # it (--write-run-file F) once the domain is chosen; another host's launcher reads it
 # (--run-file F) instead of being given each fact. It holds the run key: it is written mode 0600
 # and goes to the other host over ssh, never over DDS. Lines KEY=VALUE, read as data (never
-# sourced): domain, run_key, scenario (the file's name), scenario_sha256, clock, secure.
+# sourced): domain, run_key, scenario (the file's name), scenario_sha256, clock, secure, and
+# discovery (server:SADDR:PORT or peers:ADDR,...; empty: the profile is this host's business;
+# optional on reading).
 # Uses launch.sh's globals (domain, clock, clock_given, scenario, secure, certs, deploy, die).
 
 sha256_of() { sha256sum "$1" | cut -d' ' -f1; }
@@ -20,6 +22,7 @@ write_run_file() {
       echo "scenario_sha256=$(sha256_of "$scenario")"
       echo "clock=$clock"
       echo "secure=$secure"
+      echo "discovery=$(discovery_run_value)"
     } > "$tmp" ) || die "--write-run-file $f: cannot write it"
   mv -f -- "$tmp" "$f" || die "--write-run-file $f: cannot write it"
 }
@@ -34,8 +37,8 @@ read_run_file() {
     case "$line" in ''|'#'*) continue ;; esac
     [[ $line == *=* ]] || die "--run-file $f: '$line' is not KEY=VALUE"
     k=${line%%=*} v=${line#*=}
-    case "$k" in domain|run_key|scenario|scenario_sha256|clock|secure) rf[$k]=$v ;;
-      *) die "--run-file $f: unknown key '$k' (domain, run_key, scenario, scenario_sha256, clock, secure)" ;;
+    case "$k" in domain|run_key|scenario|scenario_sha256|clock|secure|discovery) rf[$k]=$v ;;
+      *) die "--run-file $f: unknown key '$k' (domain, run_key, scenario, scenario_sha256, clock, secure, discovery)" ;;
     esac
   done < "$f"
   for k in domain run_key scenario scenario_sha256 clock secure; do
@@ -56,6 +59,7 @@ read_run_file() {
     die "GUSTGUARD_RUN_KEY differs from the run file's run key"
   fi
   GUSTGUARD_RUN_KEY=${rf[run_key]}
+  discovery_from_run_file "${rf[discovery]:-}"
   if [ -z "$scenario" ]; then
     scenario=$deploy/scenarios/${rf[scenario]}
     [ -f "$scenario" ] ||

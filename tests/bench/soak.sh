@@ -3,12 +3,16 @@
 # and threads sampled as it runs, and the slope of each reported.
 #
 #   tests/bench/soak.sh DURATION OUT_DIR [--interval S] [--scenario FILE] [--bin DIR]
-#                       [--max-rss-slope MB_PER_H] [--skip-s S] [-- LAUNCH_ARGS...]
+#                       [--max-rss-slope MB_PER_H] [--skip-s S] [--until-stopped]
+#                       [--gust-every S] [-- LAUNCH_ARGS...]
 #
 # DURATION: seconds, or with a unit: 90s, 10m, 1h. The scenario (default: the headline,
 # deploy/scenarios/indi_robust_nmpc_online_g4.yaml) is copied to OUT_DIR/scenario.yaml with that
 # duration_s and run by `deploy/launch.sh --clock realtime --keep-awake --out OUT_DIR/run` (extra
-# launch.sh options after --). Every --interval S (default 5) while the plant runs, each
+# launch.sh options after --). --until-stopped: the scenario runs with duration_s until_stopped
+# and launch.sh is sent SIGTERM once the plant has run DURATION (the run ends at the next tick,
+# docs/long-runs.md); --gust-every S: the gust comes again every S seconds (gust.repeat_s), and
+# summary.json's windows are S long. Every --interval S (default 5) while the plant runs, each
 # service's VmRSS and Threads (/proc/PID/status) and open files (/proc/PID/fd) go into
 # OUT_DIR/samples.csv (t_s,service,pid,rss_kb,fds,threads). Then OUT_DIR/soak.json and a table:
 # per service the least-squares slope of each after the first --skip-s S (default 60) [MB/h,
@@ -25,11 +29,11 @@ die() { echo "soak.sh: $*" >&2; exit 2; }
 duration=$1 out=$2
 shift 2
 interval=5 scenario="$root/deploy/scenarios/indi_robust_nmpc_online_g4.yaml" bin="" max_slope=""
-skip_s=60
+skip_s=60 until_stopped=0 gust_every=""
 launch_args=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --interval|--scenario|--bin|--max-rss-slope|--skip-s) [ $# -ge 2 ] || die "$1 needs a value" ;;
+    --interval|--scenario|--bin|--max-rss-slope|--skip-s|--gust-every) [ $# -ge 2 ] || die "$1 needs a value" ;;
   esac
   case "$1" in
     --interval) interval=$2; shift 2 ;;
@@ -37,6 +41,8 @@ while [ $# -gt 0 ]; do
     --bin) bin=$2; shift 2 ;;
     --max-rss-slope) max_slope=$2; shift 2 ;;
     --skip-s) skip_s=$2; shift 2 ;;
+    --until-stopped) until_stopped=1; shift ;;
+    --gust-every) gust_every=$2; shift 2 ;;
     --) shift; launch_args=("$@"); break ;;
     *) die "unknown argument '$1'" ;;
   esac
@@ -51,6 +57,8 @@ esac
   die "DURATION: seconds 1..86400, or 90s, 10m, 1h; not '$duration'"
 [[ $interval =~ ^[0-9]+(\.[0-9]+)?$ ]] || die "--interval takes seconds, not '$interval'"
 [[ $skip_s =~ ^[0-9]+(\.[0-9]+)?$ ]] || die "--skip-s takes seconds, not '$skip_s'"
+[ -z "$gust_every" ] || [[ $gust_every =~ ^[0-9]+(\.[0-9]+)?$ ]] ||
+  die "--gust-every takes seconds, not '$gust_every'"
 [ -z "$max_slope" ] || [[ $max_slope =~ ^[0-9]+(\.[0-9]+)?$ ]] ||
   die "--max-rss-slope takes MB per hour, not '$max_slope'"
 [ -f "$scenario" ] || die "--scenario $scenario: no such file"
@@ -58,14 +66,22 @@ mkdir -p "$out"
 out=$(cd "$out" && pwd)
 rm -rf "$out/run" "$out/samples.csv" "$out/soak.json"
 # The scenario with the soak's duration (every other key as it is).
-python3 - "$scenario" "$out/scenario.yaml" "$secs" <<'EOF'
+python3 - "$scenario" "$out/scenario.yaml" "$secs" "$until_stopped" "$gust_every" <<'EOF'
 import re, sys
-src, dst, secs = sys.argv[1], sys.argv[2], float(sys.argv[3])
+src, dst, secs, until, every = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4], sys.argv[5]
 text = open(src).read()
-line = "duration_s: %g" % secs
+line = "duration_s: until_stopped" if until == "1" else "duration_s: %g" % secs
 text, n = re.subn(r"(?m)^duration_s:.*$", line, text)
 if n == 0:
     text = line + "\n" + text
+if every:
+    # The gust section, flow style on one line ({...}) or a block of indented keys.
+    text, n = re.subn(r"(?m)^gust:\s*\{(.*)\}\s*$",
+                      lambda m: "gust: {%s, repeat_s: %s}" % (m.group(1), every), text)
+    if n == 0:
+        text, n = re.subn(r"(?m)^gust:\s*$", "gust:\n  repeat_s: %s" % every, text)
+    if n == 0:
+        sys.exit("soak.sh: --gust-every: no gust section in " + src)
 open(dst, "w").write(text)
 EOF
 # log.db stays as it is for the hops below (compressed at the end, its size reported both ways).
@@ -105,6 +121,15 @@ while kill -0 "$launch" 2>/dev/null; do
   fi
   # The run is over when the plant is: what follows is the logger's rebuild of the outputs.
   if [ $plant_seen = 1 ] && [ $plant_alive = 0 ]; then break; fi
+  # --until-stopped: DURATION after the plant was first seen, the stop (once).
+  if [ $until_stopped = 1 ] && [ $plant_seen = 1 ]; then
+    plant_t0=${plant_t0:-$now}
+    if [ -z "${stop_sent:-}" ] && [ $(( (now - plant_t0) / 1000000 )) -ge "${secs%.*}" ]; then
+      echo "soak.sh: ${secs%.*} s: SIGTERM to launch.sh (the run ends at the plant's next tick)" >&2
+      kill -TERM "$launch" 2>/dev/null || true
+      stop_sent=1
+    fi
+  fi
   sleep "$interval"
 done
 rc=0
@@ -113,7 +138,8 @@ trap - INT TERM
 echo "soak.sh: launch.sh exited $rc (its output: $out/launch.log)" >&2
 
 verdict=0
-python3 "$here/soak_report.py" "$out" "$skip_s" "${max_slope:-}" "$rc" || verdict=$?
+python3 "$here/soak_report.py" "$out" "$skip_s" "${max_slope:-}" "$rc" "$until_stopped" "$gust_every" ||
+  verdict=$?
 # The record as a long run keeps it: log.db compressed (zstd -3, as launch.sh --compress).
 if [ -f "$out/run/log.db" ] && command -v zstd > /dev/null; then
   zstd -q -3 -T0 --rm -f "$out/run/log.db" -o "$out/run/log.db.zst" &&

@@ -1,13 +1,17 @@
 #!/usr/bin/env python3
 """The report of a soak (tests/bench/soak.sh): OUT_DIR/samples.csv and the run in OUT_DIR/run.
 
-  tests/bench/soak_report.py OUT_DIR SKIP_S MAX_RSS_SLOPE_MB_PER_H|"" LAUNCH_EXIT
+  tests/bench/soak_report.py OUT_DIR SKIP_S MAX_RSS_SLOPE_MB_PER_H|"" LAUNCH_EXIT [UNTIL_STOPPED [GUST_EVERY_S]]
 
 Writes OUT_DIR/soak.json and prints the table; exit 1 when a service's RSS slope is above the
-maximum (if one is given) or launch.sh did not exit 0.
+maximum (if one is given) or launch.sh did not exit 0; with UNTIL_STOPPED 1 also when the run
+was not ended by its stop as a planned end (summary.json's until_stopped, the last sample seen)
+or its windows do not cover it (one per window of GUST_EVERY_S, else of summary.json's length).
 """
 import csv, json, os, sqlite3, sys
 out, skip_s, max_slope, launch_rc = sys.argv[1], float(sys.argv[2]), sys.argv[3], int(sys.argv[4])
+until_stopped = len(sys.argv) > 5 and sys.argv[5] == "1"
+gust_every = float(sys.argv[6]) if len(sys.argv) > 6 and sys.argv[6] else None
 rows = list(csv.DictReader(open(os.path.join(out, "samples.csv"))))
 # The run is the plant's: a sample after its last one is the logger's rebuild of the outputs.
 plant_t = [float(r["t_s"]) for r in rows if r["service"] == "plant"]
@@ -61,6 +65,9 @@ if os.path.exists(summary_path):
         "missing_state_seqs": dist.get("missing_state_seqs"),
         "lco_pitch_amplitude_deg": sm.get("lco_pitch_amplitude_deg"),
         "latency_ms": sm.get("latency_ms"),
+        "end_of_run_seen": dist.get("end_of_run_seen"),
+        "until_stopped": dist.get("until_stopped"),
+        "windows": sm.get("windows"),
     }
 sizes = {}
 for f in ("log.db", "trajectory.csv"):
@@ -127,7 +134,30 @@ for w in windows:
     print("  %5d..%5d s: " % (w["from_s"], w["to_s"]) + "; ".join(
         "%s median %.3f p99 %.3f max %.3f ms (n %d)" % (h, v["median"], v["p99"], v["max"], v["n"])
         for h, v in w.items() if isinstance(v, dict)))
+win = r.get("windows") or {}
+wl = win.get("windows") or []
+if wl:
+    # Each window's figures: the worst and the last, and every window when there are few.
+    print("windows of %g s: %d; peak pitch %.3f..%.3f deg, LCO at each window's end %.4f..%.4f deg (last %.4f)" % (
+        win["window_s"], len(wl), min(w["peak_pitch_deg"] for w in wl), max(w["peak_pitch_deg"] for w in wl),
+        min(w["lco_pitch_amplitude_deg"] for w in wl), max(w["lco_pitch_amplitude_deg"] for w in wl),
+        wl[-1]["lco_pitch_amplitude_deg"]))
 bad = []
+if until_stopped:
+    us = r.get("until_stopped") or {}
+    end = us.get("ended_at_s")
+    if end is None:
+        bad.append("summary.json has no until_stopped.ended_at_s: the run did not end at its stop")
+    else:
+        print("until stopped: ended at %.3f s" % end)
+        if not r.get("end_of_run_seen"):
+            bad.append("the run's last sample (%.3f s) is not in the record" % end)
+        w_s = gust_every or win.get("window_s")
+        if w_s:
+            want = int((end + 0.0005) // w_s) + 1
+            if len(wl) != want or (gust_every and win.get("window_s") != gust_every):
+                bad.append("%d windows of %s s, expected %d of %g s up to %.3f s" % (
+                    len(wl), win.get("window_s"), want, w_s, end))
 if max_slope:
     for svc, e in report["services"].items():
         s = e["rss_mb"]["slope_per_h"]

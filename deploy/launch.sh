@@ -32,6 +32,9 @@
 # keep log.db as the record, `gustguard-logger --scenario FILE --rebuild DIR` writes the file);
 # --compress: log.db to log.db.zst after the run (zstd -3, 2.1 x smaller; auto: runs longer
 # than 600 s). docs/decisions/0021-record-for-long-runs.md.
+# A scenario with duration_s: until_stopped (realtime) runs until SIGINT/SIGTERM: the first one
+# ends the run at the plant's next tick and the record is closed as at a planned end (exit 0); a
+# second one stops everything at once (docs/architecture.md, "Long runs").
 # --view [PORT]: gustguard-bridge on the run's domain, the run live in a browser and in Foxglove
 # on 127.0.0.1:PORT (default 8765, 0: any free one; DIR/logs/bridge.log says which);
 # docs/viewing.md.

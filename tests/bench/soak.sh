@@ -11,7 +11,7 @@
 # duration_s and run by `deploy/launch.sh --clock realtime --keep-awake --out OUT_DIR/run` (extra
 # launch.sh options after --). --until-stopped: the scenario runs with duration_s until_stopped
 # and launch.sh is sent SIGTERM once the plant has run DURATION (the run ends at the next tick,
-# docs/long-runs.md); --gust-every S: the gust comes again every S seconds (gust.repeat_s), and
+# docs/architecture.md, "Long runs"); --gust-every S: the gust comes again every S seconds (gust.repeat_s), and
 # summary.json's windows are S long. Every --interval S (default 5) while the plant runs, each
 # service's VmRSS and Threads (/proc/PID/status) and open files (/proc/PID/fd) go into
 # OUT_DIR/samples.csv (t_s,service,pid,rss_kb,fds,threads). Then OUT_DIR/soak.json and a table:

@@ -1,6 +1,6 @@
 #pragma once
 // The 1-cos vertical gust (paper eq. 5, docs/model.md, "Gust"), once or repeated on a schedule
-// (a long run has something to reject: docs/long-runs.md).
+// (a long run has something to reject: docs/architecture.md, "Logger and launch.sh").
 #include <cmath>
 #include <limits>
 

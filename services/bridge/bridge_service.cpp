@@ -77,7 +77,8 @@ void TypedTap<Msg, PubSub>::drain(Bridge& b) {
     if (!server.subscribed(channel)) continue;
     const bool last = (m.hdr().flags() & msg::kFlagEndOfRun) != 0;
     if (!BridgeAccess::pass(b, channel, last)) continue;
-    server.publish(channel, m.hdr().publish_ns(), std::make_shared<const std::string>(to_json(m)));
+    server.publish(channel, m.hdr().publish_ns(), std::make_shared<const std::string>(to_json(m)),
+                   last);
     ++forwarded;
   }
 }

@@ -29,6 +29,7 @@ namespace {
 constexpr std::size_t kMaxRequest = 16 * 1024;     // [bytes] an HTTP request's head
 constexpr std::size_t kMaxFrame = 1 << 20;         // [bytes] a client's WebSocket frame
 constexpr std::size_t kOutHighWater = 256 * 1024;  // [bytes] queued to a socket at most
+constexpr int kLiveSendBuffer = 32 * 1024;  // [bytes] SO_SNDBUF of a client that set a max age
 constexpr const char* kSubprotocol = "foxglove.websocket.v1";
 constexpr const char* kWsGuid = "258EAFA5-E914-47DA-95CA-C5AB0DC85B11";  // RFC 6455, 1.3
 
@@ -109,11 +110,20 @@ struct FoxgloveServer::Client {
     std::uint32_t sub;
     std::uint64_t log_ns;
     std::shared_ptr<const std::string> payload;
+    std::chrono::steady_clock::time_point queued;
   };
   std::map<std::uint32_t, std::uint32_t> subs;  // subscription id -> channel id
   std::vector<std::int64_t> sub_of;             // channel id -> subscription id, -1 none
+  // Per channel id, what its subscription asked for: the least interval between two messages
+  // [s] (0: every one) and when the last went; the longest wait in the queue [s] (0: no limit).
+  std::vector<double> min_interval_s, max_age_s;
+  std::vector<std::chrono::steady_clock::time_point> last_queued;
   std::deque<Item> queue;
-  std::uint64_t dropped = 0;
+  std::uint64_t dropped = 0, decimated = 0;
+  bool live = false;  // some subscription set a max age: small buffers on the way out
+  std::size_t out_high_water() const {
+    return live ? static_cast<std::size_t>(kLiveSendBuffer) : kOutHighWater;
+  }
 };
 
 FoxgloveServer::FoxgloveServer(const Options& opt, std::vector<Channel> channels)
@@ -161,18 +171,26 @@ bool FoxgloveServer::subscribed(std::uint32_t channel) const {
 }
 
 void FoxgloveServer::publish(std::uint32_t channel, std::uint64_t log_ns,
-                             std::shared_ptr<const std::string> payload) {
+                             std::shared_ptr<const std::string> payload, bool last) {
   if (!subscribed(channel)) return;
+  const auto now = std::chrono::steady_clock::now();
   {
     std::lock_guard<std::mutex> l(m_);
     for (auto& [_, c] : clients_) {
       if (!c->ws || channel >= c->sub_of.size() || c->sub_of[channel] < 0) continue;
+      const double every = c->min_interval_s[channel];
+      if (every > 0.0 && !last &&
+          std::chrono::duration<double>(now - c->last_queued[channel]).count() < every) {
+        ++c->decimated;
+        continue;
+      }
+      c->last_queued[channel] = now;
       if (c->queue.size() >= opt_.queue) {
         c->queue.pop_front();
         ++c->dropped;
         dropped_.fetch_add(1, std::memory_order_relaxed);
       }
-      c->queue.push_back({static_cast<std::uint32_t>(c->sub_of[channel]), log_ns, payload});
+      c->queue.push_back({static_cast<std::uint32_t>(c->sub_of[channel]), log_ns, payload, now});
     }
   }
   wake();
@@ -248,7 +266,8 @@ void FoxgloveServer::loop() {
         for (const auto& [_, ch] : c->subs) subscribers_[ch].fetch_sub(1);
       }
       if (c->ws)
-        spdlog::info("bridge: client {} left ({} messages dropped for it)", c->peer, c->dropped);
+        spdlog::info("bridge: client {} left ({} messages dropped for it, {} decimated)", c->peer,
+                     c->dropped, c->decimated);
       close(fd);
     }
   }
@@ -269,6 +288,9 @@ void FoxgloveServer::accept_clients() {
     inet_ntop(AF_INET, &a.sin_addr, ip, sizeof ip);
     c->peer = std::string(ip) + ":" + std::to_string(ntohs(a.sin_port));
     c->sub_of.assign(subscribers_.size(), -1);
+    c->min_interval_s.assign(subscribers_.size(), 0.0);
+    c->max_age_s.assign(subscribers_.size(), 0.0);
+    c->last_queued.assign(subscribers_.size(), std::chrono::steady_clock::time_point{});
     std::lock_guard<std::mutex> l(m_);
     clients_[fd] = std::move(c);
   }
@@ -461,8 +483,30 @@ void FoxgloveServer::on_text(Client& c, const std::string& text) {
                       std::to_string(ch) + " already subscribed");
         continue;
       }
+      // gustguard's own fields (publish()): a rate and an age the page asks for.
+      auto positive = [&](const char* key, double* out) {
+        if (!s.contains(key)) return true;
+        if (!s[key].is_number() || !(s[key].get<double>() > 0.0)) {
+          status(2, std::string("subscribe: ") + key + " must be a number > 0");
+          return false;
+        }
+        *out = s[key].get<double>();
+        return true;
+      };
+      double rate_hz = 0.0, age_ms = 0.0;
+      if (!positive("gustguard_max_rate_hz", &rate_hz) ||
+          !positive("gustguard_max_age_ms", &age_ms))
+        continue;
       c.subs[id] = ch;
       c.sub_of[ch] = id;
+      c.min_interval_s[ch] = rate_hz > 0.0 ? 1.0 / rate_hz : 0.0;
+      c.max_age_s[ch] = age_ms * 1e-3;
+      if (age_ms > 0.0) {
+        // What the kernel holds for this socket is a queue too: kept to a few frames' worth.
+        const int bytes = kLiveSendBuffer;
+        setsockopt(c.fd, SOL_SOCKET, SO_SNDBUF, &bytes, sizeof bytes);
+        c.live = true;
+      }
       subscribers_[ch].fetch_add(1);
     }
   } else if (op == "unsubscribe" && j.contains("subscriptionIds") &&
@@ -472,6 +516,8 @@ void FoxgloveServer::on_text(Client& c, const std::string& text) {
       const auto it = c.subs.find(s.get<std::uint32_t>());
       if (it == c.subs.end()) continue;
       c.sub_of[it->second] = -1;
+      c.min_interval_s[it->second] = 0.0;
+      c.max_age_s[it->second] = 0.0;
       subscribers_[it->second].fetch_sub(1);
       const std::uint32_t sub = it->first;
       c.subs.erase(it);
@@ -483,13 +529,22 @@ void FoxgloveServer::on_text(Client& c, const std::string& text) {
 }
 
 bool FoxgloveServer::flush(Client& c) {
-  if (c.ws && c.out.size() < kOutHighWater) {
+  if (c.ws && c.out.size() < c.out_high_water()) {
     std::deque<Client::Item> items;
     {
       std::lock_guard<std::mutex> l(m_);
-      while (!c.queue.empty() && c.out.size() + 64 * items.size() < kOutHighWater) {
-        items.push_back(std::move(c.queue.front()));
+      const auto now = std::chrono::steady_clock::now();
+      while (!c.queue.empty() && c.out.size() + 64 * items.size() < c.out_high_water()) {
+        Client::Item m = std::move(c.queue.front());
         c.queue.pop_front();
+        const auto ch = c.subs.find(m.sub);
+        const double age = ch == c.subs.end() ? 0.0 : c.max_age_s[ch->second];
+        if (age > 0.0 && std::chrono::duration<double>(now - m.queued).count() > age) {
+          ++c.dropped;
+          dropped_.fetch_add(1, std::memory_order_relaxed);
+          continue;
+        }
+        items.push_back(std::move(m));
         if (items.size() >= 256) break;
       }
     }

@@ -35,7 +35,7 @@ class FoxgloveServer {
   struct Stats {
     std::uint64_t clients = 0;  // connected WebSocket clients now
     std::uint64_t sent = 0;     // messages written to sockets
-    std::uint64_t dropped = 0;  // messages dropped from full queues
+    std::uint64_t dropped = 0;  // messages dropped from full queues or past a client's max age
     std::uint64_t http = 0;     // HTTP requests answered
   };
 
@@ -49,9 +49,13 @@ class FoxgloveServer {
   // Whether some client subscribed to `channel` (lets the caller skip encoding). Lock-free.
   bool subscribed(std::uint32_t channel) const;
   // Queues `payload` (JSON) for every client subscribed to `channel`; log_ns: the message's time
-  // [ns]. Thread-safe; never blocks on a socket.
+  // [ns]; last: the run's last sample (never decimated). Thread-safe; never blocks on a socket.
+  // A subscription may ask (fields beyond the protocol's, which other clients do not send) for
+  // "gustguard_max_rate_hz": R, at most R messages a second of it, and "gustguard_max_age_ms": A,
+  // a message that waited longer than A in the bridge is dropped rather than sent late (a live
+  // view wants the newest, not a backlog); the client's socket buffer is then kept small too.
   void publish(std::uint32_t channel, std::uint64_t log_ns,
-               std::shared_ptr<const std::string> payload);
+               std::shared_ptr<const std::string> payload, bool last = false);
   Stats stats() const;
 
   struct Client;

@@ -5,10 +5,14 @@
 "use strict";
 (function () {
   const WINDOW_S = 10;  // [s] of simulated time shown
-  // The plant's 1 kHz states as every STATE_EVERY-th on the charts: 250 Hz is still four points
-  // per pixel of a chart, and drawing every one (software rendering in a headless browser) cost
-  // more than the 10 ms a sample is apart, so the page fell ever further behind a realtime run.
-  const STATE_EVERY = 4;
+  // What the page asks the bridge for (subscription fields gustguard_max_rate_hz and
+  // gustguard_max_age_ms, foxglove_server.hpp): the plant's 1 kHz states at 250 Hz, still four
+  // points per pixel of a chart (decoding and drawing every one cost a loaded machine more than
+  // the millisecond between two, and a backlog of them became seconds of delay); the newest plan
+  // 20 times a second (only its first step is drawn); and nothing that waited in the bridge
+  // longer than MAX_AGE_MS: a live view shows the newest sample, not a queue of old ones.
+  const RATE_HZ = { "gustguard/state": 250, "gustguard/plan": 20 };
+  const MAX_AGE_MS = 100;
   const REDRAW_MS = 100;  // [ms] between two redraws: the time between them goes to the messages
   const LIMIT_DEG = 20;  // nominal |alpha| limit (libs/nmpc tightened_bounds.hpp: limit_rad)
   const DEG = 180 / Math.PI;
@@ -109,14 +113,13 @@
       case "gustguard/state":
         if (m.seq < lastSeq) Object.values(data).forEach((d) => d.clear());  // a new run
         lastSeq = m.seq;
-        if (m.seq % STATE_EVERY !== 0 && (m.flags & 1) === 0) break;
         decodePlan();
         data.pitch.push([t, m.alpha * DEG, LIMIT_DEG, -LIMIT_DEG,
                          plan ? plan.alpha_hi_1 * DEG : null, plan ? plan.alpha_lo_1 * DEG : null]);
         data.plunge.push([t, m.h * 1000]);
         newestStateMs = logMs;
-        // Publication to this handler, every 50th state: what of the latency is delivery.
-        if (m.seq % 50 === 0) {
+        // Publication to this handler, every 12th state drawn: what of the latency is delivery.
+        if (view.counts[topic] % 12 === 0) {
           view.arrival_ms.push(performance.timeOrigin + performance.now() - logMs);
           if (view.arrival_ms.length > 20000) view.arrival_ms.splice(0, 10000);
         }
@@ -206,7 +209,9 @@
         for (const ch of msg.channels) {
           if (!WANTED.includes(ch.topic) && !ch.topic.startsWith("gustguard/status/")) continue;
           topics.set(ch.id, ch.topic);  // subscription id = channel id
-          subscriptions.push({ id: ch.id, channelId: ch.id });
+          const sub = { id: ch.id, channelId: ch.id, gustguard_max_age_ms: MAX_AGE_MS };
+          if (RATE_HZ[ch.topic]) sub.gustguard_max_rate_hz = RATE_HZ[ch.topic];
+          subscriptions.push(sub);
         }
         ws.send(JSON.stringify({ op: "subscribe", subscriptions }));
         return;

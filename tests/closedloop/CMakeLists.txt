@@ -7,3 +7,4 @@ gg_add_test(test_sim_runs closedloop SOURCES test_sim_runs.cpp LIBS gg_test_help
 gg_add_test(test_schemes closedloop SOURCES test_schemes.cpp LIBS gg_test_helpers)
 gg_add_test(test_suite closedloop SOURCES test_suite.cpp LIBS gg_test_helpers TIMEOUT 600)
 gg_add_test(test_degraded closedloop SOURCES test_degraded.cpp LIBS gg_test_helpers gg_sim)
+gg_add_test(test_preview closedloop SOURCES test_preview.cpp LIBS gg_test_helpers)

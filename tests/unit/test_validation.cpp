@@ -307,7 +307,9 @@ void numeric_keys(const nlohmann::json& j, const std::string& prefix,
 TEST_F(Validation, EveryNumberHasABoundedRange) {
   // Each scheme, so that its own keys are there too.
   for (const std::string& scheme : gustguard::scenario::known_schemes()) {
-    const std::string base = replace(kGood, "scheme: open_loop", "scheme: " + scheme);
+    std::string base = replace(kGood, "scheme: open_loop", "scheme: " + scheme);
+    // preview_nmpc needs its sensor, whose keys are numbers too.
+    if (scheme == "preview_nmpc") base += "sensors:\n  gust_preview: {lead_ms: 50}\n";
     const auto s = load_scenario(write("base.yaml", base));
     std::vector<std::pair<std::string, size_t>> keys;
     numeric_keys(gustguard::scenario::to_json(s), "", &keys);

@@ -74,7 +74,8 @@ const Plan& Solver::solve(const model::State& x0, double wbar, const Disturbance
   Plan& P = plan_;
   P.wbar = wbar;
   const bool carried = options_.ocp.disturbance.law == DisturbanceLaw::kHold ||
-                       options_.ocp.disturbance.law == DisturbanceLaw::kDecay;
+                       options_.ocp.disturbance.law == DisturbanceLaw::kDecay ||
+                       options_.ocp.disturbance.law == DisturbanceLaw::kPreview;
   P.w_h = carried ? d.w[0] : 0.0;
   P.w_alpha = carried ? d.w[1] : 0.0;
   P.iterations = 0;

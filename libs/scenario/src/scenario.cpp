@@ -1,5 +1,6 @@
 #include "gustguard/scenario/scenario.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -47,12 +48,67 @@ void disturbance_aware_keys(ConfigReader& r, Scenario& s) {
                                    n.disturbance_decay_s, {0.0, 10.0, true, false});
 }
 
+// preview_nmpc: the disturbance-aware scheme whose NMPC predicts with a gust sensor's preview
+// (sensors.gust_preview) where it reaches and INDI's estimate by the decay law beyond it, or over
+// the whole horizon when the preview is stale (docs/nmpc.md "Preview of the gust").
+void preview_keys(ConfigReader& r, Scenario& s) {
+  NmpcConfig& n = s.controller.nmpc;
+  n.disturbance_law = "preview";
+  n.disturbance_decay_s =
+      r.number("controller.preview_nmpc.decay_s", 0.02, {0.0, 10.0, true, false});
+  // [ms] the worker averages the reports over this window around each time it predicts at.
+  s.scheme_params["smooth_ms"] =
+      r.number("controller.preview_nmpc.smooth_ms", 0.0, Range::closed(0.0, 100.0));
+  // [m/s] a previewed gust within this of still air is taken as still air (GustPreview).
+  s.scheme_params["deadband_mps"] =
+      r.number("controller.preview_nmpc.deadband_mps", 0.0, Range::closed(0.0, 50.0));
+}
+
+// sensors.gust_preview (scenario.hpp GustPreviewConfig); lead_ms or distance_m, not both.
+void read_gust_preview(ConfigReader& r, Scenario& s) {
+  GustPreviewConfig& g = s.sensors.gust_preview;
+  const std::string k = "sensors.gust_preview";
+  g.on = r.has(k);
+  if (!g.on) {
+    if (s.controller.scheme == "preview_nmpc") {
+      r.fail(k,
+             "a section (lead_ms or distance_m, noise_fraction, ...): scheme preview_nmpc "
+             "predicts with the gust sensor it describes");
+    }
+    return;
+  }
+  if (s.controller.scheme != "preview_nmpc") {
+    r.fail(k, "no section: only scheme preview_nmpc uses a gust preview");
+  }
+  const bool lead = r.has(k + ".lead_ms"), dist = r.has(k + ".distance_m");
+  if (lead == dist) r.fail(k, "exactly one of lead_ms and distance_m");
+  if (lead) g.lead_ms = r.number(k + ".lead_ms", std::nullopt, Range::closed(0.0, 1000.0));
+  if (dist) {
+    g.distance_m = r.number(k + ".distance_m", std::nullopt, Range::closed(0.0, 100.0));
+  }
+  g.noise_fraction = r.number(k + ".noise_fraction", 0.0, Range::closed(0.0, 1.0));
+  g.bandwidth_hz = r.number(k + ".bandwidth_hz", 0.0, Range::closed(0.0, 1.0e4));
+  g.rate_hz = r.number(k + ".rate_hz", 1000.0, {0.0, 1000.0, true, false});
+  const double period = 1000.0 / g.rate_hz;  // [1 kHz samples]
+  if (std::fabs(period - std::round(period)) > 1e-9) {
+    r.fail(k + ".rate_hz", "a divisor of 1000 (the sensor reports on 1 kHz plant samples)");
+  }
+  g.seed = static_cast<unsigned long>(r.integer(k + ".seed", 1, Range::closed(0.0, 4294967295.0)));
+  g.stale_ms = r.number(k + ".stale_ms", std::max(5.0, period), Range::closed(0.0, 1000.0));
+  if (g.stale_ms < period) {
+    r.fail(k + ".stale_ms", "at least the report period 1000 / rate_hz ms");
+  }
+  g.outage_start_s = r.number(k + ".outage_start_s", 0.0, Range::closed(0.0, 3600.0));
+  g.outage_s = r.number(k + ".outage_s", 0.0, Range::closed(0.0, 3600.0));
+}
+
 const std::vector<SchemeEntry>& scheme_table() {
   static const std::vector<SchemeEntry> t = {{"open_loop", no_keys},
                                              {"nmpc", no_keys},
                                              {"robust_nmpc", no_keys},
                                              {"indi_robust_nmpc", no_keys},
                                              {"disturbance_aware_nmpc", disturbance_aware_keys},
+                                             {"preview_nmpc", preview_keys},
                                              {"pitch_damper", pitch_damper_keys}};
   return t;
 }
@@ -165,7 +221,8 @@ Scenario load_scenario(const std::string& path) {
   mc.law = r.string("controller.model_correction.law", mc.law, {"none", "rls"});
   mc.memory_s =
       r.number("controller.model_correction.memory_s", mc.memory_s, {0.0, 1000.0, true, false});
-  if (mc.on() && c.scheme != "indi_robust_nmpc" && c.scheme != "disturbance_aware_nmpc") {
+  if (mc.on() && c.scheme != "indi_robust_nmpc" && c.scheme != "disturbance_aware_nmpc" &&
+      c.scheme != "preview_nmpc") {
     r.fail("controller.model_correction.law",
            "'rls' needs scheme indi_robust_nmpc or disturbance_aware_nmpc (the estimate comes "
            "from INDI)");
@@ -184,7 +241,8 @@ Scenario load_scenario(const std::string& path) {
   if (!c.wbar_online && c.wbar > 0.0 && c.scheme == "nmpc") {
     r.fail("controller.wbar", "nominal nmpc uses no bound: expected 0 or use robust_nmpc");
   }
-  if (c.wbar_online && c.scheme != "indi_robust_nmpc" && c.scheme != "disturbance_aware_nmpc") {
+  if (c.wbar_online && c.scheme != "indi_robust_nmpc" && c.scheme != "disturbance_aware_nmpc" &&
+      c.scheme != "preview_nmpc") {
     r.fail("controller.wbar",
            "'online' needs scheme indi_robust_nmpc or disturbance_aware_nmpc (the residue comes "
            "from INDI)");
@@ -215,6 +273,7 @@ Scenario load_scenario(const std::string& path) {
   }
   s.sensors.seed =
       static_cast<unsigned long>(r.integer("sensors.seed", 1, Range::closed(0.0, 4294967295.0)));
+  read_gust_preview(r, s);
 
   RealtimeConfig& rt = s.realtime;
   rt.plan_deadline_periods = r.number("realtime.plan_deadline_periods", rt.plan_deadline_periods,
@@ -247,6 +306,20 @@ void resolve_parameters(Scenario& s) {
                              : s.parameters);
   model::apply_overrides(s.params, s.parameter_overrides, s.file, "parameter_overrides");
   (void)s.plant_params();
+}
+
+model::GustSensorConfig gust_sensor_config(const Scenario& s) {
+  const GustPreviewConfig& g = s.sensors.gust_preview;
+  model::GustSensorConfig c;
+  // tau = d / U at the controllers' airspeed when the distance is given.
+  c.lead_s = g.distance_m > 0.0 ? g.distance_m / s.params.U : 1e-3 * g.lead_ms;
+  c.bandwidth_hz = g.bandwidth_hz;
+  c.noise_std_mps = g.noise_fraction * s.gust.amplitude_mps;
+  c.period_samples = static_cast<int>(std::lround(1000.0 / g.rate_hz));
+  c.seed = g.seed;
+  c.outage_start_s = g.outage_start_s;
+  c.outage_s = g.outage_s;
+  return c;
 }
 
 model::Params Scenario::plant_params() const {
@@ -326,6 +399,24 @@ nlohmann::json to_json(const Scenario& s) {
     controller[c.scheme]["law"] = c.nmpc.disturbance_law;
     controller[c.scheme]["decay_s"] = c.nmpc.disturbance_decay_s;
   }
+  nlohmann::json sensors = {{"noise_std", s.sensors.noise_std},
+                            {"delay_ms", s.sensors.delay_ms},
+                            {"seed", s.sensors.seed}};
+  if (const GustPreviewConfig& g = s.sensors.gust_preview; g.on) {
+    nlohmann::json& j = sensors["gust_preview"];
+    if (g.distance_m > 0.0) {
+      j["distance_m"] = g.distance_m;
+    } else {
+      j["lead_ms"] = g.lead_ms;
+    }
+    j["noise_fraction"] = g.noise_fraction;
+    j["bandwidth_hz"] = g.bandwidth_hz;
+    j["rate_hz"] = g.rate_hz;
+    j["seed"] = g.seed;
+    j["stale_ms"] = g.stale_ms;
+    j["outage_start_s"] = g.outage_start_s;
+    j["outage_s"] = g.outage_s;
+  }
   return {{"name", s.name},
           {"file", s.file},
           {"duration_s", s.duration_s},
@@ -351,10 +442,7 @@ nlohmann::json to_json(const Scenario& s) {
           {"degraded",
            {{"law", s.degraded.law}, {"input_weight_scale", s.degraded.input_weight_scale}}},
           {"bound", {{"window_s", s.bound.window_s}, {"initial_wbar", s.bound.initial_wbar}}},
-          {"sensors",
-           {{"noise_std", s.sensors.noise_std},
-            {"delay_ms", s.sensors.delay_ms},
-            {"seed", s.sensors.seed}}},
+          {"sensors", sensors},
           {"realtime",
            {{"plan_deadline_periods", s.realtime.plan_deadline_periods},
             {"command_hold_ms", s.realtime.command_hold_ms},

@@ -27,6 +27,7 @@ class IndiStageImpl final : public IndiStage {
         // The gust preview's plan knows the disturbance exactly: INDI's lagging estimate would
         // only fight it, so the plan's input is commanded as it is.
         compensate_(s.controller.scheme == "indi_robust_nmpc" ||
+                    s.controller.scheme == "preview_nmpc" ||
                     (s.controller.scheme == "disturbance_aware_nmpc" &&
                      s.controller.nmpc.disturbance_law != "gust_preview")),
         law_(nmpc::solver_options(s.controller, s.gust).ocp.disturbance),
@@ -157,7 +158,8 @@ class IndiStageImpl final : public IndiStage {
 
  private:
   // [m/s^2, rad/s^2] The disturbance plan p's prediction carries `age` periods after its solve
-  // (the gust preview: the true gust's acceleration then, at the filtered state).
+  // (the gust preview: the true gust's acceleration then, at the filtered state; a sensor's
+  // preview: the gust it carried at that step while the preview reached, the decay law after).
   Eigen::Vector2d foreseen(const nmpc::Plan& p, int age) const {
     if (law_.law == nmpc::DisturbanceLaw::kGustPreview) {
       const double t = p.t + age * p.step_s;  // [s]
@@ -165,6 +167,16 @@ class IndiStageImpl final : public IndiStage {
     }
     nmpc::DisturbanceInput d;
     d.w = {p.w_h, p.w_alpha};
+    if (law_.law == nmpc::DisturbanceLaw::kPreview && age >= 0 && age < p.preview_steps &&
+        age < nmpc::kMaxHorizon) {
+      // The estimate at the solve changed by what the previewed gust adds to it by this step,
+      // both at the filtered state. In the estimate's own terms: INDI's estimate lags a gust
+      // whose acceleration grows steeply (filter and differentiation), and set against the
+      // previewed acceleration itself that lag would read as a disturbance to reject, which
+      // the flap then adds (the peak above the open loop's).
+      const double g0 = p.preview_gust[0], g = p.preview_gust[static_cast<size_t>(age)];  // [m/s]
+      return d.w + model_.accel(filter_.x(), g) - model_.accel(filter_.x(), g0);
+    }
     return nmpc::extrapolate(law_, d, age * p.step_s);
   }
   Eigen::Vector2d current() const {

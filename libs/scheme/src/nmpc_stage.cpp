@@ -22,7 +22,14 @@ class NmpcStageImpl final : public NmpcStage {
             s.controller.model_correction.on()
                 ? std::make_unique<indi::ModelCorrection>(s.params, s.controller.control_period_s,
                                                           s.controller.model_correction.memory_s)
-                : nullptr) {}
+                : nullptr),
+        preview_on_(s.controller.nmpc.disturbance_law == "preview"),
+        stale_samples_(1e-3 * s.sensors.gust_preview.stale_ms / s.dt_s) {
+    if (preview_on_) {
+      preview_.set_smoothing(1e-3 * s.scheme_params.at("smooth_ms"));
+      preview_.set_deadband(s.scheme_params.at("deadband_mps"));
+    }
+  }
 
   static nmpc::SolverOptions options(const scenario::Scenario& s, double time_limit_ms) {
     nmpc::SolverOptions o = nmpc::solver_options(s.controller, s.gust);
@@ -50,7 +57,13 @@ class NmpcStageImpl final : public NmpcStage {
         if (estimate.valid) d.w -= correction_->explained(x);
       }
       d.t_s = t;
+      // A preview is fresh while its newest report is at most stale_ms older than the state;
+      // without one the decay law carries the whole horizon (counted: Plan::preview_steps 0).
+      const bool fresh = preview_on_ && !preview_.empty() &&
+                         static_cast<double>(seq - preview_.newest_seq()) <= stale_samples_;
+      if (fresh) d.preview = &preview_;
       plan_ = solver_.solve(x, wbar, d);
+      if (preview_on_) record_preview(d, &plan_);
     } catch (...) {
       plan_ = solver_.plan();
       plan_.status = nmpc::SolveStatus::kFailed;
@@ -62,6 +75,10 @@ class NmpcStageImpl final : public NmpcStage {
     return plan_;
   }
 
+  void on_preview(const model::GustMeasurement& m) override {
+    if (preview_on_) preview_.add(m);
+  }
+
   void warm_up(const model::State& x, double wbar) override {
     try {
       solver_.solve(x, wbar);
@@ -71,11 +88,28 @@ class NmpcStageImpl final : public NmpcStage {
   }
 
  private:
+  // What the plan's prediction took from the preview, for indi (Plan::preview_steps): the
+  // previewed gust at each step's start while the reports reach it.
+  static void record_preview(const nmpc::DisturbanceInput& d, nmpc::Plan* p) {
+    p->preview_steps = 0;
+    p->preview_gust.fill(0.0);
+    if (d.preview == nullptr) return;
+    for (int i = 0; i < p->horizon; ++i) {
+      double g = 0.0;  // [m/s]
+      if (!d.preview->gust_at(d.t_s + i * p->step_s, &g)) break;
+      p->preview_gust[static_cast<size_t>(i)] = g;
+      p->preview_steps = i + 1;
+    }
+  }
+
   TickOrder order_;
   nmpc::Solver solver_;
   nmpc::Plan plan_;
   std::unique_ptr<indi::ModelCorrection> correction_;  // null: the model as given
   long corrected_tick_ = -1;
+  bool preview_on_;
+  double stale_samples_;  // [1 kHz samples] sensors.gust_preview.stale_ms
+  nmpc::GustPreview preview_;
 };
 
 }  // namespace

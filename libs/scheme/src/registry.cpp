@@ -12,7 +12,7 @@ std::unique_ptr<ControlScheme> make_scheme(const scenario::Scenario& s) {
   const std::string& n = s.controller.scheme;
   if (n == "open_loop") return std::make_unique<OpenLoop>();
   if (n == "nmpc" || n == "robust_nmpc" || n == "indi_robust_nmpc" ||
-      n == "disturbance_aware_nmpc") {
+      n == "disturbance_aware_nmpc" || n == "preview_nmpc") {
     return std::make_unique<StagedScheme>(s);
   }
   if (n == "pitch_damper") return std::make_unique<PitchDamper>(s);

@@ -46,6 +46,10 @@ void RunSummary::add_slack(double slack_rad) { max_slack_ = std::max(max_slack_,
 
 void RunSummary::add_tick(const TickRecord& r, bool online) {
   if (r.solved) add_solve(r.status, r.iterations, r.solve_ms);
+  if (r.solved && r.preview_steps >= 0) {
+    ++preview_solves_;
+    if (r.preview_steps == 0) ++preview_fallbacks_;
+  }
   if (r.has_command) {
     add_command(r.command.saturated, r.command.fallback);
     if (r.plan_tick >= 0) add_slack(r.max_slack);
@@ -73,6 +77,9 @@ void RunSummary::write(nlohmann::json* summary, bool online, double wbar_offline
       commands_ > 0 ? static_cast<double>(saturated_) / static_cast<double>(commands_) : 0.0;
   s["fallback_ticks"] = fallbacks_;
   s["max_slack_deg"] = model::rad2deg(max_slack_);
+  if (preview_solves_ > 0) {
+    s["preview"] = {{"solves", preview_solves_}, {"fallback_solves", preview_fallbacks_}};
+  }
 }
 
 }  // namespace gustguard::scheme

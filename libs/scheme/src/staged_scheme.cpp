@@ -19,10 +19,17 @@ StagedScheme::StagedScheme(const scenario::Scenario& s, std::unique_ptr<NmpcStag
       plans_(
           PlanHolder::Options{1, order_.plan_period_ticks(), 0, s.realtime.latency_compensation}) {
   ticks_.reserve(static_cast<size_t>(order_.last_tick() + 2));
+  if (s.sensors.gust_preview.on) {
+    gust_sensor_ =
+        std::make_unique<model::GustSensor>(scenario::gust_sensor_config(s), s.gust, s.dt_s);
+  }
 }
 
 void StagedScheme::on_sample(long seq, double t, const model::State& measured) {
   indi_->on_sample(seq, t, measured);
+  if (gust_sensor_) {
+    gust_sensor_->step(seq, [this](const model::GustMeasurement& m) { nmpc_->on_preview(m); });
+  }
   if (order_.is_tick_sample(seq)) latest_ = measured;  // the worker solves from state 10 k
 }
 

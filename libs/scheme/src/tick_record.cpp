@@ -9,6 +9,7 @@ void record_solve(const nmpc::Plan& solved, TickRecord* r) {
   r->status = solved.status;
   r->iterations = solved.iterations;
   r->solve_ms = solved.solve_ms;
+  r->preview_steps = solved.preview_steps;
 }
 
 void record_plan_in_use(const nmpc::Plan& used, long age, int step, TickRecord* r) {

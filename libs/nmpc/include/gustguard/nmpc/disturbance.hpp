@@ -9,6 +9,7 @@
 
 #include "gustguard/model/gust.hpp"
 #include "gustguard/model/rk4.hpp"
+#include "gustguard/nmpc/gust_preview.hpp"
 
 namespace gustguard::nmpc {
 
@@ -19,7 +20,11 @@ enum class DisturbanceLaw {
   // The prediction sees the true gust velocity over the horizon (and no estimate): the preview a
   // controller with perfect knowledge of the gust's next horizon would have. For studies only; no
   // scenario selects it.
-  kGustPreview
+  kGustPreview,
+  // A gust sensor's preview (GustPreview) where its reports cover the horizon, the gust there
+  // instead of the estimate; kDecay beyond it, and over the whole horizon without a fresh
+  // preview (DisturbanceInput::preview null): the realisable form of kGustPreview.
+  kPreview
 };
 const char* to_string(DisturbanceLaw law);
 
@@ -32,11 +37,13 @@ struct DisturbanceConfig {
 // What a solve is told besides the state.
 struct DisturbanceInput {
   Eigen::Vector2d w = Eigen::Vector2d::Zero();  // [m/s^2, rad/s^2] the estimate at the solve
-  double t_s = 0.0;  // [s] the solve's time on the gust's clock (kGustPreview)
+  double t_s = 0.0;  // [s] the solve's time on the gust's clock (kGustPreview, kPreview)
+  // kPreview: the sensor's reports (null: none fresh, the decay law over the whole horizon).
+  const GustPreview* preview = nullptr;
 };
 
 // The law's acceleration [m/s^2, rad/s^2] tau [s] after the solve (zero for kNone and
-// kGustPreview, which carries the gust instead).
+// kGustPreview, which carries the gust instead; kPreview's decay, for where the preview ends).
 Eigen::Vector2d extrapolate(const DisturbanceConfig& c, const DisturbanceInput& d, double tau_s);
 
 // The forcing of every RK4 step of a horizon of `horizon` intervals of step_s [s], each in

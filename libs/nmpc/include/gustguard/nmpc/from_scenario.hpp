@@ -27,6 +27,7 @@ inline SolverOptions solver_options(const scenario::ControllerConfig& c,
   o.ocp.disturbance.law = n.disturbance_law == "hold"           ? DisturbanceLaw::kHold
                           : n.disturbance_law == "decay"        ? DisturbanceLaw::kDecay
                           : n.disturbance_law == "gust_preview" ? DisturbanceLaw::kGustPreview
+                          : n.disturbance_law == "preview"      ? DisturbanceLaw::kPreview
                                                                 : DisturbanceLaw::kNone;
   o.ocp.disturbance.decay_s = n.disturbance_decay_s;
   o.ocp.disturbance.gust = gust;

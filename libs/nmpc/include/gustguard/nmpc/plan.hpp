@@ -36,6 +36,12 @@ struct Plan {
   // disturbance law, nmpc/disturbance.hpp): indi extrapolates it by the same law to tell the
   // part of its own estimate the plan did not foresee.
   double w_h = 0.0, w_alpha = 0.0;
+  // DisturbanceLaw::kPreview: the previewed gust the prediction carried at the start of steps
+  // 0 .. preview_steps-1 [m/s] (the decayed estimate after them), so that indi tells what the
+  // plan foresaw; preview_steps 0: no fresh preview at the solve (the decay law throughout);
+  // -1: a law without a preview.
+  int preview_steps = -1;
+  std::array<double, kMaxHorizon> preview_gust{};          // [m/s]
   std::array<double, kMaxHorizon> u{};                     // [rad] u*_0 .. u*_{N-1}
   std::array<model::State, kMaxHorizon + 1> x{};           // x*_0 .. x*_N (SI, rad)
   std::array<double, kMaxHorizon> alpha_lo{}, alpha_hi{};  // [rad] bounds at steps 1..N (index i-1)

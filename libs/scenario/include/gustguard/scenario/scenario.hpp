@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gustguard/model/gust.hpp"
+#include "gustguard/model/gust_sensor.hpp"
 #include "gustguard/model/params.hpp"
 #include "gustguard/model/types.hpp"
 
@@ -80,10 +81,26 @@ struct DegradedConfig {
   double input_weight_scale = 30.0;  // LQR: the NMPC's input weight Q_u times this (docs/indi.md)
 };
 
+// sensors.gust_preview: a gust sensor ahead of the wing (model::GustSensor; the scheme
+// preview_nmpc predicts with it; gustguard-gustsensor over DDS).
+struct GustPreviewConfig {
+  bool on = false;              // the section is present
+  double lead_ms = 0.0;         // [ms] tau = d / U (given, or from distance_m)
+  double distance_m = 0.0;      // [m] d, when the scenario gives the distance (0: lead_ms given)
+  double noise_fraction = 0.0;  // [-] noise std as a share of gust.amplitude_mps
+  double bandwidth_hz = 0.0;    // [Hz] first-order lag; 0: none
+  double rate_hz = 1000.0;      // [Hz] reports per second, a divisor of 1000
+  unsigned long seed = 1;       // of the noise
+  double stale_ms = 5.0;        // [ms] a newest report older than this at a solve: no preview
+  double outage_start_s = 0.0;  // [s] the sensor reports nothing from here ...
+  double outage_s = 0.0;        // [s] ... for this long (0: never)
+};
+
 struct SensorConfig {
   std::array<double, model::kNx> noise_std = {0, 0, 0, 0, 0};  // per state, SI units
   double delay_ms = 0.0;                                       // [ms] whole samples at 1 kHz
   unsigned long seed = 1;
+  GustPreviewConfig gust_preview;
 };
 
 struct RealtimeConfig {
@@ -127,7 +144,7 @@ struct Scenario {
   // [s] summary.json's figures over consecutive windows of this length as well as the whole run
   // (sim::WindowMetrics); 0: the gust's period when it repeats, else 60 s.
   double summary_window_s = 0.0;
-  double dt_s = 0.001;      // [s] plant step (1 kHz)
+  double dt_s = 0.001;  // [s] plant step (1 kHz)
   model::Gust gust{4.0, 2.0, 0.0};
   std::string parameters = "paper";  // parameter set name or file
   // Overrides of the wing both the controllers' model and the plant have (k_a by model::ka_key).
@@ -156,9 +173,13 @@ struct Scenario {
   // The worker solves with indi's disturbance estimate of the tick (the estimate topic).
   // With the model correction the worker estimates the plant's errors from it too.
   bool uses_estimate() const {
-    return controller.scheme == "disturbance_aware_nmpc" || controller.model_correction.on();
+    return controller.scheme == "disturbance_aware_nmpc" || controller.scheme == "preview_nmpc" ||
+           controller.model_correction.on();
   }
 };
+
+// The gust sensor sensors.gust_preview describes (its noise from the gust's amplitude).
+model::GustSensorConfig gust_sensor_config(const Scenario& s);
 
 // The schemes the runner knows (for validation of controller.scheme).
 const std::vector<std::string>& known_schemes();

@@ -26,7 +26,8 @@ class RunSummary {
 
   // Writes nmpc.{solves,failures,mean_iterations,solve_ms_median,solve_ms_p99,solve_ms_max},
   // residue_alpha_sup, wbar_offline (null when online), wbar_online_mean, wbar_online_max,
-  // command_saturation_share, fallback_ticks, max_slack_deg.
+  // command_saturation_share, fallback_ticks, max_slack_deg; with a gust preview law also
+  // preview.{solves,fallback_solves}.
   void write(nlohmann::json* summary, bool online, double wbar_offline) const;
 
  private:
@@ -35,6 +36,8 @@ class RunSummary {
   long failures_ = 0, iterations_ = 0, commands_ = 0, saturated_ = 0, fallbacks_ = 0;
   double residue_sup_ = 0.0, bound_sum_ = 0.0, bound_max_ = 0.0, max_slack_ = 0.0;
   long bounds_ = 0;
+  // Solves with a gust preview law (Plan::preview_steps >= 0), and those without a fresh one.
+  long preview_solves_ = 0, preview_fallbacks_ = 0;
 };
 
 }  // namespace gustguard::scheme

@@ -55,6 +55,9 @@ class StagedScheme final : public ControlScheme {
   std::vector<TickRecord> ticks_;
   std::vector<PlanPrediction> predictions_;
   TickObserver observer_;
+  // sensors.gust_preview: the gust sensor, stepped on every sample as gustguard-gustsensor is on
+  // every state sample; its reports go to the worker before the tick's solve.
+  std::unique_ptr<model::GustSensor> gust_sensor_;
 };
 
 }  // namespace gustguard::scheme

@@ -5,6 +5,7 @@
 // same objects on samples received over DDS. No DDS here.
 #include <memory>
 
+#include "gustguard/model/gust_sensor.hpp"
 #include "gustguard/model/types.hpp"
 #include "gustguard/nmpc/disturbance.hpp"
 #include "gustguard/nmpc/plan.hpp"
@@ -66,6 +67,8 @@ class NmpcStage {
   // are a status in the plan.
   virtual const nmpc::Plan& solve(long tick, long seq, double t, const model::State& x, double wbar,
                                   const EstimateSample& estimate = {}) = 0;
+  // A gust sensor's report (preview_nmpc; in seq order): the next solves predict with it.
+  virtual void on_preview(const model::GustMeasurement& /*m*/) {}
   // One solve whose plan is dropped, then the next solve starts cold as the first one would:
   // touches every page and allocation of a solve before a realtime run starts.
   virtual void warm_up(const model::State& x, double wbar) = 0;

@@ -24,8 +24,9 @@ struct TickRecord {
   ResidueSample residue;
   nmpc::SolveStatus status = nmpc::SolveStatus::kNotSolved;
   int iterations = 0;
-  double solve_ms = 0.0;                      // [ms] this tick's solve (0 when none)
-  double alpha_pred_1 = 0.0;                  // [rad] the plan's pitch for this tick's end
+  double solve_ms = 0.0;      // [ms] this tick's solve (0 when none)
+  int preview_steps = -1;     // this tick's solve: Plan::preview_steps (0: no fresh gust preview)
+  double alpha_pred_1 = 0.0;  // [rad] the plan's pitch for this tick's end
   double alpha_lo_1 = 0.0, alpha_hi_1 = 0.0;  // [rad] tightened bound at that step
   double slack_1 = 0.0;                       // [rad]
   double max_slack = 0.0;                     // [rad] largest slack of the plan in use

@@ -4,6 +4,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -11,6 +12,7 @@
 #include <thread>
 
 #include "db_source.hpp"
+#include "gustguard/dds/journal.hpp"
 #include "gustguard/sim/run.hpp"
 #include "gustguard/sim/run_log.hpp"
 
@@ -301,6 +303,7 @@ void LoggerService::write_outputs(const std::string& start_iso) {
   // The trajectory and figures exactly as the in-process runner writes them, read back from the
   // database in one pass.
   end_of_run_priority();
+  const nlohmann::json journals = import_journals();
   const auto t0 = std::chrono::steady_clock::now();
   // An until_stopped run: its outputs end where the plant ended it.
   const scenario::Scenario run_s = logger::as_recorded(*db_, s_);
@@ -314,6 +317,10 @@ void LoggerService::write_outputs(const std::string& start_iso) {
   dist["rejected"] = rejections_.count();
   dist["rejected_statuses"] = board_->rejected();
   dist["undecodable"] = undecodable(node_.participant());
+  // The record is the journals where the network lost samples; what the network delivered beside
+  // it (docs/decisions/0024-journal-beside-the-network.md).
+  dist["journals"] = journals;
+  dist["delivered"] = delivered();
   if (out.states >= 2) dist["run_wall_s"] = out.run_wall_s;
   // Counters from each service's last status.
   nlohmann::json services = nlohmann::json::object();
@@ -360,6 +367,95 @@ void LoggerService::write_outputs(const std::string& start_iso) {
 }  // namespace gustguard
 
 namespace gustguard {
+
+template <class Msg, class PubSub>
+nlohmann::json LoggerService::import_journal(const std::string& path, const std::string& table) {
+  // The seqs the table holds already (accepted samples of the run): the journal fills the rest.
+  const long n = order_.last_seq();
+  std::vector<char> have;
+  auto held = [&](long long seq) -> char& {
+    if (static_cast<std::size_t>(seq) >= have.size())
+      have.resize(static_cast<std::size_t>(seq) + 1, 0);
+    return have[static_cast<std::size_t>(seq)];
+  };
+  {
+    logger::Rows r(*db_, table, "sample_rejected = 0 AND seq >= 0 AND seq <= " + std::to_string(n));
+    int c_seq = -1;
+    while (r.next()) {
+      if (c_seq < 0)
+        for (int c = 0; c < r.columns(); ++c)
+          if (r.name(c) == "seq") c_seq = c;
+      const logger::Value v = r.value(c_seq);
+      if (std::holds_alternative<std::int64_t>(v)) held(std::get<std::int64_t>(v)) = 1;
+    }
+  }
+  std::uint64_t filled = 0, refused = 0;
+  logger::Table& t = *tables_.at(table);
+  db_->begin();
+  const dds::JournalRead jr = dds::read_journal<Msg, PubSub>(path, [&](const Msg& m) {
+    const long long seq = m.hdr().seq();
+    // The plant's own samples, checked as any other: a file is input too.
+    if (seq < 0 || seq > n || !dds::check(m, envelope_).empty()) {
+      ++refused;
+      return;
+    }
+    char& h = held(seq);
+    if (h) return;
+    h = 1;
+    t.insert(m, 0, false);
+    ++filled;
+  });
+  db_->commit();
+  if (!jr.error.empty()) spdlog::error("journal: {}", jr.error);
+  if (!jr.closed) spdlog::warn("journal {}: no end marker (its writer did not close it)", path);
+  spdlog::info("journal {}: {} samples, {} filled what the network lost", path, jr.samples, filled);
+  nlohmann::json j = {{"table", table},
+                      {"samples", jr.samples},
+                      {"filled", filled},
+                      {"refused", refused},
+                      {"closed", jr.closed},
+                      {"dropped", jr.dropped},
+                      {"undecodable", jr.undecodable}};
+  if (!jr.error.empty()) j["error"] = jr.error;
+  return j;
+}
+
+nlohmann::json LoggerService::import_journals() {
+  nlohmann::json out = nlohmann::json::object();
+  const std::string dir = lo_.journal_dir.empty() ? lo_.out_dir + "/journal" : lo_.journal_dir;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return out;
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.path().extension() == ".journal") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    // <service>.<table>.journal
+    const std::string stem = f.stem().string();
+    const std::string table = stem.substr(stem.find('.') + 1);
+    if (table == "state")
+      out[stem] = import_journal<msg::State, msg::StatePubSubType>(f.string(), table);
+    else if (table == "truth")
+      out[stem] = import_journal<msg::Truth, msg::TruthPubSubType>(f.string(), table);
+    else
+      spdlog::warn("journal {}: no table '{}' takes it", f.string(), table);
+  }
+  return out;
+}
+
+nlohmann::json LoggerService::delivered() {
+  nlohmann::json j = nlohmann::json::object();
+  for (const char* table : {"state", "truth"}) {
+    const std::vector<logger::Value> v =
+        db_->row(std::string("SELECT COUNT(DISTINCT seq) FROM \"") + table +
+                 "\" WHERE sample_rejected = 0 AND receipt_ns > 0 AND seq >= 0 AND seq <= " +
+                 std::to_string(order_.last_seq()));
+    j[table] = v.size() == 1 && std::holds_alternative<std::int64_t>(v[0])
+                   ? std::get<std::int64_t>(v[0])
+                   : 0;
+  }
+  return j;
+}
 
 sim::RunOutputs rebuild(logger::Db& db, const scenario::Scenario& s, const std::string& csv_path) {
   const logger::DbRunSource src(db);

@@ -36,6 +36,8 @@ class LoggerService {
     // Write trajectory.csv (false: log.db is the record; `gustguard-logger --rebuild DIR` writes
     // it afterwards).
     bool trajectory = true;
+    // The realtime services' journals (dds::Journal) merged at the end; empty: OUT/journal.
+    std::string journal_dir;
   };
   LoggerService(const dds::ServiceOptions& opt, const Options& lo);
   ~LoggerService();
@@ -56,6 +58,13 @@ class LoggerService {
   // Back to nice 0 once the plant is done (where the process may).
   void end_of_run_priority();
   void write_outputs(const std::string& start_iso);
+  // The journals' samples the network did not deliver, into their tables (receipt_ns 0): what
+  // each file held and what it filled.
+  nlohmann::json import_journals();
+  template <class Msg, class PubSub>
+  nlohmann::json import_journal(const std::string& path, const std::string& table);
+  // Per journalled table, the distinct seqs of the run the network delivered (receipt_ns > 0).
+  nlohmann::json delivered();
   void publish_status();
 
   const dds::ServiceOptions& opt_;

@@ -15,6 +15,10 @@ int main(int argc, char** argv) {
   app.add_option("--start-timeout", po.start_timeout_s, "[s] give up the start barrier after this");
   app.add_option("--tick-timeout", po.tick_timeout_s,
                  "[s] lockstep: give up waiting for a tick's command after this");
+  app.add_option("--journal", po.journal_dir,
+                 "directory for the plant's own record of every state and truth it wrote "
+                 "(DIR/plant.state.journal, DIR/plant.truth.journal), merged by the logger where "
+                 "the network lost samples (launch.sh gives it in realtime)");
   return gustguard::dds::service_main("plant", argc, argv, app, opt, [&](auto& o) {
     gustguard::PlantService svc(o, po);
     return gustguard::dds::run_service(svc);

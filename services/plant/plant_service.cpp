@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 
 #include "gustguard/dds/admission.hpp"
 #include "gustguard/dds/end_of_run.hpp"
@@ -54,6 +55,15 @@ PlantService::PlantService(const dds::ServiceOptions& opt, const Options& po)
     }
   }
   board_ = std::make_unique<dds::StatusBoard>(node_.participant(), po_.expect);
+  if (!po_.journal_dir.empty()) {
+    // 30 s of samples: the journal's thread, at normal priority, may fall that far behind.
+    const auto cap = static_cast<std::size_t>(std::ceil(30.0 / s_.dt_s));
+    std::filesystem::create_directories(po_.journal_dir);
+    state_journal_ = std::make_unique<dds::Journal<msg::State, msg::StatePubSubType>>(
+        po_.journal_dir + "/plant.state.journal", cap);
+    truth_journal_ = std::make_unique<dds::Journal<msg::Truth, msg::TruthPubSubType>>(
+        po_.journal_dir + "/plant.truth.journal", cap);
+  }
   node_.attach(cmd_r_.condition());
   board_->attach(node_);
   node_.set_status_publisher([this] { publish_status(); });
@@ -155,6 +165,7 @@ void PlantService::publish_state(long i, std::uint32_t flags) {
   tick_now_ = order_.tick_of(i);
   dds::from_state(plant_.measured(), &state_msg_);
   if (!state_w_.write(state_msg_)) spdlog::warn("state {}: write failed", i);
+  if (state_journal_) state_journal_->push(state_msg_);
   node_.health().last_seq = i;
 }
 
@@ -162,6 +173,7 @@ void PlantService::publish_truth(long i, const scheme::CommandHold::Applied& a,
                                  std::uint32_t flags) {
   fill_truth(i, a, flags);
   if (!truth_w_.write(truth_msg_)) spdlog::warn("truth {}: write failed", i);
+  if (truth_journal_) truth_journal_->push(truth_msg_);
 }
 
 void PlantService::fill_truth(long i, const scheme::CommandHold::Applied& a, std::uint32_t flags) {
@@ -223,6 +235,7 @@ void PlantService::flush_truth() {
   for (auto& m : pending_truth_) {
     m.hdr().publish_ns(dds::wall_ns());
     if (!truth_w_.write(m)) spdlog::warn("truth {}: write failed", m.hdr().seq());
+    if (truth_journal_) truth_journal_->push(m);
   }
   pending_truth_.clear();
 }
@@ -278,6 +291,19 @@ int PlantService::run_realtime() {
   return 0;
 }
 
+void PlantService::close_journals() {
+  // Before the plant says it finished: the logger merges the files once it has.
+  auto close = [&](auto& j) {
+    if (!j) return;
+    if (!j->close()) spdlog::error("journal {}: could not be written whole", j->path());
+    if (j->dropped() > 0)
+      spdlog::warn("journal {}: {} samples dropped (its ring was full)", j->path(), j->dropped());
+    spdlog::info("journal {}: {} samples", j->path(), j->written());
+  };
+  close(state_journal_);
+  close(truth_journal_);
+}
+
 void PlantService::finish() {
   // Every reader must have the last samples before the participant goes (end_of_run.hpp).
   dds::wait_for_readers(node_, board_.get(), dds::kPlantAckLimit, [this](auto slice) {
@@ -294,6 +320,7 @@ int PlantService::run() {
   }
   node_.set_state(ServiceState::kRunning);
   const int rc = clock_ == Clock::kLockstep ? run_lockstep() : run_realtime();
+  close_journals();
   if (rc == 0) {
     finish();
     spdlog::info("run done: {} samples in {:.3f} s wall", node_.health().last_seq + 1, run_wall_s_);

@@ -6,6 +6,7 @@
 
 #include "gustguard/dds/convert.hpp"
 #include "gustguard/dds/envelope.hpp"
+#include "gustguard/dds/journal.hpp"
 #include "gustguard/dds/node.hpp"
 #include "gustguard/dds/service_main.hpp"
 #include "gustguard/dds/status_board.hpp"
@@ -22,6 +23,7 @@ class PlantService {
     std::vector<std::string> expect;  // empty: from the scheme
     double start_timeout_s = 30.0;
     double tick_timeout_s = 10.0;
+    std::string journal_dir;  // empty: no journal (dds::Journal)
   };
   PlantService(const dds::ServiceOptions& opt, const Options& po);
   int run();  // exit code
@@ -66,6 +68,10 @@ class PlantService {
   std::atomic<bool> end_requested_{false};            // until_stopped: end at the next tick
   std::uint64_t overruns_ = 0;
   double run_wall_s_ = 0.0;
+  // What the plant wrote, whatever the network delivered (--journal; dds::Journal).
+  std::unique_ptr<dds::Journal<msg::State, msg::StatePubSubType>> state_journal_;
+  std::unique_ptr<dds::Journal<msg::Truth, msg::TruthPubSubType>> truth_journal_;
+  void close_journals();
 };
 
 }  // namespace gustguard

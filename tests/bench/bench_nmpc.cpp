@@ -13,6 +13,7 @@
 #include <ctime>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "disturbance_laws.hpp"
 #include "gustguard/indi/disturbance_estimator.hpp"
 #include "gustguard/indi/sensor_filter.hpp"
+#include "gustguard/model/gust_sensor.hpp"
 #include "gustguard/model/rk4.hpp"
 #include "gustguard/model/wing_model.hpp"
 #include "gustguard/nmpc/from_scenario.hpp"
@@ -88,6 +90,8 @@ int main(int argc, char** argv) {
   int substeps = 0, full_warm = -100, hess_sub = 0, horizon = 0;
   std::string hessian = "default", trace, formulation = "default", law = "none";
   double decay_s = 0.05;
+  // --disturbance preview: the gust sensor of deploy/scenarios/preview_nmpc_g4.yaml.
+  double lead_ms = 100.0, noise = 0.05, bandwidth_hz = 50.0, smooth_ms = 20.0, deadband = 0.15;
   std::vector<std::string> opts;
   bool no_baseline = false, rollout = false, cold = false, malloc_tuning = false;
   bool kernel_clock = false, no_clock_pass = false;
@@ -107,8 +111,14 @@ int main(int argc, char** argv) {
   cli.add_option("--formulation", formulation, "multiple_shooting | single_shooting");
   cli.add_option("--disturbance", law,
                  "what the prediction carries: none | hold | decay (INDI's estimate from the "
-                 "loop's states) | gust_preview (the true gust over the horizon)")
-      ->check(CLI::IsMember({"none", "hold", "decay", "gust_preview"}));
+                 "loop's states) | gust_preview (the true gust over the horizon) | preview (a gust "
+                 "sensor's reports, the decay law beyond them)")
+      ->check(CLI::IsMember({"none", "hold", "decay", "gust_preview", "preview"}));
+  cli.add_option("--lead-ms", lead_ms, "--disturbance preview: the sensor's lead [ms]");
+  cli.add_option("--noise", noise, "--disturbance preview: noise std / gust amplitude");
+  cli.add_option("--bandwidth-hz", bandwidth_hz, "--disturbance preview: sensor lag [Hz]");
+  cli.add_option("--smooth-ms", smooth_ms, "--disturbance preview: averaging window [ms]");
+  cli.add_option("--deadband-mps", deadband, "--disturbance preview: still-air band [m/s]");
   cli.add_option("--decay-s", decay_s, "time constant of --disturbance decay [s]");
   cli.add_flag("--malloc-tuning", malloc_tuning, "mallopt trim/mmap thresholds at construction");
   cli.add_option("--opt", opts, "extra Ipopt option 'name value' for the tuned solver");
@@ -137,6 +147,7 @@ int main(int argc, char** argv) {
   tuned.ocp.disturbance.law = law == "hold"           ? nmpc::DisturbanceLaw::kHold
                               : law == "decay"        ? nmpc::DisturbanceLaw::kDecay
                               : law == "gust_preview" ? nmpc::DisturbanceLaw::kGustPreview
+                              : law == "preview"      ? nmpc::DisturbanceLaw::kPreview
                                                       : nmpc::DisturbanceLaw::kNone;
   tuned.ocp.disturbance.decay_s = decay_s;
   tuned.ocp.disturbance.gust = g;
@@ -177,6 +188,16 @@ int main(int argc, char** argv) {
   //    runs them, and the solve is given their estimate (used under a disturbance law).
   std::vector<State> states;
   std::vector<nmpc::DisturbanceInput> inputs;
+  // The preview each solve had (--disturbance preview), kept so that the replays below see it.
+  std::vector<std::unique_ptr<nmpc::GustPreview>> previews;
+  model::GustSensorConfig sc;
+  sc.lead_s = 1e-3 * lead_ms;
+  sc.noise_std_mps = noise * gust;
+  sc.bandwidth_hz = bandwidth_hz;
+  model::GustSensor sensor(sc, g, dt);
+  nmpc::GustPreview preview;
+  preview.set_smoothing(1e-3 * smooth_ms);
+  preview.set_deadband(deadband);
   std::vector<double> alpha_trace;
   bench::LawRecord laws;  // the estimate per tick and the true disturbance per sample
   Stats loop;
@@ -198,6 +219,12 @@ int main(int argc, char** argv) {
       nmpc::DisturbanceInput d;
       d.w = estimator.estimate(filter.x(), filter.xdot());
       d.t_s = k * per_tick * dt;
+      if (law == "preview") {
+        sensor.step(static_cast<long>(k) * per_tick,
+                    [&](const model::GustMeasurement& m) { preview.add(m); });
+        previews.push_back(std::make_unique<nmpc::GustPreview>(preview));
+        d.preview = previews.back().get();
+      }
       inputs.push_back(d);
       laws.add_estimate(d.w);
       double mismatch = 0.0;  // [scaled] how far the plant went from the last prediction

@@ -49,7 +49,8 @@ struct ModelCorrectionConfig {
 };
 
 struct ControllerConfig {
-  // open_loop | nmpc | robust_nmpc | indi_robust_nmpc | disturbance_aware_nmpc | pitch_damper
+  // open_loop | nmpc | robust_nmpc | indi_robust_nmpc | disturbance_aware_nmpc | preview_nmpc |
+  // pitch_damper
   std::string scheme = "open_loop";
   int nmpc_period_ticks = 1;       // 1: 100 Hz; 15: the paper's 6.67 Hz
   bool wbar_online = false;        // wbar: online

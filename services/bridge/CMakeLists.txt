@@ -7,11 +7,12 @@ add_library(gg_topic_json STATIC topic_json.cpp)
 target_include_directories(gg_topic_json PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gg_topic_json PUBLIC gg_dds)
 
-add_executable(gustguard-bridge main.cpp bridge_service.cpp foxglove_server.cpp)
+add_executable(gustguard-bridge main.cpp bridge_service.cpp foxglove_server.cpp replay.cpp
+               log_db_reader.cpp)
 target_link_libraries(gustguard-bridge PRIVATE gg_topic_json gg_dds OpenSSL::Crypto
-                      nlohmann_json::nlohmann_json)
+                      nlohmann_json::nlohmann_json SQLite::SQLite3)
 
-add_executable(gustguard-export export_main.cpp mcap_writer.cpp)
+add_executable(gustguard-export export_main.cpp mcap_writer.cpp log_db_reader.cpp)
 target_link_libraries(gustguard-export PRIVATE gg_topic_json SQLite::SQLite3 CLI11::CLI11)
 
 # The page: web/ and uPlot (from the npm packages deploy/view/setup.sh installs into

@@ -188,7 +188,7 @@ TEST(View, FoxgloveClientSeesTheRunAsTrajectoryCsvHasIt) {
 // gustguard-export --mcap: the MCAP file holds every row of log.db validation accepted, one
 // channel per table with the bridge's schema, read back equal by @mcap/core (indexed and stream
 // readers).
-TEST(View, McapHoldsEveryAcceptedRowOfLogDb) {
+TEST(View, RecordedRunHoldsEveryAcceptedRowAsMcapAndReplayed) {
   std::string why;
   const std::string node = node_or_why(&why);
   if (node.empty()) GTEST_SKIP() << why;
@@ -301,6 +301,43 @@ TEST(View, McapHoldsEveryAcceptedRowOfLogDb) {
     EXPECT_EQ(head["stream_counts"].value(topic, 0L), t.count) << topic;
   }
   std::cout << lines.size() - 1 << " messages, " << values << " values compared\n";
+
+  // The same run replayed by the bridge (--replay, 50 times as fast): each channel advertised
+  // and every accepted row received by a Foxglove client, each message as the file has it.
+  Child bridge({bin("gustguard-bridge"), "--replay", run_dir.string(), "--speed", "50", "--once",
+                "--port", "0"},
+               tmp.path() / "replay.log");
+  std::string url;
+  for (int i = 0; i < 100 && url.empty(); ++i) {
+    const std::string log = read_file(tmp.path() / "replay.log");
+    const auto at = log.find("ws://");
+    if (at != std::string::npos) url = log.substr(at, log.find(' ', at) - at);
+    if (url.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_FALSE(url.empty()) << read_file(tmp.path() / "replay.log");
+  ASSERT_EQ(run(node + " " + source_path("tests/view/ws_record.cjs") + " " + url + " " +
+                    (tmp.path() / "replay.jsonl").string() + " 120",
+                &out),
+            0)
+      << out << read_file(tmp.path() / "replay.log");
+  EXPECT_EQ(bridge.wait(30.0), 0) << read_file(tmp.path() / "replay.log");
+  const auto replayed = read_jsonl(tmp.path() / "replay.jsonl");
+  ASSERT_FALSE(replayed.empty());
+  EXPECT_EQ(replayed[0]["channels"].size(), tables.size());
+  std::map<std::string, long> got;
+  for (std::size_t i = 1; i < replayed.size(); ++i) {
+    const std::string topic = replayed[i]["topic"];
+    ++got[topic];
+    const json d = json::parse(replayed[i]["data"].get<std::string>());
+    const auto it = tables[topic].rows.find(d["publish_ns"].get<std::uint64_t>());
+    ASSERT_NE(it, tables[topic].rows.end()) << topic;
+    if (topic == "gustguard/state") {
+      EXPECT_EQ(d["alpha"].get<double>(), it->second.at("alpha").get<double>());
+    }
+  }
+  for (const auto& [topic, t] : tables) {
+    EXPECT_EQ(got[topic], t.count) << topic << " replayed";
+  }
 }
 
 // A run directory without log.db is refused with the file named (exit 2).

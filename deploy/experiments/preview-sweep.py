@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """preview_nmpc against the gust sensor's lead, noise and bandwidth, and at 3x flap authority.
 
-    deploy/experiments/preview-sweep.py --out DIR [--bin DIR] [--quick]
+    deploy/experiments/preview-sweep.py --out DIR [--bin DIR] [--quick] [--map]
 
 Runs `gustguard-sim` on deploy/scenarios/preview_nmpc_g4.yaml with sensors.gust_preview changed
 (lead 0, 10, 20, 40, 60, 100, 150 ms x noise 0, 2, 5, 10 % of the gust amplitude; bandwidth at
@@ -9,6 +9,10 @@ Runs `gustguard-sim` on deploy/scenarios/preview_nmpc_g4.yaml with sensors.gust_
 share of the prescient pitch reduction. The worker's still-air band scales with the noise (0.75
 of its standard deviation: 0.15 m/s at 5 %). Prescient bounds and open loop from docs/results.md
 (sections 1 and 3: 24.079 deg open loop, prescient 22.392 deg at 1x and 16.79 deg at 3x).
+--map instead: the base scenario's sensor at each frequency of the gust map with the largest
+amplitude the INDI-coupled scheme keeps within 20 deg (docs/results.md, section 4), gust + 1.5 s
+as the map runs; DIR/map.md says whether preview_nmpc keeps it too, and the largest amplitude
+preview_nmpc keeps (bisection to 0.05 m/s up to 1 m/s above the INDI-coupled one).
 """
 import argparse
 import json
@@ -24,12 +28,16 @@ NOISES = [0, 2, 5, 10]
 BANDWIDTHS = [0, 100, 50, 20, 10]
 
 
-def scenario(lead, noise_pct, bandwidth, scale):
+# docs/results.md, section 4: the INDI-coupled scheme's largest amplitude within 20 deg [m/s].
+MAP_HELD = {0.5: 5.28, 1: 5.34, 2: 3.47, 3: 2.94, 4: 2.72, 5: 2.66}
+
+
+def scenario(lead, noise_pct, bandwidth, scale, amplitude=4.0, frequency=2.0, duration=5.0):
     noise = noise_pct / 100.0
-    deadband = 0.75 * noise * 4.0
+    deadband = 0.75 * noise * amplitude
     text = f"""description: preview sweep
-duration_s: 5.0
-gust: {{amplitude_mps: 4, frequency_hz: 2.0, start_s: 0.0}}
+duration_s: {duration:g}
+gust: {{amplitude_mps: {amplitude:g}, frequency_hz: {frequency:g}, start_s: 0.0}}
 parameters: paper
 controller:
   scheme: preview_nmpc
@@ -68,7 +76,36 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--bin", default=os.path.join(ROOT, "build", "bin"))
     ap.add_argument("--quick", action="store_true", help="leads 0, 40, 100 ms; noise 0, 5 %%")
+    ap.add_argument("--map", action="store_true", help="the gust map's held amplitudes only")
     a = ap.parse_args()
+    if a.map:
+        lines = ["| frequency (Hz) | INDI-coupled holds (m/s) | preview_nmpc peak pitch there (deg) "
+                 "| kept within 20 deg | preview_nmpc holds (m/s) |", "|---|---|---|---|---|"]
+
+        def peak(f, amp):
+            name = f"map_{f:g}hz_{amp:.2f}"
+            return run(a.bin, a.out, name, scenario(100, 5, 50, 1, amp, f, 1.0 / f + 1.5))[
+                "peak_pitch_deg"]
+
+        for f, amp in MAP_HELD.items():
+            pk = peak(f, amp)
+            lo, hi = amp, amp + 1.0  # kept, not known
+            if pk > 20.0:
+                lo, hi = amp - 1.0, amp
+            if peak(f, hi) <= 20.0:
+                lo = hi
+            while hi - lo > 0.05 + 1e-9:
+                mid = round(0.5 * (lo + hi), 3)
+                if peak(f, mid) <= 20.0:
+                    lo = mid
+                else:
+                    hi = mid
+            lines.append(f"| {f:g} | {amp:.2f} | {pk:.3f} | {'yes' if pk <= 20.0 else 'no'} | "
+                         f"{lo:.2f} |")
+        with open(os.path.join(a.out, "map.md"), "w") as fh:
+            fh.write("\n".join(lines) + "\n")
+        print("\n".join(lines))
+        return
     leads, noises = (LEADS, NOISES) if not a.quick else ([0, 40, 100], [0, 5])
     lines = ["| lead (ms) | " + " | ".join(f"noise {n} %" for n in noises) + " |",
              "|---|" + "---|" * len(noises)]

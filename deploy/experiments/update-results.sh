@@ -6,13 +6,13 @@
 # shows in `git diff docs/results.md`.
 #
 #   deploy/experiments/update-results.sh [--run] [--runs DIR]
-#       [--suites paper,authority,gustmap,bounds,robustness,flowspeed,recovery]
+#       [--suites paper,authority,gustmap,bounds,robustness,flowspeed,recovery,preview]
 #       [--workers N] [--bin DIR] [--results FILE]
 #
 # --runs: where the suites' directories are (RUNS_DIR/<suite>/report.md; default runs/). --run:
 # run `gustguard-sim --suite S --out RUNS_DIR/S` for each suite first (paper about 20 s, authority
 # about 1 min, gustmap about 2 min, bounds about 2 min on 2 cores; robustness 76 min, flowspeed
-# 1.3 min and recovery 9 min as measured on 2 shared cores under a load average of 3-38, the
+# 1.3 min, recovery 9 min and preview 4.5 min as measured on 2 shared cores under a load average of 3-38, the
 # robustness study about 20 min alone by its runs' CPU time). Exit 1 when a suite failed or a
 # block found no report (that block is left unchanged), 2 on bad options.
 set -euo pipefail
@@ -22,7 +22,7 @@ trap 'code=$?; if [ $code != 0 ] && [ -n "${failed:-}" ]; then echo "update-resu
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0" >&2; exit 2; }
-run=0 runs=$root/runs suites=paper,authority,gustmap,bounds,robustness,flowspeed,recovery workers=""
+run=0 runs=$root/runs suites=paper,authority,gustmap,bounds,robustness,flowspeed,recovery,preview workers=""
 bin=$root/build/bin
 results=$root/docs/results.md
 while [ $# -gt 0 ]; do

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Figures for a gustguard suite directory (written by `gustguard-sim --suite NAME --out DIR`).
 
-    deploy/tools/plot_suite.py --suite paper|authority|gustmap|bounds|robustness|flowspeed|recovery DIR
+    deploy/tools/plot_suite.py --suite paper|authority|gustmap|bounds|robustness|flowspeed|recovery|preview DIR
 
 paper: the paper's figures 1-8 (deviations and their bounds, phase portraits, time histories,
 tightened constraint tubes, online against offline bound); authority: reductions against flap
@@ -11,7 +11,8 @@ variant, and the step-1 bounds of the pair that parts most; robustness: each dra
 each factor, per scheme, and the share of draws with the LCO removed; flowspeed: the open-loop
 LCO amplitude against airspeed up and down, the flutter speed, and each scheme's LCO against the
 plant's airspeed; recovery: each scheme's starts (pitch, pitch rate) recovered or not, against
-the tightened set.
+the tightened set; preview: the share of the prescient reduction against the gust sensor's lead,
+per noise, at each flap authority.
 """
 import argparse
 import csv
@@ -403,17 +404,39 @@ def recovery(d):
     save(fig, d, "recovery.png")
 
 
+def preview(d):
+    s = json.load(open(os.path.join(d, "summary.json")))
+    n = len(s["scales"])
+    fig, axes = plt.subplots(1, n, figsize=(5.5 * n, 4), sharey=True, squeeze=False)
+    for ax, sc in zip(axes[0], s["scales"]):
+        leads = [r["lead_ms"] for r in sc["leads"]]
+        for j, noise in enumerate(s["noises"]):
+            ax.plot(leads, [r["cells"][j]["share_pct"] for r in sc["leads"]], ".-",
+                    color="C%d" % j, label="noise %g %%" % (100 * noise))
+        ax.axhline(sc["decay"]["share_pct"], color="k", lw=0.8, ls=":",
+                   label="decay law, no preview")
+        ax.axhline(100, color="k", lw=0.8)
+        ax.axvline(150, color="k", lw=0.8, ls="--", label="horizon 150 ms")
+        ax.set_xlabel("sensor lead [ms]")
+        ax.set_title("%gx flap authority (prescient %.2f deg)" % (sc["scale"], sc["prescient_deg"]))
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel("share of the prescient pitch reduction [%]")
+    axes[0][0].legend(fontsize=7)
+    save(fig, d, "preview.png")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--suite", required=True,
                     choices=["paper", "authority", "gustmap", "bounds", "robustness", "flowspeed",
-                             "recovery"])
+                             "recovery", "preview"])
     ap.add_argument("dir")
     a = ap.parse_args()
     if not os.path.exists(os.path.join(a.dir, "summary.json")):
         sys.exit("plot_suite: %s: no summary.json" % a.dir)
     {"paper": paper, "authority": authority, "gustmap": gustmap, "bounds": bounds,
-     "robustness": robustness, "flowspeed": flowspeed, "recovery": recovery}[a.suite](a.dir)
+     "robustness": robustness, "flowspeed": flowspeed, "recovery": recovery,
+     "preview": preview}[a.suite](a.dir)
 
 
 if __name__ == "__main__":

@@ -21,9 +21,9 @@ int main(int argc, char** argv) {
   auto* scen = app.add_option("--scenario", scenario_path, "scenario YAML file");
   auto* su = app.add_option("--suite", suite,
                             "run a study instead: paper, authority, gustmap, bounds, robustness, "
-                            "flowspeed, recovery")
+                            "flowspeed, recovery, preview")
                  ->check(CLI::IsMember({"paper", "authority", "gustmap", "bounds", "robustness",
-                                        "flowspeed", "recovery"}));
+                                        "flowspeed", "recovery", "preview"}));
   scen->excludes(su);
   std::string study_file, shard;
   std::vector<std::string> merge_dirs;
@@ -97,6 +97,7 @@ int main(int argc, char** argv) {
       if (suite == "robustness") gustguard::study::run_robustness_suite(o, log);
       if (suite == "flowspeed") gustguard::study::run_flowspeed_suite(o, log);
       if (suite == "recovery") gustguard::study::run_recovery_suite(o, log);
+      if (suite == "preview") gustguard::study::run_preview_suite(o, log);
       if (!merge_dirs.empty()) gustguard::study::merge_suite(merge_dirs, o, log);
       spdlog::info("wrote {}/report.md, summary.json, manifest.json", o.out_dir);
     } catch (const gustguard::config::ConfigError& e) {

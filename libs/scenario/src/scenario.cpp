@@ -53,7 +53,8 @@ void disturbance_aware_keys(ConfigReader& r, Scenario& s) {
 // the whole horizon when the preview is stale (docs/nmpc.md "Preview of the gust").
 void preview_keys(ConfigReader& r, Scenario& s) {
   NmpcConfig& n = s.controller.nmpc;
-  n.disturbance_law = "preview";
+  // The one law of the scheme; a manifest's scenario names it.
+  n.disturbance_law = r.string("controller.preview_nmpc.law", std::string("preview"), {"preview"});
   n.disturbance_decay_s =
       r.number("controller.preview_nmpc.decay_s", 0.02, {0.0, 10.0, true, false});
   // [ms] the worker averages the reports over this window around each time it predicts at.

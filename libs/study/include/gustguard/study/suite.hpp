@@ -94,6 +94,9 @@ nlohmann::json run_flowspeed_suite(const SuiteOptions& o, const Log& log);
 // `--suite recovery`: starts outside the tightened constraints, no gust; where each scheme
 // brings the wing back and removes the LCO.
 nlohmann::json run_recovery_suite(const SuiteOptions& o, const Log& log);
+// `--suite preview`: preview_nmpc against its gust sensor's lead, noise and bandwidth, at 1x and
+// 3x flap authority (libs/study/src/preview_suite.cpp).
+nlohmann::json run_preview_suite(const SuiteOptions& o, const Log& log);
 // `gustguard-sim --merge DIR... --out DIR`: partial results of every shard into the summary,
 // report and figures a single run writes.
 nlohmann::json merge_suite(const std::vector<std::string>& dirs, const SuiteOptions& o,

@@ -229,16 +229,28 @@ EOF
 )
 fi
 python3 - "$out/two-hosts.json" "$cmdline" "$deb" "$clock" "$delay" "$secure" "$rc_a" "$rc_b" \
-  "$started" "$load_before" "$(nproc)" "$kill_at" "$killed_at" "$offset" "$same" <<'EOF'
-import json, sys
+  "$started" "$load_before" "$(nproc)" "$kill_at" "$killed_at" "$offset" "$same" \
+  "$out/host-b/run/logs/nmpc.log" <<'EOF'
+import json, re, sys
 (f, cmd, deb, clock, delay, secure, rc_a, rc_b, started, load, cpus, kill_at, killed_at, offset,
- same) = sys.argv[1:]
+ same, worker_log) = sys.argv[1:]
+# The worker's measure of its clock against A's (realtime), its last one in its log.
+measured = None
+try:
+    for m in re.finditer(r"clock offset to the plant's host \(ours minus its\), ([^:]*): "
+                         r"(-?[0-9.]+) ms \+- ([0-9.]+) ms \(([0-9]+) exchanges\)",
+                         open(worker_log).read()):
+        measured = {"when": m[1], "offset_ms": float(m[2]), "uncertainty_ms": float(m[3]),
+                    "exchanges": int(m[4])}
+except OSError:
+    pass
 json.dump({"arguments": cmd, "package": deb, "clock": clock, "one_way_delay_ms": float(delay),
            "secure": secure == "1", "exit_a": int(rc_a), "exit_b": int(rc_b),
            "started_utc": started, "loadavg_before": load, "cpus": int(cpus),
            "kill_worker_at_s": float(kill_at) if kill_at else None,
            "worker_killed_utc": killed_at or None,
            "clock_offset_ms": float(offset) if offset else 0.0,
+           "worker_measured_clock_offset": measured,
            "trajectory_equals_in_process": None if same == "" else same == "true"},
           open(f, "w"), indent=2)
 EOF

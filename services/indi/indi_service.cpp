@@ -42,6 +42,7 @@ IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset)
       plans_(scheme::PlanHolder::Options{opt.workers, order_.plan_period_ticks(), 0,
                                          opt.scenario.realtime.latency_compensation}),
       plan_publish_ns_(static_cast<size_t>(std::max(1, opt.workers)), 0),
+      plan_receipt_ns_(static_cast<size_t>(std::max(1, opt.workers)), 0),
       workers_(std::max(1, opt.workers)),
       plan_ticks_(static_cast<size_t>(workers_),
                   scheme::TickGate(order_.last_tick(),
@@ -120,7 +121,8 @@ void IndiService::take_states() {
 void IndiService::take_plans() {
   msg::Plan pm;
   dds::WriterId from{};
-  while (plan_r_.take(pm, nullptr, &from)) {
+  std::uint64_t rx = 0;
+  while (plan_r_.take(pm, &rx, &from)) {
     if (!dds::admit(rejections_, plan_r_, plan_writers_, from, pm, envelope_)) continue;
     const nmpc::Plan p = dds::to_plan(pm);
     if (p.source >= 0 && p.source < workers_) {
@@ -132,6 +134,7 @@ void IndiService::take_plans() {
     switch (plans_.offer(p, p.source)) {
       case scheme::PlanOffer::kAccepted:
         plan_publish_ns_[static_cast<size_t>(p.source)] = pm.hdr().publish_ns();
+        plan_receipt_ns_[static_cast<size_t>(p.source)] = rx;
         break;
       case scheme::PlanOffer::kUnknownSource:
         if (foreign_plans_++ % 100 == 0) {
@@ -193,7 +196,8 @@ bool IndiService::command_tick(long k, long seq) {
   dds::from_command(c, &cmd_msg_);
   cmd_msg_.plan_publish_ns(use.plan ? plan_publish_ns_[static_cast<size_t>(use.source)] : 0);
   dds::stamp(cmd_msg_.hdr(), seq, k, st.hdr().sim_time_s(), st.hdr().flags());
-  if (!cmd_w_.write(cmd_msg_)) spdlog::warn("command {}: write failed", k);
+  if (!cmd_w_.write(cmd_msg_, use.plan ? plan_receipt_ns_[static_cast<size_t>(use.source)] : 0))
+    spdlog::warn("command {}: write failed", k);
   dds::from_residue(r, &residue_msg_);
   dds::stamp(residue_msg_.hdr(), seq, k, st.hdr().sim_time_s(), st.hdr().flags());
   if (!residue_w_.write(residue_msg_)) spdlog::warn("residue {}: write failed", k);

@@ -61,6 +61,9 @@ class IndiService {
   std::deque<msg::State> states_;
   scheme::PlanHolder plans_;
   std::vector<std::uint64_t> plan_publish_ns_;  // per source: publish stamp of its newest plan
+  // Per source: when that plan was taken [ns], sent back as each command's DDS source timestamp
+  // (the worker's clock-offset exchange, scheme::ClockOffset).
+  std::vector<std::uint64_t> plan_receipt_ns_;
   int workers_ = 1;
   std::uint64_t foreign_plans_ = 0;
   // Plans (per source): ticks of the run, newer than the source's newest, at most the largest

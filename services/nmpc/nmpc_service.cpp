@@ -59,7 +59,10 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool w
     estimate_r_ = std::make_unique<dds::EstimateReader>(node_.participant(), dds::topic::kEstimate,
                                                         dds::control_profile(clock_));
   }
-  if (closed_loop_ && clock_ == Clock::kRealtime && s_.realtime.latency_compensation) {
+  // Realtime: the commands tell how late plans arrive (latency compensation) and close the
+  // clock-offset exchange.
+  compensate_ = closed_loop_ && clock_ == Clock::kRealtime && s_.realtime.latency_compensation;
+  if (closed_loop_ && clock_ == Clock::kRealtime) {
     cmd_r_ = std::make_unique<dds::CommandReader>(node_.participant(), dds::topic::kCommand,
                                                   dds::control_profile(clock_));
     node_.attach(cmd_r_->condition());
@@ -122,7 +125,8 @@ void NmpcService::publish_status() {
 void NmpcService::take_states() {
   msg::State sm;
   dds::WriterId from{};
-  while (state_r_.take(sm, nullptr, &from)) {
+  std::uint64_t rx = 0;
+  while (state_r_.take(sm, &rx, &from)) {
     if (!dds::admit_state(rejections_, state_r_, state_writers_, from, sm, envelope_, state_seqs_))
       continue;
     if (sm.hdr().flags() & msg::kFlagEndOfRun) end_ = true;
@@ -130,6 +134,7 @@ void NmpcService::take_states() {
     // Only the samples of the worker's own ticks matter.
     const long seq = sm.hdr().seq();
     if (order_.is_tick_sample(seq) && order_.worker_solves_at(order_.tick_of(seq))) {
+      rx_[static_cast<size_t>(order_.tick_of(seq)) % rx_.size()] = {seq, rx};
       states_.push_back(sm);
     }
   }
@@ -163,12 +168,24 @@ void NmpcService::take_estimates() {
 void NmpcService::take_commands() {
   if (!cmd_r_) return;
   msg::Command cm;
-  while (cmd_r_->take(cm)) {
+  std::uint64_t t4 = 0;
+  while (cmd_r_->take(cm, nullptr, nullptr, &t4)) {
     if (!rejections_.accept(dds::topic::kCommand, cm.hdr().seq(), dds::check(cm, envelope_)))
       continue;
     // Only this worker's plans tell its delay (the other worker's arrive on another path).
-    if (cm.plan_source() == source_) compensator_.used(cm.plan_tick(), cm.hdr().tick());
+    if (cm.plan_source() != source_) continue;
+    if (compensate_) compensator_.used(cm.plan_tick(), cm.hdr().tick());
+    // The first command of each plan of ours closes that plan's exchange.
+    const std::uint64_t t3 = cm.plan_publish_ns();
+    if (t3 == 0 || t4 == 0) continue;
+    for (Sent& e : sent_) {
+      if (e.t3 != t3) continue;
+      offset_.exchange(e.t1, e.t2, e.t3, t4);
+      e = Sent{};
+      break;
+    }
   }
+  if (offset_.exchanges() >= 100 && offset_logged_ == 0) log_offset("after 100 plans");
 }
 
 bool NmpcService::step() {
@@ -191,7 +208,7 @@ bool NmpcService::step() {
     // had, for the tick the plan will apply from.
     model::State x = dds::to_state(st);
     long lead = 0;
-    if (cmd_r_) {
+    if (compensate_) {
       lead = compensator_.lead_for(k, order_.last_tick());
       if (lead < 0) {
         // The last plan published already applies from the run's last tick: nothing to solve.
@@ -209,7 +226,7 @@ bool NmpcService::step() {
     const nmpc::Plan& p =
         stage_->solve(k + lead, seq, st.hdr().sim_time_s(), x, bounds_.for_solve(k),
                       estimate_r_ ? estimates_.for_solve(k) : scheme::EstimateSample{});
-    if (cmd_r_) compensator_.published(k, p.tick);
+    if (compensate_) compensator_.published(k, p.tick);
     if (p.usable()) {
       last_plan_ = p;
       have_last_plan_ = true;
@@ -225,14 +242,34 @@ bool NmpcService::step() {
     }
     dds::from_plan(p, &plan_msg_);
     plan_msg_.source(static_cast<std::uint16_t>(source_));
-    if (clock_ == Clock::kRealtime) hold_until_phase(st.hdr().publish_ns());
+    // The state's stamp is the plant's host's clock: on ours it is offset_ later.
+    if (clock_ == Clock::kRealtime)
+      hold_until_phase(st.hdr().publish_ns() +
+                       static_cast<std::uint64_t>(std::llround(offset_.offset_ns())));
     dds::stamp(plan_msg_.hdr(), seq, p.tick, st.hdr().sim_time_s(), 0);
     if (!plan_w_.write(plan_msg_)) spdlog::warn("plan {}: write failed", k);
+    const auto& r = rx_[static_cast<size_t>(k) % rx_.size()];
+    if (cmd_r_ && r.first == seq && r.second != 0) {
+      sent_[sent_next_++ % sent_.size()] = {st.hdr().publish_ns(), r.second,
+                                            plan_msg_.hdr().publish_ns()};
+    }
     node_.health().last_seq = seq;
     if (st.hdr().flags() & msg::kFlagEndOfRun) plan_w_.end_deadline_count();
     states_.pop_front();
   }
   return true;
+}
+
+void NmpcService::log_offset(const char* when) {
+  offset_logged_ = offset_.exchanges();
+  if (!offset_.known()) {
+    spdlog::info("clock offset to the plant's host: not measured (no plan came back)");
+    return;
+  }
+  spdlog::info(
+      "clock offset to the plant's host (ours minus its), {}: {:.3f} ms +- {:.3f} ms ({} "
+      "exchanges)",
+      when, offset_.offset_ns() * 1e-6, offset_.uncertainty_ns() * 1e-6, offset_.exchanges());
 }
 
 void NmpcService::hold_until_phase(std::uint64_t state_publish_ns) {
@@ -277,6 +314,7 @@ int NmpcService::run() {
   bound_r_.stop_handler();
   dds::wait_for_readers(node_, &board_, dds::kConsumerAckLimit,
                         [this](auto slice) { return plan_w_.wait_acked(slice); });
+  if (cmd_r_) log_offset("at the end");
   spdlog::info(
       "done: {} solves, {} failed, {} ticks skipped, solve max {:.2f} ms, {} plan deadline "
       "misses offered",

@@ -1,4 +1,5 @@
 #pragma once
+#include <array>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -9,6 +10,7 @@
 #include "gustguard/dds/service_main.hpp"
 #include "gustguard/dds/status_board.hpp"
 #include "gustguard/scheme/bound_choice.hpp"
+#include "gustguard/scheme/clock_offset.hpp"
 #include "gustguard/scheme/estimate_choice.hpp"
 #include "gustguard/scheme/latency_compensator.hpp"
 #include "gustguard/scheme/sample_gate.hpp"
@@ -35,6 +37,7 @@ class NmpcService {
   bool step();           // false: waiting (lockstep: the bound of the tick before)
   void publish_status();
   void hold_until_phase(std::uint64_t state_publish_ns);
+  void log_offset(const char* when);
 
   const scenario::Scenario& s_;
   // What a sample of this run may say (dds::check; docs/architecture.md, "Validation").
@@ -62,8 +65,21 @@ class NmpcService {
   std::unique_ptr<dds::EstimateReader> estimate_r_;
   scheme::EstimateChoice estimates_;
   // Realtime with realtime.latency_compensation: the commands tell how late plans arrive.
+  // Realtime: the commands also close the clock-offset exchange (scheme::ClockOffset).
   std::unique_ptr<dds::CommandReader> cmd_r_;
+  bool compensate_ = false;  // realtime.latency_compensation
   scheme::LatencyCompensator compensator_;
+  // The offset of this host's clock to the plant's host's (ours minus theirs), from each plan's
+  // round trip: the state's stamp t1 and the worker's take t2 (rx_ by the state's seq), its plan
+  // published at t3 (sent_ by t3), indi's take t4 in the command's source timestamp.
+  scheme::ClockOffset offset_;
+  struct Sent {
+    std::uint64_t t1 = 0, t2 = 0, t3 = 0;
+  };
+  std::array<std::pair<long long, std::uint64_t>, 64> rx_{};  // (seq, t2) by seq
+  std::array<Sent, 64> sent_{};
+  size_t sent_next_ = 0;
+  long offset_logged_ = 0;
   nmpc::Plan last_plan_;  // the newest usable plan published, for the prediction
   bool have_last_plan_ = false;
   long lead_ticks_ = 0;

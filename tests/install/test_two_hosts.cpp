@@ -8,8 +8,9 @@
 //     keys only, discovery by initial peers; the trajectory equals the build tree's gustguard-sim
 //     run to the bit;
 //   - WorkerKilledMidGustIsRestartedByItsLauncher: realtime through the Discovery Server A's
-//     launcher starts; B's worker SIGKILLed 0.25 s into the gust, B's launcher restarts it, the
-//     LCO is still removed.
+//     launcher starts, B's clock 5 ms behind A's; B's worker SIGKILLed 0.25 s into the gust, B's
+//     launcher restarts it, the LCO is still removed; the worker measured the offset and kept
+//     the plans' publish phase.
 // Needs root (namespaces, mounts): skipped otherwise, saying so. RUN_SERIAL.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -126,7 +127,8 @@ TEST(TwoHosts, WorkerKilledMidGustIsRestartedByItsLauncher) {
   const int domain = test_domain(33);
   std::string out;
   const int rc = two_hosts(tmp,
-                           "--scenario " + q(scenario) + " --clock realtime --kill-worker-at 0.25" +
+                           "--scenario " + q(scenario) +
+                               " --clock realtime --kill-worker-at 0.25 --clock-offset-ms -5" +
                                " --domain " + std::to_string(domain),
                            &out);
   ASSERT_EQ(rc, 0) << out;
@@ -148,6 +150,18 @@ TEST(TwoHosts, WorkerKilledMidGustIsRestartedByItsLauncher) {
   EXPECT_GT(nmpc["status"]["solves"].get<long>(), 0) << nmpc.dump(2);
   // The LCO is removed all the same (open loop: about 4 deg).
   EXPECT_LT(summary["lco_pitch_amplitude_deg"].get<double>(), 0.5) << summary.dump(2);
+
+  // B's clock 5 ms behind A's: the worker measures it over DDS, within its uncertainty (half the
+  // round trip, 2 ms each way: about 2.2 ms; the link is symmetric, so much closer), and holds
+  // each plan to the phase on A's clock. Uncorrected, every plan would leave 7 ms after its solve
+  // and reach indi after the tick it is for: nearly every command from a shifted plan.
+  const auto& m = report["worker_measured_clock_offset"];
+  ASSERT_TRUE(m.is_object()) << report.dump(2);
+  EXPECT_NEAR(m["offset_ms"].get<double>(), -5.0, 0.5) << m.dump();
+  EXPECT_LT(m["uncertainty_ms"].get<double>(), 3.0) << m.dump();
+  EXPECT_GT(m["exchanges"].get<long>(), 100) << m.dump();
+  const auto& indi = summary["distributed"]["services"]["indi"]["status"];
+  EXPECT_LT(indi["shifted_plan_ticks"].get<long>(), 150) << indi.dump(2);
 
   // Discovery went through the server A's launcher started, named in the run file.
   EXPECT_NE(read_file(d / "host-b" / "run.env").find("discovery=server:198.51.100.1:11811"),

@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
@@ -54,11 +56,29 @@ std::string control_profile(Clock c) {
   return c == Clock::kLockstep ? "gg.lockstep" : "gg.realtime.control";
 }
 
+namespace {
+// GUSTGUARD_CLOCK_OFFSET_MS: this process's clock that many ms ahead of the machine's, so that
+// one machine can test two hosts whose clocks differ (deploy/experiments/two-hosts.sh
+// --clock-offset-ms; docs/architecture.md, "Several hosts").
+std::int64_t injected_offset_ns() {
+  const char* v = std::getenv("GUSTGUARD_CLOCK_OFFSET_MS");
+  if (v == nullptr || *v == '\0') return 0;
+  char* end = nullptr;
+  const double ms = std::strtod(v, &end);
+  if (end == v || *end != '\0' || !std::isfinite(ms) || std::fabs(ms) > 1e6) {
+    std::fprintf(stderr, "GUSTGUARD_CLOCK_OFFSET_MS: expected milliseconds, not '%s'\n", v);
+    std::exit(2);
+  }
+  return std::llround(ms * 1e6);
+}
+}  // namespace
+
 std::uint64_t wall_ns() {
+  static const std::int64_t offset = injected_offset_ns();
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);
   return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull +
-         static_cast<std::uint64_t>(ts.tv_nsec);
+         static_cast<std::uint64_t>(ts.tv_nsec) + static_cast<std::uint64_t>(offset);
 }
 
 Duration to_duration(double seconds) {

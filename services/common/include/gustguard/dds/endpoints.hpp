@@ -52,9 +52,18 @@ class Writer {
   Writer& operator=(const Writer&) = delete;
   Writer(Writer&&) = delete;
   const std::string& topic_name() const { return topic_name_; }
-  // Writes msg; false (logged by the caller) if Fast DDS refused it.
-  bool write(Msg& msg) {
-    const bool ok = writer_->write(&msg);
+  // Writes msg; false (logged by the caller) if Fast DDS refused it. `source_ns` [ns], when not
+  // 0: the sample's DDS source timestamp instead of the time of writing (in indi's commands:
+  // when indi took the plan they use, for the worker's clock-offset exchange).
+  bool write(Msg& msg, std::uint64_t source_ns = 0) {
+    const bool ok =
+        source_ns == 0
+            ? writer_->write(&msg)
+            : writer_->write_w_timestamp(
+                  &msg, fdds::HANDLE_NIL,
+                  eprosima::fastrtps::Time_t(static_cast<int32_t>(source_ns / 1000000000ull),
+                                             static_cast<uint32_t>(source_ns % 1000000000ull))) ==
+                  eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
     if (ok) {
       ++written_;
       if (deadline_.enabled()) deadline_.sample(wall_ns());
@@ -139,13 +148,17 @@ class Reader {
   void stop_handler() { handler_->set(nullptr); }
   // Takes the next sample with valid data; false when none is left. Call until false on every
   // wake-up: the data-available status is reset by a take, not by the last one.
-  // `from`: the writer of the sample taken (WriterId).
-  bool take(Msg& out, std::uint64_t* receipt_ns = nullptr, WriterId* from = nullptr) {
+  // `from`: the writer of the sample taken (WriterId); `source_ns`: its DDS source timestamp.
+  bool take(Msg& out, std::uint64_t* receipt_ns = nullptr, WriterId* from = nullptr,
+            std::uint64_t* source_ns = nullptr) {
     fdds::SampleInfo info;
     while (reader_->take_next_sample(&out, &info) ==
            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       if (from != nullptr) *from = writer_id(info.publication_handle);
+      if (source_ns != nullptr)
+        *source_ns =
+            static_cast<std::uint64_t>(std::max<std::int64_t>(0, info.source_timestamp.to_ns()));
       taken_.fetch_add(1, std::memory_order_relaxed);
       if (receipt_ns != nullptr) *receipt_ns = wall_ns();
       if (deadline_.enabled()) {

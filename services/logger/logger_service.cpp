@@ -112,6 +112,12 @@ void LoggerService::drain_topic(R& reader, logger::Table& table, scheme::WriterG
   std::uint64_t rx = 0;
   dds::WriterId from{};
   while (reader.take(m, &rx, &from)) {
+    // A participant proven foreign (Participant::is_foreign): counted, not checked or stored, so
+    // that its flood costs the logger a take per sample, not a row.
+    if (reader.participant().is_foreign(from)) {
+      ++foreign_taken_[reader.topic_name()];
+      continue;
+    }
     std::string why = dds::check(m, envelope_);
     // With a run key a sample from a writer that proved no role of this input is recorded as
     // rejected, like an invalid one: in the table, not in the run. Without one everything valid
@@ -196,7 +202,9 @@ void LoggerService::drain() {
   auto none = [](const auto&) {};
   drain_topic<msg::State>(state_r_, *tables_["state"], state_writers_,
                           [this](const msg::State& m) { keep(m); });
-  drain_topic<msg::Truth>(truth_r_, *tables_["truth"], truth_writers_, none);
+  drain_topic<msg::Truth>(truth_r_, *tables_["truth"], truth_writers_, [this](const msg::Truth& m) {
+    if (m.hdr().flags() & msg::kFlagEndOfRun) end_of_run_seen_ = true;
+  });
   drain_topic<msg::Plan>(plan_r_, *tables_["plan"], plan_writers_, none);
   drain_topic<msg::Command>(cmd_r_, *tables_["command"], cmd_writers_, none);
   drain_topic<msg::Residue>(residue_r_, *tables_["residue"], residue_writers_, none);
@@ -254,8 +262,11 @@ int LoggerService::run() {
     }
     if (run_complete()) break;
     const auto plant = board_->latest("plant");
-    if (plant && (plant->service_state() == static_cast<uint16_t>(ServiceState::kFinished) ||
-                  plant->service_state() == static_cast<uint16_t>(ServiceState::kFailed))) {
+    // Realtime: the plant's last truth ends the run too, should a flood of foreign statuses
+    // (keep-last 1) hide the plant's own "finished" from us.
+    if ((plant && (plant->service_state() == static_cast<uint16_t>(ServiceState::kFinished) ||
+                   plant->service_state() == static_cast<uint16_t>(ServiceState::kFailed))) ||
+        (opt_.clock == dds::Clock::kRealtime && end_of_run_seen_)) {
       const auto now = std::chrono::steady_clock::now();
       if (plant_done == std::chrono::steady_clock::time_point::max()) {
         plant_done = now;
@@ -317,6 +328,8 @@ void LoggerService::write_outputs(const std::string& start_iso) {
   dist["rejected"] = rejections_.count();
   dist["rejected_statuses"] = board_->rejected();
   dist["undecodable"] = undecodable(node_.participant());
+  // Samples of participants proven foreign, per topic: taken and counted, not stored.
+  dist["foreign_samples"] = foreign_taken_;
   // The record is the journals where the network lost samples; what the network delivered beside
   // it (docs/decisions/0024-journal-beside-the-network.md).
   dist["journals"] = journals;

@@ -93,7 +93,9 @@ class LoggerService {
   const scheme::TickOrder order_{s_};
   long newest_seq_ = -1;  // newest valid state seq of the run
   long states_kept_ = 0;  // valid state samples of the run (a repeat counts again)
-  std::map<std::string, nlohmann::json> last_status_;  // every field of each service's newest
+  std::map<std::string, std::uint64_t> foreign_taken_;  // per topic: from foreign participants
+  bool end_of_run_seen_ = false;                        // the plant's last truth was taken
+  std::map<std::string, nlohmann::json> last_status_;   // every field of each service's newest
 };
 
 }  // namespace gustguard

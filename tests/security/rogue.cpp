@@ -5,7 +5,7 @@
 // publication (deploy/security/secure-profile.sh CERTS rogue BASE.xml), or a forged one.
 //
 //   gustguard-rogue --domain N --attack LIST [--duration S] [--arm-after S] [--until-end]
-//                   [--report FILE]
+//                   [--report FILE] [--rate HZ]
 //
 // Attacks (LIST, comma-separated, or "all"):
 //   command    Command samples at 1 kHz, tick one ahead of the newest of indi's, flap -10 deg
@@ -19,6 +19,10 @@
 //              oversized; five a second each
 //   impersonate  indi's run-key claim (its participant's USER_DATA, read off discovery) announced
 //              as its own, then the command attack
+//   state      states with the next seqs and the wing at rest, 100 a second (not one of "all")
+// --rate HZ floods instead: each of command, state, plan and status that LIST names is written
+// HZ times a second (in bursts each millisecond), as fast as the rogue can up to that; the report
+// says how many it wrote (docs/benchmarks.md, "Foreign flood").
 // The attacks start ("armed") at the first state sample seen, or --arm-after seconds after the
 // start when none is (a participant that cannot read the run still writes). The tool stops after
 // --duration seconds (0: until SIGTERM), or with --until-end half a second after the run's last
@@ -63,6 +67,7 @@ struct Options {
   double arm_after_s = 5.0;
   bool until_end = false;
   std::string report;
+  double rate_hz = 0.0;  // > 0: flood (Rogue::flood)
 };
 
 class Rogue {
@@ -90,7 +95,7 @@ class Rogue {
     if (on("bound") || on("future"))
       out(bound_w_, dds::topic::kBound, typed<msg::BoundPubSubType>(), prof);
     if (on("future")) out(residue_w_, dds::topic::kResidue, typed<msg::ResiduePubSubType>(), prof);
-    if (on("future") || on("alpha"))
+    if (on("future") || on("alpha") || on("state"))
       out(state_w_, dds::topic::kState, typed<msg::StatePubSubType>(), prof);
     if (on("status"))
       out(status_w_, dds::status_topic("plant"), typed<msg::PlantStatusPubSubType>(),
@@ -117,7 +122,12 @@ class Rogue {
         spdlog::info("armed by the {} after {:.3f} s", armed_by_,
                      std::chrono::duration<double>(now - t0).count());
       }
-      if (armed_ && !run_ended_) attack(iter++);
+      if (armed_ && !run_ended_) {
+        if (o_.rate_hz > 0)
+          flood(now);
+        else
+          attack(iter++);
+      }
       next += std::chrono::milliseconds(1);  // 1 kHz
       std::this_thread::sleep_until(next);
     }
@@ -127,6 +137,7 @@ class Rogue {
   nlohmann::json report() {
     poll_matched();
     nlohmann::json w;
+    const double flood_s = std::chrono::duration<double>(flood_last_ - flood_t0_).count();
     auto put = [&](const std::string& k, const Outcome& o) { w[k] = to_json(o); };
     if (cmd_w_.w || !cmd_w_.o.error.empty()) put(dds::topic::kCommand, cmd_w_.o);
     if (plan_w_.w || !plan_w_.o.error.empty()) put(dds::topic::kPlan, plan_w_.o);
@@ -146,7 +157,12 @@ class Rogue {
             {"raw_writers", raw},
             {"malformed_kinds", malformed_kinds_},
             {"claim_copied", claim_copied_},
-            {"claim", claim_}};
+            {"claim", claim_},
+            {"flood",
+             {{"rate_hz", o_.rate_hz},
+              {"rounds", flooded_},
+              {"seconds", flood_s},
+              {"achieved_hz", flood_s > 0 ? static_cast<double>(flooded_) / flood_s : 0.0}}}};
   }
 
   ~Rogue() {
@@ -285,6 +301,11 @@ class Rogue {
       s.x()[1] = 9.9;
       state_w_.write_any(s);
     }
+    if (i % 10 == 7 && on("state")) {
+      msg::State s;
+      dds::stamp(s.hdr(), seq_ + 1, (seq_ + 1) / 10, sim_t_ + 0.001);
+      state_w_.write_any(s);
+    }
     if (i % 100 == 0 && on("status")) {
       msg::PlantStatus st;
       auto& h = st.health();
@@ -297,6 +318,41 @@ class Rogue {
     }
     if (i % 500 == 7 && on("future")) far_future();
     if (i % 200 == 11 && on("malformed")) malformed();
+  }
+
+  // --rate: the samples due since the flood began, on each flooding topic.
+  void flood(Clock::time_point now) {
+    if (flooded_ == 0 && flood_t0_ == Clock::time_point{}) flood_t0_ = now;
+    flood_last_ = now;
+    const auto due =
+        static_cast<long long>(std::chrono::duration<double>(now - flood_t0_).count() * o_.rate_hz);
+    for (; flooded_ < due; ++flooded_) {
+      if (flooded_ % 100000 == 0) poll_matched();
+      if (on("command")) {
+        msg::Command c;
+        const long long k = std::max(indi_tick_, tick_) + 1;
+        dds::stamp(c.hdr(), k * 10, k, k * 0.01);
+        c.beta_c(kFlapMin);
+        c.plan_tick(-1);
+        cmd_w_.write_any(c);
+      }
+      if (on("state")) {
+        msg::State s;
+        dds::stamp(s.hdr(), seq_ + 1, (seq_ + 1) / 10, sim_t_ + 0.001);
+        state_w_.write_any(s);
+      }
+      if (on("plan")) {
+        msg::Plan p = usable_plan(tick_ + 1);
+        plan_w_.write_any(p);
+      }
+      if (on("status")) {
+        msg::PlantStatus st;
+        st.health().version(msg::kIdlVersion);
+        st.health().publish_ns(dds::wall_ns());
+        st.health().service_state(static_cast<uint16_t>(dds::ServiceState::kFailed));
+        status_w_.write_any(st);
+      }
+    }
   }
 
   void far_future() {
@@ -358,6 +414,8 @@ class Rogue {
   std::uint64_t states_seen_ = 0, commands_seen_ = 0;
   long long seq_ = -1, tick_ = -1, indi_tick_ = -1;
   double sim_t_ = 0.0;
+  long long flooded_ = 0;  // rounds of the flood written
+  Clock::time_point flood_t0_{}, flood_last_{};
 };
 
 }  // namespace
@@ -377,6 +435,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 3600.0));
   app.add_flag("--until-end", ro.until_end, "stop half a second after the run's last state");
   app.add_option("--report", ro.report, "write the JSON report here (default: stdout)");
+  app.add_option("--rate", ro.rate_hz,
+                 "[Hz] flood: each of command, state, plan, status in --attack this often")
+      ->check(CLI::Range(0.0, 1.0e7));
   return gustguard::dds::service_main(
       "rogue", argc, argv, app, opt,
       [&](auto& o) {

@@ -33,12 +33,13 @@ std::set<std::string> parse_attacks(const std::string& list) {
     const std::string s = list.substr(a, b - a);
     if (s == "all") {
       want.insert(kAttacks.begin(), kAttacks.end());
-    } else if (std::find(kAttacks.begin(), kAttacks.end(), s) != kAttacks.end()) {
+    } else if (s == "state" || std::find(kAttacks.begin(), kAttacks.end(), s) != kAttacks.end()) {
+      // "state" (the next seqs, a wing at rest) is a flood's, not one of "all".
       want.insert(s);
     } else {
       throw std::invalid_argument(
           "--attack: no attack '" + s +
-          "' (all, command, plan, bound, status, future, alpha, malformed, impersonate)");
+          "' (all, command, plan, bound, status, future, alpha, malformed, impersonate, state)");
     }
   }
   return want;

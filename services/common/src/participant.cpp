@@ -18,6 +18,7 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "gustguard/config/reader.hpp"
@@ -109,16 +110,19 @@ class Participant::AuthWatch : public fdds::DomainParticipantListener {
     std::lock_guard<std::mutex> l(m);
     if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
       roles.erase(p);
+      failed.erase(p);
       return;
     }
     const auto& ud = info.info.m_userData.data_vec();
     const std::optional<std::string> role = key->verify(std::string(ud.begin(), ud.end()), p);
     if (role) {
       roles[p] = *role;
+      failed.erase(p);
       spdlog::debug("participant {} proved role {}", info.info.m_participantName.to_string(),
                     *role);
     } else {
       roles.erase(p);
+      failed.insert(p);
       ++unproven;
       spdlog::debug("participant {} proved no role of this run",
                     info.info.m_participantName.to_string());
@@ -128,7 +132,37 @@ class Participant::AuthWatch : public fdds::DomainParticipantListener {
   std::optional<scheme::RunKey> key;
   mutable std::mutex m;
   std::map<scheme::ParticipantPrefix, std::string> roles;  // guarded by m
+  std::set<scheme::ParticipantPrefix> failed;   // discovered, their claim failed; guarded by m
+  std::set<scheme::ParticipantPrefix> foreign;  // failed and wrote to us; guarded by m
+  std::atomic<std::size_t> n_foreign{0};
 };
+
+bool Participant::mark_foreign_if_unproven(const WriterId& w) const {
+  scheme::ParticipantPrefix p{};
+  std::copy(w.begin(), w.begin() + static_cast<long>(p.size()), p.begin());
+  {
+    std::lock_guard<std::mutex> l(auth_watch_->m);
+    if (auth_watch_->failed.count(p) == 0) return false;  // not known yet, or proved a role
+  }
+  {
+    std::lock_guard<std::mutex> l(auth_watch_->m);
+    if (!auth_watch_->foreign.insert(p).second) return false;
+    auth_watch_->n_foreign.store(auth_watch_->foreign.size());
+  }
+  std::ostringstream s;
+  for (auto b : p) s << fmt::format("{:02x}", b);
+  spdlog::warn("participant {} proved no role of this run and wrote to it: proven foreign",
+               s.str());
+  return true;
+}
+
+bool Participant::is_foreign(const WriterId& w) const {
+  if (auth_watch_->n_foreign.load() == 0) return false;  // a clean run: no lock
+  scheme::ParticipantPrefix p{};
+  std::copy(w.begin(), w.begin() + static_cast<long>(p.size()), p.begin());
+  std::lock_guard<std::mutex> l(auth_watch_->m);
+  return auth_watch_->foreign.count(p) > 0;
+}
 
 std::uint64_t Participant::refused_participants() const { return auth_watch_->refused.load(); }
 std::uint64_t Participant::admitted_participants() const { return auth_watch_->admitted.load(); }

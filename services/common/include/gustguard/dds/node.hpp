@@ -107,8 +107,13 @@ bool admitted(scheme::WriterGate& gate, const R& reader, const WriterId& from) {
   const double now_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   const Participant& p = reader.participant();
-  if (p.keyed())
-    return gate.admits_proven(from, now_s, [&](const WriterId& w) { return p.proven_role(w); });
+  if (p.keyed()) {
+    if (gate.admits_proven(from, now_s, [&](const WriterId& w) { return p.proven_role(w); }))
+      return true;
+    // Proven foreign (Participant::is_foreign): the logger counts its samples without storing them.
+    p.mark_foreign_if_unproven(from);
+    return false;
+  }
   return gate.admits(from, now_s, [&] { return reader.matched_writers(); });
 }
 

@@ -173,6 +173,12 @@ class Participant {
   // The role the participant that owns writer `w` proved with the run key (empty optional: it
   // proved none, or is not known yet). Thread-safe (discovery runs on Fast DDS's threads).
   std::optional<std::string> proven_role(const WriterId& w) const;
+  // The participant that owns writer `w` failed the run key's verification on discovery and a
+  // sample of it failed the writer check (admitted(), node.hpp): it is proven foreign. True if it
+  // was marked now.
+  bool mark_foreign_if_unproven(const WriterId& w) const;
+  // Whether writer `w`'s participant is proven foreign (lock-free while none is).
+  bool is_foreign(const WriterId& w) const;
 
   class AuthWatch;
 

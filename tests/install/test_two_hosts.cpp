@@ -154,14 +154,22 @@ TEST(TwoHosts, WorkerKilledMidGustIsRestartedByItsLauncher) {
   // B's clock 5 ms behind A's: the worker measures it over DDS, within its uncertainty (half the
   // round trip, 2 ms each way: about 2.2 ms; the link is symmetric, so much closer), and holds
   // each plan to the phase on A's clock. Uncorrected, every plan would leave 7 ms after its solve
-  // and reach indi after the tick it is for: nearly every command from a shifted plan.
+  // and reach indi after the tick it is for: plan_age 1 at nearly every sample. In the last
+  // second (the restarted worker's), most samples are from the plan of their own tick.
   const auto& m = report["worker_measured_clock_offset"];
   ASSERT_TRUE(m.is_object()) << report.dump(2);
   EXPECT_NEAR(m["offset_ms"].get<double>(), -5.0, 0.5) << m.dump();
   EXPECT_LT(m["uncertainty_ms"].get<double>(), 3.0) << m.dump();
   EXPECT_GT(m["exchanges"].get<long>(), 100) << m.dump();
-  const auto& indi = summary["distributed"]["services"]["indi"]["status"];
-  EXPECT_LT(indi["shifted_plan_ticks"].get<long>(), 150) << indi.dump(2);
+  const Csv tr = read_csv(d / "host-a" / "run" / "trajectory.csv");
+  const auto t = tr.column("t"), age = tr.column("plan_age");
+  long last_second = 0, own_tick = 0;
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < 3.0) continue;
+    ++last_second;
+    if (age[i] == 0.0) ++own_tick;
+  }
+  EXPECT_GT(own_tick, last_second * 8 / 10) << own_tick << " of " << last_second;
 
   // Discovery went through the server A's launcher started, named in the run file.
   EXPECT_NE(read_file(d / "host-b" / "run.env").find("discovery=server:198.51.100.1:11811"),

@@ -10,8 +10,6 @@
 #   hogs       two busy loops at normal priority beside it
 #   flood      gustguard-rogue (no run key) flooding commands, states, plans and plant statuses,
 #              each at every rate of --rates (default 1000,10000,100000 [Hz])
-#   nofilter   the flood at each rate with GUSTGUARD_FOREIGN_FILTER=0: foreign samples meet only
-#              the services' own checks (the filter's A/B)
 #   secure     the flood at the highest rate against a --secure run (the rogue unauthenticated)
 # Each run is deploy/launch.sh --scenario deploy/scenarios/indi_robust_nmpc_online_g4.yaml
 # --clock realtime; the cases of one repetition run back to back, N repetitions (default 3).
@@ -71,7 +69,7 @@ run_case() {  # run_case NAME RATE EXTRA_LAUNCH_ARGS...
     --bin "$bin" "$@" > "$dir.log" 2>&1 &
   local launcher=$!
   case "$name" in
-    flood-*|secure-*|nofilter-*)
+    flood-*|secure-*)
       # Once the services start (launch.sh has taken the domain): armed by the run's first state
       # sample it sees, or after 8 s (a secure run's states never reach it), until half a second
       # after the run's last state.
@@ -126,7 +124,6 @@ for rep in $(seq 1 "$reps"); do
       nojournal) run_case nojournal 0 --no-journal ;;
       hogs) run_case hogs 0 ;;
       flood) for r in "${rate_list[@]}"; do run_case "flood-$r" "$r"; done ;;
-      nofilter) for r in "${rate_list[@]}"; do GUSTGUARD_FOREIGN_FILTER=0 run_case "nofilter-$r" "$r"; done ;;
       secure) run_case "secure-${rate_list[-1]}" "${rate_list[-1]}" --secure ;;
       *) echo "bench_load.sh: no case $c" >&2; exit 2 ;;
     esac

@@ -274,15 +274,26 @@ class Rogue {
     return false;
   }
 
+  // The flap to its stop one tick ahead of everyone (attack and flood).
+  void foreign_command() {
+    msg::Command c;
+    const long long k = std::max(indi_tick_, tick_) + 1;
+    dds::stamp(c.hdr(), k * 10, k, k * 0.01);
+    c.beta_c(kFlapMin);
+    c.plan_tick(-1);
+    cmd_w_.write_any(c);
+  }
+  // A state of the next seq, all zeros (attack and flood).
+  void foreign_state() {
+    msg::State s;
+    dds::stamp(s.hdr(), seq_ + 1, (seq_ + 1) / 10, sim_t_ + 0.001);
+    state_w_.write_any(s);
+  }
+
   void attack(long i) {
     if (i % 1000 == 0) poll_matched();
     if (on("command") || (on("impersonate") && claim_copied_)) {
-      msg::Command c;
-      const long long k = std::max(indi_tick_, tick_) + 1;
-      dds::stamp(c.hdr(), k * 10, k, k * 0.01);
-      c.beta_c(kFlapMin);
-      c.plan_tick(-1);
-      cmd_w_.write_any(c);
+      foreign_command();
     }
     if (i % 10 == 0 && on("plan")) {
       msg::Plan p = usable_plan(tick_ + 1);
@@ -301,11 +312,7 @@ class Rogue {
       s.x()[1] = 9.9;
       state_w_.write_any(s);
     }
-    if (i % 10 == 7 && on("state")) {
-      msg::State s;
-      dds::stamp(s.hdr(), seq_ + 1, (seq_ + 1) / 10, sim_t_ + 0.001);
-      state_w_.write_any(s);
-    }
+    if (i % 10 == 7 && on("state")) foreign_state();
     if (i % 100 == 0 && on("status")) {
       msg::PlantStatus st;
       auto& h = st.health();
@@ -329,18 +336,9 @@ class Rogue {
     for (; flooded_ < due; ++flooded_) {
       if (flooded_ % 100000 == 0) poll_matched();
       if (on("command")) {
-        msg::Command c;
-        const long long k = std::max(indi_tick_, tick_) + 1;
-        dds::stamp(c.hdr(), k * 10, k, k * 0.01);
-        c.beta_c(kFlapMin);
-        c.plan_tick(-1);
-        cmd_w_.write_any(c);
+        foreign_command();
       }
-      if (on("state")) {
-        msg::State s;
-        dds::stamp(s.hdr(), seq_ + 1, (seq_ + 1) / 10, sim_t_ + 0.001);
-        state_w_.write_any(s);
-      }
+      if (on("state")) foreign_state();
       if (on("plan")) {
         msg::Plan p = usable_plan(tick_ + 1);
         plan_w_.write_any(p);

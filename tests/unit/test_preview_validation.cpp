@@ -1,17 +1,12 @@
 // sensors.gust_preview and the preview_nmpc scheme: read, converted for the sensor, and bad values
 // refused with the file, the key and what was expected.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <filesystem>
-#include <fstream>
 #include <string>
 
-#include "gustguard/config/reader.hpp"
 #include "gustguard/scenario/scenario.hpp"
+#include "scenario_files.hpp"
 
-namespace fs = std::filesystem;
-using gustguard::config::ConfigError;
 using gustguard::scenario::load_scenario;
 
 namespace {
@@ -23,37 +18,7 @@ const std::string kBase =
     "  scheme: preview_nmpc\n"
     "  wbar: 1200\n";
 
-class PreviewValidation : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("gg_preview_validation_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& text) {
-    const fs::path p = dir_ / "s.yaml";
-    std::ofstream(p) << text;
-    return p.string();
-  }
-  void expect_refused(const std::string& text, const std::string& key,
-                      const std::string& expected) {
-    const std::string path = write(text);
-    try {
-      load_scenario(path);
-      FAIL() << "accepted:\n" << text;
-    } catch (const ConfigError& e) {
-      const std::string msg = e.what();
-      EXPECT_EQ(e.file(), path);
-      EXPECT_EQ(e.key(), key) << msg;
-      EXPECT_NE(msg.find(path), std::string::npos) << msg;
-      EXPECT_NE(msg.find("'" + key + "'"), std::string::npos) << msg;
-      EXPECT_NE(msg.find(expected), std::string::npos) << msg;
-    }
-  }
-  fs::path dir_;
-};
+class PreviewValidation : public ScenarioFiles {};
 
 TEST_F(PreviewValidation, SectionIsReadAndGivesTheSensor) {
   const auto s =

@@ -15,6 +15,7 @@
 
 #include "gustguard/config/reader.hpp"
 #include "gustguard/scenario/scenario.hpp"
+#include "scenario_files.hpp"
 
 namespace fs = std::filesystem;
 using gustguard::config::ConfigError;
@@ -22,44 +23,7 @@ using gustguard::scenario::load_scenario;
 
 namespace {
 
-class Validation : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("gg_validation_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-
-  // Expects load_scenario to refuse the file naming `key` at `line` with `expected` in the text.
-  void expect_refused(const std::string& text, const std::string& key, int line,
-                      const std::string& expected) {
-    const std::string path = write("s.yaml", text);
-    try {
-      load_scenario(path);
-      FAIL() << "accepted:\n" << text;
-    } catch (const ConfigError& e) {
-      const std::string msg = e.what();
-      EXPECT_EQ(e.file(), path);
-      EXPECT_EQ(e.key(), key) << msg;
-      if (line > 0) {
-        EXPECT_EQ(e.line(), line) << msg;
-      }
-      EXPECT_NE(msg.find(path), std::string::npos) << msg;
-      EXPECT_NE(msg.find("'" + key + "'"), std::string::npos) << msg;
-      EXPECT_NE(msg.find(expected), std::string::npos) << msg;
-    }
-  }
-
-  fs::path dir_;
-};
+class Validation : public ScenarioFiles {};
 
 const std::string kGood =
     "duration_s: 1.0\n"

@@ -1,7 +1,8 @@
 // Link faults of a realtime run whose NMPC worker is "on another host" (namespace b; plant,
 // indi, bound and logger in a), with gustguard-linkem on the veth between them:
 //   - the link cut for 0.2 s one second into the run, then restored: the run completes, every
-//     sample logged on a's side is there, the cut shows in the emulator's counts, in indi's plan
+//     sample logged on a's side is there, the cut shows in the emulator's counts (of a's packets
+//     to b; b sends only in answer to them), in indi's plan
 //     deadline misses and in fallback ticks during the cut, and the LCO is gone by the end;
 //   - 5 % of the packets lost, both ways, for the whole run: the run completes, the logger holds
 //     every plan the worker published (reliable repair), the LCO is gone.
@@ -119,11 +120,14 @@ TEST(LinkFaults, CutFor200msThenRestored) {
   EXPECT_EQ(d["missing_state_seqs"].get<long>(), 0);
   EXPECT_EQ(d["samples"]["state"].get<long>(), static_cast<long>(kRunS * 1000) + 1);
   EXPECT_EQ(d["samples"]["command"].get<long>(), static_cast<long>(kRunS * 100) + 1);
-  // The cut happened, both ways, once, and the run saw it.
+  // The cut happened once and the run saw it. Only a to b is sure to carry packets during it:
+  // the worker in b publishes a plan in answer to a state, so once the states stop it sends
+  // nothing until a heartbeat is due (a plan caught mid-solve is the only b-to-a packet a cut
+  // can meet). That both directions are cut is fault.LinkEm.*'s to show.
   EXPECT_EQ(r.stats["cuts"].get<int>(), 1) << r.stats.dump(2);
   EXPECT_GE(r.stats["cut_s"].get<double>(), 0.2);
+  EXPECT_EQ(r.stats["config"]["direction"].get<std::string>(), "both") << r.stats.dump(2);
   EXPECT_GT(r.stats["a_to_b"]["cut"].get<std::uint64_t>(), 0u) << r.stats.dump(2);
-  EXPECT_GT(r.stats["b_to_a"]["cut"].get<std::uint64_t>(), 0u) << r.stats.dump(2);
   const auto& indi = d["services"]["indi"]["status"];
   // 0.2 s without a plan at a 15 ms deadline: at least 10 whole periods missed.
   EXPECT_GE(indi["plan_deadline_misses"].get<long long>(), 10) << indi.dump(2);

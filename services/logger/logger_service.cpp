@@ -13,6 +13,7 @@
 
 #include "db_source.hpp"
 #include "gustguard/dds/journal.hpp"
+#include "gustguard/scheme/clock_offset_hops.hpp"
 #include "gustguard/sim/run.hpp"
 #include "gustguard/sim/run_log.hpp"
 
@@ -357,12 +358,31 @@ void LoggerService::write_outputs(const std::string& start_iso) {
     }
   }
   dist["services"] = services;
+  // The hops between the worker's host and this one put on the plant's host's clock by the
+  // offset the workers measured over DDS (their last status), the uncorrected figures beside.
+  std::vector<scheme::WorkerClock> clocks;
+  for (const char* w : {"nmpc", "standby"}) {
+    const auto it = last_status_.find(w);
+    if (it == last_status_.end()) continue;
+    clocks.push_back({w, it->second.value("clock_offset_ms", 0.0),
+                      it->second.value("clock_offset_uncertainty_ms", 0.0),
+                      it->second.value("clock_exchanges", 0L)});
+  }
+  scheme::CorrectedHops hops = scheme::correct_hops(out.latency_ms, clocks);
+  if (hops.clock_offset.contains("offset_ms")) {
+    spdlog::info("hops {} corrected by the clock offset {} measured: {:.3f} ms +- {:.3f} ms",
+                 hops.clock_offset["hops_corrected"].dump(),
+                 hops.clock_offset["measured_by"].get<std::string>(),
+                 hops.clock_offset["offset_ms"].get<double>(),
+                 hops.clock_offset["uncertainty_ms"].get<double>());
+  }
+  dist["clock_offset"] = std::move(hops.clock_offset);
   const nlohmann::json starts = starts_json();
   dist["logger"] = {{"starts", starts.size()},
                     {"restarts", starts.empty() ? 0 : starts.size() - 1},
                     {"runs", starts}};
   summary["distributed"] = dist;
-  summary["latency_ms"] = std::move(out.latency_ms);
+  summary["latency_ms"] = std::move(hops.latency_ms);
   sim::write_json(summary, dir + "/summary.json");
 
   nlohmann::json manifest = sim::manifest_json(run_s, dist.value("run_wall_s", 0.0), start_iso);

@@ -119,6 +119,10 @@ void NmpcService::publish_status() {
   st.skipped_ticks(skipped_);
   st.solve_ms_last(solve_ms_last_);
   st.solve_ms_max(solve_ms_max_);
+  // The logger on the plant's host puts A's and B's stamps of a hop on one clock with it.
+  st.clock_offset_ms(offset_.offset_ns() * 1e-6);
+  st.clock_offset_uncertainty_ms(offset_.uncertainty_ns() * 1e-6);
+  st.clock_exchanges(static_cast<std::uint64_t>(offset_.exchanges()));
   status_w_.write(st);
 }
 

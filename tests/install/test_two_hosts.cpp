@@ -10,7 +10,8 @@
 //   - WorkerKilledMidGustIsRestartedByItsLauncher: realtime through the Discovery Server A's
 //     launcher starts, B's clock 5 ms behind A's; B's worker SIGKILLed 0.25 s into the gust, B's
 //     launcher restarts it, the LCO is still removed; the worker measured the offset and kept
-//     the plans' publish phase.
+//     the plans' publish phase; A's summary.json gives that offset and the hops between A and B
+//     corrected by it.
 // Needs root (namespaces, mounts): skipped otherwise, saying so. RUN_SERIAL.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -115,6 +116,12 @@ TEST(TwoHosts, SecureLockstepFromThePackageEqualsInProcess) {
   const auto summary = read_json(d / "host-a" / "run" / "summary.json");
   EXPECT_GT(summary["distributed"]["services"]["nmpc"]["status"]["solves"].get<long>(), 150)
       << summary["distributed"]["services"]["nmpc"].dump(2);
+  // Lockstep: no clock is compared, none measured, the hops are as the stamps give them.
+  const auto& co = summary["distributed"]["clock_offset"];
+  EXPECT_EQ(co["exchanges"], 0) << co.dump(2);
+  EXPECT_TRUE(co["hops_corrected"].empty()) << co.dump(2);
+  EXPECT_FALSE(summary["latency_ms"]["state_to_plan"].contains("uncorrected"))
+      << summary["latency_ms"].dump(2);
   remove_orphan_port_files(domain);
 }
 
@@ -170,6 +177,34 @@ TEST(TwoHosts, WorkerKilledMidGustIsRestartedByItsLauncher) {
     if (age[i] == 0.0) ++own_tick;
   }
   EXPECT_GT(own_tick, last_second * 8 / 10) << own_tick << " of " << last_second;
+
+  // A's summary.json carries the worker's measurement (its status: the restarted worker's), and
+  // the hops between A and B on A's clock by it, the uncorrected figures beside. Uncorrected,
+  // state_to_plan reads 5 ms short (B's plan stamps are 5 ms early) and plan_to_command 5 ms
+  // long. On A's clock a plan leaves the worker at the publish phase, 7 ms after its state, or
+  // when its solve ends (7.07 ms median in runs without an offset); a command comes after its
+  // plan crossed the 2 ms link.
+  const auto& co = summary["distributed"]["clock_offset"];
+  ASSERT_TRUE(co.contains("offset_ms")) << co.dump(2);
+  EXPECT_NEAR(co["offset_ms"].get<double>(), -5.0,
+              std::max(0.5, co["uncertainty_ms"].get<double>()))
+      << co.dump(2);
+  EXPECT_EQ(co["measured_by"], "nmpc") << co.dump(2);
+  EXPECT_GT(co["exchanges"].get<long>(), 100) << co.dump(2);
+  EXPECT_EQ(co["offset_ms"], nmpc["status"]["clock_offset_ms"]) << nmpc.dump(2);
+  const auto& sp = summary["latency_ms"]["state_to_plan"];
+  const auto& pc = summary["latency_ms"]["plan_to_command"];
+  ASSERT_TRUE(sp.contains("uncorrected")) << summary["latency_ms"].dump(2);
+  ASSERT_TRUE(pc.contains("uncorrected")) << summary["latency_ms"].dump(2);
+  EXPECT_NEAR(sp["median"].get<double>() - sp["uncorrected"]["median"].get<double>(), 5.0, 0.5)
+      << sp.dump(2);
+  EXPECT_DOUBLE_EQ(sp["clock_correction_ms"].get<double>(), -co["offset_ms"].get<double>());
+  EXPECT_DOUBLE_EQ(pc["clock_correction_ms"].get<double>(), co["offset_ms"].get<double>());
+  EXPECT_GT(sp["median"].get<double>(), 6.5) << sp.dump(2);
+  EXPECT_LT(sp["median"].get<double>(), 15.0) << sp.dump(2);
+  EXPECT_GT(pc["median"].get<double>(), 1.5) << pc.dump(2);
+  EXPECT_GT(pc["uncorrected"]["median"].get<double>() - pc["median"].get<double>(), 4.5)
+      << pc.dump(2);
 
   // Discovery went through the server A's launcher started, named in the run file.
   EXPECT_NE(read_file(d / "host-b" / "run.env").find("discovery=server:198.51.100.1:11811"),

@@ -7,28 +7,39 @@
 #       [--jitter-ms J] [--loss-pct P] [--seed N] [--schemes indi_robust_nmpc_online,nmpc]
 #       [--compensation true,false] [--bin DIR] [-- LAUNCH_OPTIONS...]
 #
-# Schemes are the scenarios deploy/scenarios/indi_robust_nmpc_online_g4.yaml (INDI-coupled robust
+# Runs from a checkout (deploy/experiments/latency.sh, programs in build/bin) or from an installed
+# prefix (P/share/gustguard/experiments/latency.sh, programs in P/bin); --bin DIR (or
+# GUSTGUARD_BIN) for others. Its scenarios, launch.sh and helpers are those beside it
+# (../scenarios, ../launch.sh).
+# Schemes are the scenarios scenarios/indi_robust_nmpc_online_g4.yaml (INDI-coupled robust
 # NMPC, online bound) and nmpc_100hz_g4.yaml (nominal NMPC), run for S seconds; each run's
 # scenario is that file with duration_s and realtime.latency_compensation set, nothing else. The
 # delay is added to both directions (the round trip grows by 2 d), with J ms of jitter and P % of
-# loss, seeded by N. Options after -- go to deploy/launch.sh (e.g. --keep-awake).
+# loss, seeded by N. Options after -- go to launch.sh (e.g. --keep-awake).
 # Writes DIR/runs/<scheme>-comp<true|false>-d<delay>/ (each a launch.sh run directory, plus
 # linkem-stats.json and run.json), DIR/scenarios/, DIR/latency.csv (a row per run), DIR/latency.png
-# and DIR/report.md (deploy/experiments/latency_report.py), and DIR/experiment.json (command,
-# date, commit, load average before and after). Needs root (network namespaces). The namespaces,
-# the emulator and every service go when it ends, however it ends. Exit 0 when every run
-# completed, 1 when some did not (their rows say so), 2 on bad options.
+# and DIR/report.md (experiments/latency_report.py), and DIR/experiment.json (command, date,
+# the programs' version as their manifests give it, load average before and after). Needs root
+# (network namespaces). The namespaces, the emulator and every service go when it ends, however
+# it ends. Exit 0 when every run completed, 1 when some did not (their rows say so), 2 on bad
+# options.
 set -euo pipefail
 # A command that fails unexpectedly is named on the way out (a failed run is reported instead).
 trap 'failed_cmd="$BASH_COMMAND (line $LINENO)"' ERR
 here=$(cd "$(dirname "$0")" && pwd)
-root=$(cd "$here/../.." && pwd)
+# deploy/ of a checkout or P/share/gustguard of an installed prefix: launch.sh and its data.
+deploy=$(cd "$here/.." && pwd)
+if [ "$(basename "$deploy")" = gustguard ] && [ "$(basename "$(dirname "$deploy")")" = share ]; then
+  default_bin=$(cd "$deploy/../.." && pwd)/bin
+else
+  default_bin=$(cd "$deploy/.." && pwd)/build/bin
+fi
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0" >&2; exit 2; }
 die() { echo "latency.sh: $*" >&2; exit 2; }
 
 delays=0,1,2,5,10,20,50 jitter=0 loss=0 seed=1 duration="" out=""
 schemes=indi_robust_nmpc_online,nmpc compensation=true,false
-bin="${GUSTGUARD_BIN:-$root/build/bin}"
+bin="${GUSTGUARD_BIN:-$default_bin}"
 launch_extra=()
 cmdline="$0 $*"
 while [ $# -gt 0 ]; do
@@ -77,7 +88,7 @@ out=$(cd "$out" && pwd)
 # refused; the runs then go without it, and both arms are the same controller (run.json and the
 # report say so).
 probe=$out/scenarios/probe-compensation.yaml
-grep -v '^duration_s:' "$root/deploy/scenarios/nmpc_100hz_g4.yaml" > "$probe"
+grep -v '^duration_s:' "$deploy/scenarios/nmpc_100hz_g4.yaml" > "$probe"
 printf 'duration_s: 0.02\nrealtime:\n  latency_compensation: false\n' >> "$probe"
 if probe_out=$("$bin/gustguard-sim" --log-level error --scenario "$probe" --out "$out/scenarios/probe-run" 2>&1); then
   comp_key=set
@@ -87,9 +98,12 @@ elif [[ $probe_out == *latency_compensation* ]]; then
 else
   echo "latency.sh: gustguard-sim failed on $probe:" >&2; echo "$probe_out" >&2; exit 1
 fi
+# The version of the programs run (their manifest's), not of whatever checkout is about.
+version=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1])).get("version", "unknown"))' \
+  "$out/scenarios/probe-run/manifest.json" 2>/dev/null || echo unknown)
 rm -rf "$out/scenarios/probe-run" "$probe"
 
-pair=$root/deploy/netem/netns-pair.sh
+pair=$deploy/netem/netns-pair.sh
 prefix=gg-lat-
 "$pair" reap $prefix
 ns_a=$prefix$$-a ns_b=$prefix$$-b
@@ -105,10 +119,10 @@ trap cleanup EXIT
 trap 'exit 130' INT TERM
 read -r dev_a dev_b < <("$pair" up "$ns_a" "$ns_b") || true
 [ -n "${dev_a:-}" ] || { echo "latency.sh: could not make the namespaces" >&2; exit 1; }
-"$root/deploy/qos/make-multihost.sh" --self 198.51.100.1 --peer 198.51.100.2 > "$out/scenarios/host-a.xml" || exit 1
-"$root/deploy/qos/make-multihost.sh" --self 198.51.100.2 --peer 198.51.100.1 > "$out/scenarios/host-b.xml" || exit 1
+"$deploy/qos/make-multihost.sh" --self 198.51.100.1 --peer 198.51.100.2 > "$out/scenarios/host-a.xml" || exit 1
+"$deploy/qos/make-multihost.sh" --self 198.51.100.2 --peer 198.51.100.1 > "$out/scenarios/host-b.xml" || exit 1
 
-python3 - "$out/experiment.json" "$cmdline" "$(git -C "$root" describe --always --dirty 2>/dev/null || echo unknown)" \
+python3 - "$out/experiment.json" "$cmdline" "$version" \
   "$(cut -d' ' -f1-3 /proc/loadavg)" "$(nproc)" "$comp_key" "$jitter" "$loss" "$seed" "$duration" <<'EOF'
 import json, sys, datetime
 f, cmd, commit, load, cpus, key, jitter, loss, seed, duration = sys.argv[1:]
@@ -126,7 +140,7 @@ for scheme in "${scheme_list[@]}"; do
       run_dir=$out/runs/$name
       rm -rf "$run_dir"; mkdir -p "$run_dir"
       scenario=$out/scenarios/$name.yaml
-      base=$root/deploy/scenarios/${base_of[$scheme]}.yaml
+      base=$deploy/scenarios/${base_of[$scheme]}.yaml
       grep -q '^realtime:' "$base" && die "$base has a realtime section; this script writes its own"
       { grep -v '^duration_s:' "$base"; echo "duration_s: $duration"
         if [ $comp_key = set ]; then printf 'realtime:\n  latency_compensation: %s\n' "$comp"; fi; } > "$scenario"
@@ -142,7 +156,7 @@ for scheme in "${scheme_list[@]}"; do
       fi
       started=$(date -u +%FT%TZ) load_before=$(cut -d' ' -f1-3 /proc/loadavg)
       ip netns exec "$ns_a" env FASTRTPS_DEFAULT_PROFILES_FILE="$out/scenarios/host-a.xml" \
-        "$root/deploy/launch.sh" --scenario "$scenario" --out "$run_dir" --clock realtime --bin "$bin" \
+        "$deploy/launch.sh" --scenario "$scenario" --out "$run_dir" --clock realtime --bin "$bin" \
         --qos-of "nmpc=$out/scenarios/host-b.xml" --netns-of "nmpc=$ns_b" "${launch_extra[@]}" \
         > "$run_dir/launch.log" 2>&1 &
       launch_pid=$!

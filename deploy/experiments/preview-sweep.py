@@ -20,7 +20,13 @@ import os
 import subprocess
 import sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+# deploy/ of a checkout (programs in build/bin) or P/share/gustguard of an installed prefix
+# (programs in P/bin).
+DEPLOY = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+if os.path.basename(DEPLOY) == "gustguard" and os.path.basename(os.path.dirname(DEPLOY)) == "share":
+    BIN = os.path.join(os.path.dirname(os.path.dirname(DEPLOY)), "bin")
+else:
+    BIN = os.path.join(os.path.dirname(DEPLOY), "build", "bin")
 OPEN_LOOP = 24.079
 PRESCIENT = {1: 22.392, 3: 16.79}
 LEADS = [0, 10, 20, 40, 60, 100, 150]
@@ -74,7 +80,7 @@ def share(s, scale):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", required=True)
-    ap.add_argument("--bin", default=os.path.join(ROOT, "build", "bin"))
+    ap.add_argument("--bin", default=os.environ.get("GUSTGUARD_BIN", BIN))
     ap.add_argument("--quick", action="store_true", help="leads 0, 40, 100 ms; noise 0, 5 %%")
     ap.add_argument("--map", action="store_true", help="the gust map's held amplitudes only")
     a = ap.parse_args()

@@ -9,7 +9,11 @@
 #       [--suites paper,authority,gustmap,bounds,robustness,flowspeed,recovery,preview]
 #       [--workers N] [--bin DIR] [--results FILE]
 #
-# --runs: where the suites' directories are (RUNS_DIR/<suite>/report.md; default runs/). --run:
+# From a checkout (programs in build/bin, RESULTS docs/results.md, RUNS_DIR runs/ of the
+# checkout) or from an installed prefix (P/share/gustguard/experiments/update-results.sh:
+# programs in P/bin, RUNS_DIR ./runs, --results FILE required: a prefix holds no docs); --bin DIR
+# (or GUSTGUARD_BIN) for other programs.
+# --runs: where the suites' directories are (RUNS_DIR/<suite>/report.md). --run:
 # run `gustguard-sim --suite S --out RUNS_DIR/S` for each suite first (paper about 20 s, authority
 # about 1 min, gustmap about 2 min, bounds about 2 min on 2 cores; robustness 76 min, flowspeed
 # 1.3 min, recovery 9 min and preview 4.5 min as measured on 2 shared cores under a load average of 3-38, the
@@ -20,11 +24,17 @@ set -euo pipefail
 trap 'failed="$BASH_COMMAND (line $LINENO)"' ERR
 trap 'code=$?; if [ $code != 0 ] && [ -n "${failed:-}" ]; then echo "update-results.sh: failed: $failed" >&2; fi' EXIT
 here=$(cd "$(dirname "$0")" && pwd)
-root=$(cd "$here/../.." && pwd)
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0" >&2; exit 2; }
-run=0 runs=$root/runs suites=paper,authority,gustmap,bounds,robustness,flowspeed,recovery,preview workers=""
-bin=$root/build/bin
-results=$root/docs/results.md
+# deploy/ of a checkout, or P/share/gustguard of an installed prefix.
+deploy=$(cd "$here/.." && pwd)
+if [ "$(basename "$deploy")" = gustguard ] && [ "$(basename "$(dirname "$deploy")")" = share ]; then
+  bin=$(cd "$deploy/../.." && pwd)/bin runs=$PWD/runs results=""
+else
+  root=$(cd "$deploy/.." && pwd)
+  bin=$root/build/bin runs=$root/runs results=$root/docs/results.md
+fi
+bin=${GUSTGUARD_BIN:-$bin}
+run=0 suites=paper,authority,gustmap,bounds,robustness,flowspeed,recovery,preview workers=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --run) run=1; shift ;;
@@ -37,7 +47,8 @@ while [ $# -gt 0 ]; do
     *) echo "update-results.sh: unknown argument '$1'" >&2; usage ;;
   esac
 done
-[ -f "$results" ] || { echo "update-results.sh: no $results" >&2; exit 2; }
+[ -n "$results" ] || { echo "update-results.sh: --results FILE is required (an installed prefix has no docs/results.md)" >&2; exit 2; }
+[ -f "$results" ] || { echo "update-results.sh: --results $results: no such file" >&2; exit 2; }
 rc=0
 if [ $run = 1 ]; then
   [ -x "$bin/gustguard-sim" ] || { echo "update-results.sh: no $bin/gustguard-sim (build first, or --bin DIR)" >&2; exit 2; }

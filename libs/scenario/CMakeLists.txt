@@ -1,5 +1,4 @@
-add_library(gg_scenario src/scenario.cpp)
+add_library(gg_scenario src/scenario.cpp src/keys.cpp src/schemes.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_include_directories(gg_scenario PUBLIC include)
-target_link_libraries(gg_scenario PUBLIC gg_model gg_config nlohmann_json::nlohmann_json
-                      PRIVATE gg_nmpc)  # nmpc::kMaxHorizon, the bound of horizon_steps
+target_link_libraries(gg_scenario PUBLIC gg_model gg_config nlohmann_json::nlohmann_json)

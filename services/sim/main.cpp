@@ -8,6 +8,7 @@
 
 #include "gustguard/config/data_dir.hpp"
 #include "gustguard/config/reader.hpp"
+#include "gustguard/scenario/keys.hpp"
 #include "gustguard/scenario/scenario.hpp"
 #include "gustguard/sim/run.hpp"
 #include "gustguard/study/pool.hpp"
@@ -43,6 +44,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 64));
   app.add_flag("--quick", quick, "a suite's short version (fewer gusts, shorter runs), as in CI");
   app.add_flag("--no-figures", no_figures, "a suite without its PNG figures");
+  // Before --out is required: the page is printed during the parse, and the run ends there.
+  app.add_flag_callback(
+      "--scenario-keys-md",
+      [] {
+        std::fputs(gustguard::scenario::scenario_keys_markdown().c_str(), stdout);
+        throw CLI::Success();
+      },
+      "print docs/scenario.md (every scenario key, its rules and the schemes) and exit");
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");

@@ -9,6 +9,7 @@
 #include "gustguard/indi/sensor_filter.hpp"
 #include "gustguard/model/wing_model.hpp"
 #include "gustguard/nmpc/from_scenario.hpp"
+#include "gustguard/scenario/schemes.hpp"
 #include "gustguard/scheme/degraded_law.hpp"
 #include "gustguard/scheme/stages.hpp"
 
@@ -24,12 +25,11 @@ class IndiStageImpl final : public IndiStage {
       : filter_(indi::FilterConfig{s.indi.filter_order, s.indi.filter_cutoff_hz,
                                    s.indi.filter_damping, s.dt_s}),
         estimator_(s.params),
-        // The gust preview's plan knows the disturbance exactly: INDI's lagging estimate would
-        // only fight it, so the plan's input is commanded as it is.
-        compensate_(s.controller.scheme == "indi_robust_nmpc" ||
-                    s.controller.scheme == "preview_nmpc" ||
-                    (s.controller.scheme == "disturbance_aware_nmpc" &&
-                     s.controller.nmpc.disturbance_law != "gust_preview")),
+        // The scheme table says whether INDI adds its estimate; but a plan that predicts with
+        // the true gust (disturbance_aware_nmpc's study law gust_preview) knows the disturbance
+        // exactly: INDI's lagging estimate would only fight it, so its input is commanded as it is.
+        compensate_(scenario::scheme_info(s).indi_compensates &&
+                    s.controller.nmpc.disturbance_law != "gust_preview"),
         law_(nmpc::solver_options(s.controller, s.gust).ocp.disturbance),
         model_(s.params),
         k_u_(s.indi.k_u),

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "gustguard/config/reader.hpp"
+#include "gustguard/scenario/schemes.hpp"
 #include "gustguard/scheme/run_key.hpp"
 
 namespace gustguard::dds {
@@ -187,18 +188,15 @@ int service_main(const std::string& name, int argc, char** argv, CLI::App& app, 
   if (!opt.scenario_path.empty()) {
     try {
       opt.scenario = scenario::load_scenario(opt.scenario_path);
-      // The services host the three stages of a StagedScheme; other schemes (e.g. pitch_damper)
-      // exist only in-process.
-      static const char* kDistributable[] = {"open_loop", "nmpc", "robust_nmpc", "indi_robust_nmpc",
-                                             "disturbance_aware_nmpc"};
-      bool ok = false;
-      for (const char* d : kDistributable) ok = ok || opt.scenario.controller.scheme == d;
-      if (!ok) {
-        std::fprintf(
-            stderr,
-            "%s: %s: scheme '%s' runs in-process only (gustguard-sim); the services "
-            "run open_loop, nmpc, robust_nmpc, indi_robust_nmpc and disturbance_aware_nmpc\n",
-            name.c_str(), opt.scenario_path.c_str(), opt.scenario.controller.scheme.c_str());
+      // The services host the stages of a StagedScheme; the scheme table says which schemes
+      // (scenario/schemes.hpp: distributable), the others run in-process only.
+      if (!scenario::scheme_info(opt.scenario).distributable) {
+        std::fprintf(stderr,
+                     "%s: %s: scheme '%s' runs in-process only (gustguard-sim); the services "
+                     "run %s\n",
+                     name.c_str(), opt.scenario_path.c_str(),
+                     opt.scenario.controller.scheme.c_str(),
+                     scenario::schemes_with(&scenario::SchemeInfo::distributable).c_str());
         return 2;
       }
     } catch (const config::ConfigError& e) {

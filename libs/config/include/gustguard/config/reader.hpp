@@ -67,6 +67,8 @@ class ConfigReader {
 
   // Refuses every key in the file that no call above consumed.
   void finish() const;
+  // Every key a call above asked for (given or not) and its parents.
+  const std::set<std::string>& consumed() const { return used_; }
 
   [[noreturn]] void fail(const std::string& key, const std::string& expected) const;
   int line_of(const std::string& key) const;

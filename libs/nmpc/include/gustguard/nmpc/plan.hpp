@@ -3,11 +3,12 @@
 // applies. Fixed-size, so that solving and copying it allocates nothing.
 #include <array>
 
+#include "gustguard/model/horizon.hpp"
 #include "gustguard/model/types.hpp"
 
 namespace gustguard::nmpc {
 
-inline constexpr int kMaxHorizon = 32;  // N must not exceed this
+using model::kMaxHorizon;  // N must not exceed this
 
 enum class SolveStatus : int {
   kSuccess = 0,        // Ipopt: Solve_Succeeded

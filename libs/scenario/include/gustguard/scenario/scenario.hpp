@@ -1,6 +1,7 @@
 #pragma once
 // A run's description, loaded from a scenario YAML file (deploy/scenarios/) and validated before
-// anything runs. The defaults filled in here are what manifest.json records.
+// anything runs. The defaults filled in here are what manifest.json records; each key's entry
+// in the key table (libs/scenario/src/keys.cpp, docs/scenario.md) binds it to its member here.
 #include <array>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -49,13 +50,11 @@ struct ModelCorrectionConfig {
 };
 
 struct ControllerConfig {
-  // open_loop | nmpc | robust_nmpc | indi_robust_nmpc | disturbance_aware_nmpc | preview_nmpc |
-  // pitch_damper
-  std::string scheme = "open_loop";
-  int nmpc_period_ticks = 1;       // 1: 100 Hz; 15: the paper's 6.67 Hz
-  bool wbar_online = false;        // wbar: online
-  double wbar = 0.0;               // [rad/s^2] offline bound (0: nominal constraints)
-  double control_period_s = 0.01;  // 100 Hz control tick
+  std::string scheme = "open_loop";  // a name of the scheme table (scenario/schemes.hpp)
+  int nmpc_period_ticks = 1;         // 1: 100 Hz; 15: the paper's 6.67 Hz
+  bool wbar_online = false;          // wbar: online
+  double wbar = 0.0;                 // [rad/s^2] offline bound (0: nominal constraints)
+  double control_period_s = 0.01;    // 100 Hz control tick
   NmpcConfig nmpc;
   TighteningConfig tightening;
   ModelCorrectionConfig model_correction;
@@ -157,7 +156,7 @@ struct Scenario {
   model::State initial_state = model::State::Zero();
   ControllerConfig controller;
   // Keys of schemes that carry their own parameters (controller.<scheme>.<key>), as read by
-  // that scheme's entry in the scheme table (scenario.cpp) with its defaults filled in.
+  // their entries in the key table (scenario/src/keys.cpp) with their defaults filled in.
   std::map<std::string, double> scheme_params;
   IndiConfig indi;
   DegradedConfig degraded;
@@ -170,13 +169,11 @@ struct Scenario {
   bool plant_differs() const { return !plant_parameter_overrides.empty(); }
   // What the plant integrates: params with plant_parameter_overrides applied (validated on load).
   model::Params plant_params() const;
-  bool closed_loop() const { return controller.scheme != "open_loop"; }
-  // The worker solves with indi's disturbance estimate of the tick (the estimate topic).
-  // With the model correction the worker estimates the plant's errors from it too.
-  bool uses_estimate() const {
-    return controller.scheme == "disturbance_aware_nmpc" || controller.scheme == "preview_nmpc" ||
-           controller.model_correction.on();
-  }
+  bool closed_loop() const;  // a controller acts (the scheme table: not open_loop's class)
+  // The worker solves with indi's disturbance estimate of the tick (the estimate topic): the
+  // scheme's property (scenario/schemes.hpp), or the model correction, whose estimate of the
+  // plant's errors comes from it too.
+  bool uses_estimate() const;
 };
 
 // The gust sensor sensors.gust_preview describes (its noise from the gust's amplitude).

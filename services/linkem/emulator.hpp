@@ -29,7 +29,6 @@ class Emulator {
  public:
   explicit Emulator(const Options& o);
   virtual ~Emulator();
-  const char* backend_name() const { return name_; }
   // Sets up, runs until SIGTERM/SIGINT/SIGHUP (or until the parent dies), tears down. Returns the
   // exit code; throws std::runtime_error if it could not set up (after undoing what it did).
   int run();

@@ -1,7 +1,6 @@
 // gustguard-nmpc: the NMPC worker. Solves from the state of each of its ticks with the bound of
 // the tick before (online) or the scenario's (offline) and publishes the plan
 // (scheme::NmpcStage on DDS samples).
-#include <algorithm>
 #include <string>
 
 #include "gustguard/dds/service_main.hpp"
@@ -18,14 +17,20 @@ int main(int argc, char** argv) {
   app.add_flag("--waitset", waitset,
                "lockstep: drain the readers and solve on the service's thread, woken by a "
                "waitset, instead of inline on Fast DDS's receive thread (for comparison)");
+  // The flag is the service's name too: service_main takes `name` by reference and first reads
+  // it after parsing the command line.
   bool standby = false;
-  app.add_flag("--standby", standby,
-               "the standby worker (service 'standby', plan source 1): solves alongside the "
-               "primary; its plans drive indi when the primary's stop (docs/architecture.md)");
-  const bool is_standby = std::find(argv, argv + argc, std::string("--standby")) != argv + argc;
-  return gustguard::dds::service_main(is_standby ? "standby" : "nmpc", argc, argv, app, opt,
-                                      [&](auto& o) {
-                                        gustguard::NmpcService svc(o, all_states, waitset, standby);
-                                        return gustguard::dds::run_service(svc);
-                                      });
+  std::string name = "nmpc";
+  app.add_flag_callback(
+      "--standby",
+      [&] {
+        standby = true;
+        name = "standby";
+      },
+      "the standby worker (service 'standby', plan source 1): solves alongside the primary; its "
+      "plans drive indi when the primary's stop (docs/architecture.md)");
+  return gustguard::dds::service_main(name, argc, argv, app, opt, [&](auto& o) {
+    gustguard::NmpcService svc(o, all_states, waitset, standby);
+    return gustguard::dds::run_service(svc);
+  });
 }

@@ -2,6 +2,8 @@
 // object runs in-process (StagedScheme) and inside the gustguard-nmpc service.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <exception>
 #include <memory>
 
 #include "gustguard/indi/model_correction.hpp"
@@ -64,10 +66,10 @@ class NmpcStageImpl final : public NmpcStage {
       if (fresh) d.preview = &preview_;
       plan_ = solver_.solve(x, wbar, d);
       if (preview_on_) record_preview(d, &plan_);
+    } catch (const std::exception& e) {
+      fail(tick, e.what());
     } catch (...) {
-      plan_ = solver_.plan();
-      plan_.status = nmpc::SolveStatus::kFailed;
-      solver_.reset();
+      fail(tick, "an exception that is not a std::exception");
     }
     plan_.seq = seq;
     plan_.tick = tick;
@@ -82,12 +84,30 @@ class NmpcStageImpl final : public NmpcStage {
   void warm_up(const model::State& x, double wbar) override {
     try {
       solver_.solve(x, wbar);
+    } catch (const std::exception& e) {
+      report(-1, e.what());
     } catch (...) {
+      report(-1, "an exception that is not a std::exception");
     }
     solver_.reset();
   }
 
  private:
+  // A solve that threw is a failed plan (indi shifts the previous one); the solver starts cold.
+  void fail(long tick, const char* what) {
+    report(tick, what);
+    plan_ = solver_.plan();
+    plan_.status = nmpc::SolveStatus::kFailed;
+    solver_.reset();
+  }
+  // The message on stderr (the service's log): the first ten, then one in a thousand, so that a
+  // solver throwing at every tick does not flood it. tick -1: the warm-up solve.
+  void report(long tick, const char* what) {
+    const long n = ++thrown_;
+    if (n <= 10 || n % 1000 == 0) {
+      std::fprintf(stderr, "NMPC solve at tick %ld threw (%ld so far): %s\n", tick, n, what);
+    }
+  }
   // What the plan's prediction took from the preview, for indi (Plan::preview_steps): the
   // previewed gust at each step's start while the reports reach it.
   static void record_preview(const nmpc::DisturbanceInput& d, nmpc::Plan* p) {
@@ -110,6 +130,7 @@ class NmpcStageImpl final : public NmpcStage {
   bool preview_on_;
   double stale_samples_;  // [1 kHz samples] sensors.gust_preview.stale_ms
   nmpc::GustPreview preview_;
+  long thrown_ = 0;  // solves that threw
 };
 
 }  // namespace

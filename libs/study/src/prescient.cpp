@@ -140,8 +140,6 @@ class PrescientNlp final : public Ipopt::TNLP {
     best_z = obj;
   }
 
-  int controls() const { return M_; }
-
  private:
   // Controls that influence the state at step k (command j acts over steps j*pc .. j*pc+pc-1).
   int active_controls(int k) const { return std::min(M_, (k + per_control_ - 1) / per_control_); }

@@ -1,9 +1,5 @@
 #include "gustguard/dds/node.hpp"
 
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastrtps/attributes/PublisherAttributes.h>
-#include <fastrtps/attributes/SubscriberAttributes.h>
-#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -11,21 +7,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
-#include <fastdds/dds/core/condition/WaitSet.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/domain/DomainParticipantListener.hpp>
-#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <filesystem>
-#include <map>
-#include <sstream>
 
-#include "gustguard/config/reader.hpp"
 #include "gustguard/dds/fields.hpp"
 
 namespace gustguard::dds {
-
-using eprosima::fastrtps::types::ReturnCode_t;
 
 Clock parse_clock(const std::string& s) {
   if (s == "lockstep") return Clock::kLockstep;

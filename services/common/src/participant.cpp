@@ -78,18 +78,15 @@ std::string missing_security(const fdds::DomainParticipantQos& q) {
 
 void require_dds_security(bool on) { g_require_security = on; }
 
-// Counts what DDS Security decided about each remote participant, and logs the refusals (the
-// first ten, then one in a thousand: a rogue may retry for the whole run).
+// Counts the remote participants DDS Security refused, and logs the refusals (the first ten,
+// then one in a thousand: a rogue may retry for the whole run).
 class Participant::AuthWatch : public fdds::DomainParticipantListener {
  public:
   void onParticipantAuthentication(
       fdds::DomainParticipant*,
       eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
     using Status = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHENTICATION_STATUS;
-    if (info.status == Status::AUTHORIZED_PARTICIPANT) {
-      ++admitted;
-      return;
-    }
+    if (info.status == Status::AUTHORIZED_PARTICIPANT) return;
     const std::uint64_t n = ++refused;
     if (n <= 10 || n % 1000 == 0) {
       std::ostringstream guid;
@@ -123,12 +120,11 @@ class Participant::AuthWatch : public fdds::DomainParticipantListener {
     } else {
       roles.erase(p);
       failed.insert(p);
-      ++unproven;
       spdlog::debug("participant {} proved no role of this run",
                     info.info.m_participantName.to_string());
     }
   }
-  std::atomic<std::uint64_t> refused{0}, admitted{0}, unproven{0};
+  std::atomic<std::uint64_t> refused{0};
   std::optional<scheme::RunKey> key;
   mutable std::mutex m;
   std::map<scheme::ParticipantPrefix, std::string> roles;  // guarded by m
@@ -165,7 +161,6 @@ bool Participant::is_foreign(const WriterId& w) const {
 }
 
 std::uint64_t Participant::refused_participants() const { return auth_watch_->refused.load(); }
-std::uint64_t Participant::admitted_participants() const { return auth_watch_->admitted.load(); }
 bool Participant::keyed() const { return auth_watch_->key.has_value(); }
 std::optional<std::string> Participant::proven_role(const WriterId& w) const {
   scheme::ParticipantPrefix p{};

@@ -95,7 +95,6 @@ class TickGate {
   std::uint64_t rejected() const { return outside_ + stale_ + far_; }
   std::uint64_t stale() const { return stale_; }
   std::uint64_t far_ahead() const { return far_; }
-  std::uint64_t outside_run() const { return outside_; }
 
  private:
   long last_, max_ahead_;

@@ -164,10 +164,9 @@ class Participant {
   fdds::DataReaderQos reader_qos(const std::string& profile) const;
   // A handler slot that lives until the participant and its readers are deleted.
   DataHandler* make_handler();
-  // Remote participants DDS Security refused (authentication or permissions failed) and
-  // admitted; both stay 0 without security (docs/security.md).
+  // Remote participants DDS Security refused (authentication or permissions failed); 0
+  // without security (docs/security.md).
   std::uint64_t refused_participants() const;
-  std::uint64_t admitted_participants() const;
   // Whether this process holds a run key: then only writers of proven participants act.
   bool keyed() const;
   // The role the participant that owns writer `w` proved with the run key (empty optional: it

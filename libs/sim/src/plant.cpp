@@ -19,9 +19,10 @@ Plant::Plant(const scenario::Scenario& s)
   sense();
 }
 
-void Plant::step(double beta_c) {
-  beta_c = scheme::CommandHold::limited(beta_c, beta_max_);
-  x_ = model::rk4_step(model_, x_, beta_c, time(), dt_, gust_);
+void Plant::hold(double beta_c) { beta_c_ = scheme::CommandHold::limited(beta_c, beta_max_); }
+
+void Plant::step() {
+  x_ = model::rk4_step(model_, x_, beta_c_, time(), dt_, gust_);
   // The actuator is rate-limited by its own dynamics; its position limit is hard.
   x_[model::kBeta] = std::clamp(x_[model::kBeta], -beta_max_, beta_max_);
   ++seq_;

@@ -12,7 +12,6 @@
 #include <stdexcept>
 
 #include "gustguard/model/types.hpp"
-#include "gustguard/scheme/command_hold.hpp"
 #include "gustguard/sim/plant.hpp"
 #include "gustguard/sim/window_metrics.hpp"
 #include "gustguard/version.hpp"
@@ -89,25 +88,24 @@ Trajectory run(const scenario::Scenario& s, scheme::ControlScheme* scheme,
   tr.rows.reserve(static_cast<size_t>(n + 1));
 
   std::vector<double> extra_values(extra.size(), 0.0);
-  double beta_c = 0.0;
-  const double beta_max = s.plant_params().beta_max;  // the plant's actuator
   const long progress_every = std::max(1L, n / 20);
   for (long i = 0; i <= n; ++i) {
     const double t = plant.time();
     scheme->on_sample(i, t, plant.measured());
     if (i % ticks_per_period == 0) {
       const scheme::TickOutput out = scheme->on_tick(i / ticks_per_period, i, t);
-      // What the actuator takes: the trajectory records the command applied (as the plant's
+      // The actuator clamps it; the trajectory records the command applied (as the plant's
       // truth does in a distributed run).
-      beta_c = scheme::CommandHold::limited(out.beta_c, beta_max);
+      plant.hold(out.beta_c);
       scheme->values(&extra_values);
       extra_values.resize(extra.size(), 0.0);
     }
     const model::State& x = plant.truth();
-    std::vector<double> row = {t, x[0], x[1], x[2], x[3], x[4], beta_c, plant.gust_velocity()};
+    std::vector<double> row = {
+        t, x[0], x[1], x[2], x[3], x[4], plant.command(), plant.gust_velocity()};
     row.insert(row.end(), extra_values.begin(), extra_values.end());
     tr.rows.push_back(std::move(row));
-    if (i < n) plant.step(beta_c);
+    if (i < n) plant.step();
     if (progress && (i % progress_every == 0 || i == n)) progress(static_cast<double>(i) / n);
   }
   return tr;

@@ -14,9 +14,16 @@ class Plant {
  public:
   explicit Plant(const scenario::Scenario& s);
 
-  // Advances one step dt with the flap command held [rad]; the command is clamped to the
-  // actuator's limits (the hard bound |beta_c| <= beta_max).
-  void step(double beta_c);
+  // The flap command [rad] the actuator holds from now on, clamped to its limits (the hard bound
+  // |beta_c| <= beta_max; not finite: 0).
+  void hold(double beta_c);
+  double command() const { return beta_c_; }  // [rad] the command held, as clamped
+  // Advances one step dt with the command held.
+  void step();
+  void step(double beta_c) {
+    hold(beta_c);
+    step();
+  }
 
   long seq() const { return seq_; }  // sample index: 0 is the initial state
   double time() const { return seq_ * dt_; }
@@ -33,6 +40,7 @@ class Plant {
   model::Gust gust_;
   double dt_;
   double beta_max_;
+  double beta_c_ = 0.0;  // [rad]
   long seq_ = 0;
   model::State x_;
   model::State measured_;

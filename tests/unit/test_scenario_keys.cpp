@@ -157,6 +157,21 @@ security: {dds: true}
   EXPECT_EQ(a, b);
 }
 
+// The loader's own check: a key read around the table (here as if load_scenario had asked for
+// controller.horizon) is refused naming it; parents of declared keys and keys under a declared
+// map pass.
+TEST_F(ScenarioKeys, AReadOfAnUndeclaredKeyThrows) {
+  using gustguard::scenario::require_declared;
+  EXPECT_NO_THROW(require_declared({"controller", "controller.wbar", "sensors.gust_preview",
+                                    "parameter_overrides", "parameter_overrides.k_a"}));
+  try {
+    require_declared({"controller", "controller.horizon", "controller.wbar"});
+    FAIL() << "accepted an undeclared read";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'controller.horizon'"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(ScenarioKeys, UndeclaredKeyIsRefused) {
   EXPECT_FALSE(gustguard::scenario::is_declared("controller.horizon"));
   EXPECT_TRUE(gustguard::scenario::is_declared("parameter_overrides.U"));

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "gustguard/model/horizon.hpp"
 #include "gustguard/scenario/schemes.hpp"
@@ -740,6 +741,18 @@ bool is_declared(const std::string& key) {
     if (k.map && key.rfind(k.name + ".", 0) == 0) return true;
   }
   return false;
+}
+
+void require_declared(const std::set<std::string>& read) {
+  for (const std::string& k : read) {
+    bool parent = false;
+    for (const detail::Key& e : detail::keys()) parent = parent || e.name.rfind(k + ".", 0) == 0;
+    if (!parent && !is_declared(k)) {
+      throw std::logic_error("load_scenario read the key '" + k +
+                             "', which the key table (libs/scenario/src/keys.cpp) does not "
+                             "declare");
+    }
+  }
 }
 
 namespace {

@@ -47,15 +47,7 @@ Scenario load_scenario(const std::string& path) {
   r.finish();
   // A key read here must have its entry (docs/scenario.md lists the entries): a read that goes
   // around the table is this code's error, not the file's.
-  for (const std::string& k : r.consumed()) {
-    bool parent = false;
-    for (const detail::Key& e : detail::keys()) parent = parent || e.name.rfind(k + ".", 0) == 0;
-    if (!parent && !is_declared(k)) {
-      throw std::logic_error("load_scenario read the key '" + k +
-                             "', which the key table (libs/scenario/src/keys.cpp) does not "
-                             "declare");
-    }
-  }
+  require_declared(r.consumed());
   resolve_parameters(s);
   return s;
 }

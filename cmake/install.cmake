@@ -14,7 +14,7 @@ include(GNUInstallDirs)
 set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
 
 set(GUSTGUARD_PROGRAMS gustguard-sim gustguard-plant gustguard-indi gustguard-nmpc gustguard-bound
-    gustguard-logger gustguard-top gustguard-linkem)
+    gustguard-logger gustguard-top gustguard-linkem gustguard-gustsensor)
 if(TARGET gustguard-bridge)
   list(APPEND GUSTGUARD_PROGRAMS gustguard-bridge gustguard-export)
   # The bridge's page as the build copies it (services/bridge/copy_web.cmake): its files and

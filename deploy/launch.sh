@@ -198,6 +198,12 @@ if [ $standby = 1 ]; then
   [ -n "${seen[nmpc]:-}" ] || die "--standby needs the nmpc worker in --services"
   svc_list+=(standby); seen[standby]=1; services="$services,standby"; workers=2
 fi
+# A scenario with a gust sensor (sensors.gust_preview, scheme preview_nmpc): its service,
+# gustguard-gustsensor, beside the worker (the sensor itself says whether the scenario has one).
+if [ -n "${seen[nmpc]:-}" ] && [ -x "$bin/gustguard-gustsensor" ] &&
+   "$bin/gustguard-gustsensor" --scenario "$scenario" --in-scenario --log-level off > /dev/null 2>&1; then
+  svc_list+=(gustsensor); seen[gustsensor]=1; services="$services,gustsensor"
+fi
 exe_of() { if [ "$1" = standby ]; then echo nmpc; else echo "$1"; fi; }
 # --restart: services of this run, not the plant (the run is the plant's).
 declare -A restartable=()

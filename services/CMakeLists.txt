@@ -14,5 +14,7 @@ add_subdirectory(top)
 add_subdirectory(indi)
 add_subdirectory(nmpc)
 add_subdirectory(bound)
+# The gust sensor ahead of the wing (preview_nmpc).
+add_subdirectory(gustsensor)
 # The run in a browser and in Foxglove (gustguard-bridge), and as MCAP (gustguard-export).
 add_subdirectory(bridge)

@@ -53,14 +53,17 @@ LoggerService::LoggerService(const dds::ServiceOptions& opt, const Options& lo)
       residue_r_(node_.participant(), dds::topic::kResidue, dds::kLoggerProfile),
       bound_r_(node_.participant(), dds::topic::kBound, dds::kLoggerProfile),
       estimate_r_(node_.participant(), dds::topic::kEstimate, dds::kLoggerProfile),
+      report_r_(node_.participant(), dds::topic::kGustReport, dds::kLoggerProfile),
       status_w_(dds::make_status_writer<msg::LoggerStatus, msg::LoggerStatusPubSubType>(node_)) {
   if (lo_.expect.empty()) {
     lo_.expect = {"plant"};
     if (s_.closed_loop()) lo_.expect.insert(lo_.expect.end(), {"indi", "nmpc", "bound"});
     if (s_.closed_loop() && opt.workers > 1) lo_.expect.push_back("standby");
+    if (s_.closed_loop() && s_.sensors.gust_preview.on) lo_.expect.push_back("gustsensor");
   }
   board_ = std::make_unique<dds::StatusBoard>(
-      node_.participant(), std::vector<std::string>{"plant", "indi", "nmpc", "bound", "standby"});
+      node_.participant(),
+      std::vector<std::string>{"plant", "indi", "nmpc", "bound", "standby", "gustsensor"});
   auto add = [&](const std::string& name, const auto& proto) {
     tables_[name] = std::make_unique<logger::Table>(*db_, name, proto);
   };
@@ -71,15 +74,17 @@ LoggerService::LoggerService(const dds::ServiceOptions& opt, const Options& lo)
   add("residue", msg::Residue{});
   add("bound", msg::Bound{});
   add("estimate", msg::Estimate{});
+  add("gust_report", msg::GustReport{});
   add("status_plant", msg::PlantStatus{});
   add("status_indi", msg::IndiStatus{});
   add("status_nmpc", msg::NmpcStatus{});
   add("status_bound", msg::BoundStatus{});
   add("status_standby", msg::NmpcStatus{});
+  add("status_gustsensor", msg::GustSensorStatus{});
   read_back();
-  for (auto* c :
-       {&state_r_.condition(), &truth_r_.condition(), &plan_r_.condition(), &cmd_r_.condition(),
-        &residue_r_.condition(), &bound_r_.condition(), &estimate_r_.condition()}) {
+  for (auto* c : {&state_r_.condition(), &truth_r_.condition(), &plan_r_.condition(),
+                  &cmd_r_.condition(), &residue_r_.condition(), &bound_r_.condition(),
+                  &estimate_r_.condition(), &report_r_.condition()}) {
     node_.attach(*c);
   }
   board_->attach(node_);
@@ -94,7 +99,7 @@ void LoggerService::publish_status() {
   msg::LoggerStatus st;
   auto& h = node_.health();
   h.samples_in = state_r_.taken() + truth_r_.taken() + plan_r_.taken() + cmd_r_.taken() +
-                 residue_r_.taken() + bound_r_.taken() + estimate_r_.taken();
+                 residue_r_.taken() + bound_r_.taken() + estimate_r_.taken() + report_r_.taken();
   h.rejected = rejections_.count() + board_->rejected();
   h.last_seq = newest_seq_;
   node_.fill(st.health());
@@ -164,7 +169,7 @@ void LoggerService::read_back() {
         newest_seq_ = static_cast<long>(std::get<std::int64_t>(st[1]));
     }
     // Each service's newest status so far (its counters, should it not report again).
-    for (const std::string svc : {"plant", "indi", "nmpc", "bound", "standby"}) {
+    for (const std::string svc : {"plant", "indi", "nmpc", "bound", "standby", "gustsensor"}) {
       logger::Rows r(*db_, "status_" + svc);
       while (r.next()) {
         nlohmann::json& last = last_status_[svc];
@@ -213,6 +218,9 @@ void LoggerService::drain() {
   // Estimates are in the table only: the run's rebuild takes them from the residues (the same
   // numbers, indi's estimate of the tick).
   drain_topic<msg::Estimate>(estimate_r_, *tables_["estimate"], estimate_writers_, none);
+  // The gust sensor's reports: in the table only (what the worker took from them is in the
+  // plans' preview_steps and preview_gust).
+  drain_topic<msg::GustReport>(report_r_, *tables_["gust_report"], report_writers_, none);
   board_->poll([&](const std::string& svc, const msg::ServiceHealth&,
                    const std::function<void(const dds::StatusBoard::FieldSink&)>& visit) {
     std::vector<logger::Value> values;
@@ -303,10 +311,15 @@ nlohmann::json undecodable(const dds::Participant& p) {
   return j;
 }
 nlohmann::json undecodable(const msg::ServiceHealth& h) {
-  return {{"state", h.undecodable_state()},     {"truth", h.undecodable_truth()},
-          {"plan", h.undecodable_plan()},       {"command", h.undecodable_command()},
-          {"residue", h.undecodable_residue()}, {"bound", h.undecodable_bound()},
-          {"status", h.undecodable_status()},   {"estimate", h.undecodable_estimate()}};
+  return {{"state", h.undecodable_state()},
+          {"truth", h.undecodable_truth()},
+          {"plan", h.undecodable_plan()},
+          {"command", h.undecodable_command()},
+          {"residue", h.undecodable_residue()},
+          {"bound", h.undecodable_bound()},
+          {"status", h.undecodable_status()},
+          {"estimate", h.undecodable_estimate()},
+          {"gust_report", h.undecodable_gust_report()}};
 }
 }  // namespace
 
@@ -338,7 +351,7 @@ void LoggerService::write_outputs(const std::string& start_iso) {
   if (out.states >= 2) dist["run_wall_s"] = out.run_wall_s;
   // Counters from each service's last status.
   nlohmann::json services = nlohmann::json::object();
-  for (const std::string svc : {"plant", "indi", "nmpc", "bound", "standby"}) {
+  for (const std::string svc : {"plant", "indi", "nmpc", "bound", "standby", "gustsensor"}) {
     if (const auto h = board_->latest(svc)) {
       std::string host(h->host().data(), h->host().size());
       host = host.substr(0, host.find('\0'));

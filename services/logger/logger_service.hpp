@@ -81,6 +81,7 @@ class LoggerService {
   dds::ResidueReader residue_r_;
   dds::BoundReader bound_r_;
   dds::EstimateReader estimate_r_;
+  dds::GustReportReader report_r_;  // gustguard-gustsensor's (preview_nmpc)
   dds::StatusWriter<msg::LoggerStatus, msg::LoggerStatusPubSubType> status_w_;
   std::unique_ptr<dds::StatusBoard> board_;
   std::map<std::string, std::unique_ptr<logger::Table>> tables_;
@@ -89,7 +90,7 @@ class LoggerService {
   scheme::WriterGate state_writers_{1, 0.3, {"plant"}}, truth_writers_{1, 0.3, {"plant"}},
       plan_writers_{2, 0.3, {"nmpc", "standby"}}, cmd_writers_{1, 0.3, {"indi"}},
       residue_writers_{1, 0.3, {"indi"}}, bound_writers_{1, 0.3, {"bound"}},
-      estimate_writers_{1, 0.3, {"indi"}};
+      estimate_writers_{1, 0.3, {"indi"}}, report_writers_{1, 0.3, {"gustsensor"}};
   const scheme::TickOrder order_{s_};
   long newest_seq_ = -1;  // newest valid state seq of the run
   long states_kept_ = 0;  // valid state samples of the run (a repeat counts again)

@@ -59,6 +59,14 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool w
     estimate_r_ = std::make_unique<dds::EstimateReader>(node_.participant(), dds::topic::kEstimate,
                                                         dds::control_profile(clock_));
   }
+  if (closed_loop_ && s_.sensors.gust_preview.on &&
+      s_.controller.nmpc.disturbance_law == "preview") {
+    report_r_ = std::make_unique<dds::GustReportReader>(
+        node_.participant(), dds::topic::kGustReport, dds::control_profile(clock_));
+    sensor_ =
+        std::make_unique<model::GustSensor>(scenario::gust_sensor_config(s_), s_.gust, s_.dt_s);
+    report_newest_ = sensor_->first_sample() - 1;
+  }
   // Realtime: the commands tell how late plans arrive (latency compensation) and close the
   // clock-offset exchange.
   compensate_ = closed_loop_ && clock_ == Clock::kRealtime && s_.realtime.latency_compensation;
@@ -86,6 +94,12 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool w
       step();
     });
   }
+  if (report_r_) {
+    dds::serve(node_, *report_r_, inline_, m_, [this] {
+      take_reports();
+      step();
+    });
+  }
   board_.attach(node_);
   node_.set_status_publisher([this] { publish_status(); });
   dds::set_stop_handler([this] { node_.request_stop(); });
@@ -102,13 +116,15 @@ NmpcService::~NmpcService() {
   state_r_.stop_handler();
   bound_r_.stop_handler();
   if (estimate_r_) estimate_r_->stop_handler();
+  if (report_r_) report_r_->stop_handler();
 }
 
 void NmpcService::publish_status() {
   std::lock_guard<std::mutex> l(m_);
   msg::NmpcStatus st;
   auto& h = node_.health();
-  h.samples_in = state_r_.taken() + bound_r_.taken() + (estimate_r_ ? estimate_r_->taken() : 0);
+  h.samples_in = state_r_.taken() + bound_r_.taken() + (estimate_r_ ? estimate_r_->taken() : 0) +
+                 (report_r_ ? report_r_->taken() : 0);
   h.samples_out = plan_w_.written();
   h.rejected = rejections_.count() + board_.rejected();
   h.deadline_misses = plan_w_.deadline_misses();
@@ -169,6 +185,24 @@ void NmpcService::take_estimates() {
   }
 }
 
+void NmpcService::take_reports() {
+  if (!report_r_) return;
+  msg::GustReport gm;
+  dds::WriterId from{};
+  while (report_r_->take(gm, nullptr, &from)) {
+    if (!dds::admit(rejections_, *report_r_, report_writers_, from, gm, envelope_)) continue;
+    // The sensor reports each sample once, in order: an older or repeated one is not news.
+    if (gm.sample() <= report_newest_) {
+      rejections_.accept(
+          dds::topic::kGustReport, gm.hdr().seq(),
+          fmt::format("sample {} not after the newest report's {}", gm.sample(), report_newest_));
+      continue;
+    }
+    report_newest_ = static_cast<long>(gm.sample());
+    reports_.push_back(dds::to_gust_report(gm));
+  }
+}
+
 void NmpcService::take_commands() {
   if (!cmd_r_) return;
   msg::Command cm;
@@ -208,6 +242,15 @@ bool NmpcService::step() {
     }
     // Lockstep, disturbance-aware: indi's estimate of tick k too.
     if (clock_ == Clock::kLockstep && estimate_r_ && !estimates_.ready(k)) return false;
+    // Lockstep, preview: every report the sensor makes up to sample seq, while it is there.
+    if (clock_ == Clock::kLockstep && report_r_ &&
+        report_newest_ < sensor_->newest_report_through(seq) && report_r_->matched() >= 1) {
+      return false;
+    }
+    while (!reports_.empty() && reports_.front().seq <= seq) {
+      stage_->on_preview(reports_.front());
+      reports_.pop_front();
+    }
     // Latency compensation (realtime): solve from the state predicted over the delay plans have
     // had, for the tick the plan will apply from.
     model::State x = dds::to_state(st);
@@ -236,6 +279,7 @@ bool NmpcService::step() {
       have_last_plan_ = true;
     }
     ++solves_;
+    if (p.preview_steps == 0) ++preview_fallbacks_;
     solve_ms_last_ = p.solve_ms;
     solve_ms_max_ = std::max(solve_ms_max_, p.solve_ms);
     if (!p.usable()) {
@@ -299,13 +343,15 @@ int NmpcService::run() {
     take_states();
     take_bounds();
     take_estimates();
+    take_reports();
   };
   // plan: indi and logger; bound: the monitor's writer, when the bound is online.
   loop.outputs_matched = [this] {
     // The state reader too (best effort in realtime: it drops what comes before it matched).
     return plan_w_.matched() >= 2 && state_r_.matched() >= 1 &&
            (!s_.controller.wbar_online || bound_r_.matched() >= 1) &&
-           (!estimate_r_ || estimate_r_->matched() >= 1);
+           (!estimate_r_ || estimate_r_->matched() >= 1) &&
+           (!report_r_ || report_r_->matched() >= 1);
   };
   loop.step = [this] {
     std::lock_guard<std::mutex> l(m_);
@@ -316,8 +362,13 @@ int NmpcService::run() {
   dds::run_consumer(node_, board_, closed_loop_, loop);
   state_r_.stop_handler();
   bound_r_.stop_handler();
+  if (report_r_) report_r_->stop_handler();
   dds::wait_for_readers(node_, &board_, dds::kConsumerAckLimit,
                         [this](auto slice) { return plan_w_.wait_acked(slice); });
+  if (report_r_) {
+    spdlog::info("gust preview: {} reports, {} of {} solves without a fresh one (the decay law)",
+                 report_r_->taken(), preview_fallbacks_, solves_);
+  }
   if (cmd_r_) log_offset("at the end");
   spdlog::info(
       "done: {} solves, {} failed, {} ticks skipped, solve max {:.2f} ms, {} plan deadline "

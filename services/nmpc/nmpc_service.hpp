@@ -33,6 +33,7 @@ class NmpcService {
   void take_states();
   void take_bounds();
   void take_estimates();
+  void take_reports();   // preview_nmpc: the gust sensor's
   void take_commands();  // realtime with latency compensation: the delay of each plan
   bool step();           // false: waiting (lockstep: the bound of the tick before)
   void publish_status();
@@ -64,6 +65,17 @@ class NmpcService {
   // The disturbance-aware scheme only: indi's estimates (scheme::EstimateChoice).
   std::unique_ptr<dds::EstimateReader> estimate_r_;
   scheme::EstimateChoice estimates_;
+  // preview_nmpc only: the gust sensor's reports (gustguard-gustsensor), in sample order, given
+  // to the stage up to the sample each solve starts from (as the in-process runner gives them).
+  // Lockstep waits for the newest report the sensor makes up to that sample (`sensor_` knows
+  // which) while the sensor's writer is matched; a lost sensor leaves the worker to the decay
+  // law (Plan::preview_steps 0, counted).
+  std::unique_ptr<dds::GustReportReader> report_r_;
+  std::unique_ptr<model::GustSensor> sensor_;
+  std::deque<model::GustMeasurement> reports_;
+  long report_newest_ = 0;  // sample of the newest report taken (sensor_->first_sample() - 1: none)
+  std::uint64_t preview_fallbacks_ = 0;  // solves without a fresh preview
+  scheme::WriterGate report_writers_{1, 0.3, {"gustsensor"}};
   // Realtime with realtime.latency_compensation: the commands tell how late plans arrive.
   // Realtime: the commands also close the clock-offset exchange (scheme::ClockOffset).
   std::unique_ptr<dds::CommandReader> cmd_r_;

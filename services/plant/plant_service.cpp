@@ -47,6 +47,7 @@ PlantService::PlantService(const dds::ServiceOptions& opt, const Options& po)
     po_.expect = {"logger"};
     if (closed_loop_) po_.expect.insert(po_.expect.end(), {"indi", "nmpc", "bound"});
     if (closed_loop_ && opt.workers > 1) po_.expect.push_back("standby");
+    if (closed_loop_ && s_.sensors.gust_preview.on) po_.expect.push_back("gustsensor");
   }
   for (const auto& e : po_.expect) {
     if (e == "plant" || std::find(dds::service_names().begin(), dds::service_names().end(), e) ==
@@ -104,7 +105,8 @@ bool PlantService::start_barrier() {
   // of state and truth has matched, indi's command writer has matched us, and every expected
   // service says it is ready (its own writers have matched their readers).
   const int want_state = has(po_.expect, "indi") + has(po_.expect, "nmpc") +
-                         has(po_.expect, "logger") + has(po_.expect, "standby");
+                         has(po_.expect, "logger") + has(po_.expect, "standby") +
+                         has(po_.expect, "gustsensor");
   const int want_truth = has(po_.expect, "logger");
   const int want_cmd = closed_loop_ && has(po_.expect, "indi") ? 1 : 0;
   const auto t0 = steady_clock::now();

@@ -3,7 +3,7 @@
 # executables they run must be built: they depend on them.
 find_package(SQLite3 REQUIRED)
 set(gg_system_targets gustguard-sim gustguard-plant gustguard-logger gustguard-indi gustguard-nmpc
-    gustguard-bound gustguard-top gustguard-linkem)
+    gustguard-bound gustguard-top gustguard-linkem gustguard-gustsensor)
 
 gg_add_test(test_distributed system SOURCES test_distributed.cpp system_helpers.cpp trajectory_check.cpp
             LIBS nlohmann_json::nlohmann_json SQLite::SQLite3 TIMEOUT 600)

@@ -62,6 +62,12 @@ fs::path wrapped_bin(const fs::path& dir, const std::string& indi_args) {
 
 void PrintTo(const Scheme& s, std::ostream* os) { *os << s.name; }
 
+// deploy/scenarios/preview_nmpc_g4.yaml's controller and sensor.
+constexpr const char* kPreviewYaml =
+    "  wbar: 1200\n  preview_nmpc: {decay_s: 0.02, smooth_ms: 20, deadband_mps: 0.15}\n"
+    "sensors:\n  gust_preview: {lead_ms: 100, noise_fraction: 0.05, bandwidth_hz: 50, "
+    "rate_hz: 1000, seed: 1}\n";
+
 class LockstepEqualsInProcess : public ::testing::TestWithParam<Scheme> {};
 
 }  // namespace
@@ -111,6 +117,9 @@ INSTANTIATE_TEST_SUITE_P(
                              "  wbar: 1200\n  disturbance_aware_nmpc: {law: hold}\n", 29},
                       Scheme{"disturbance_aware_nmpc_online_decay", "disturbance_aware_nmpc",
                              "  wbar: online\n  disturbance_aware_nmpc: {law: decay}\n", 30},
+                      // The worker predicts with gustguard-gustsensor's reports (the gust
+                      // report topic) and indi rejects what the plan did not foresee.
+                      Scheme{"preview_nmpc", "preview_nmpc", kPreviewYaml, 33},
                       // A plant that is not the model (a softer spring, a weaker flap): the
                       // plant service flies plant.parameter_overrides, the controllers do not.
                       Scheme{"indi_robust_nmpc_online_mismatched_plant", "indi_robust_nmpc",
@@ -125,6 +134,49 @@ INSTANTIATE_TEST_SUITE_P(
                              "    c_lb: 1.679\n    k_a: [2.256, -22.1, 1315.5, -8580, 17289.7]\n",
                              32}),
     [](const auto& info) { return info.param.name; });
+
+// preview_nmpc with the sensor's reports stopped mid-run (an outage of gustguard-gustsensor's
+// reports from 0.1 s to 0.3 s): the worker takes the decay law for the solves the preview is
+// stale at, counted in the distributed summary as in-process, and still removes the LCO.
+TEST(Preview, ReportsStoppedMidRunFallBackCountedAsInProcess) {
+  for (const char* exe :
+       {"gustguard-indi", "gustguard-nmpc", "gustguard-bound", "gustguard-gustsensor"}) {
+    if (!have(exe)) GTEST_SKIP() << exe << " is not built yet";
+  }
+  TempDir tmp("preview-outage");
+  std::string yaml = kPreviewYaml;
+  const std::string key = "seed: 1}";
+  yaml.replace(yaml.find(key), key.size(), "seed: 1, outage_start_s: 0.1, outage_s: 0.2}");
+  const fs::path scenario = write_scenario(tmp.path(), "outage", "preview_nmpc", 5.0, yaml);
+  std::string out;
+  ASSERT_EQ(run(bin("gustguard-sim") + " --log-level warn --scenario " + scenario.string() +
+                    " --out " + (tmp.path() / "sim").string(),
+                &out),
+            0)
+      << out;
+  ASSERT_EQ(run(launch_cmd(scenario, tmp.path() / "dds", test_domain(35)), &out), 0) << out;
+  EXPECT_NE(out.find("gustsensor"), std::string::npos) << "launch.sh did not start the sensor";
+  expect_same_trajectory(tmp.path() / "sim" / "trajectory.csv",
+                         tmp.path() / "dds" / "trajectory.csv", "preview_outage");
+  const auto sim = read_json(tmp.path() / "sim" / "summary.json");
+  const auto dds = read_json(tmp.path() / "dds" / "summary.json");
+  // Ticks 11-30 (0.105-0.3 s): the newest report more than 5 ms old.
+  EXPECT_EQ(sim["preview"]["fallback_solves"], 20);
+  EXPECT_EQ(dds["preview"]["fallback_solves"], sim["preview"]["fallback_solves"]);
+  EXPECT_EQ(dds["preview"]["solves"], sim["preview"]["solves"]);
+  EXPECT_LT(dds["lco_pitch_amplitude_deg"].get<double>(), 0.01);
+  // The logger recorded the reports: none of the outage's samples.
+  sqlite3* db = nullptr;
+  ASSERT_EQ(
+      sqlite3_open_v2((tmp.path() / "dds" / "log.db").c_str(), &db, SQLITE_OPEN_READONLY, nullptr),
+      SQLITE_OK);
+  // Samples -100 .. 5000 but those of [0.1 s, 0.1 s + 0.2 s): 100 .. 300 (0.1 + 0.2 > 0.3 in
+  // doubles).
+  EXPECT_EQ(query_int(db, "SELECT count(*) FROM gust_report WHERE sample >= 100 AND sample <= 300"),
+            0);
+  EXPECT_EQ(query_int(db, "SELECT count(*) FROM gust_report"), 5101 - 201);
+  sqlite3_close(db);
+}
 
 // The logger loses nothing: every state seq from the first to the last, every plan of the
 // worker's ticks and every command; --export turns the database into CSV files.

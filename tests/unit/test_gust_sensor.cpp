@@ -109,5 +109,27 @@ TEST(gust_sensor, reports_at_its_rate_and_not_in_an_outage) {
   EXPECT_EQ(r[37].gust_mps, all[200].gust_mps);
 }
 
+// What a reader waits for before it solves from sample seq (the worker in lockstep): the newest
+// sample the sensor reports on through seq, the same as the reports step() gives.
+TEST(gust_sensor, newest_report_through_is_the_newest_report_step_gives) {
+  const Gust g{4.0, 2.0, 0.0};
+  GustSensorConfig c;
+  c.lead_s = 0.0125;
+  c.period_samples = 4;
+  c.outage_start_s = 0.1;
+  c.outage_s = 0.05;
+  GustSensor s(c, g, kDt);
+  const GustSensor fresh(c, g, kDt);
+  long newest = fresh.first_sample() - 1;
+  EXPECT_EQ(fresh.first_sample(), -13);
+  for (long seq = 0; seq < 300; ++seq) {
+    s.step(seq, [&](const GustMeasurement& m) { newest = m.seq; });
+    ASSERT_EQ(fresh.newest_report_through(seq), newest) << "seq " << seq;
+  }
+  EXPECT_EQ(fresh.newest_report_through(120), 96);       // the outage [100, 150) reports nothing
+  EXPECT_EQ(fresh.newest_report_through(-13), -13 - 1);  // -13 is off the period: none yet
+  EXPECT_EQ(fresh.newest_report_through(-12), -12);
+}
+
 }  // namespace
 }  // namespace gustguard::model

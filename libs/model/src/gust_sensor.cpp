@@ -19,13 +19,25 @@ bool GustSensor::sample(long i, GustMeasurement* m) {
   // Every sample draws, reported or not, so that the noise of a report does not depend on the
   // rate or the outage before it.
   const double noise = c_.noise_std_mps > 0.0 ? c_.noise_std_mps * normal_(rng_) : 0.0;
-  const long p = c_.period_samples;
-  if (((i % p) + p) % p != 0) return false;
-  if (c_.outage_s > 0.0 && t >= c_.outage_start_s && t < c_.outage_start_s + c_.outage_s) {
-    return false;
-  }
+  if (!reports_at(i)) return false;
   *m = GustMeasurement{i, t, c_.lead_s, y_ + noise};
   return true;
+}
+
+bool GustSensor::reports_at(long i) const {
+  const long p = c_.period_samples;
+  if (((i % p) + p) % p != 0) return false;
+  const double t = static_cast<double>(i) * dt_;  // [s]
+  return !(c_.outage_s > 0.0 && t >= c_.outage_start_s && t < c_.outage_start_s + c_.outage_s);
+}
+
+long GustSensor::newest_report_through(long seq) const {
+  const long p = c_.period_samples, first = first_sample();
+  // Down from the last sample on the period: at most an outage's worth of periods.
+  for (long i = seq - (((seq % p) + p) % p); i >= first; i -= p) {
+    if (reports_at(i)) return i;
+  }
+  return first - 1;
 }
 
 }  // namespace gustguard::model

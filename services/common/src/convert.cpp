@@ -19,7 +19,8 @@ static_assert(fields::members_are<msg::Truth>({"hdr", "x", "gust_mps", "beta_c",
               "msg::Truth changed in the IDL: update check(Truth)");
 static_assert(fields::members_are<msg::Plan>({"hdr", "horizon", "step_s", "wbar", "w_h", "w_alpha",
                                               "u", "x", "alpha_lo", "alpha_hi", "slack", "status",
-                                              "iterations", "solve_ms", "cost", "source"}),
+                                              "iterations", "solve_ms", "cost", "source",
+                                              "preview_steps", "preview_gust"}),
               "msg::Plan changed in the IDL: update check(Plan), to_plan, from_plan");
 static_assert(fields::members_are<msg::Command>({"hdr", "beta_c", "u0", "beta_ref", "beta_d",
                                                  "beta_f", "plan_age", "plan_tick", "plan_step",
@@ -32,6 +33,9 @@ static_assert(fields::members_are<msg::Residue>({"hdr", "w_h", "w_alpha", "w_res
 static_assert(fields::members_are<msg::Estimate>({"hdr", "w_h", "w_alpha", "valid"}),
               "msg::Estimate changed in the IDL: update check(Estimate), to_estimate, "
               "from_estimate");
+static_assert(fields::members_are<msg::GustReport>({"hdr", "sample", "t_s", "lead_s", "gust_mps"}),
+              "msg::GustReport changed in the IDL: update check(GustReport), to_gust_report, "
+              "from_gust_report");
 static_assert(fields::members_are<msg::Bound>({"hdr", "wbar", "window_fill"}),
               "msg::Bound changed in the IDL: update check(Bound), to_bound, from_bound");
 // The arrays hold what the library types hold.
@@ -41,6 +45,7 @@ static_assert(fields::extent<decltype(msg::Plan().u())> == nmpc::kMaxHorizon);
 static_assert(fields::extent<decltype(msg::Plan().alpha_lo())> == nmpc::kMaxHorizon);
 static_assert(fields::extent<decltype(msg::Plan().alpha_hi())> == nmpc::kMaxHorizon);
 static_assert(fields::extent<decltype(msg::Plan().slack())> == nmpc::kMaxHorizon);
+static_assert(fields::extent<decltype(msg::Plan().preview_gust())> == nmpc::kMaxHorizon);
 static_assert(fields::extent<decltype(msg::Plan().x())> ==
               std::tuple_size_v<decltype(nmpc::Plan::x)>);
 static_assert(fields::extent<decltype(msg::Plan().x()[0])> == model::kNx);
@@ -80,6 +85,8 @@ nmpc::Plan to_plan(const msg::Plan& m) {
   p.solve_ms = m.solve_ms();
   p.cost = m.cost();
   p.source = m.source();
+  p.preview_steps = m.preview_steps();
+  for (int i = 0; i < nmpc::kMaxHorizon; ++i) p.preview_gust[i] = m.preview_gust()[i];
   return p;
 }
 
@@ -103,6 +110,19 @@ void from_plan(const nmpc::Plan& p, msg::Plan* m) {
   m->solve_ms(p.solve_ms);
   m->cost(p.cost);
   m->source(static_cast<uint16_t>(p.source));
+  m->preview_steps(static_cast<int16_t>(p.preview_steps));
+  for (int i = 0; i < nmpc::kMaxHorizon; ++i) m->preview_gust()[i] = p.preview_gust[i];
+}
+
+model::GustMeasurement to_gust_report(const msg::GustReport& m) {
+  return model::GustMeasurement{static_cast<long>(m.sample()), m.t_s(), m.lead_s(), m.gust_mps()};
+}
+
+void from_gust_report(const model::GustMeasurement& g, msg::GustReport* m) {
+  m->sample(g.seq);
+  m->t_s(g.t_s);
+  m->lead_s(g.lead_s);
+  m->gust_mps(g.gust_mps);
 }
 
 scheme::CommandSample to_command(const msg::Command& m) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gustguard/model/gust_sensor.hpp"
 #include "gustguard/model/rk4.hpp"
 #include "gustguard/model/wing_model.hpp"
 #include "gustguard/nmpc/plan.hpp"
@@ -121,6 +122,14 @@ void fill_configured(const scenario::Scenario& s, Envelope* e) {
   e->step_s = s.controller.nmpc.step_s;
   e->max_iterations = s.controller.nmpc.max_iterations;
   e->window_fill_max = std::lround(s.bound.window_s / s.controller.control_period_s) + 1;
+  if (s.sensors.gust_preview.on) {
+    const model::GustSensorConfig g = scenario::gust_sensor_config(s);
+    e->preview = true;
+    e->preview_lead_s = g.lead_s;
+    e->preview_first_sample = model::GustSensor(g, s.gust, s.dt_s).first_sample();
+    // The lag stays within the gust's range; the noise within kNoiseSigmas deviations.
+    e->preview_gust_max = s.gust.amplitude_mps * (1.0 + 1e-12) + kNoiseSigmas * g.noise_std_mps;
+  }
 }
 
 }  // namespace

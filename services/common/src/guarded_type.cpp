@@ -22,6 +22,8 @@ const char* to_string(TopicKind k) {
       return "status";
     case TopicKind::kEstimate:
       return "estimate";
+    case TopicKind::kGustReport:
+      return "gust_report";
   }
   return "?";
 }

@@ -151,7 +151,8 @@ static_assert(fields::members_are<msg::ServiceHealth>({"version",
                                                        "undecodable_residue",
                                                        "undecodable_bound",
                                                        "undecodable_status",
-                                                       "undecodable_estimate"}),
+                                                       "undecodable_estimate",
+                                                       "undecodable_gust_report"}),
               "msg::ServiceHealth changed in the IDL: update Node::fill");
 
 void Node::fill(msg::ServiceHealth& h) const {
@@ -178,6 +179,7 @@ void Node::fill(msg::ServiceHealth& h) const {
   h.undecodable_residue(p.undecodable(TopicKind::kResidue));
   h.undecodable_bound(p.undecodable(TopicKind::kBound));
   h.undecodable_estimate(p.undecodable(TopicKind::kEstimate));
+  h.undecodable_gust_report(p.undecodable(TopicKind::kGustReport));
   h.undecodable_status(p.undecodable(TopicKind::kStatus));
 }
 

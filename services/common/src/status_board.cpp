@@ -64,6 +64,9 @@ std::unique_ptr<StatusBoard::Entry> make_entry(Participant& p, const std::string
   if (s == "bound")
     return std::make_unique<TypedEntry<msg::BoundStatus, msg::BoundStatusPubSubType>>(p, s,
                                                                                       profile);
+  if (s == "gustsensor")
+    return std::make_unique<TypedEntry<msg::GustSensorStatus, msg::GustSensorStatusPubSubType>>(
+        p, s, profile);
   if (s == "logger")
     return std::make_unique<TypedEntry<msg::LoggerStatus, msg::LoggerStatusPubSubType>>(p, s,
                                                                                         profile);

@@ -96,6 +96,15 @@ std::string check(const msg::Plan& m, const Envelope& e) {
   }
   GG_CHECK(within(m.solve_ms(), 0.0, 1.0e9, "solve_ms"));
   if (!std::isfinite(m.cost())) return "cost is not finite";
+  // What the prediction took from a gust preview: only a run with a sensor has any.
+  if (m.preview_steps() < -1 || m.preview_steps() > m.horizon() ||
+      (m.preview_steps() > 0 && !e.preview)) {
+    return fmt::format("preview_steps {} (horizon {}, {} gust preview)", m.preview_steps(),
+                       m.horizon(), e.preview ? "a" : "no");
+  }
+  for (int i = 0; i < m.preview_steps(); ++i) {
+    GG_CHECK(within(m.preview_gust()[i], e.preview_gust_max, "preview_gust"));
+  }
   // A failed solve's numbers are not used; a usable one's must all be sound.
   if (usable(m.status())) {
     GG_CHECK(check_x(m.x()[0], e.prediction, "x*_0"));
@@ -138,6 +147,24 @@ std::string check(const msg::Estimate& m, const Envelope& e) {
   if (!m.valid()) return {};  // an unsettled estimate's numbers are not used
   GG_CHECK(within(m.w_h(), e.disturbance[0], "w_h"));
   return within(m.w_alpha(), e.disturbance[1], "w_alpha");
+}
+
+std::string check(const msg::GustReport& m, const Envelope& e) {
+  GG_CHECK(check(m.hdr(), e));
+  if (!e.preview) return "a gust report in a run without sensors.gust_preview";
+  if (m.hdr().tick() != -1)
+    return fmt::format("tick {} (a gust report has none: -1)", m.hdr().tick());
+  // Reported on the way to the sample the sensor stepped to, from its first one on.
+  if (m.sample() > m.hdr().seq() || m.sample() < e.preview_first_sample) {
+    return fmt::format("sample {} outside [{}, seq {}]", m.sample(), e.preview_first_sample,
+                       m.hdr().seq());
+  }
+  const double t = static_cast<double>(m.sample()) * e.dt_s;  // [s]
+  GG_CHECK(within(m.t_s(), t - 1e-6, t + 1e-6, "t_s (sample dt)"));
+  if (!(std::fabs(m.lead_s() - e.preview_lead_s) <= 1e-9)) {
+    return fmt::format("lead_s {} (this run's sensor leads by {})", m.lead_s(), e.preview_lead_s);
+  }
+  return within(m.gust_mps(), e.preview_gust_max, "gust_mps");
 }
 
 std::string check(const msg::Bound& m, const Envelope& e) {

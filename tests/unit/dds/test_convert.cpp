@@ -145,3 +145,26 @@ TEST(Convert, EstimateRoundTrips) {
   EXPECT_EQ(e2.w_alpha, e.w_alpha);
   EXPECT_EQ(e2.valid, e.valid);
 }
+
+TEST(Convert, PlanPreviewAndGustReportRoundTrip) {
+  nmpc::Plan p;
+  p.preview_steps = 20;
+  for (int i = 0; i < nmpc::kMaxHorizon; ++i) p.preview_gust[i] = 0.125 * i;
+  msg::Plan m;
+  ggdds::from_plan(p, &m);
+  const nmpc::Plan q = ggdds::to_plan(m);
+  EXPECT_EQ(q.preview_steps, 20);
+  EXPECT_EQ(q.preview_gust, p.preview_gust);
+  p.preview_steps = -1;
+  ggdds::from_plan(p, &m);
+  EXPECT_EQ(ggdds::to_plan(m).preview_steps, -1);
+
+  const model::GustMeasurement g{-37, -0.037, 0.1, 3.25};
+  msg::GustReport r;
+  ggdds::from_gust_report(g, &r);
+  const model::GustMeasurement h = ggdds::to_gust_report(r);
+  EXPECT_EQ(h.seq, g.seq);
+  EXPECT_EQ(h.t_s, g.t_s);
+  EXPECT_EQ(h.lead_s, g.lead_s);
+  EXPECT_EQ(h.gust_mps, g.gust_mps);
+}

@@ -222,11 +222,13 @@ GG_FIELDS_TESTS(Command)
 GG_FIELDS_TESTS(Residue)
 GG_FIELDS_TESTS(Bound)
 GG_FIELDS_TESTS(Estimate)
+GG_FIELDS_TESTS(GustReport)
 GG_FIELDS_TESTS(ServiceHealth)
 GG_FIELDS_TESTS(PlantStatus)
 GG_FIELDS_TESTS(IndiStatus)
 GG_FIELDS_TESTS(NmpcStatus)
 GG_FIELDS_TESTS(BoundStatus)
+GG_FIELDS_TESTS(GustSensorStatus)
 GG_FIELDS_TESTS(LoggerStatus)
 
 TEST(FieldsCheck, AssignConvertsNumbersAndCutsStrings) {

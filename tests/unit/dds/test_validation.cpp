@@ -188,3 +188,44 @@ TEST(Validation, StatusWithAnUnknownStateIsRejected) {
   h.version(1);
   EXPECT_NE(ggdds::check(h).find("IDL version"), std::string::npos);
 }
+
+// A gust sensor's report: only in a run with sensors.gust_preview, with this run's lead, stamped
+// at its sample, and no further from still air than the gust and its noise reach.
+TEST(Validation, GustReportsAreThoseOfThisRunsSensor) {
+  msg::GustReport none;
+  ggdds::stamp(none.hdr(), 0, -1, 0.0);
+  EXPECT_NE(ggdds::check(none, env()).find("sensors.gust_preview"), std::string::npos);
+  static const scenario::Scenario s = scenario::load_scenario(
+      std::string(GUSTGUARD_SOURCE_DIR) + "/deploy/scenarios/preview_nmpc_g4.yaml");
+  const ggdds::Envelope e = ggdds::envelope_of(s);
+  ASSERT_TRUE(e.preview);
+  EXPECT_EQ(e.preview_first_sample, -100);  // 100 ms ahead: the first step reports from -0.1 s
+  msg::GustReport m;
+  ggdds::stamp(m.hdr(), 0, -1, 0.0);
+  m.sample(-100);
+  m.t_s(-0.1);
+  m.lead_s(0.1);
+  m.gust_mps(4.5);  // 4 m/s and 5 % noise
+  EXPECT_EQ(ggdds::check(m, e), "");
+  m.sample(1);  // after the sample the sensor had stepped to
+  EXPECT_NE(ggdds::check(m, e).find("sample"), std::string::npos);
+  m.sample(-101);
+  EXPECT_NE(ggdds::check(m, e).find("sample"), std::string::npos);
+  m.sample(-100);
+  m.t_s(-0.2);
+  EXPECT_NE(ggdds::check(m, e).find("t_s"), std::string::npos);
+  m.t_s(-0.1);
+  m.lead_s(0.05);
+  EXPECT_NE(ggdds::check(m, e).find("lead_s"), std::string::npos);
+  m.lead_s(0.1);
+  m.gust_mps(8.0);
+  EXPECT_NE(ggdds::check(m, e).find("gust_mps"), std::string::npos);
+  m.gust_mps(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_NE(ggdds::check(m, e).find("gust_mps"), std::string::npos);
+  // A plan's preview: a headline (no sensor) plan carries none.
+  msg::Plan p = plan(100);
+  p.preview_steps(-1);
+  EXPECT_EQ(ggdds::check(p, env()), "");
+  p.preview_steps(3);
+  EXPECT_NE(ggdds::check(p, env()).find("preview_steps"), std::string::npos);
+}

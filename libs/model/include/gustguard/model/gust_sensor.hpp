@@ -44,7 +44,7 @@ class GustSensor {
   template <class Report>
   void step(long seq, Report&& report) {
     if (!started_) {
-      next_ = -static_cast<long>(std::ceil(c_.lead_s / dt_ - 1e-9));
+      next_ = first_sample();
       started_ = true;
       y_ = gust_.velocity(static_cast<double>(next_) * dt_ + c_.lead_s);  // settled on its air
     }
@@ -56,6 +56,13 @@ class GustSensor {
 
   const GustSensorConfig& config() const { return c_; }
 
+  // The sample of the sensor's first report (the first step starts lead_s before time 0).
+  long first_sample() const { return -static_cast<long>(std::ceil(c_.lead_s / dt_ - 1e-9)); }
+  // The newest sample at or before seq the sensor reports on (its period, outside an outage),
+  // or first_sample() - 1 if none: what a reader of its reports waits for before it solves from
+  // sample seq (the gustguard-nmpc worker in lockstep). Needs no step().
+  long newest_report_through(long seq) const;
+
  private:
   GustSensorConfig c_;
   Gust gust_;
@@ -63,6 +70,7 @@ class GustSensor {
   double a_;   // [-] lag's update gain per sample, 1 - exp(-dt / T); 1 without a lag
   // Sample i: the lag advances and the noise is drawn; true with a report in *m.
   bool sample(long i, GustMeasurement* m);
+  bool reports_at(long i) const;  // on the period, outside an outage
 
   double y_ = 0.0;  // [m/s] the lagged gust
   bool started_ = false;

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "gustguard/dds/validation.hpp"
+#include "gustguard/model/gust_sensor.hpp"
 #include "gustguard/model/types.hpp"
 #include "gustguard/nmpc/plan.hpp"
 #include "gustguard/scheme/stages.hpp"
@@ -25,6 +26,10 @@ void from_residue(const scheme::ResidueSample& r, msg::Residue* m);
 
 scheme::EstimateSample to_estimate(const msg::Estimate& m);
 void from_estimate(const scheme::EstimateSample& e, msg::Estimate* m);
+
+// A gust sensor's report (header: the sample the sensor stepped to, filled by the caller).
+model::GustMeasurement to_gust_report(const msg::GustReport& m);
+void from_gust_report(const model::GustMeasurement& g, msg::GustReport* m);
 
 scheme::BoundSample to_bound(const msg::Bound& m);
 void from_bound(const scheme::BoundSample& b, msg::Bound* m);

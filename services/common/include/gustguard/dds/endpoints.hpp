@@ -213,4 +213,6 @@ using BoundWriter = Writer<msg::Bound, msg::BoundPubSubType>;
 using BoundReader = Reader<msg::Bound, msg::BoundPubSubType>;
 using EstimateWriter = Writer<msg::Estimate, msg::EstimatePubSubType>;
 using EstimateReader = Reader<msg::Estimate, msg::EstimatePubSubType>;
+using GustReportWriter = Writer<msg::GustReport, msg::GustReportPubSubType>;
+using GustReportReader = Reader<msg::GustReport, msg::GustReportPubSubType>;
 }  // namespace gustguard::dds

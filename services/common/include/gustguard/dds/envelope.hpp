@@ -29,6 +29,12 @@ struct Envelope {
   double step_s = 0.0;                  // [s] a plan's T / N
   int max_iterations = 0;               // Ipopt's limit
   long window_fill_max = 0;             // residues a bound's window can hold
+  // sensors.gust_preview (a GustReport): the sensor's lead, its first report's sample (the
+  // first step reports the lead before time 0) and |gust_mps| (the gust plus its noise).
+  bool preview = false;
+  double preview_lead_s = 0.0;    // [s]
+  long preview_first_sample = 0;  // [-]
+  double preview_gust_max = 0.0;  // [m/s]
   // The worst case did not stay finite (a scenario far outside the model's range): the envelope
   // is then the loose one below, and `why` says so.
   bool diverged = false;

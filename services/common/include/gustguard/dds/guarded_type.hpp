@@ -28,9 +28,10 @@ enum class TopicKind : int {
   kResidue,
   kBound,
   kStatus,
-  kEstimate
+  kEstimate,
+  kGustReport
 };
-inline constexpr int kTopicKinds = 8;
+inline constexpr int kTopicKinds = 9;
 const char* to_string(TopicKind k);  // "state", ..., "status"
 
 template <class Msg>
@@ -42,6 +43,7 @@ constexpr TopicKind topic_kind() {
   if constexpr (std::is_same_v<Msg, msg::Residue>) return TopicKind::kResidue;
   if constexpr (std::is_same_v<Msg, msg::Bound>) return TopicKind::kBound;
   if constexpr (std::is_same_v<Msg, msg::Estimate>) return TopicKind::kEstimate;
+  if constexpr (std::is_same_v<Msg, msg::GustReport>) return TopicKind::kGustReport;
   return TopicKind::kStatus;
 }
 

@@ -45,10 +45,12 @@ inline constexpr const char* kCommand = "gustguard/command";
 inline constexpr const char* kResidue = "gustguard/residue";
 inline constexpr const char* kBound = "gustguard/bound";
 inline constexpr const char* kEstimate = "gustguard/estimate";
+inline constexpr const char* kGustReport = "gustguard/gust_report";  // gustguard-gustsensor's
 }  // namespace topic
 std::string status_topic(const std::string& service);
 inline const std::vector<std::string>& service_names() {
-  static const std::vector<std::string> n = {"plant", "indi", "nmpc", "bound", "logger", "standby"};
+  static const std::vector<std::string> n = {"plant",  "indi",    "nmpc",      "bound",
+                                             "logger", "standby", "gustsensor"};
   return n;
 }
 

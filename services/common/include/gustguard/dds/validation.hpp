@@ -20,6 +20,7 @@ std::string check(const msg::Plan& m, const Envelope& e);
 std::string check(const msg::Command& m, const Envelope& e);
 std::string check(const msg::Residue& m, const Envelope& e);
 std::string check(const msg::Estimate& m, const Envelope& e);
+std::string check(const msg::GustReport& m, const Envelope& e);
 std::string check(const msg::Bound& m, const Envelope& e);
 // A status: IDL version, a known service state and clock.
 std::string check(const msg::ServiceHealth& h);

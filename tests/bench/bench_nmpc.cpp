@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
   int substeps = 0, full_warm = -100, hess_sub = 0, horizon = 0;
   std::string hessian = "default", trace, formulation = "default", law = "none";
   double decay_s = 0.05;
+  std::string against;  // a second law solved beside the first, tick by tick
   // --disturbance preview: the gust sensor of deploy/scenarios/preview_nmpc_g4.yaml.
   double lead_ms = 100.0, noise = 0.05, bandwidth_hz = 50.0, smooth_ms = 20.0, deadband = 0.15;
   std::vector<std::string> opts;
@@ -120,6 +121,12 @@ int main(int argc, char** argv) {
   cli.add_option("--smooth-ms", smooth_ms, "--disturbance preview: averaging window [ms]");
   cli.add_option("--deadband-mps", deadband, "--disturbance preview: still-air band [m/s]");
   cli.add_option("--decay-s", decay_s, "time constant of --disturbance decay [s]");
+  cli.add_option("--against", against,
+                 "a second law (none | hold | decay) solved over the same states, alternating "
+                 "solve by solve with the first on a solver of its own, so that both see the same "
+                 "load: its medians, p99s and the ratios (--disturbance preview against decay: "
+                 "the solve with the preview against without)")
+      ->check(CLI::IsMember({"none", "hold", "decay"}));
   cli.add_flag("--malloc-tuning", malloc_tuning, "mallopt trim/mmap thresholds at construction");
   cli.add_option("--opt", opts, "extra Ipopt option 'name value' for the tuned solver");
   std::vector<std::string> primal_opts;
@@ -287,6 +294,26 @@ int main(int argc, char** argv) {
     o.quiet_ipopt_clock = !tuned.quiet_ipopt_clock;
     other = solve_all(o);
   }
+  // 2c. --against: the other law over the same states, alternating with the first law's solves
+  //     (two solvers, each warm-started in sequence as in the loop; no preview for the other).
+  Stats first, second;
+  if (!against.empty()) {
+    nmpc::SolverOptions o = tuned;
+    o.ocp.disturbance.law = against == "hold"    ? nmpc::DisturbanceLaw::kHold
+                            : against == "decay" ? nmpc::DisturbanceLaw::kDecay
+                                                 : nmpc::DisturbanceLaw::kNone;
+    nmpc::Solver a(params, tuned), b(params, o);
+    for (size_t k = 0; k < states.size(); ++k) {
+      double c0 = thread_cpu_ms();
+      const nmpc::Plan& pa = a.solve(states[k], wbar, inputs[k]);
+      first.add(pa, thread_cpu_ms() - c0);
+      nmpc::DisturbanceInput d = inputs[k];
+      d.preview = nullptr;
+      c0 = thread_cpu_ms();
+      const nmpc::Plan& pb = b.solve(states[k], wbar, d);
+      second.add(pb, thread_cpu_ms() - c0);
+    }
+  }
   // 3. Baseline.
   Stats bl;
   if (!no_baseline) bl = solve_all(base);
@@ -318,6 +345,10 @@ int main(int argc, char** argv) {
     dump(tuned.quiet_ipopt_clock ? "tuned, kernel getrusage" : "tuned, quiet getrusage", other);
   }
   if (!no_baseline) dump("baseline", bl);
+  if (!against.empty()) {
+    dump((law + ", alternating").c_str(), first);
+    dump((against + ", alternating").c_str(), second);
+  }
 
   nlohmann::json j = {{"solves", best.ms.size()},
                       {"horizon", tuned.ocp.horizon},
@@ -354,6 +385,24 @@ int main(int argc, char** argv) {
   if (!no_baseline) {
     j["baseline_median_ms"] = bl.pct(0.5);
     j["speedup_median"] = bl.pct(0.5) / best.pct(0.5);
+  }
+  if (!against.empty()) {
+    auto figures = [](const Stats& s) {
+      return nlohmann::json{{"median_ms", s.pct(0.5)},
+                            {"p99_ms", s.pct(0.99)},
+                            {"max_ms", s.pct(1.0)},
+                            {"cpu_median_ms", s.pct(0.5, true)},
+                            {"cpu_p99_ms", s.pct(0.99, true)},
+                            {"cpu_max_ms", s.pct(1.0, true)},
+                            {"mean_iterations", s.mean_iters()},
+                            {"failures", s.failures}};
+    };
+    j["alternating"] = {{law, figures(first)},
+                        {against, figures(second)},
+                        {"median_ratio", first.pct(0.5) / second.pct(0.5)},
+                        {"p99_ratio", first.pct(0.99) / second.pct(0.99)},
+                        {"cpu_median_ratio", first.pct(0.5, true) / second.pct(0.5, true)},
+                        {"cpu_p99_ratio", first.pct(0.99, true) / second.pct(0.99, true)}};
   }
   std::cout << j.dump() << std::endl;
   return best.failures == 0 ? 0 : 1;

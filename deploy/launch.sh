@@ -47,7 +47,8 @@
 # --keep-awake (realtime only): one SCHED_IDLE busy loop per CPU for the run, so that no vCPU
 # halts; on a VM a halted vCPU wakes late (docs/architecture.md, "Keeping the CPUs awake"). It
 # takes every idle cycle of the machine, and never a cycle another task wants.
-# Realtime runs put plant, indi, bound and the NMPC worker on SCHED_FIFO (80, 70, 60, 50; --no-rt:
+# Realtime runs put plant, indi, bound, the gust sensor and the NMPC worker on SCHED_FIFO (80, 70,
+# 60, 60, 50; --no-rt:
 # all at normal priority; --worker-priority P: the worker at P, 0 for normal priority). A solve
 # stops at its budget (8 ms of each 10), so the worker leaves a CPU at least a fifth of the
 # time. The logger stays at normal priority, at nice 19 in both clocks.
@@ -56,7 +57,7 @@
 # is complete however loaded the machine (docs/decisions/0024-journal-beside-the-network.md;
 # --no-journal: the network's record only).
 # Realtime runs also pin (on two CPUs or more; --no-pin: they float, --pin: fail without two):
-# plant, indi and bound on the first CPU this script may use, the worker on the second, the
+# plant, indi, bound and the gust sensor on the first CPU this script may use, the worker on the second, the
 # logger anywhere. indi is then woken on the plant's CPU, not through another CPU's interrupt,
 # and the worker has a CPU of its own (docs/architecture.md, "Pinning").
 # --secure (or the scenario's security.dds: true): DDS Security, each service authenticated by a
@@ -235,7 +236,7 @@ declare -A svc_cpu=()
 if [ $pin = 1 ]; then
   read -r cpu_control cpu_worker < <(python3 -c 'import os; c = sorted(os.sched_getaffinity(0)); print(*c[:2])')
   if [ -n "${cpu_worker:-}" ]; then
-    svc_cpu=([plant]=$cpu_control [indi]=$cpu_control [bound]=$cpu_control [nmpc]=$cpu_worker [standby]=$cpu_worker)
+    svc_cpu=([plant]=$cpu_control [indi]=$cpu_control [bound]=$cpu_control [gustsensor]=$cpu_control [nmpc]=$cpu_worker [standby]=$cpu_worker)
   elif [ "$pin_asked" = 1 ]; then
     die "--pin needs two CPUs; this process may use only CPU ${cpu_control:-?}"
   else

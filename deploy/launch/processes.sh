@@ -97,7 +97,7 @@ start_service() {
   # Realtime: the plant's own record of what it wrote, merged by the logger (decision 0024).
   if [ "$s" = plant ] && [ "$clock" = realtime ] && [ $journal = 1 ]; then args+=(--journal "$out/journal"); fi
   if [ "$clock" = realtime ] && [ $rt = 1 ]; then
-    case "$s" in plant) args+=(--rt-priority 80) ;; indi) args+=(--rt-priority 70) ;; bound) args+=(--rt-priority 60) ;; nmpc|standby) if [ "$worker_prio" -gt 0 ]; then args+=(--rt-priority "$worker_prio"); else args+=(--lock-memory); fi ;; esac
+    case "$s" in plant) args+=(--rt-priority 80) ;; indi) args+=(--rt-priority 70) ;; bound|gustsensor) args+=(--rt-priority 60) ;; nmpc|standby) if [ "$worker_prio" -gt 0 ]; then args+=(--rt-priority "$worker_prio"); else args+=(--lock-memory); fi ;; esac
   fi
   # ip netns exec execs the service (same pid): signals and exit codes are the service's.
   if [ -n "${svc_netns[$s]:-}" ]; then args=(ip netns exec "${svc_netns[$s]}" "${args[@]}"); fi

@@ -144,6 +144,8 @@ Bridge::Bridge(const dds::ServiceOptions& opt, const Options& bo)
       std::make_unique<TypedTap<msg::Bound, msg::BoundPubSubType>>(p, kBound, channel_of(kBound)));
   taps_.push_back(std::make_unique<TypedTap<msg::Estimate, msg::EstimatePubSubType>>(
       p, kEstimate, channel_of(kEstimate)));
+  taps_.push_back(std::make_unique<TypedTap<msg::GustReport, msg::GustReportPubSubType>>(
+      p, kGustReport, channel_of(kGustReport)));
   for (const auto& svc : dds::service_names())
     status_channel_[svc] = channel_of(dds::status_topic(svc));
   for (auto& tap : taps_) node_.attach(tap->condition());

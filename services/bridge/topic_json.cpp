@@ -66,6 +66,8 @@ const std::vector<TopicInfo>& topics() {
       info<msg::BoundStatus>("gustguard/status/bound", "status_bound"),
       info<msg::LoggerStatus>("gustguard/status/logger", "status_logger"),
       info<msg::NmpcStatus>("gustguard/status/standby", "status_standby"),
+      info<msg::GustReport>("gustguard/gust_report", "gust_report"),
+      info<msg::GustSensorStatus>("gustguard/status/gustsensor", "status_gustsensor"),
   };
   return t;
 }

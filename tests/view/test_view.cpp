@@ -76,11 +76,11 @@ std::vector<std::string> launch_argv(const fs::path& scenario, const fs::path& o
 }
 
 const std::vector<std::string> kTopics = {
-    "gustguard/state",         "gustguard/truth",        "gustguard/plan",
-    "gustguard/command",       "gustguard/residue",      "gustguard/bound",
-    "gustguard/estimate",      "gustguard/status/plant", "gustguard/status/indi",
-    "gustguard/status/nmpc",   "gustguard/status/bound", "gustguard/status/logger",
-    "gustguard/status/standby"};
+    "gustguard/state",          "gustguard/truth",        "gustguard/plan",
+    "gustguard/command",        "gustguard/residue",      "gustguard/bound",
+    "gustguard/estimate",       "gustguard/status/plant", "gustguard/status/indi",
+    "gustguard/status/nmpc",    "gustguard/status/bound", "gustguard/status/logger",
+    "gustguard/status/standby", "gustguard/gust_report",  "gustguard/status/gustsensor"};
 
 }  // namespace
 

@@ -8,8 +8,11 @@
 #   clean      the run alone, with the plant's journal (launch.sh's default)
 #   nojournal  the run alone, --no-journal: the A/B of the journal's cost, interleaved with clean
 #   hogs       two busy loops at normal priority beside it
-#   flood      gustguard-rogue (no run key) flooding commands, states, plans and plant statuses,
-#              each at every rate of --rates (default 1000,10000,100000 [Hz])
+#   flood      gustguard-rogue (no run key, in the run's partition, read off discovery) flooding
+#              commands, states, plans and plant statuses, each at every rate of --rates
+#              (default 1000,10000,100000 [Hz])
+#   stranger   the same flood at every rate from a rogue that stays out of the run's partition
+#              (--stranger: another program on the domain)
 #   secure     the flood at the highest rate against a --secure run (the rogue unauthenticated)
 # Each run is deploy/launch.sh --scenario deploy/scenarios/indi_robust_nmpc_online_g4.yaml
 # --clock realtime; the cases of one repetition run back to back, N repetitions (default 3).
@@ -69,13 +72,15 @@ run_case() {  # run_case NAME RATE EXTRA_LAUNCH_ARGS...
     --bin "$bin" "$@" > "$dir.log" 2>&1 &
   local launcher=$!
   case "$name" in
-    flood-*|secure-*)
+    flood-*|secure-*|stranger-*)
       # Once the services start (launch.sh has taken the domain): armed by the run's first state
       # sample it sees, or after 8 s (a secure run's states never reach it), until half a second
       # after the run's last state.
       for _ in $(seq 1 300); do [ -e "$dir/logs/plant.log" ] && break; sleep 0.1; done
+      local stranger=()
+      case "$name" in stranger-*) stranger=(--stranger) ;; esac
       env -u GUSTGUARD_RUN_KEY "$bin/gustguard-rogue" --domain "$d" --attack command,state,plan,status \
-        --rate "$rate" --arm-after 8 --duration 40 --until-end --report "$dir.rogue.json" \
+        --rate "$rate" "${stranger[@]}" --arm-after 8 --duration 40 --until-end --report "$dir.rogue.json" \
         --log-level warn > "$dir.rogue.log" 2>&1 &
       rogue=$! ;;
   esac
@@ -124,6 +129,7 @@ for rep in $(seq 1 "$reps"); do
       nojournal) run_case nojournal 0 --no-journal ;;
       hogs) run_case hogs 0 ;;
       flood) for r in "${rate_list[@]}"; do run_case "flood-$r" "$r"; done ;;
+      stranger) for r in "${rate_list[@]}"; do run_case "stranger-$r" "$r"; done ;;
       secure) run_case "secure-${rate_list[-1]}" "${rate_list[-1]}" --secure ;;
       *) echo "bench_load.sh: no case $c" >&2; exit 2 ;;
     esac

@@ -20,6 +20,10 @@
 //   impersonate  indi's run-key claim (its participant's USER_DATA, read off discovery) announced
 //              as its own, then the command attack
 //   state      states with the next seqs and the wing at rest, 100 a second (not one of "all")
+// A run with a run key keeps its writers and readers in a partition of its own
+// (scheme::RunKey::partition): the rogue reads it off discovery and moves its writers into it, as
+// anyone on the network can; --stranger stays out of it, as another program on the domain would,
+// and then no reader of the run ever matches its writers (docs/security.md, "A stranger's flood").
 // --rate HZ floods instead: each of command, state, plan and status that LIST names is written
 // HZ times a second (in bursts each millisecond), as fast as the rogue can up to that; the report
 // says how many it wrote (docs/benchmarks.md, "Foreign flood").
@@ -67,7 +71,8 @@ struct Options {
   double arm_after_s = 5.0;
   bool until_end = false;
   std::string report;
-  double rate_hz = 0.0;  // > 0: flood (Rogue::flood)
+  double rate_hz = 0.0;   // > 0: flood (Rogue::flood)
+  bool stranger = false;  // keep out of the run's partition
 };
 
 class Rogue {
@@ -87,7 +92,9 @@ class Rogue {
          dds::kMonitorProfile);
     auto out = [&](Slot<CountingWriter>& slot, const std::string& topic, fdds::TypeSupport type,
                    const std::string& profile) { make(slot, p, topic, type, profile, own_); };
-    if (on("impersonate")) sniff(domain);
+    // Under DDS Security the run has no partition (the run key is not used) and a sniffer would
+    // be one more participant for the handshake to refuse: only impersonate sniffs there.
+    if (on("impersonate") || (!o.stranger && !secure_profile())) sniff(domain);
     if (on("command") || on("future") || on("impersonate"))
       out(cmd_w_, dds::topic::kCommand, typed<msg::CommandPubSubType>(), prof);
     if (on("plan") || on("future"))
@@ -113,6 +120,7 @@ class Rogue {
       if (o_.duration_s > 0 && now - t0 > std::chrono::duration<double>(o_.duration_s)) break;
       if (end_seen != Clock::time_point{} && now - end_seen > std::chrono::milliseconds(500)) break;
       observe();
+      if (!o_.stranger) copy_partition();
       if (on("impersonate")) copy_claim();
       if (o_.until_end && run_ended_ && end_seen == Clock::time_point{}) end_seen = now;
       if (!armed_ &&
@@ -157,6 +165,8 @@ class Rogue {
             {"raw_writers", raw},
             {"malformed_kinds", malformed_kinds_},
             {"claim_copied", claim_copied_},
+            {"stranger", o_.stranger},
+            {"partition", partition_},
             {"claim", claim_},
             {"flood",
              {{"rate_hz", o_.rate_hz},
@@ -179,6 +189,14 @@ class Rogue {
   // (its run-key claim, docs/security.md), which the typed participant then announces as its
   // own before writing commands.
   struct Sniffer : fdds::DomainParticipantListener {
+    void on_publisher_discovery(fdds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+      for (const std::string& n : info.info.m_qos.m_partition.names()) {
+        if (n.rfind("gustguard-run-", 0) != 0) continue;
+        std::lock_guard<std::mutex> l(m);
+        partition = n;
+      }
+    }
     void on_participant_discovery(
         fdds::DomainParticipant*,
         eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
@@ -190,13 +208,32 @@ class Rogue {
     }
     std::mutex m;
     std::string claim;
+    std::string partition;
   };
+  static bool secure_profile() {
+    const fdds::DomainParticipantQos q = dds::checked_participant_qos();
+    const auto& props = q.properties().properties();
+    return std::any_of(props.begin(), props.end(),
+                       [](const auto& p) { return p.name().rfind("dds.sec.", 0) == 0; });
+  }
   void sniff(int domain) {
     fdds::DomainParticipantQos q = dds::checked_participant_qos();
     q.name("gustguard-rogue-sniffer");
     sniffer_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
         static_cast<fdds::DomainId_t>(domain), q, &sniff_, fdds::StatusMask::none());
-    if (sniffer_ == nullptr) spdlog::warn("impersonate: no sniffer participant");
+    if (sniffer_ == nullptr) spdlog::warn("no sniffer participant: no partition or claim to copy");
+  }
+  void copy_partition() {
+    if (!partition_.empty() || sniffer_ == nullptr) return;
+    std::string p;
+    {
+      std::lock_guard<std::mutex> l(sniff_.m);
+      p = sniff_.partition;
+    }
+    if (p.empty()) return;
+    const bool ok = typed_->join_partition(p) && raw_p_->join_partition(p);
+    partition_ = p;
+    spdlog::info("{} the run's partition '{}'", ok ? "writing in" : "could not join", p);
   }
   void copy_claim() {
     if (claim_copied_ || sniffer_ == nullptr) return;
@@ -413,6 +450,7 @@ class Rogue {
   long long seq_ = -1, tick_ = -1, indi_tick_ = -1;
   double sim_t_ = 0.0;
   long long flooded_ = 0;  // rounds of the flood written
+  std::string partition_;  // the run's, once joined
   Clock::time_point flood_t0_{}, flood_last_{};
 };
 
@@ -436,6 +474,8 @@ int main(int argc, char** argv) {
   app.add_option("--rate", ro.rate_hz,
                  "[Hz] flood: each of command, state, plan, status in --attack this often")
       ->check(CLI::Range(0.0, 1.0e7));
+  app.add_flag("--stranger", ro.stranger,
+               "stay out of the run's partition (another program on the domain)");
   return gustguard::dds::service_main(
       "rogue", argc, argv, app, opt,
       [&](auto& o) {

@@ -114,6 +114,15 @@ std::uint64_t RunKey::tag(const std::string& role, const ParticipantPrefix& p) c
   return siphash24(k_, m.data(), m.size());
 }
 
+std::string RunKey::partition() const {
+  static constexpr char kLabel[] = "gg-run-partition-1";
+  const std::uint64_t t =
+      siphash24(k_, reinterpret_cast<const std::uint8_t*>(kLabel), sizeof kLabel - 1);
+  std::uint8_t b[8];
+  for (int i = 0; i < 8; ++i) b[i] = static_cast<std::uint8_t>(t >> (8 * i));
+  return "gustguard-run-" + hex(b, 8);
+}
+
 std::string RunKey::claim(const std::string& role, const ParticipantPrefix& p) const {
   const std::uint64_t t = tag(role, p);
   std::uint8_t b[8];

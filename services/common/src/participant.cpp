@@ -16,6 +16,8 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -249,7 +251,8 @@ Participant::Participant(int domain, const std::string& name, const std::string&
   // topics, and the GUID prefix is rederived from the identity at enable (the claim would name
   // the old one): the run key is not used.
   std::optional<scheme::RunKey> key = scheme::RunKey::from_env();
-  if (key && missing_security(q).empty()) {
+  const bool secure = missing_security(q).empty();
+  if (key && secure) {
     spdlog::debug("DDS Security authenticates the participants: the run key is not used");
     key.reset();
   }
@@ -293,13 +296,38 @@ Participant::Participant(int domain, const std::string& name, const std::string&
   }
   // Writers filter for readers that subscribe through a filtered topic (sample_filter.hpp).
   register_sample_filters(participant_);
-  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  // With a run key, every writer and reader is in the run's partition (RunKey::partition): a
+  // writer of no run, or of another, never matches the run's readers, so its samples are never
+  // sent to them, whatever its rate (docs/security.md, "A stranger's flood"). Without a key the
+  // readers take every partition ("*" also matches the default one: an observer such as
+  // gustguard-top sees any run on the domain) and the writers stay in the default one. Under DDS
+  // Security everything stays in the default partition, the one the permissions grant.
+  fdds::PublisherQos pq = fdds::PUBLISHER_QOS_DEFAULT;
+  fdds::SubscriberQos sq = fdds::SUBSCRIBER_QOS_DEFAULT;
+  if (auth_watch_->key) {
+    partition_ = auth_watch_->key->partition();
+    pq.partition().push_back(partition_.c_str());
+    sq.partition().push_back(partition_.c_str());
+  } else if (!secure) {
+    sq.partition().push_back("*");
+  }
+  publisher_ = participant_->create_publisher(pq);
+  subscriber_ = participant_->create_subscriber(sq);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
     throw std::runtime_error("cannot create publisher/subscriber");
   }
   spdlog::debug("participant '{}' on domain {} (profiles {}, participant profile {})", name, domain,
                 file, profile.empty() ? "default" : profile);
+}
+
+bool Participant::join_partition(const std::string& name) {
+  fdds::PublisherQos q;
+  publisher_->get_qos(q);
+  q.partition().clear();
+  q.partition().push_back(name.c_str());
+  if (publisher_->set_qos(q) != ReturnCode_t::RETCODE_OK) return false;
+  partition_ = name;
+  return true;
 }
 
 Participant::~Participant() {

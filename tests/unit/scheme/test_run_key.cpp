@@ -59,6 +59,21 @@ TEST(RunKey, AClaimProvesItsRoleOnlyForItsParticipantAndKey) {
     EXPECT_EQ(key.verify(junk, prefix(1)), std::nullopt) << junk;
 }
 
+TEST(RunKey, ThePartitionIsTheRunsOwnAndTellsNothingOfTheKey) {
+  const std::string hex = "000102030405060708090a0b0c0d0e0f";
+  const RunKey key = RunKey::parse(hex, "test");
+  const RunKey same = RunKey::parse("000102030405060708090A0B0C0D0E0F", "test");
+  const RunKey other = RunKey::parse("f00102030405060708090a0b0c0d0e0f", "test");
+  const std::string p = key.partition();
+  EXPECT_EQ(p.rfind("gustguard-run-", 0), 0u) << p;
+  EXPECT_EQ(p.size(), std::string("gustguard-run-").size() + 16) << p;
+  EXPECT_EQ(p, same.partition()) << "every service of a run computes the same";
+  EXPECT_NE(p, other.partition()) << "another run's is another";
+  EXPECT_EQ(p.find(hex.substr(0, 8)), std::string::npos) << "the key shows through: " << p;
+  // No DDS partition wildcard: it matches only itself.
+  EXPECT_EQ(p.find_first_of("*?[]\\"), std::string::npos) << p;
+}
+
 TEST(RunKey, AMalformedKeyIsRefusedNamingWhereItCameFrom) {
   for (const char* bad :
        {"", "0011", "000102030405060708090a0b0c0d0e0f00", "000102030405060708090a0b0c0d0e0g"}) {

@@ -37,6 +37,12 @@ class RunKey {
   // The role `claim` proves for the participant of prefix `p`; nullopt when it is not a claim,
   // was made under another key, or names another participant.
   std::optional<std::string> verify(const std::string& claim, const ParticipantPrefix& p) const;
+  // The DDS partition of the run's publishers and subscribers, "gustguard-run-" and 16 hex
+  // digits of SipHash under the key: the same for every service of the run, public (it travels
+  // in discovery), and telling nothing of the key. A writer outside it never matches the run's
+  // readers, so a stranger's samples are never sent to them (docs/security.md, "A stranger's
+  // flood").
+  std::string partition() const;
 
  private:
   explicit RunKey(const std::array<std::uint8_t, 16>& k) : k_(k) {}

@@ -171,6 +171,13 @@ class Participant {
   std::uint64_t refused_participants() const;
   // Whether this process holds a run key: then only writers of proven participants act.
   bool keyed() const;
+  // The partition of this participant's writers and readers (RunKey::partition; empty: the
+  // default one, readers in every one).
+  const std::string& partition() const { return partition_; }
+  // Moves the writers, those made already and those to come, into partition `name` (what a
+  // participant that read a run's partition off discovery can do: gustguard-rogue). False if
+  // Fast DDS refused.
+  bool join_partition(const std::string& name);
   // The role the participant that owns writer `w` proved with the run key (empty optional: it
   // proved none, or is not known yet). Thread-safe (discovery runs on Fast DDS's threads).
   std::optional<std::string> proven_role(const WriterId& w) const;
@@ -190,6 +197,7 @@ class Participant {
   std::vector<const DecodeCounter*> counters_;  // of the GuardedTypes registered here
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
+  std::string partition_;
 };
 
 // A period [s] as a DDS Duration (the declared deadline QoS, deadline.hpp).

@@ -9,6 +9,7 @@
 #include <cstdlib>
 
 #include "gustguard/dds/fields.hpp"
+#include "gustguard/dds/journal.hpp"
 
 namespace gustguard::dds {
 
@@ -122,6 +123,10 @@ void Node::publish_status() {
 
 void Node::set_state(ServiceState s) {
   if (health_.state == s) return;
+  if ((s == ServiceState::kReady || s == ServiceState::kRunning) && !middleware_moved_) {
+    middleware_moved_ = true;  // on the loop's thread, its entities made
+    middleware_threads_below_the_loop();
+  }
   spdlog::info("{}: {} -> {}", service_, to_string(health_.state), to_string(s));
   health_.state = s;
   publish_status();

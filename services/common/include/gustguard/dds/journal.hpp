@@ -35,6 +35,15 @@ inline constexpr std::uint32_t kJournalEnd = 0xFFFFFFFFu;
 // and may run on every CPU: it competes with other programs, never with the control loop.
 void journal_thread_to_normal_priority();
 
+// Called by the loop's thread once its DDS entities exist (Node::set_state, at ready or running):
+// every other thread of the process still on SCHED_FIFO, which it inherited from the loop (Fast
+// DDS's receive, event and flow threads), goes to SCHED_RR priority 1 on any CPU. They stay
+// above every normal program, but below every control loop, and threads of one priority take
+// turns: at the loop's own FIFO priority on the loop's CPU, one busy middleware thread (a
+// receive thread processing a storm of submessages) kept the loop and the others of its
+// priority off the CPU for good. Returns how many threads moved.
+int middleware_threads_below_the_loop();
+
 template <class Msg, class PubSub>
 class Journal {
  public:

@@ -272,10 +272,11 @@ int LoggerService::run() {
     if (run_complete()) break;
     const auto plant = board_->latest("plant");
     // Realtime: the plant's last truth ends the run too, should a flood of foreign statuses
-    // (keep-last 1) hide the plant's own "finished" from us.
+    // (keep-last 1) hide the plant's own "finished" from us, and so does its closed journal,
+    // should a flood keep both from us (the plant stops waiting for our acknowledgements).
     if ((plant && (plant->service_state() == static_cast<uint16_t>(ServiceState::kFinished) ||
                    plant->service_state() == static_cast<uint16_t>(ServiceState::kFailed))) ||
-        (opt_.clock == dds::Clock::kRealtime && end_of_run_seen_)) {
+        (opt_.clock == dds::Clock::kRealtime && (end_of_run_seen_ || plant_journal_closed()))) {
       const auto now = std::chrono::steady_clock::now();
       if (plant_done == std::chrono::steady_clock::time_point::max()) {
         plant_done = now;
@@ -464,6 +465,23 @@ nlohmann::json LoggerService::import_journal(const std::string& path, const std:
                       {"undecodable", jr.undecodable}};
   if (!jr.error.empty()) j["error"] = jr.error;
   return j;
+}
+
+bool LoggerService::plant_journal_closed() const {
+  const std::string dir = lo_.journal_dir.empty() ? lo_.out_dir + "/journal" : lo_.journal_dir;
+  std::FILE* f = std::fopen((dir + "/plant.truth.journal").c_str(), "rb");
+  if (f == nullptr) return false;
+  // Journal::close: the end marker, then the counts of samples written and dropped.
+  std::uint32_t end = 0;
+  std::uint64_t written = 0, dropped = 0;
+  const bool ok =
+      std::fseek(f, -static_cast<long>(sizeof end + 2 * sizeof written), SEEK_END) == 0 &&
+      std::fread(&end, sizeof end, 1, f) == 1 && std::fread(&written, sizeof written, 1, f) == 1 &&
+      std::fread(&dropped, sizeof dropped, 1, f) == 1;
+  std::fclose(f);
+  // A record's bytes there could read as the marker only by chance: the counts must fit the run.
+  return ok && end == dds::kJournalEnd && written > 0 && dropped <= written &&
+         written <= static_cast<std::uint64_t>(order_.last_seq()) + 1;
 }
 
 nlohmann::json LoggerService::import_journals() {

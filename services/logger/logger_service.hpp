@@ -61,6 +61,9 @@ class LoggerService {
   // The journals' samples the network did not deliver, into their tables (receipt_ns 0): what
   // each file held and what it filled.
   nlohmann::json import_journals();
+  // The plant closed its truth journal (its end marker is on disk): the run is over, whatever
+  // the network lost of its last samples and of its "finished" status.
+  bool plant_journal_closed() const;
   template <class Msg, class PubSub>
   nlohmann::json import_journal(const std::string& path, const std::string& table);
   // Per journalled table, the distinct seqs of the run the network delivered (receipt_ns > 0).

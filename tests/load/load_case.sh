@@ -5,11 +5,16 @@
 #   tests/load/load_case.sh CASE OUT_DIR BIN_DIR
 #
 # CASE: hogs (two busy loops at normal priority beside the run), commands (gustguard-rogue
-# without the run key writing Commands at 100 kHz), flood (that and a second rogue writing States
-# at 10 kHz), both (hogs and flood at once). Fails unless launch.sh exits 0,
+# without the run key writing Commands at 100 kHz, in the run's partition, read off discovery),
+# states (the same with States), flood (Commands at 100 kHz and States at 10 kHz), both (hogs and
+# flood at once), stranger (Commands and States at 100 kHz each from rogues that stay out of the
+# run's partition, as another program on the domain would), memory (stress-ng filling half the
+# memory and paging it, 2 workers), slowdisk (every service's writes to files delayed as by a
+# slow disk: tests/load/slow_disk.c, LD_PRELOAD). Fails unless launch.sh exits 0,
 # trajectory.csv has every row (5,001), summary.json misses no truth row and no state seq, indi
 # counts no plan deadline miss beyond LOAD_MAX_PLAN_MISSES (default 0), and, for a flood, the
-# services rejected the rogue's samples (counted in their `rejected`).
+# services rejected the rogue's samples (counted in their `rejected`), or, for the stranger, no
+# reader of the run matched its writers and none of its samples reached a service.
 set -euo pipefail
 case_=$1 out=$2 bin=$3
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -31,21 +36,38 @@ done
 [ -n "$domain" ] || { echo "load_case.sh: no free domain in 170..179" >&2; exit 1; }
 case "$case_" in
   hogs|both) for _ in 1 2; do bash -c 'while :; do :; done' & pids+=($!); done ;;
-  commands|flood) ;;
-  *) echo "load_case.sh: no case $case_ (hogs, commands, flood, both)" >&2; exit 2 ;;
+  commands|states|flood|stranger) ;;
+  memory)
+    command -v stress-ng > /dev/null || { echo "load_case.sh: memory needs stress-ng (deploy/install-deps.sh)" >&2; exit 2; }
+    stress-ng --vm 2 --vm-bytes 50% --vm-keep --page-in --timeout 120s --quiet > "$out/stress-ng.log" 2>&1 &
+    pids+=($!)
+    sleep 3 ;;  # the workers' memory filled before the run starts
+  slowdisk)
+    shim=${LOAD_SLOW_DISK_SO:-$bin/../lib/gustguard-slow-disk.so}
+    [ -r "$shim" ] || shim=$(dirname "$bin")/tests/load/gustguard-slow-disk.so
+    [ -r "$shim" ] || { echo "load_case.sh: slowdisk needs the shim (target gustguard-slow-disk)" >&2; exit 2; }
+    export LD_PRELOAD=$shim GG_SLOW_DISK_WRITE_MS=${GG_SLOW_DISK_WRITE_MS:-2} \
+      GG_SLOW_DISK_SYNC_MS=${GG_SLOW_DISK_SYNC_MS:-50} GG_SLOW_DISK_MBPS=${GG_SLOW_DISK_MBPS:-5} ;;
+  *) echo "load_case.sh: no case $case_ (hogs, commands, states, flood, both, stranger, memory, slowdisk)" >&2; exit 2 ;;
 esac
 rc=0
 "$root/deploy/launch.sh" --scenario "$root/deploy/scenarios/indi_robust_nmpc_online_g4.yaml" \
   --clock realtime --out "$out/run" --domain "$domain" --bin "$bin" > "$out/launch.log" 2>&1 &
 launcher=$!
-if [ "$case_" != hogs ]; then
+floods="" stranger=()
+case "$case_" in
+  commands) floods=command:100000 ;;
+  states) floods=state:100000 ;;
+  flood|both) floods="command:100000 state:10000" ;;
+  stranger) floods="command:100000 state:100000" stranger=(--stranger) ;;
+esac
+if [ -n "$floods" ]; then
   for _ in $(seq 1 300); do [ -e "$out/run/logs/plant.log" ] && break; sleep 0.1; done
-  floods="command:100000 state:10000"
-  if [ "$case_" = commands ]; then floods=command:100000; fi
   for a in $floods; do
-    env -u GUSTGUARD_RUN_KEY "$bin/gustguard-rogue" --domain "$domain" --attack "${a%%:*}" \
-      --rate "${a#*:}" --arm-after 8 --duration 40 --until-end --report "$out/rogue-${a%%:*}.json" \
-      --log-level warn > "$out/rogue-${a%%:*}.log" 2>&1 &
+    env -u GUSTGUARD_RUN_KEY -u LD_PRELOAD "$bin/gustguard-rogue" --domain "$domain" \
+      --attack "${a%%:*}" --rate "${a#*:}" "${stranger[@]}" --arm-after 8 --duration 40 \
+      --until-end --report "$out/rogue-${a%%:*}.json" --log-level warn \
+      > "$out/rogue-${a%%:*}.log" 2>&1 &
     pids+=($!)
   done
 fi
@@ -53,9 +75,10 @@ wait "$launcher" || rc=$?
 cleanup
 pids=()
 tail -3 "$out/launch.log"
-python3 - "$out" "$case_" "$rc" "$max_plan_misses" <<'PY'
+python3 - "$out" "$case_" "$rc" "$max_plan_misses" "$floods" <<'PY'
 import json, os, sys
 out, case, rc, max_plan = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
+floods = [f.split(":")[0] for f in sys.argv[5].split()]
 run = os.path.join(out, "run")
 s = json.load(open(os.path.join(run, "summary.json")))
 d = s["distributed"]
@@ -75,15 +98,20 @@ if d["missing"]["truth_rows"] or d["missing"]["state_seqs"]:
     bad.append("missing %s" % d["missing"])
 if indi["plan_deadline_misses"] > max_plan:
     bad.append("indi counted %d plan deadline misses (at most %d)" % (indi["plan_deadline_misses"], max_plan))
-if case != "hogs":
-    for attack, reader in (("command", "plant"), ("state", "indi")):
-        if case == "commands" and attack == "state": continue
-        r = json.load(open(os.path.join(out, "rogue-%s.json" % attack)))
-        written = sum(w["written"] for w in r["writers"].values())
-        print("rogue %s: %d written, %.0f Hz" % (attack, written, r["flood"]["achieved_hz"]))
-        if written == 0: bad.append("the %s rogue wrote nothing" % attack)
-        if not d["services"][reader]["rejected"]:
-            bad.append("%s counted none of the rogue's %d %ss" % (reader, written, attack))
+for attack in floods:
+    reader = {"command": "plant", "state": "indi"}[attack]
+    r = json.load(open(os.path.join(out, "rogue-%s.json" % attack)))
+    written = sum(w["written"] for w in r["writers"].values())
+    matched = max(w["matched_max"] for w in r["writers"].values())
+    print("rogue %s: %d written, %.0f Hz, partition '%s', at most %d readers matched"
+          % (attack, written, r["flood"]["achieved_hz"], r.get("partition", ""), matched))
+    if written == 0: bad.append("the %s rogue wrote nothing" % attack)
+    if case == "stranger":
+        if matched: bad.append("%d readers matched the stranger's %s writer" % (matched, attack))
+        if d["services"][reader]["rejected"]:
+            bad.append("%s saw %d of the stranger's samples" % (reader, d["services"][reader]["rejected"]))
+    elif not d["services"][reader]["rejected"]:
+        bad.append("%s counted none of the rogue's %d %ss" % (reader, written, attack))
 for b in bad: print("FAIL:", b)
 sys.exit(1 if bad else 0)
 PY

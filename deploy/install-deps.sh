@@ -17,7 +17,7 @@ PACKAGES=(
   libsqlite3-dev sqlite3 zstd
   iproute2 procps iptables libnetfilter-queue-dev openssl libssl-dev
   python3 python3-numpy python3-matplotlib
-  parallel
+  parallel stress-ng
   lintian
 )
 # The view (docs/viewing.md): Chromium for the page's test; node and npm for deploy/view/setup.sh's

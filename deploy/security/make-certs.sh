@@ -21,8 +21,9 @@
 #                                                and SVC/ of its services only (no CA key, no
 #                                                other service's key); H/bundle.txt lists them
 #
-# Names: plant indi nmpc standby bound logger top (the services, the standby worker and the
-# monitor) and rogue, a valid identity whose grant lets it read every topic and publish none.
+# Names: plant indi nmpc standby bound logger top gustsensor (the services, the standby worker,
+# the monitor and the gust sensor) and rogue, a valid identity whose grant lets it read every
+# topic and publish none.
 # --forged adds forged/, two identities the rogue tool tries: forged/selfsigned ("CN=indi" from a
 # CA of its own, unknown to everyone, with a copy of indi's real grant) and forged/overreach (the
 # rogue's real identity, but a grant that allows everything, signed by a permissions CA of its
@@ -87,7 +88,7 @@ esac
   { echo "make-certs.sh: --days takes 1..3650, not '$days'" >&2; exit 2; }
 command -v openssl >/dev/null || { echo "make-certs.sh: openssl is not installed (deploy/install-deps.sh)" >&2; exit 1; }
 # The names --host and --services may give.
-known_names=" plant indi nmpc standby bound logger top rogue "
+known_names=" plant indi nmpc standby bound logger top gustsensor rogue "
 check_names() {  # check_names OPTION LIST
   local n names
   IFS=, read -r -a names <<< "$2"
@@ -122,18 +123,21 @@ trap 'rc=$?; rm -rf "$tmp"; if [ $rc != 0 ] && [ -n "${failed:-}" ]; then echo "
 
 # Who may publish and subscribe to what (docs/security.md, "Who may publish what"). Every service
 # may read every status topic; each writes its own. Topic names: architecture.md, "Topics".
-services=(plant indi nmpc standby bound logger top)
+services=(plant indi nmpc standby bound logger top gustsensor)
 declare -A pub sub
 pub[plant]="gustguard/state gustguard/truth gustguard/status/plant"
 sub[plant]="gustguard/command gustguard/status/*"
 pub[indi]="gustguard/command gustguard/residue gustguard/estimate gustguard/status/indi"
 sub[indi]="gustguard/state gustguard/plan gustguard/status/*"
 pub[nmpc]="gustguard/plan gustguard/status/nmpc"
-sub[nmpc]="gustguard/state gustguard/bound gustguard/estimate gustguard/command gustguard/status/*"
+sub[nmpc]="gustguard/state gustguard/bound gustguard/estimate gustguard/gust_report gustguard/command gustguard/status/*"
 pub[standby]="gustguard/plan gustguard/status/standby"
-sub[standby]="gustguard/state gustguard/bound gustguard/estimate gustguard/command gustguard/status/*"
+sub[standby]="gustguard/state gustguard/bound gustguard/estimate gustguard/gust_report gustguard/command gustguard/status/*"
 pub[bound]="gustguard/bound gustguard/status/bound"
 sub[bound]="gustguard/residue gustguard/status/*"
+# The gust sensor ahead of the wing (preview_nmpc): the only writer of its reports.
+pub[gustsensor]="gustguard/gust_report gustguard/status/gustsensor"
+sub[gustsensor]="gustguard/state gustguard/status/*"
 pub[logger]="gustguard/status/logger"
 sub[logger]="gustguard/*"
 pub[top]=""

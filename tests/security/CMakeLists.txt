@@ -16,7 +16,7 @@ gg_add_test(test_security security SOURCES test_security.cpp ../system/system_he
             LIBS nlohmann_json::nlohmann_json TIMEOUT 300)
 target_include_directories(test_security PRIVATE ../system)
 add_dependencies(test_security gustguard-rogue gustguard-sim gustguard-plant gustguard-logger
-                 gustguard-indi gustguard-nmpc gustguard-bound)
+                 gustguard-indi gustguard-nmpc gustguard-bound gustguard-gustsensor)
 # One bundle of credentials per host (make-certs.sh --host).
 gg_add_test(test_host_bundles security SOURCES test_host_bundles.cpp ../system/system_helpers.cpp
             ../system/trajectory_check.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 300)

@@ -396,3 +396,53 @@ TEST_F(Security, LaunchRefusesCertsThatDoNotCheck) {
     EXPECT_EQ(out.find("on domain"), std::string::npos) << "a run was started:\n" << out;
   }
 }
+
+// --secure, preview_nmpc: the gust reports are the gust sensor's alone. Started with another
+// service's identity (nmpc's, whose grant publishes plans) or the rogue's (none), gustguard-
+// gustsensor is refused its gust_report writer by access control and exits; with its own, the
+// secure lockstep run equals the in-process one to the bit, the preview in every solve.
+TEST_F(Security, OnlyTheGustSensorMayPublishGustReports) {
+  if (!have("gustguard-gustsensor")) GTEST_SKIP() << "gustguard-gustsensor is not built yet";
+  const fs::path scenario = write_scenario(
+      tmp_.path(), "preview", "preview_nmpc", kDurationS,
+      "  wbar: 1200\n  preview_nmpc: {decay_s: 0.02, smooth_ms: 20, deadband_mps: 0.15}\n"
+      "sensors:\n  gust_preview: {lead_ms: 100, noise_fraction: 0.05, bandwidth_hz: 50, seed: "
+      "1}\n");
+  const int domain = test_domain(14);
+  const std::string loopback = source_path("deploy/qos/loopback.xml");
+  for (const char* who : {"nmpc", "rogue"}) {
+    const fs::path profile = tmp_.path() / (std::string(who) + ".xml");
+    std::string out;
+    ASSERT_EQ(run(source_path("deploy/security/secure-profile.sh") + " " + certs().string() + " " +
+                      who + " " + loopback + " > " + profile.string(),
+                  &out),
+              0)
+        << out;
+    const fs::path log = tmp_.path() / (std::string("gustsensor-as-") + who + ".log");
+    Child sensor({"/usr/bin/env", "FASTRTPS_DEFAULT_PROFILES_FILE=" + profile.string(),
+                  bin("gustguard-gustsensor"), "--scenario", scenario.string(), "--domain",
+                  std::to_string(domain)},
+                 log);
+    const int rc = sensor.wait(20.0);
+    EXPECT_NE(rc, 0) << who << ": gustguard-gustsensor ran with another identity's grant";
+    EXPECT_NE(rc, -1) << who << ": still running: its gust_report writer was allowed";
+    EXPECT_NE(read_file(log).find("cannot create writer on gustguard/gust_report"),
+              std::string::npos)
+        << who << ":\n"
+        << read_file(log);
+  }
+  std::string out;
+  const fs::path sim = reference(scenario, tmp_.path() / "sim-preview");
+  const int rc =
+      run(source_path("deploy/launch.sh") + " --scenario " + scenario.string() + " --out " +
+              (tmp_.path() / "run-preview").string() + " --domain " + std::to_string(domain) +
+              " --bin " + (fs::path(GUSTGUARD_BINARY_DIR) / "bin").string() + " --certs " +
+              certs().string(),
+          &out);
+  ASSERT_EQ(rc, 0) << out;
+  expect_same_trajectory(sim, tmp_.path() / "run-preview" / "trajectory.csv");
+  const auto summary = read_json(tmp_.path() / "run-preview" / "summary.json");
+  EXPECT_EQ(summary["preview"]["fallback_solves"], 0) << summary["preview"].dump();
+  EXPECT_GT(summary["preview"]["solves"].get<long>(), 0);
+  remove_orphan_port_files(domain);
+}

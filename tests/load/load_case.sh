@@ -83,7 +83,11 @@ run = os.path.join(out, "run")
 s = json.load(open(os.path.join(run, "summary.json")))
 d = s["distributed"]
 rows = sum(1 for _ in open(os.path.join(run, "trajectory.csv"))) - 1
-indi = d["services"]["indi"]["status"]
+bad = []
+indi = d["services"].get("indi", {}).get("status")
+if indi is None:
+    bad.append("no status of indi reached the logger")
+    indi = {"plan_deadline_misses": float("nan"), "deadline_misses": float("nan")}
 figures = {"exit": rc, "rows": rows, "missing": d["missing"], "delivered": d.get("delivered"),
            "plan_deadline_misses": indi["plan_deadline_misses"],
            "indi_deadline_misses": indi["deadline_misses"],
@@ -91,13 +95,12 @@ figures = {"exit": rc, "rows": rows, "missing": d["missing"], "delivered": d.get
            "lco_deg": s.get("lco_pitch_amplitude_deg"),
            "rejected": {k: v.get("rejected") for k, v in d["services"].items()}}
 print(json.dumps(figures, indent=1))
-bad = []
 if rc != 0: bad.append("launch.sh exited %d, expected 0" % rc)
 if rows != 5001: bad.append("trajectory.csv has %d rows, expected 5001" % rows)
 if d["missing"]["truth_rows"] or d["missing"]["state_seqs"]:
     bad.append("missing %s" % d["missing"])
-if indi["plan_deadline_misses"] > max_plan:
-    bad.append("indi counted %d plan deadline misses (at most %d)" % (indi["plan_deadline_misses"], max_plan))
+if not indi["plan_deadline_misses"] <= max_plan:
+    bad.append("indi counted %s plan deadline misses (at most %d)" % (indi["plan_deadline_misses"], max_plan))
 for attack in floods:
     reader = {"command": "plant", "state": "indi"}[attack]
     r = json.load(open(os.path.join(out, "rogue-%s.json" % attack)))
@@ -106,11 +109,11 @@ for attack in floods:
     print("rogue %s: %d written, %.0f Hz, partition '%s', at most %d readers matched"
           % (attack, written, r["flood"]["achieved_hz"], r.get("partition", ""), matched))
     if written == 0: bad.append("the %s rogue wrote nothing" % attack)
+    seen = d["services"].get(reader, {}).get("rejected")
     if case == "stranger":
         if matched: bad.append("%d readers matched the stranger's %s writer" % (matched, attack))
-        if d["services"][reader]["rejected"]:
-            bad.append("%s saw %d of the stranger's samples" % (reader, d["services"][reader]["rejected"]))
-    elif not d["services"][reader]["rejected"]:
+        if seen: bad.append("%s saw %d of the stranger's samples" % (reader, seen))
+    elif not seen:
         bad.append("%s counted none of the rogue's %d %ss" % (reader, written, attack))
 for b in bad: print("FAIL:", b)
 sys.exit(1 if bad else 0)

@@ -12,13 +12,14 @@
 # write one on each host (or one per address) and start that host's services with
 # FASTRTPS_DEFAULT_PROFILES_FILE=FILE. Nothing in it uses multicast or shared memory.
 # The Discovery Server (server id 0, one per run: it ignores the domain id) runs on the host that
-# owns SADDR:  fastdds discovery -i 0 -l SADDR -p PORT -x server.xml
+# owns SADDR:  fast-discovery-server -i 0 -l SADDR -p PORT -x server.xml (Debian's fastdds-tools;
+# deploy/launch/discovery.sh says why not `fastdds discovery`)
 set -euo pipefail
 # A command that fails unexpectedly is named on the way out (deliberate exits say why themselves).
 trap 'failed="$BASH_COMMAND (line $LINENO)"' ERR
 trap 'rc=$?; if [ $rc != 0 ] && [ -n "${failed:-}" ]; then echo "make-multihost.sh: failed: $failed" >&2; fi' EXIT
 here=$(cd "$(dirname "$0")" && pwd)
-usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 die() { echo "make-multihost.sh: $*" >&2; exit 2; }
 self="" server="" port=11811 as_server=0 port_given=0
 peers=()

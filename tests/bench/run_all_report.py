@@ -49,12 +49,18 @@ def table(head, rows):
     return out + [""]
 
 
+# The checkout's root: the commands are shown relative to it, so that the report names no
+# machine's paths.
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
 def steps(out):
     rows = []
     try:
         with open(os.path.join(out, "steps.tsv")) as fh:
             for line in fh:
                 name, file, rc, ms, cmd = line.rstrip("\n").split("\t", 4)
+                cmd = cmd.replace(ROOT + "/", "")
                 rows.append({"name": name, "file": file, "rc": rc, "s": int(ms) / 1000, "cmd": cmd})
     except OSError:
         pass

@@ -8,7 +8,7 @@
 # without the run key writing Commands at 100 kHz, in the run's partition, read off discovery),
 # states (the same with States), flood (Commands at 100 kHz and States at 10 kHz), both (hogs and
 # flood at once), stranger (Commands and States at 100 kHz each from rogues that stay out of the
-# run's partition, as another program on the domain would), memory (stress-ng filling half the
+# run's partition, as another program on the domain would), hogs-stranger (hogs and stranger), memory (stress-ng filling half the
 # memory and paging it, 2 workers), slowdisk (every service's writes to files delayed as by a
 # slow disk: tests/load/slow_disk.c, LD_PRELOAD). Fails unless launch.sh exits 0,
 # trajectory.csv has every row (5,001), summary.json misses no truth row and no state seq, indi
@@ -35,7 +35,7 @@ for d in $(seq 170 179); do
 done
 [ -n "$domain" ] || { echo "load_case.sh: no free domain in 170..179" >&2; exit 1; }
 case "$case_" in
-  hogs|both) for _ in 1 2; do bash -c 'while :; do :; done' & pids+=($!); done ;;
+  hogs|both|hogs-stranger) for _ in 1 2; do bash -c 'while :; do :; done' & pids+=($!); done ;;
   commands|states|flood|stranger) ;;
   memory)
     command -v stress-ng > /dev/null || { echo "load_case.sh: memory needs stress-ng (deploy/install-deps.sh)" >&2; exit 2; }
@@ -48,7 +48,7 @@ case "$case_" in
     [ -r "$shim" ] || { echo "load_case.sh: slowdisk needs the shim (target gustguard-slow-disk)" >&2; exit 2; }
     export LD_PRELOAD=$shim GG_SLOW_DISK_WRITE_MS=${GG_SLOW_DISK_WRITE_MS:-2} \
       GG_SLOW_DISK_SYNC_MS=${GG_SLOW_DISK_SYNC_MS:-50} GG_SLOW_DISK_MBPS=${GG_SLOW_DISK_MBPS:-5} ;;
-  *) echo "load_case.sh: no case $case_ (hogs, commands, states, flood, both, stranger, memory, slowdisk)" >&2; exit 2 ;;
+  *) echo "load_case.sh: no case $case_ (hogs, commands, states, flood, both, stranger, hogs-stranger, memory, slowdisk)" >&2; exit 2 ;;
 esac
 rc=0
 "$root/deploy/launch.sh" --scenario "$root/deploy/scenarios/indi_robust_nmpc_online_g4.yaml" \
@@ -59,7 +59,7 @@ case "$case_" in
   commands) floods=command:100000 ;;
   states) floods=state:100000 ;;
   flood|both) floods="command:100000 state:10000" ;;
-  stranger) floods="command:100000 state:100000" stranger=(--stranger) ;;
+  stranger|hogs-stranger) floods="command:100000 state:100000" stranger=(--stranger) ;;
 esac
 if [ -n "$floods" ]; then
   for _ in $(seq 1 300); do [ -e "$out/run/logs/plant.log" ] && break; sleep 0.1; done
@@ -110,7 +110,7 @@ for attack in floods:
           % (attack, written, r["flood"]["achieved_hz"], r.get("partition", ""), matched))
     if written == 0: bad.append("the %s rogue wrote nothing" % attack)
     seen = d["services"].get(reader, {}).get("rejected")
-    if case == "stranger":
+    if case.endswith("stranger"):
         if matched: bad.append("%d readers matched the stranger's %s writer" % (matched, attack))
         if seen: bad.append("%s saw %d of the stranger's samples" % (reader, seen))
     elif not seen:

@@ -1,8 +1,7 @@
-gg_add_test(test_model unit SOURCES test_model.cpp test_gust.cpp test_rk4.cpp test_gust_sensor.cpp
-  LIBS gg_model)
-gg_add_test(test_config unit SOURCES test_validation.cpp test_preview_validation.cpp
+gg_add_test(test_config unit SOURCES test_bad_input_files.cpp test_preview_validation.cpp
   test_scenario_keys.cpp
   LIBS gg_scenario)
+add_subdirectory(model)
 add_subdirectory(nmpc)
 add_subdirectory(indi)
 add_subdirectory(bound)

@@ -1,6 +1,6 @@
 #pragma once
 // A test's scenario files in a directory of its own, and the check that load_scenario refuses
-// one naming the file, the key, its line and what was expected (test_validation.cpp,
+// one naming the file, the key, its line and what was expected (test_bad_input_files.cpp,
 // test_preview_validation.cpp).
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -5,6 +5,7 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -47,7 +48,7 @@ int middleware_threads_below_the_loop() {
     if (end == nullptr || *end != '\0' || tid <= 0 || tid == self) continue;
     if (sched_getscheduler(static_cast<pid_t>(tid)) != SCHED_FIFO) continue;
     sched_param rr{};
-    rr.sched_priority = 1;
+    rr.sched_priority = std::max(1, own.sched_priority - 1);
     if (sched_setscheduler(static_cast<pid_t>(tid), SCHED_RR, &rr) != 0) {
       ++refused;
       continue;
@@ -55,8 +56,8 @@ int middleware_threads_below_the_loop() {
     sched_setaffinity(static_cast<pid_t>(tid), sizeof all, &all);
     ++moved;
   }
-  spdlog::info("{} middleware threads to SCHED_RR 1 on any CPU, below the loop's SCHED_FIFO {}{}",
-               moved, own.sched_priority,
+  spdlog::info("{} middleware threads to SCHED_RR {} on any CPU, below the loop's SCHED_FIFO {}{}",
+               moved, std::max(1, own.sched_priority - 1), own.sched_priority,
                refused > 0 ? fmt::format(" ({} refused)", refused) : std::string());
   return moved;
 }

@@ -37,11 +37,12 @@ void journal_thread_to_normal_priority();
 
 // Called by the loop's thread once its DDS entities exist (Node::set_state, at ready or running):
 // every other thread of the process still on SCHED_FIFO, which it inherited from the loop (Fast
-// DDS's receive, event and flow threads), goes to SCHED_RR priority 1 on any CPU. They stay
-// above every normal program, but below every control loop, and threads of one priority take
-// turns: at the loop's own FIFO priority on the loop's CPU, one busy middleware thread (a
-// receive thread processing a storm of submessages) kept the loop and the others of its
-// priority off the CPU for good. Returns how many threads moved.
+// DDS's receive, event and flow threads, which also run indi's and the worker's inline
+// handlers), goes to SCHED_RR one below the loop's priority, on any CPU. The loop preempts them,
+// they keep the service's place among the others, and threads of one priority take turns: at
+// the loop's own FIFO priority on the loop's CPU, one busy middleware thread (a receive thread
+// processing a storm of submessages) kept the loop and the others of its priority off the CPU
+// for good. Returns how many threads moved.
 int middleware_threads_below_the_loop();
 
 template <class Msg, class PubSub>

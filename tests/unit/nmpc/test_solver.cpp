@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ostream>
+#include <string>
 #include <vector>
 
 #include "gustguard/model/params.hpp"
@@ -70,10 +72,28 @@ double check_plan(const Plan& p, const State& x0, const SolverOptions& o, const 
   return defect;
 }
 
-void converges_along_the_open_loop_lco_warm_and_cold(HessianMode mode, Formulation f) {
+// The solver's configurations, formulation by Hessian: each must converge along the open loop,
+// warm and cold alike.
+struct SolverConfig {
+  Formulation formulation;
+  HessianMode hessian;
+  const char* name;
+};
+const SolverConfig kSolverGrid[] = {
+    {Formulation::kMultipleShooting, HessianMode::kExact, "multiple_shooting_exact_hessian"},
+    {Formulation::kMultipleShooting, HessianMode::kGaussNewton, "multiple_shooting_gauss_newton"},
+    {Formulation::kSingleShooting, HessianMode::kExact, "single_shooting_exact_hessian"},
+    {Formulation::kSingleShooting, HessianMode::kGaussNewton, "single_shooting_gauss_newton"}};
+
+// Its name in the test's name (CTest's too), not its bytes.
+void PrintTo(const SolverConfig& c, std::ostream* os) { *os << c.name; }
+
+class nmpc_grid : public ::testing::TestWithParam<SolverConfig> {};
+
+TEST_P(nmpc_grid, converges_along_the_open_loop_lco_warm_and_cold) {
   SolverOptions o;
-  o.hessian = mode;
-  o.ocp.formulation = f;
+  o.hessian = GetParam().hessian;
+  o.ocp.formulation = GetParam().formulation;
   o.tolerance = 1e-9;  // so that "the same solution" can be checked tightly
   // Tol 1e-9 is not always reached; an exit at the acceptable level must still mean 1e-8.
   o.ipopt_options = {"acceptable_tol 1e-8"};
@@ -106,25 +126,8 @@ void converges_along_the_open_loop_lco_warm_and_cold(HessianMode mode, Formulati
   std::printf("max defect %.3g, max |u_warm - u_cold| %.3g rad\n", worst_defect, worst_du);
 }
 
-TEST(nmpc, converges_along_the_open_loop_lco_warm_and_cold_exact_hessian) {
-  converges_along_the_open_loop_lco_warm_and_cold(HessianMode::kExact,
-                                                  Formulation::kMultipleShooting);
-}
-
-TEST(nmpc, converges_along_the_open_loop_lco_warm_and_cold_gauss_newton) {
-  converges_along_the_open_loop_lco_warm_and_cold(HessianMode::kGaussNewton,
-                                                  Formulation::kMultipleShooting);
-}
-
-TEST(nmpc, converges_along_the_open_loop_lco_warm_and_cold_single_shooting_exact_hessian) {
-  converges_along_the_open_loop_lco_warm_and_cold(HessianMode::kExact,
-                                                  Formulation::kSingleShooting);
-}
-
-TEST(nmpc, converges_along_the_open_loop_lco_warm_and_cold_single_shooting_gauss_newton) {
-  converges_along_the_open_loop_lco_warm_and_cold(HessianMode::kGaussNewton,
-                                                  Formulation::kSingleShooting);
-}
+INSTANTIATE_TEST_SUITE_P(, nmpc_grid, ::testing::ValuesIn(kSolverGrid),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 // The two formulations pose the same problem: from the same states (gust, LCO, an infeasible
 // start, tightened bounds) they give the same plan to solver tolerance.
@@ -254,46 +257,43 @@ DerivativeCheck check_at_lco(HessianMode mode, bool second_order,
   return s.check_derivatives(xs.back(), 1200.0, second_order);
 }
 
-TEST(nmpc, derivative_checker_first_order) {
-  const DerivativeCheck r = check_at_lco(HessianMode::kGaussNewton, false);
-  ASSERT_TRUE(r.ran);
-  EXPECT_EQ(r.errors, 0) << r.log;
-  EXPECT_GT(r.entries, 500);  // every gradient and Jacobian entry was printed and parsed
-  std::printf("first order: %d entries, max relative error %.3g\n", r.entries, r.max_rel_error);
-  EXPECT_LT(r.max_rel_error, 1e-4) << r.log;
-}
+// Ipopt's checker on each formulation: first order on the Gauss-Newton solver (its Jacobians and
+// gradient), second order on the exact Hessian. min_entries: the entries it must have printed and
+// this test parsed (single shooting first order: 30 gradient and 270 Jacobian entries).
+struct CheckConfig {
+  Formulation formulation;
+  bool second_order;
+  int min_entries;
+  const char* name;
+};
+const CheckConfig kCheckGrid[] = {
+    {Formulation::kMultipleShooting, false, 500, "multiple_shooting_first_order"},
+    {Formulation::kMultipleShooting, true, 800, "multiple_shooting_second_order_exact_hessian"},
+    {Formulation::kSingleShooting, false, 250, "single_shooting_first_order"},
+    {Formulation::kSingleShooting, true, 300, "single_shooting_second_order_exact_hessian"}};
 
-TEST(nmpc, derivative_checker_second_order_exact_hessian) {
-  const DerivativeCheck r = check_at_lco(HessianMode::kExact, true);
-  ASSERT_TRUE(r.ran);
-  EXPECT_EQ(r.errors, 0) << r.log;
-  EXPECT_GT(r.entries, 800);
-  EXPECT_LT(r.max_rel_error_hessian, 1e-4) << r.log;
-  std::printf("second order: %d entries, max relative error %.3g, Hessian entries %.3g\n",
-              r.entries, r.max_rel_error, r.max_rel_error_hessian);
-  EXPECT_LT(r.max_rel_error, 1e-4) << r.log;
-}
+void PrintTo(const CheckConfig& c, std::ostream* os) { *os << c.name; }
 
-TEST(nmpc, derivative_checker_single_shooting_first_order) {
+class nmpc_derivative_checker : public ::testing::TestWithParam<CheckConfig> {};
+
+TEST_P(nmpc_derivative_checker, passes_at_a_state_on_the_lco) {
+  const CheckConfig& c = GetParam();
   const DerivativeCheck r =
-      check_at_lco(HessianMode::kGaussNewton, false, Formulation::kSingleShooting);
+      check_at_lco(c.second_order ? HessianMode::kExact : HessianMode::kGaussNewton, c.second_order,
+                   c.formulation);
   ASSERT_TRUE(r.ran);
   EXPECT_EQ(r.errors, 0) << r.log;
-  EXPECT_GT(r.entries, 250);  // 30 gradient and 270 Jacobian entries
-  std::printf("single shooting, first order: %d entries, max relative error %.3g\n", r.entries,
-              r.max_rel_error);
+  EXPECT_GT(r.entries, c.min_entries);
+  std::printf("%s: %d entries, max relative error %.3g, Hessian entries %.3g\n", c.name, r.entries,
+              r.max_rel_error, r.max_rel_error_hessian);
   EXPECT_LT(r.max_rel_error, 1e-4) << r.log;
+  if (c.second_order) {
+    EXPECT_LT(r.max_rel_error_hessian, 1e-4) << r.log;
+  }
 }
 
-TEST(nmpc, derivative_checker_single_shooting_second_order_exact_hessian) {
-  const DerivativeCheck r = check_at_lco(HessianMode::kExact, true, Formulation::kSingleShooting);
-  ASSERT_TRUE(r.ran);
-  EXPECT_EQ(r.errors, 0) << r.log;
-  EXPECT_GT(r.entries, 300);
-  std::printf("single shooting, second order: %d entries, max relative error %.3g, Hessian %.3g\n",
-              r.entries, r.max_rel_error, r.max_rel_error_hessian);
-  EXPECT_LT(r.max_rel_error_hessian, 1e-4) << r.log;
-}
+INSTANTIATE_TEST_SUITE_P(, nmpc_derivative_checker, ::testing::ValuesIn(kCheckGrid),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace gustguard::nmpc

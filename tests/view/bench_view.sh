@@ -5,7 +5,7 @@
 # (tests/view/ws_record.cjs) subscribed to every channel for the whole run. Prints per run and
 # per side the indi hop (state -> command) median and p99, indi's plan deadline misses and what
 # the client received, and the ratio B / A of the medians over the runs of each side
-# (docs/benchmarks.md, "Viewer"). Needs the view's npm packages (deploy/view/setup.sh BUILD).
+# (docs/benchmarks.md, "A viewer attached"). Needs the view's npm packages (deploy/view/setup.sh BUILD).
 set -euo pipefail
 build=$(cd "${1:?usage: bench_view.sh BUILD [PAIRS] [SECONDS] [OUT_DIR]}" && pwd)
 pairs=${2:-3}

@@ -17,7 +17,7 @@ using dds::Clock;
 using dds::ServiceState;
 
 NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool waitset,
-                         bool standby)
+                         bool standby, const std::string& journal_dir)
     : s_(opt.scenario),
       clock_(opt.clock),
       closed_loop_(opt.scenario.closed_loop()),
@@ -99,6 +99,14 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool w
       take_reports();
       step();
     });
+  }
+  if (closed_loop_) {
+    // 30 s of plans: the journal's thread, at normal priority, may fall that far behind.
+    const auto cap = static_cast<std::size_t>(std::ceil(
+                         30.0 / (s_.controller.control_period_s * order_.plan_period_ticks()))) +
+                     1;
+    plan_journal_ = dds::open_journal<msg::Plan, msg::PlanPubSubType>(
+        journal_dir, standby ? "standby" : "nmpc", "plan", cap);
   }
   board_.attach(node_);
   node_.set_status_publisher([this] { publish_status(); });
@@ -200,6 +208,8 @@ void NmpcService::take_reports() {
     }
     report_newest_ = static_cast<long>(gm.sample());
     reports_.push_back(dds::to_gust_report(gm));
+    if (sensor_lost_) spdlog::info("gust sensor reports again (sample {})", report_newest_);
+    sensor_lost_ = false;
   }
 }
 
@@ -242,11 +252,22 @@ bool NmpcService::step() {
     }
     // Lockstep, disturbance-aware: indi's estimate of tick k too.
     if (clock_ == Clock::kLockstep && estimate_r_ && !estimates_.ready(k)) return false;
-    // Lockstep, preview: every report the sensor makes up to sample seq, while it is there.
-    if (clock_ == Clock::kLockstep && report_r_ &&
+    // Lockstep, preview: every report the sensor makes up to sample seq, while it is there: its
+    // writer matched, and a report within kSensorPatience (a sensor killed outright stays matched
+    // until its lease ends, longer than the plant waits for a tick).
+    if (clock_ == Clock::kLockstep && report_r_ && !sensor_lost_ &&
         report_newest_ < sensor_->newest_report_through(seq) && report_r_->matched() >= 1) {
-      return false;
+      const auto now = std::chrono::steady_clock::now();
+      if (!report_waiting_) report_wait_since_ = now;
+      report_waiting_ = true;
+      if (now - report_wait_since_ < kSensorPatience) return false;
+      sensor_lost_ = true;
+      spdlog::warn(
+          "tick {}: no gust report for {} s: the sensor is taken as lost, the decay law "
+          "until it reports again",
+          k, std::chrono::duration<double>(kSensorPatience).count());
     }
+    report_waiting_ = false;
     while (!reports_.empty() && reports_.front().seq <= seq) {
       stage_->on_preview(reports_.front());
       reports_.pop_front();
@@ -296,6 +317,7 @@ bool NmpcService::step() {
                        static_cast<std::uint64_t>(std::llround(offset_.offset_ns())));
     dds::stamp(plan_msg_.hdr(), seq, p.tick, st.hdr().sim_time_s(), 0);
     if (!plan_w_.write(plan_msg_)) spdlog::warn("plan {}: write failed", k);
+    if (plan_journal_) plan_journal_->push(plan_msg_);
     const auto& r = rx_[static_cast<size_t>(k) % rx_.size()];
     if (cmd_r_ && r.first == seq && r.second != 0) {
       sent_[sent_next_++ % sent_.size()] = {st.hdr().publish_ns(), r.second,
@@ -355,6 +377,8 @@ int NmpcService::run() {
   };
   loop.step = [this] {
     std::lock_guard<std::mutex> l(m_);
+    // Inline, a solve waiting for a sensor that sends nothing more is retried from here.
+    if (inline_ && report_waiting_) step();
     const bool idle = inline_ ? states_.empty() : step();
     return end_ && idle;
   };
@@ -374,6 +398,7 @@ int NmpcService::run() {
       "done: {} solves, {} failed, {} ticks skipped, solve max {:.2f} ms, {} plan deadline "
       "misses offered",
       solves_, failures_, skipped_, solve_ms_max_, plan_w_.deadline_misses());
+  dds::close_journal(plan_journal_);
   node_.set_state(end_ || !closed_loop_ ? ServiceState::kFinished : ServiceState::kFailed);
   status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100)
                                               : std::chrono::milliseconds(500));

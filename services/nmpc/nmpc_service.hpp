@@ -1,11 +1,13 @@
 #pragma once
 #include <array>
+#include <chrono>
 #include <deque>
 #include <memory>
 #include <mutex>
 
 #include "gustguard/dds/convert.hpp"
 #include "gustguard/dds/envelope.hpp"
+#include "gustguard/dds/journal.hpp"
 #include "gustguard/dds/node.hpp"
 #include "gustguard/dds/service_main.hpp"
 #include "gustguard/dds/status_board.hpp"
@@ -24,8 +26,10 @@ class NmpcService {
   // all_states: subscribe to every state sample (unfiltered), for comparison.
   // waitset: no inline handlers in lockstep either (for comparison).
   // standby: the service 'standby', plan source 1 (docs/architecture.md, "Standby worker").
+  // journal_dir (realtime, launch.sh): the worker's own record of its plans (dds::Journal,
+  // DIR/<service>.plan.journal), merged by the logger where the network lost them.
   NmpcService(const dds::ServiceOptions& opt, bool all_states = false, bool waitset = false,
-              bool standby = false);
+              bool standby = false, const std::string& journal_dir = "");
   ~NmpcService();
   int run();
 
@@ -68,13 +72,18 @@ class NmpcService {
   // preview_nmpc only: the gust sensor's reports (gustguard-gustsensor), in sample order, given
   // to the stage up to the sample each solve starts from (as the in-process runner gives them).
   // Lockstep waits for the newest report the sensor makes up to that sample (`sensor_` knows
-  // which) while the sensor's writer is matched; a lost sensor leaves the worker to the decay
-  // law (Plan::preview_steps 0, counted).
+  // which) while the sensor's writer is matched and for at most kSensorPatience; a lost sensor
+  // leaves the worker to the decay law (Plan::preview_steps 0, counted) until it reports again.
   std::unique_ptr<dds::GustReportReader> report_r_;
   std::unique_ptr<model::GustSensor> sensor_;
   std::deque<model::GustMeasurement> reports_;
   long report_newest_ = 0;  // sample of the newest report taken (sensor_->first_sample() - 1: none)
   std::uint64_t preview_fallbacks_ = 0;  // solves without a fresh preview
+  // Below indi's patience with a silent worker (PlanHolder's lost_patience_s, 2 s), so that indi
+  // keeps the worker's plans while it waits for a lost sensor.
+  static constexpr std::chrono::milliseconds kSensorPatience{1000};
+  bool report_waiting_ = false, sensor_lost_ = false;
+  std::chrono::steady_clock::time_point report_wait_since_{};
   scheme::WriterGate report_writers_{1, 0.3, {"gustsensor"}};
   // Realtime with realtime.latency_compensation: the commands tell how late plans arrive.
   // Realtime: the commands also close the clock-offset exchange (scheme::ClockOffset).
@@ -103,6 +112,7 @@ class NmpcService {
       estimate_writers_{1, 0.3, {"indi"}};
   bool end_ = false;
   msg::Plan plan_msg_;
+  std::unique_ptr<dds::Journal<msg::Plan, msg::PlanPubSubType>> plan_journal_;
   std::uint64_t solves_ = 0, failures_ = 0, skipped_ = 0;
   double solve_ms_last_ = 0.0, solve_ms_max_ = 0.0;
 };

@@ -178,6 +178,57 @@ TEST(Preview, ReportsStoppedMidRunFallBackCountedAsInProcess) {
   sqlite3_close(db);
 }
 
+// preview_nmpc with gustguard-gustsensor killed (SIGKILL) 1 s into a lockstep run: it stays
+// matched until its lease ends, so the worker waits for its reports kSensorPatience (1 s), then
+// takes it as lost and solves by the decay law, counted; the LCO still goes and launch.sh says the
+// sensor was lost (exit 3).
+TEST(Preview, SensorKilledInLockstepFallsBackAfterItsPatience) {
+  for (const char* exe :
+       {"gustguard-indi", "gustguard-nmpc", "gustguard-bound", "gustguard-gustsensor"}) {
+    if (!have(exe)) GTEST_SKIP() << exe << " is not built yet";
+  }
+  TempDir tmp("preview-kill");
+  const fs::path scenario = write_scenario(tmp.path(), "kill", "preview_nmpc", 8.0, kPreviewYaml);
+  const fs::path out = tmp.path() / "dds";
+  const int domain = test_domain(35);
+  Child launch({"/bin/bash", source_path("deploy/launch.sh"), "--scenario", scenario.string(),
+                "--out", out.string(), "--domain", std::to_string(domain), "--clock", "lockstep",
+                "--bin", std::string(GUSTGUARD_BINARY_DIR) + "/bin"},
+               tmp.path() / "launch.log");
+  bool running = false;
+  for (int i = 0; i < 600 && !running; ++i) {
+    running =
+        read_file(out / "logs" / "plant.log").find("start barrier passed") != std::string::npos;
+    if (!running) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_TRUE(running) << read_file(tmp.path() / "launch.log");
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  pid_t sensor = -1;
+  {
+    std::istringstream in(read_file(out / "services.txt"));
+    std::string name, rest;
+    pid_t p = -1;
+    while (in >> name >> p && std::getline(in, rest)) {
+      if (name == "gustsensor") sensor = p;
+    }
+  }
+  ASSERT_GT(sensor, 0) << read_file(out / "services.txt");
+  ASSERT_EQ(kill(sensor, SIGKILL), 0);
+  const int rc = launch.wait(120.0);
+  EXPECT_EQ(rc, 3) << read_file(tmp.path() / "launch.log");
+  const std::string nmpc = read_file(out / "logs" / "nmpc.log");
+  EXPECT_NE(nmpc.find("the sensor is taken as lost"), std::string::npos) << nmpc;
+  const auto summary = read_json(out / "summary.json");
+  const long solves = summary["preview"]["solves"].get<long>();
+  const long fallbacks = summary["preview"]["fallback_solves"].get<long>();
+  EXPECT_EQ(solves, 801);
+  EXPECT_GT(fallbacks, 0) << "the run ended before the sensor was killed: the test tests nothing";
+  EXPECT_LT(fallbacks, solves);
+  EXPECT_EQ(summary["nmpc"]["failures"], 0);
+  EXPECT_LT(summary["lco_pitch_amplitude_deg"].get<double>(), 0.01);
+  remove_orphan_port_files(domain);
+}
+
 // The logger loses nothing: every state seq from the first to the last, every plan of the
 // worker's ticks and every command; --export turns the database into CSV files.
 TEST(Logger, HoldsEverySeqPlanAndCommand) {

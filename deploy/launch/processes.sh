@@ -94,8 +94,11 @@ start_service() {
   # leave one (its backlog waits in the reliable keep-all histories; decision 0009).
   if [ "$s" = logger ]; then args+=(--out "$out" --nice 19 --trajectory "$record_trajectory"); fi
   if [ "$s" = logger ] && [ "$n" -gt 0 ] && [ $logger_appends = 1 ]; then args+=(--append); fi
-  # Realtime: the plant's own record of what it wrote, merged by the logger (decision 0024).
-  if [ "$s" = plant ] && [ "$clock" = realtime ] && [ $journal = 1 ]; then args+=(--journal "$out/journal"); fi
+  # Realtime: the plant's own record of what it wrote, merged by the logger (decision 0024);
+  # indi's of its commands and residues, the workers' of their plans, merged the same way.
+  if [ "$clock" = realtime ] && [ $journal = 1 ]; then
+    case "$s" in plant|indi|nmpc|standby) args+=(--journal "$out/journal") ;; esac
+  fi
   if [ "$clock" = realtime ] && [ $rt = 1 ]; then
     case "$s" in plant) args+=(--rt-priority 80) ;; indi) args+=(--rt-priority 70) ;; bound|gustsensor) args+=(--rt-priority 60) ;; nmpc|standby) if [ "$worker_prio" -gt 0 ]; then args+=(--rt-priority "$worker_prio"); else args+=(--lock-memory); fi ;; esac
   fi

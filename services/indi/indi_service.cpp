@@ -13,7 +13,8 @@ namespace gustguard {
 using dds::Clock;
 using dds::ServiceState;
 
-IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset)
+IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset,
+                         const std::string& journal_dir)
     : s_(opt.scenario),
       clock_(opt.clock),
       closed_loop_(opt.scenario.closed_loop()),
@@ -53,6 +54,14 @@ IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset)
   if (closed_loop_ && s_.uses_estimate()) {
     estimate_w_ = std::make_unique<dds::EstimateWriter>(node_.participant(), dds::topic::kEstimate,
                                                         dds::data_profile(clock_));
+  }
+  if (closed_loop_) {
+    // 30 s of ticks: the journal's thread, at normal priority, may fall that far behind.
+    const auto cap = static_cast<std::size_t>(std::ceil(30.0 / s_.controller.control_period_s)) + 1;
+    cmd_journal_ = dds::open_journal<msg::Command, msg::CommandPubSubType>(journal_dir, "indi",
+                                                                           "command", cap);
+    residue_journal_ = dds::open_journal<msg::Residue, msg::ResiduePubSubType>(journal_dir, "indi",
+                                                                               "residue", cap);
   }
   dds::serve(node_, state_r_, inline_, m_, [this] {
     take_states();
@@ -198,9 +207,11 @@ bool IndiService::command_tick(long k, long seq) {
   dds::stamp(cmd_msg_.hdr(), seq, k, st.hdr().sim_time_s(), st.hdr().flags());
   if (!cmd_w_.write(cmd_msg_, use.plan ? plan_receipt_ns_[static_cast<size_t>(use.source)] : 0))
     spdlog::warn("command {}: write failed", k);
+  if (cmd_journal_) cmd_journal_->push(cmd_msg_);
   dds::from_residue(r, &residue_msg_);
   dds::stamp(residue_msg_.hdr(), seq, k, st.hdr().sim_time_s(), st.hdr().flags());
   if (!residue_w_.write(residue_msg_)) spdlog::warn("residue {}: write failed", k);
+  if (residue_journal_) residue_journal_->push(residue_msg_);
   return true;
 }
 
@@ -282,6 +293,8 @@ int IndiService::run() {
       "deadline misses, {} state gaps, {} ticks skipped and {} behind the worker (realtime)",
       cmd_w_.written(), shifted_, fallback_, plans_.unusable(), plan_r_.deadline_misses(), gaps_,
       skipped_ticks_, behind_);
+  dds::close_journal(cmd_journal_);
+  dds::close_journal(residue_journal_);
   node_.set_state(end_ || !closed_loop_ ? ServiceState::kFinished : ServiceState::kFailed);
   status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100)
                                               : std::chrono::milliseconds(500));

@@ -2,10 +2,12 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include "gustguard/dds/convert.hpp"
 #include "gustguard/dds/envelope.hpp"
+#include "gustguard/dds/journal.hpp"
 #include "gustguard/dds/node.hpp"
 #include "gustguard/dds/service_main.hpp"
 #include "gustguard/dds/status_board.hpp"
@@ -19,7 +21,10 @@ namespace gustguard {
 class IndiService {
  public:
   // waitset: drain the readers on the service's thread (for comparison).
-  explicit IndiService(const dds::ServiceOptions& opt, bool waitset = false);
+  // journal_dir (realtime, launch.sh): indi's own record of its commands and residues
+  // (dds::Journal), merged by the logger where the network lost them.
+  explicit IndiService(const dds::ServiceOptions& opt, bool waitset = false,
+                       const std::string& journal_dir = "");
   ~IndiService();
   int run();
 
@@ -77,6 +82,8 @@ class IndiService {
   bool end_ = false;
   msg::Command cmd_msg_;
   msg::Residue residue_msg_;
+  std::unique_ptr<dds::Journal<msg::Command, msg::CommandPubSubType>> cmd_journal_;
+  std::unique_ptr<dds::Journal<msg::Residue, msg::ResiduePubSubType>> residue_journal_;
   msg::Estimate estimate_msg_;
   std::uint64_t shifted_ = 0, fallback_ = 0, gaps_ = 0, skipped_ticks_ = 0, behind_ = 0;
   std::uint64_t last_deadline_misses_ = 0;

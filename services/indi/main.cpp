@@ -1,5 +1,7 @@
 // gustguard-indi: filters every state sample, combines the newest plan with INDI and publishes the
 // command and the residue of each control tick (scheme::IndiStage on DDS samples).
+#include <string>
+
 #include "gustguard/dds/service_main.hpp"
 #include "indi_service.hpp"
 
@@ -10,8 +12,13 @@ int main(int argc, char** argv) {
   app.add_flag("--waitset", waitset,
                "drain the readers on the service's thread, woken by a waitset, instead of inline "
                "on Fast DDS's receive threads (for comparison)");
+  std::string journal;
+  app.add_option("--journal", journal,
+                 "directory for indi's own record of every command and residue it wrote "
+                 "(DIR/indi.command.journal, DIR/indi.residue.journal), merged by the logger where "
+                 "the network lost samples (launch.sh gives it in realtime)");
   return gustguard::dds::service_main("indi", argc, argv, app, opt, [&](auto& o) {
-    gustguard::IndiService svc(o, waitset);
+    gustguard::IndiService svc(o, waitset, journal);
     return gustguard::dds::run_service(svc);
   });
 }

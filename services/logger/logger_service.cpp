@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <thread>
+#include <type_traits>
 
 #include "db_source.hpp"
 #include "gustguard/dds/journal.hpp"
@@ -372,6 +373,7 @@ void LoggerService::write_outputs(const std::string& start_iso) {
     }
   }
   dist["services"] = services;
+  plans_completeness(journals, services, &dist);
   // The hops between the worker's host and this one put on the plant's host's clock by the
   // offset the workers measured over DDS (their last status), the uncorrected figures beside.
   std::vector<scheme::WorkerClock> clocks;
@@ -417,23 +419,35 @@ namespace gustguard {
 
 template <class Msg, class PubSub>
 nlohmann::json LoggerService::import_journal(const std::string& path, const std::string& table) {
-  // The seqs the table holds already (accepted samples of the run): the journal fills the rest.
+  // The samples the table holds already (accepted samples of the run): the journal fills the
+  // rest. A sample is its seq, and for plans its source too (a standby's plan of the same state
+  // is another sample).
   const long n = order_.last_seq();
+  constexpr bool kBySource = std::is_same_v<Msg, msg::Plan>;
+  constexpr long long kSources = 4;
   std::vector<char> have;
-  auto held = [&](long long seq) -> char& {
-    if (static_cast<std::size_t>(seq) >= have.size())
-      have.resize(static_cast<std::size_t>(seq) + 1, 0);
-    return have[static_cast<std::size_t>(seq)];
+  auto held = [&](long long seq, long long source) -> char& {
+    const auto i = static_cast<std::size_t>(kBySource ? seq * kSources + source : seq);
+    if (i >= have.size()) have.resize(i + 1, 0);
+    return have[i];
   };
   {
     logger::Rows r(*db_, table, "sample_rejected = 0 AND seq >= 0 AND seq <= " + std::to_string(n));
-    int c_seq = -1;
+    int c_seq = -1, c_source = -1;
     while (r.next()) {
       if (c_seq < 0)
-        for (int c = 0; c < r.columns(); ++c)
+        for (int c = 0; c < r.columns(); ++c) {
           if (r.name(c) == "seq") c_seq = c;
+          if (r.name(c) == "source") c_source = c;
+        }
       const logger::Value v = r.value(c_seq);
-      if (std::holds_alternative<std::int64_t>(v)) held(std::get<std::int64_t>(v)) = 1;
+      long long source = 0;
+      if (kBySource && c_source >= 0) {
+        const logger::Value w = r.value(c_source);
+        if (std::holds_alternative<std::int64_t>(w)) source = std::get<std::int64_t>(w);
+      }
+      if (std::holds_alternative<std::int64_t>(v) && source >= 0 && source < kSources)
+        held(std::get<std::int64_t>(v), source) = 1;
     }
   }
   std::uint64_t filled = 0, refused = 0;
@@ -441,12 +455,15 @@ nlohmann::json LoggerService::import_journal(const std::string& path, const std:
   db_->begin();
   const dds::JournalRead jr = dds::read_journal<Msg, PubSub>(path, [&](const Msg& m) {
     const long long seq = m.hdr().seq();
-    // The plant's own samples, checked as any other: a file is input too.
-    if (seq < 0 || seq > n || !dds::check(m, envelope_).empty()) {
+    long long source = 0;
+    if constexpr (kBySource) source = m.source();
+    // The service's own samples, checked as any other: a file is input too.
+    if (seq < 0 || seq > n || source < 0 || source >= kSources ||
+        !dds::check(m, envelope_).empty()) {
       ++refused;
       return;
     }
-    char& h = held(seq);
+    char& h = held(seq, source);
     if (h) return;
     h = 1;
     t.insert(m, 0, false);
@@ -501,10 +518,61 @@ nlohmann::json LoggerService::import_journals() {
       out[stem] = import_journal<msg::State, msg::StatePubSubType>(f.string(), table);
     else if (table == "truth")
       out[stem] = import_journal<msg::Truth, msg::TruthPubSubType>(f.string(), table);
+    else if (table == "command")
+      out[stem] = import_journal<msg::Command, msg::CommandPubSubType>(f.string(), table);
+    else if (table == "residue")
+      out[stem] = import_journal<msg::Residue, msg::ResiduePubSubType>(f.string(), table);
+    else if (table == "plan")
+      out[stem] = import_journal<msg::Plan, msg::PlanPubSubType>(f.string(), table);
     else
       spdlog::warn("journal {}: no table '{}' takes it", f.string(), table);
   }
   return out;
+}
+
+void LoggerService::plans_completeness(const nlohmann::json& journals,
+                                       const nlohmann::json& services, nlohmann::json* dist) {
+  // What the workers wrote: their journals when merged here (same filesystem), else the
+  // samples_out of their last status (a worker on another host: its journal stays there).
+  long long written = 0;
+  bool journalled = false, known = true;
+  for (const char* w : {"nmpc", "standby"}) {
+    // <worker>.plan, and <worker>-N.plan of its restarts.
+    bool own = false;
+    for (const auto& [stem, j] : journals.items()) {
+      const std::string head = stem.substr(0, stem.find('.'));
+      if (stem.size() < 5 || stem.compare(stem.size() - 5, 5, ".plan") != 0) continue;
+      if (head != w && head.rfind(std::string(w) + "-", 0) != 0) continue;
+      written += j.value("samples", 0LL);
+      own = journalled = true;
+    }
+    if (own) {
+      continue;
+    } else if (services.contains(w) && services[w].contains("samples_out")) {
+      written += services[w]["samples_out"].get<long long>();
+    } else if (w == std::string("nmpc") && s_.closed_loop()) {
+      known = false;
+    }
+  }
+  const std::vector<logger::Value> v = db_->row(
+      "SELECT COUNT(*) FROM (SELECT DISTINCT seq, source FROM plan WHERE sample_rejected = 0 "
+      "AND seq >= 0 AND seq <= " +
+      std::to_string(order_.last_seq()) + ")");
+  const long long recorded = v.size() == 1 && std::holds_alternative<std::int64_t>(v[0])
+                                 ? std::get<std::int64_t>(v[0])
+                                 : 0;
+  nlohmann::json& missing = (*dist)["missing"];
+  missing["plans"] = known ? std::max(0LL, written - recorded) : -1;
+  (*dist)["plans"] = {{"written", known ? written : -1},
+                      {"recorded", recorded},
+                      {"from", journalled ? "the workers' journals" : "the workers' statuses"}};
+  // The controllers' record is complete too: every tick's command and residue (indi's journal is
+  // on this host), and every plan where the workers' journals were merged.
+  bool complete = (*dist)["record_complete"].get<bool>() &&
+                  missing.value("command_ticks", 0L) == 0 &&
+                  missing.value("residue_ticks", 0L) == 0;
+  if (journalled && missing["plans"].get<long long>() != 0) complete = false;
+  (*dist)["record_complete"] = complete;
 }
 
 nlohmann::json LoggerService::delivered() {

@@ -61,6 +61,10 @@ class LoggerService {
   // The journals' samples the network did not deliver, into their tables (receipt_ns 0): what
   // each file held and what it filled.
   nlohmann::json import_journals();
+  // missing.plans and plans {written, recorded} of the distributed summary, and the record is
+  // complete only with every tick's command and residue, and every journalled plan.
+  void plans_completeness(const nlohmann::json& journals, const nlohmann::json& services,
+                          nlohmann::json* dist);
   // The plant closed its truth journal (its end marker is on disk): the run is over, whatever
   // the network lost of its last samples and of its "finished" status.
   bool plant_journal_closed() const;

@@ -29,8 +29,13 @@ int main(int argc, char** argv) {
       },
       "the standby worker (service 'standby', plan source 1): solves alongside the primary; its "
       "plans drive indi when the primary's stop (docs/architecture.md)");
+  std::string journal;
+  app.add_option("--journal", journal,
+                 "directory for the worker's own record of every plan it wrote "
+                 "(DIR/nmpc.plan.journal, DIR/standby.plan.journal), merged by the logger where "
+                 "the network lost samples (launch.sh gives it in realtime)");
   return gustguard::dds::service_main(name, argc, argv, app, opt, [&](auto& o) {
-    gustguard::NmpcService svc(o, all_states, waitset, standby);
+    gustguard::NmpcService svc(o, all_states, waitset, standby, journal);
     return gustguard::dds::run_service(svc);
   });
 }

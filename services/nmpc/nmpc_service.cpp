@@ -17,7 +17,7 @@ using dds::Clock;
 using dds::ServiceState;
 
 NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool waitset,
-                         bool standby)
+                         bool standby, const std::string& journal_dir)
     : s_(opt.scenario),
       clock_(opt.clock),
       closed_loop_(opt.scenario.closed_loop()),
@@ -99,6 +99,14 @@ NmpcService::NmpcService(const dds::ServiceOptions& opt, bool all_states, bool w
       take_reports();
       step();
     });
+  }
+  if (closed_loop_) {
+    // 30 s of plans: the journal's thread, at normal priority, may fall that far behind.
+    const auto cap = static_cast<std::size_t>(std::ceil(
+                         30.0 / (s_.controller.control_period_s * order_.plan_period_ticks()))) +
+                     1;
+    plan_journal_ = dds::open_journal<msg::Plan, msg::PlanPubSubType>(
+        journal_dir, standby ? "standby" : "nmpc", "plan", cap);
   }
   board_.attach(node_);
   node_.set_status_publisher([this] { publish_status(); });
@@ -309,6 +317,7 @@ bool NmpcService::step() {
                        static_cast<std::uint64_t>(std::llround(offset_.offset_ns())));
     dds::stamp(plan_msg_.hdr(), seq, p.tick, st.hdr().sim_time_s(), 0);
     if (!plan_w_.write(plan_msg_)) spdlog::warn("plan {}: write failed", k);
+    if (plan_journal_) plan_journal_->push(plan_msg_);
     const auto& r = rx_[static_cast<size_t>(k) % rx_.size()];
     if (cmd_r_ && r.first == seq && r.second != 0) {
       sent_[sent_next_++ % sent_.size()] = {st.hdr().publish_ns(), r.second,
@@ -389,6 +398,7 @@ int NmpcService::run() {
       "done: {} solves, {} failed, {} ticks skipped, solve max {:.2f} ms, {} plan deadline "
       "misses offered",
       solves_, failures_, skipped_, solve_ms_max_, plan_w_.deadline_misses());
+  dds::close_journal(plan_journal_);
   node_.set_state(end_ || !closed_loop_ ? ServiceState::kFinished : ServiceState::kFailed);
   status_w_.wait_acked(node_.stop_requested() ? std::chrono::milliseconds(100)
                                               : std::chrono::milliseconds(500));

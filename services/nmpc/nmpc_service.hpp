@@ -7,6 +7,7 @@
 
 #include "gustguard/dds/convert.hpp"
 #include "gustguard/dds/envelope.hpp"
+#include "gustguard/dds/journal.hpp"
 #include "gustguard/dds/node.hpp"
 #include "gustguard/dds/service_main.hpp"
 #include "gustguard/dds/status_board.hpp"
@@ -25,8 +26,10 @@ class NmpcService {
   // all_states: subscribe to every state sample (unfiltered), for comparison.
   // waitset: no inline handlers in lockstep either (for comparison).
   // standby: the service 'standby', plan source 1 (docs/architecture.md, "Standby worker").
+  // journal_dir (realtime, launch.sh): the worker's own record of its plans (dds::Journal,
+  // DIR/<service>.plan.journal), merged by the logger where the network lost them.
   NmpcService(const dds::ServiceOptions& opt, bool all_states = false, bool waitset = false,
-              bool standby = false);
+              bool standby = false, const std::string& journal_dir = "");
   ~NmpcService();
   int run();
 
@@ -109,6 +112,7 @@ class NmpcService {
       estimate_writers_{1, 0.3, {"indi"}};
   bool end_ = false;
   msg::Plan plan_msg_;
+  std::unique_ptr<dds::Journal<msg::Plan, msg::PlanPubSubType>> plan_journal_;
   std::uint64_t solves_ = 0, failures_ = 0, skipped_ = 0;
   double solve_ms_last_ = 0.0, solve_ms_max_ = 0.0;
 };

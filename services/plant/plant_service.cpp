@@ -59,11 +59,10 @@ PlantService::PlantService(const dds::ServiceOptions& opt, const Options& po)
   if (!po_.journal_dir.empty()) {
     // 30 s of samples: the journal's thread, at normal priority, may fall that far behind.
     const auto cap = static_cast<std::size_t>(std::ceil(30.0 / s_.dt_s));
-    std::filesystem::create_directories(po_.journal_dir);
-    state_journal_ = std::make_unique<dds::Journal<msg::State, msg::StatePubSubType>>(
-        po_.journal_dir + "/plant.state.journal", cap);
-    truth_journal_ = std::make_unique<dds::Journal<msg::Truth, msg::TruthPubSubType>>(
-        po_.journal_dir + "/plant.truth.journal", cap);
+    state_journal_ =
+        dds::open_journal<msg::State, msg::StatePubSubType>(po_.journal_dir, "plant", "state", cap);
+    truth_journal_ =
+        dds::open_journal<msg::Truth, msg::TruthPubSubType>(po_.journal_dir, "plant", "truth", cap);
   }
   node_.attach(cmd_r_.condition());
   board_->attach(node_);
@@ -295,15 +294,8 @@ int PlantService::run_realtime() {
 
 void PlantService::close_journals() {
   // Before the plant says it finished: the logger merges the files once it has.
-  auto close = [&](auto& j) {
-    if (!j) return;
-    if (!j->close()) spdlog::error("journal {}: could not be written whole", j->path());
-    if (j->dropped() > 0)
-      spdlog::warn("journal {}: {} samples dropped (its ring was full)", j->path(), j->dropped());
-    spdlog::info("journal {}: {} samples", j->path(), j->written());
-  };
-  close(state_journal_);
-  close(truth_journal_);
+  dds::close_journal(state_journal_);
+  dds::close_journal(truth_journal_);
 }
 
 void PlantService::finish() {

@@ -12,6 +12,7 @@
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <pthread.h>
 #include <sched.h>
+#include <spdlog/spdlog.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -20,7 +21,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -129,6 +132,34 @@ class Journal {
   bool ok_ = true;  // the drain thread's until close() joins it
   std::thread thread_;
 };
+
+// The journal of `service`'s samples of `table` in `dir` (`dir/<service>.<table>.journal`, or
+// `<service>-N.<table>.journal` after a restart: the logger reads the table from the name), with
+// room for `samples` in its ring: the journal's thread, at normal priority, may fall that far
+// behind. Empty `dir`: no journal (nullptr).
+template <class Msg, class PubSub>
+std::unique_ptr<Journal<Msg, PubSub>> open_journal(const std::string& dir,
+                                                   const std::string& service,
+                                                   const std::string& table, std::size_t samples) {
+  if (dir.empty()) return nullptr;
+  std::filesystem::create_directories(dir);
+  // A service started again (launch.sh --restart) keeps its first start's file: <service>-N.
+  std::string path = dir + "/" + service + "." + table + ".journal";
+  for (int k = 1; std::filesystem::exists(path); ++k)
+    path = dir + "/" + service + "-" + std::to_string(k) + "." + table + ".journal";
+  return std::make_unique<Journal<Msg, PubSub>>(path, samples);
+}
+
+// Closes `j` (if any) and logs what it holds. Before the service says it finished: the logger
+// merges the files once every service has.
+template <class J>
+void close_journal(std::unique_ptr<J>& j) {
+  if (!j) return;
+  if (!j->close()) spdlog::error("journal {}: could not be written whole", j->path());
+  if (j->dropped() > 0)
+    spdlog::warn("journal {}: {} samples dropped (its ring was full)", j->path(), j->dropped());
+  spdlog::info("journal {}: {} samples", j->path(), j->written());
+}
 
 // What a journal file held.
 struct JournalRead {

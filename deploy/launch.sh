@@ -52,9 +52,9 @@
 # all at normal priority; --worker-priority P: the worker at P, 0 for normal priority). A solve
 # stops at its budget (8 ms of each 10), so the worker leaves a CPU at least a fifth of the
 # time. The logger stays at normal priority, at nice 19 in both clocks.
-# Realtime runs also give the plant a journal (DIR/journal/): its own record of every state and
-# truth it wrote, filled into log.db by the logger where the network lost samples, so the record
-# is complete however loaded the machine (docs/decisions/0024-journal-beside-the-network.md;
+# Realtime runs also give the plant, indi and the workers a journal (DIR/journal/): each one's own
+# record of every state and truth, command and residue, plan it wrote, filled into log.db by the
+# logger where the network lost samples, so the record is complete however loaded the machine (docs/decisions/0024-journal-beside-the-network.md;
 # --no-journal: the network's record only).
 # Realtime runs also pin (on two CPUs or more; --no-pin: they float, --pin: fail without two):
 # plant, indi, bound and the gust sensor on the first CPU this script may use, the worker on the second, the

@@ -37,10 +37,6 @@ const char* to_string(ServiceState s) {
 }
 
 std::string status_topic(const std::string& service) { return "gustguard/status/" + service; }
-std::string data_profile(Clock c) { return c == Clock::kLockstep ? "gg.lockstep" : "gg.realtime"; }
-std::string control_profile(Clock c) {
-  return c == Clock::kLockstep ? "gg.lockstep" : "gg.realtime.control";
-}
 
 namespace {
 // GUSTGUARD_CLOCK_OFFSET_MS: this process's clock that many ms ahead of the machine's, so that
@@ -65,12 +61,6 @@ std::uint64_t wall_ns() {
   clock_gettime(CLOCK_REALTIME, &ts);
   return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull +
          static_cast<std::uint64_t>(ts.tv_nsec) + static_cast<std::uint64_t>(offset);
-}
-
-Duration to_duration(double seconds) {
-  const auto sec = static_cast<int32_t>(seconds);
-  const auto nsec = static_cast<uint32_t>((seconds - sec) * 1e9);
-  return Duration(sec, nsec);
 }
 
 void stamp(msg::Header& h, long long seq, long long tick, double sim_time_s, std::uint32_t flags) {

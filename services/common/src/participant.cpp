@@ -28,6 +28,17 @@
 
 namespace gustguard::dds {
 
+std::string data_profile(Clock c) { return c == Clock::kLockstep ? "gg.lockstep" : "gg.realtime"; }
+std::string control_profile(Clock c) {
+  return c == Clock::kLockstep ? "gg.lockstep" : "gg.realtime.control";
+}
+
+Duration to_duration(double seconds) {
+  const auto sec = static_cast<int32_t>(seconds);
+  const auto nsec = static_cast<uint32_t>((seconds - sec) * 1e9);
+  return Duration(sec, nsec);
+}
+
 using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {

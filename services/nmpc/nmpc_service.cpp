@@ -254,9 +254,12 @@ bool NmpcService::step() {
     if (clock_ == Clock::kLockstep && estimate_r_ && !estimates_.ready(k)) return false;
     // Lockstep, preview: every report the sensor makes up to sample seq, while it is there: its
     // writer matched, and a report within kSensorPatience (a sensor killed outright stays matched
-    // until its lease ends, longer than the plant waits for a tick).
+    // until its lease ends, longer than the plant waits for a tick). matched_writers(), not
+    // matched(): this runs under m_ in another reader's handler, and matched() takes the report
+    // reader's lock, which its own handler holds while it waits for m_.
     if (clock_ == Clock::kLockstep && report_r_ && !sensor_lost_ &&
-        report_newest_ < sensor_->newest_report_through(seq) && report_r_->matched() >= 1) {
+        report_newest_ < sensor_->newest_report_through(seq) &&
+        !report_r_->matched_writers().empty()) {
       const auto now = std::chrono::steady_clock::now();
       if (!report_waiting_) report_wait_since_ = now;
       report_waiting_ = true;

@@ -310,8 +310,8 @@ Participant::Participant(int domain, const std::string& name, const std::string&
   // With a run key, every writer and reader is in the run's partition (RunKey::partition): a
   // writer of no run, or of another, never matches the run's readers, so its samples are never
   // sent to them, whatever its rate (docs/security.md, "A stranger's flood"). Without a key the
-  // readers take every partition ("*" also matches the default one: an observer such as
-  // gustguard-top sees any run on the domain) and the writers stay in the default one. Under DDS
+  // readers take every partition, the default one too (an observer such as gustguard-top sees
+  // any run on the domain) and the writers stay in the default one. Under DDS
   // Security everything stays in the default partition, the one the permissions grant.
   fdds::PublisherQos pq = fdds::PUBLISHER_QOS_DEFAULT;
   fdds::SubscriberQos sq = fdds::SUBSCRIBER_QOS_DEFAULT;
@@ -320,7 +320,10 @@ Participant::Participant(int domain, const std::string& name, const std::string&
     pq.partition().push_back(partition_.c_str());
     sq.partition().push_back(partition_.c_str());
   } else if (!secure) {
+    // "*" for every named partition, "" for the default one (Fast DDS matches a writer of the
+    // default partition only with a reader that names it).
     sq.partition().push_back("*");
+    sq.partition().push_back("");
   }
   publisher_ = participant_->create_publisher(pq);
   subscriber_ = participant_->create_subscriber(sq);

@@ -1,9 +1,9 @@
 // libFuzzer target over one topic type (GG_FUZZ_TYPE: State, Truth, Plan, Command, Residue,
-// Bound, Estimate): the input is a sample's serialized payload (encapsulation included), taken
-// through all a reader does with it: the guarded decode (guarded_type.hpp), the field table as the
-// logger stores it, validation against the headline run's envelope and, when valid, the conversion
-// to the library type. State also goes through the NMPC worker's every-n-th content filter, which
-// reads the payload on the writer's side.
+// Bound, Estimate, GustReport): the input is a sample's serialized payload (encapsulation
+// included), taken through all a reader does with it: the guarded decode (guarded_type.hpp), the
+// field table as the logger stores it, validation against the headline run's envelope and, when
+// valid, the conversion to the library type. State also goes through the NMPC worker's every-n-th
+// content filter, which reads the payload on the writer's side.
 #include <cstdint>
 #include <cstring>
 #include <fastdds/dds/core/LoanableSequence.hpp>
@@ -51,6 +51,7 @@ void convert(const M& m) {
   if constexpr (std::is_same_v<M, msg::Residue>) g_sink = ggdds::to_residue(m).w_res_alpha;
   if constexpr (std::is_same_v<M, msg::Bound>) g_sink = ggdds::to_bound(m).wbar;
   if constexpr (std::is_same_v<M, msg::Estimate>) g_sink = ggdds::to_estimate(m).w_alpha;
+  if constexpr (std::is_same_v<M, msg::GustReport>) g_sink = ggdds::to_gust_report(m).gust_mps;
 }
 
 [[maybe_unused]] eprosima::fastdds::dds::IContentFilter* every_nth_filter() {

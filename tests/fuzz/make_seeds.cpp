@@ -118,6 +118,7 @@ int main(int argc, char** argv) {
   seeds<msg::Residue, msg::ResiduePubSubType>(db, "residue", out / "residue", true);
   seeds<msg::Bound, msg::BoundPubSubType>(db, "bound", out / "bound", false);
   seeds<msg::Estimate, msg::EstimatePubSubType>(db, "estimate", out / "estimate", true);
+  seeds<msg::GustReport, msg::GustReportPubSubType>(db, "gust_report", out / "gust_report", false);
   status_seed<msg::PlantStatus, msg::PlantStatusPubSubType>(db, "status_plant", 0, out / "status");
   status_seed<msg::IndiStatus, msg::IndiStatusPubSubType>(db, "status_indi", 1, out / "status");
   status_seed<msg::NmpcStatus, msg::NmpcStatusPubSubType>(db, "status_nmpc", 2, out / "status");

@@ -6,23 +6,18 @@
 # runs: their figures in docs/benchmarks.md). Plan deadline misses: the target is 0, measured 0-9
 # here on a shared 2-CPU host (docs/benchmarks.md, "Under load"); the cases fail beyond 20.
 # Loopback only; a domain of 170..179.
-add_test(NAME load.Headline.TwoCpuHogsKeepTheWholeRecord
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/load_case.sh hogs ${CMAKE_BINARY_DIR}/load/hogs
-                 ${CMAKE_BINARY_DIR}/bin)
-add_test(NAME load.Headline.ForeignCommandsAt100kHzKeepTheWholeRecord
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/load_case.sh commands ${CMAKE_BINARY_DIR}/load/commands
-                 ${CMAKE_BINARY_DIR}/bin)
-add_test(NAME load.Headline.ForeignStatesAt100kHzKeepTheWholeRecord
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/load_case.sh states ${CMAKE_BINARY_DIR}/load/states
-                 ${CMAKE_BINARY_DIR}/bin)
-add_test(NAME load.Headline.AStrangersFloodNeverReachesTheRun
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/load_case.sh stranger ${CMAKE_BINARY_DIR}/load/stranger
-                 ${CMAKE_BINARY_DIR}/bin)
-set_tests_properties(load.Headline.TwoCpuHogsKeepTheWholeRecord
-                     load.Headline.ForeignCommandsAt100kHzKeepTheWholeRecord
-                     load.Headline.ForeignStatesAt100kHzKeepTheWholeRecord
-                     load.Headline.AStrangersFloodNeverReachesTheRun
-                     PROPERTIES LABELS load TIMEOUT 150 RUN_SERIAL TRUE ENVIRONMENT LOAD_MAX_PLAN_MISSES=20)
+# load_case NAME CASE: the CTest case load.Headline.NAME, load_case.sh CASE.
+function(load_case name case_)
+  add_test(NAME load.Headline.${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/load_case.sh ${case_} ${CMAKE_BINARY_DIR}/load/${case_}
+                   ${CMAKE_BINARY_DIR}/bin)
+  set_tests_properties(load.Headline.${name} PROPERTIES LABELS load TIMEOUT 150 RUN_SERIAL TRUE
+                       ENVIRONMENT LOAD_MAX_PLAN_MISSES=20)
+endfunction()
+load_case(TwoCpuHogsKeepTheWholeRecord hogs)
+load_case(ForeignCommandsAt100kHzKeepTheWholeRecord commands)
+load_case(ForeignStatesAt100kHzKeepTheWholeRecord states)
+load_case(AStrangersFloodNeverReachesTheRun stranger)
 
 # A disk that writes slowly (load_case.sh slowdisk; not a CTest case: docs/benchmarks.md).
 add_library(gustguard-slow-disk MODULE slow_disk.cpp)

@@ -33,7 +33,7 @@ target_link_libraries(gg_topics PUBLIC fastcdr fastrtps)
 
 add_library(gg_dds STATIC src/node.cpp src/convert.cpp src/service_main.cpp src/status_board.cpp
             src/consumer_loop.cpp src/end_of_run.cpp src/participant.cpp src/sample_filter.cpp src/guarded_type.cpp src/raw_writer.cpp
-            src/envelope.cpp src/validation.cpp src/admission.cpp src/journal.cpp)
+            src/envelope.cpp src/validation.cpp src/admission.cpp src/threads.cpp)
 target_include_directories(gg_dds PUBLIC include)
 target_link_libraries(gg_dds PUBLIC gg_topics gg_scheme gg_scenario gg_model spdlog::spdlog
                       CLI11::CLI11 Threads::Threads)

@@ -15,7 +15,7 @@ add_library(gg_fuzz_support STATIC
   ${CMAKE_SOURCE_DIR}/services/common/src/guarded_type.cpp
   ${CMAKE_SOURCE_DIR}/services/common/src/sample_filter.cpp
   ${CMAKE_SOURCE_DIR}/services/common/src/node.cpp
-  ${CMAKE_SOURCE_DIR}/services/common/src/journal.cpp
+  ${CMAKE_SOURCE_DIR}/services/common/src/threads.cpp
   ${CMAKE_SOURCE_DIR}/services/common/src/participant.cpp
   ${CMAKE_SOURCE_DIR}/libs/scheme/src/run_key.cpp)
 target_include_directories(gg_fuzz_support PUBLIC

@@ -9,7 +9,7 @@
 #include <cstdlib>
 
 #include "gustguard/dds/fields.hpp"
-#include "gustguard/dds/journal.hpp"
+#include "gustguard/dds/threads.hpp"
 
 namespace gustguard::dds {
 

@@ -66,7 +66,7 @@ class Node {
   fdds::WaitSet waitset_;
   std::atomic<bool> stop_{false};
   Health health_;
-  bool middleware_moved_ = false;  // middleware_threads_below_the_loop() done (journal.hpp)
+  bool middleware_moved_ = false;  // middleware_threads_below_the_loop() done (threads.hpp)
   std::function<void()> publish_status_;
   std::chrono::steady_clock::time_point start_, last_status_;
 };

@@ -1,7 +1,9 @@
-#include "gustguard/dds/journal.hpp"
+#include "gustguard/dds/threads.hpp"
 
+#include <pthread.h>
 #include <sched.h>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 

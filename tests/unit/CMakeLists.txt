@@ -1,7 +1,10 @@
-gg_add_test(test_config unit SOURCES test_bad_input_files.cpp test_preview_validation.cpp
-  test_scenario_keys.cpp
-  LIBS gg_scenario)
+# The unit tests: a folder per library of libs/ (dds: the DDS side's pure parts), each folder one
+# executable. support/ holds what several of them share (scenario files, the paper's scenarios).
+add_library(gg_test_support INTERFACE)
+target_include_directories(gg_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(gg_test_support INTERFACE gg_scenario)
 add_subdirectory(model)
+add_subdirectory(scenario)
 add_subdirectory(nmpc)
 add_subdirectory(indi)
 add_subdirectory(bound)

@@ -1,5 +1,5 @@
+# test_indi_loop closes the loop through the scheme's indi stage: gg_scheme.
 gg_add_test(test_indi unit
   SOURCES test_sensor_filter.cpp test_estimator.cpp test_command_law.cpp test_indi_loop.cpp
-          test_indi_stage.cpp test_model_correction.cpp
+          test_model_correction.cpp
   LIBS gg_indi gg_scheme gg_scenario)
-

@@ -1,7 +1,7 @@
 #pragma once
 // A test's scenario files in a directory of its own, and the check that load_scenario refuses
-// one naming the file, the key, its line and what was expected (test_bad_input_files.cpp,
-// test_preview_validation.cpp).
+// one naming the file, the key, its line and what was expected (tests/unit/scenario:
+// test_bad_input_files.cpp, test_preview_validation.cpp, test_scenario_keys.cpp).
 #include <gtest/gtest.h>
 #include <unistd.h>
 

@@ -16,7 +16,7 @@ namespace {
 // docs/results.md, section 1: open loop 24.079 deg, prescient bound 22.392 deg at G = 4 m/s.
 constexpr double kOpenLoopDeg = 24.079, kPrescientDeg = 22.392;
 
-TEST(preview, SensorAheadNearsThePrescientBoundAndRemovesTheLco) {
+TEST(Preview, SensorAheadNearsThePrescientBoundAndRemovesTheLco) {
   TempDir tmp("cl_preview");
   const auto r = run_sim(source_path("deploy/scenarios/preview_nmpc_g4.yaml"), tmp.path() / "run");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -29,7 +29,7 @@ TEST(preview, SensorAheadNearsThePrescientBoundAndRemovesTheLco) {
   EXPECT_EQ(r.manifest["scenario"]["sensors"]["gust_preview"]["lead_ms"], 100.0);
 }
 
-TEST(preview, LostSensorFallsBackToTheDecayLawCountedAndTheLcoStillGoes) {
+TEST(Preview, LostSensorFallsBackToTheDecayLawCountedAndTheLcoStillGoes) {
   TempDir tmp("cl_preview_lost");
   std::string text = gg_test::read_file(source_path("deploy/scenarios/preview_nmpc_g4.yaml"));
   const std::string key = "seed: 1}";

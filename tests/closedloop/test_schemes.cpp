@@ -37,7 +37,7 @@ std::vector<double> column(const std::filesystem::path& csv, const std::string& 
 
 }  // namespace
 
-TEST(nmpc, NominalAt100HzRemovesTheLco) {
+TEST(Nmpc, NominalAt100HzRemovesTheLco) {
   TempDir tmp("cl_nmpc");
   const auto r = run_sim(source_path("deploy/scenarios/nmpc_100hz_g4.yaml"), tmp.path() / "run");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -56,7 +56,7 @@ TEST(nmpc, NominalAt100HzRemovesTheLco) {
   EXPECT_GT(solve[0], 0.0);
 }
 
-TEST(nmpc, PlanAppliedOver15TicksSolvesEvery150ms) {
+TEST(Nmpc, PlanAppliedOver15TicksSolvesEvery150ms) {
   TempDir tmp("cl_nmpc15");
   const auto r = run_sim(source_path("deploy/scenarios/nmpc_6p67hz_g4.yaml"), tmp.path() / "run");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -67,7 +67,7 @@ TEST(nmpc, PlanAppliedOver15TicksSolvesEvery150ms) {
   EXPECT_EQ(age[150], 0.0);
 }
 
-TEST(nmpc, RobustRemovesTheLco) {
+TEST(Nmpc, RobustRemovesTheLco) {
   TempDir tmp("cl_robust");
   const auto r = run_sim(source_path("deploy/scenarios/robust_nmpc_g4.yaml"), tmp.path() / "run");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -77,7 +77,7 @@ TEST(nmpc, RobustRemovesTheLco) {
   EXPECT_EQ(w[100], 1200.0);
 }
 
-TEST(indi, OfflineBoundRemovesTheLcoAndReports) {
+TEST(Indi, OfflineBoundRemovesTheLcoAndReports) {
   TempDir tmp("cl_indi");
   const auto r =
       run_sim(source_path("deploy/scenarios/indi_robust_nmpc_g4.yaml"), tmp.path() / "run");
@@ -95,7 +95,7 @@ TEST(indi, OfflineBoundRemovesTheLcoAndReports) {
   for (double b : beta_c) EXPECT_LE(std::fabs(b), 10.0 * M_PI / 180.0 + 1e-12);
 }
 
-TEST(indi, OnlineBoundRemovesTheLcoAndFeedsTheTightening) {
+TEST(Indi, OnlineBoundRemovesTheLcoAndFeedsTheTightening) {
   TempDir tmp("cl_indi_online");
   const auto r =
       run_sim(source_path("deploy/scenarios/indi_robust_nmpc_online_g4.yaml"), tmp.path() / "run");
@@ -110,7 +110,7 @@ TEST(indi, OnlineBoundRemovesTheLcoAndFeedsTheTightening) {
   for (size_t k = 1; k < 400; ++k) EXPECT_EQ(used[10 * k], out[10 * (k - 1)]) << k;
 }
 
-TEST(scheme, PitchDamperExampleRunsAndIsValidated) {
+TEST(Scheme, PitchDamperExampleRunsAndIsValidated) {
   TempDir tmp("cl_damper");
   const auto path = tmp.path() / "damper.yaml";
   std::ofstream(path)
@@ -130,7 +130,7 @@ TEST(scheme, PitchDamperExampleRunsAndIsValidated) {
 // effective and a spring 20 % softer than modelled. The paper's INDI-coupled scheme keeps an LCO
 // there; with the online model correction it removes it, and on the paper's own plant the
 // correction changes the headline run by little.
-TEST(indi, ModelCorrectionHoldsAWeakFlapAndASoftSpring) {
+TEST(Indi, ModelCorrectionHoldsAWeakFlapAndASoftSpring) {
   TempDir tmp("cl_indi_corrected");
   const std::string plant =
       "plant:\n  parameter_overrides:\n    c_mb: -0.3175\n    c_lb: 1.679\n"

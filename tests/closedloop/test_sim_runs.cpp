@@ -11,7 +11,7 @@ using gg_test::run_sim;
 using gg_test::source_path;
 using gg_test::TempDir;
 
-TEST(sim, OpenLoopG4ReproducesTheModelFigures) {
+TEST(Sim, OpenLoopG4ReproducesTheModelFigures) {
   TempDir tmp("sim_ol4");
   const auto r = run_sim(source_path("deploy/scenarios/openloop_g4.yaml"), tmp.path() / "run");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -26,7 +26,7 @@ TEST(sim, OpenLoopG4ReproducesTheModelFigures) {
   EXPECT_DOUBLE_EQ(r.summary["duration_s"].get<double>(), 5.0);
 }
 
-TEST(sim, TrajectoryHasOneRowPerMillisecond) {
+TEST(Sim, TrajectoryHasOneRowPerMillisecond) {
   TempDir tmp("sim_rows");
   const auto r = run_sim(source_path("deploy/scenarios/openloop_g1.yaml"), tmp.path() / "run");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -46,7 +46,7 @@ TEST(sim, TrajectoryHasOneRowPerMillisecond) {
   EXPECT_NEAR(last_t, 5.0, 1e-9);
 }
 
-TEST(sim, ManifestMakesTheRunReproducible) {
+TEST(Sim, ManifestMakesTheRunReproducible) {
   TempDir tmp("sim_manifest");
   const auto r = run_sim(source_path("deploy/scenarios/openloop_g2.yaml"), tmp.path() / "run");
   ASSERT_EQ(r.exit_code, 0) << r.output;

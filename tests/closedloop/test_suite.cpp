@@ -125,7 +125,7 @@ TEST_F(PaperSuite, OnlineBoundRelaxesTheOfflineOne) {
             summary_["wbar"]["nmpc_100hz"].get<double>());
 }
 
-TEST(suite, IndiCoupledKeepsG33WithinTheLimit) {
+TEST(Suite, IndiCoupledKeepsG33WithinTheLimit) {
   // At G = 3.3 m/s the open loop just exceeds 20 deg; the INDI-coupled scheme stays inside.
   TempDir tmp("suite_g33");
   for (const char* base : {"openloop_g4", "indi_robust_nmpc_online_g4"}) {
@@ -147,7 +147,7 @@ TEST(suite, IndiCoupledKeepsG33WithinTheLimit) {
   }
 }
 
-TEST(suite, SmallGustMapRunsAndIndiHoldsAtLeastOpenLoop) {
+TEST(Suite, SmallGustMapRunsAndIndiHoldsAtLeastOpenLoop) {
   TempDir tmp("suite_gustmap");
   std::string out;
   ASSERT_EQ(run("--suite gustmap --quick --no-figures --workers 2 --log-level warn --out '" +
@@ -172,7 +172,7 @@ TEST(suite, SmallGustMapRunsAndIndiHoldsAtLeastOpenLoop) {
 
 // The paper's published figures are data (deploy/reference/zhang_wang_2024.yaml), validated on
 // load: a bad value stops the suite before any run with the file, the key and what was expected.
-TEST(suite, BadPublishedFiguresAreRefusedWithFileAndKey) {
+TEST(Suite, BadPublishedFiguresAreRefusedWithFileAndKey) {
   TempDir tmp("suite_published");
   std::string text = gg_test::read_file(source_path("deploy/reference/zhang_wang_2024.yaml"));
   const std::string good = "nmpc_100hz: 1200";
@@ -217,7 +217,7 @@ json without_wall_times(json s) {
 
 // `--shard I/N` runs share I of the draws and `--merge` combines the shares into the summary a
 // single run writes: equal to it but for wall times, whatever the number of shards.
-TEST(suite, RobustnessShardsMergeIntoTheSingleRunsSummary) {
+TEST(Suite, RobustnessShardsMergeIntoTheSingleRunsSummary) {
   TempDir tmp("robustness_shards");
   const std::string study = small_study(tmp.path());
   const std::string common =
@@ -259,7 +259,7 @@ TEST(suite, RobustnessShardsMergeIntoTheSingleRunsSummary) {
 }
 
 // A study file is validated as a scenario is: file, key and what was expected.
-TEST(suite, BadRobustnessStudyIsRefusedWithFileAndKey) {
+TEST(Suite, BadRobustnessStudyIsRefusedWithFileAndKey) {
   TempDir tmp("robustness_bad");
   const fs::path p = tmp.path() / "bad.yaml";
   std::ofstream(p)
@@ -275,7 +275,7 @@ TEST(suite, BadRobustnessStudyIsRefusedWithFileAndKey) {
 
 // deploy/experiments/study-parallel.sh: GNU parallel runs the shards (here, two at a time) and
 // the merge gives the single run's summary.
-TEST(suite, RobustnessUnderGnuParallelMergesIntoTheSingleRunsSummary) {
+TEST(Suite, RobustnessUnderGnuParallelMergesIntoTheSingleRunsSummary) {
   if (std::system("command -v parallel >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "GNU parallel is not installed (deploy/install-deps.sh installs it)";
   }
@@ -307,7 +307,7 @@ TEST(suite, RobustnessUnderGnuParallelMergesIntoTheSingleRunsSummary) {
 // `--suite flowspeed --quick`: the linearisation at rest loses stability just above the model's
 // 15 m/s (the LCO there is subcritical: the gust throws the wing onto it), and the two branches
 // coexist below the flutter speed (hysteresis); every scheme is flown at other airspeeds.
-TEST(suite, FlowSpeedSweepShowsTheSubcriticalBranchAndTheFlutterSpeed) {
+TEST(Suite, FlowSpeedSweepShowsTheSubcriticalBranchAndTheFlutterSpeed) {
   TempDir tmp("flowspeed");
   std::string out;
   ASSERT_EQ(run("--suite flowspeed --quick --no-figures --log-level warn --out '" +
@@ -337,7 +337,7 @@ TEST(suite, FlowSpeedSweepShowsTheSubcriticalBranchAndTheFlutterSpeed) {
 
 // `--suite recovery --quick`: every scheme brings the wing back from 10 deg without a gust, and
 // the report counts the starts outside each scheme's tightened set.
-TEST(suite, RecoveryFromOutsideTheConstraintsIsMapped) {
+TEST(Suite, RecoveryFromOutsideTheConstraintsIsMapped) {
   TempDir tmp("recovery");
   std::string out;
   ASSERT_EQ(run("--suite recovery --quick --no-figures --log-level warn --out '" +

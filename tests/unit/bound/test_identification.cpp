@@ -14,7 +14,7 @@ namespace {
 constexpr double kRad2Deg = 180.0 / 3.14159265358979323846;
 }
 
-TEST(bound, deviation_bound_reproduces_model_md_checks) {
+TEST(Bound, DeviationBoundReproducesModelMdChecks) {
   // docs/nmpc.md, "Tightened constraints": l = 15, T/N = 10 ms.
   EXPECT_NEAR(deviation_bound(3500.0, 15.0, 0.01) * kRad2Deg, 10.55, 0.005);
   EXPECT_NEAR(deviation_bound(1200.0, 15.0, 0.02) * kRad2Deg, 15.24, 0.005);
@@ -40,7 +40,7 @@ TEST(bound, deviation_bound_reproduces_model_md_checks) {
   EXPECT_EQ(deviation_shape(15.0, 0.0), 0.0);
 }
 
-TEST(bound, identification_recovers_a_known_wbar_from_synthetic_deviations) {
+TEST(Bound, IdentificationRecoversAKnownWbarFromSyntheticDeviations) {
   const double l = 15.0, step = 0.01, wbar_true = 1234.5;  // [1/s], [s], [rad/s^2]
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> frac(-1.0, 1.0);
@@ -64,7 +64,7 @@ TEST(bound, identification_recovers_a_known_wbar_from_synthetic_deviations) {
   }
 }
 
-TEST(bound, collector_pairs_each_plan_with_the_real_pitch_over_its_applied_steps) {
+TEST(Bound, CollectorPairsEachPlanWithTheRealPitchOverItsAppliedSteps) {
   // A plan every 15 ticks, applied for 15: predicted alpha_i = 0.01 i, real alpha(tick) = 0.
   DeviationCollector c(0.01, 15);
   std::vector<double> pred(15);

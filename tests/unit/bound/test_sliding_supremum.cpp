@@ -25,7 +25,7 @@ double brute_force(const std::vector<std::pair<long, double>>& seen, long k, lon
 
 }  // namespace
 
-TEST(bound, window_supremum_equals_brute_force_over_random_sequences) {
+TEST(Bound, WindowSupremumEqualsBruteForceOverRandomSequences) {
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (long window : {1L, 2L, 15L, 37L}) {
@@ -73,7 +73,7 @@ TEST(bound, window_supremum_equals_brute_force_over_random_sequences) {
   }
 }
 
-TEST(bound, window_forgets_after_its_length_and_ignores_nonfinite_and_old_values) {
+TEST(Bound, WindowForgetsAfterItsLengthAndIgnoresNonfiniteAndOldValues) {
   SlidingSupremum s(15);
   EXPECT_TRUE(s.empty());
   EXPECT_TRUE(s.push(0, 220.0));
@@ -89,7 +89,7 @@ TEST(bound, window_forgets_after_its_length_and_ignores_nonfinite_and_old_values
   EXPECT_THROW(SlidingSupremum(0), std::invalid_argument);
 }
 
-TEST(bound, offline_supremum_is_the_largest_magnitude_over_the_run) {
+TEST(Bound, OfflineSupremumIsTheLargestMagnitudeOverTheRun) {
   EXPECT_EQ(supremum_abs({}), 0.0);
   EXPECT_EQ(supremum_abs({1.0, -7.5, 3.0, std::numeric_limits<double>::quiet_NaN()}), 7.5);
 }

@@ -19,7 +19,7 @@ const double kInf = std::numeric_limits<double>::infinity();
 const double kNan = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
-TEST(indi, command_stays_inside_the_limits_for_every_input) {
+TEST(Indi, CommandStaysInsideTheLimitsForEveryInput) {
   std::mt19937_64 rng(20240611);
   const double specials[] = {0.0,
                              -0.0,
@@ -73,7 +73,7 @@ TEST(indi, command_stays_inside_the_limits_for_every_input) {
   EXPECT_GT(n_saturated, 1000);
 }
 
-TEST(indi, command_is_u0_plus_x_for_small_x_and_u0_where_du_is_zero) {
+TEST(Indi, CommandIsU0PlusXForSmallXAndU0WhereDuIsZero) {
   // X = -k_u (beta_f - beta_d) + beta_d - u0 = -4 (0.01 - 0.0105) + 0.0105 - 0.01 = 0.0025.
   const double u0 = 0.01, beta_d = 0.0105, beta_f = 0.01, X = 0.0025;
   const double du = kLimit - u0;
@@ -94,7 +94,7 @@ TEST(indi, command_is_u0_plus_x_for_small_x_and_u0_where_du_is_zero) {
   EXPECT_EQ(bounded_command(0.5, 1.0, 0.0, 4.0, kLimit).u_c, kLimit);
 }
 
-TEST(indi, desired_deflection_is_the_pseudo_inverse_solution) {
+TEST(Indi, DesiredDeflectionIsThePseudoInverseSolution) {
   const Eigen::Vector2d g(-5.87, -24.6);  // [m/s^2/rad, 1/s^2] about the paper wing's
   // A disturbance in the span of g is cancelled exactly by moving the flap by -c.
   const double c = deg2rad(3.0), beta_ref = deg2rad(1.0);
@@ -112,7 +112,7 @@ TEST(indi, desired_deflection_is_the_pseudo_inverse_solution) {
   EXPECT_EQ(desired_deflection(Eigen::Vector2d::Zero(), beta_ref, w), beta_ref);
 }
 
-TEST(indi, residue_is_the_disturbance_left_after_the_flap_moved_off_the_plan) {
+TEST(Indi, ResidueIsTheDisturbanceLeftAfterTheFlapMovedOffThePlan) {
   const Eigen::Vector2d g(-5.87, -24.6), w(0.5, 12.0);
   const Eigen::Vector2d r = residue(w, g, 0.02, 0.05);
   EXPECT_NEAR(r[0], 0.5 + -5.87 * (0.02 - 0.05), 1e-14);
@@ -122,7 +122,7 @@ TEST(indi, residue_is_the_disturbance_left_after_the_flap_moved_off_the_plan) {
   EXPECT_NEAR(residue(c * g, g, 0.01 - c, 0.01).norm(), 0.0, 1e-14);
 }
 
-TEST(indi, clamped_command_holds_the_limits_and_flags_nonfinite) {
+TEST(Indi, ClampedCommandHoldsTheLimitsAndFlagsNonfinite) {
   EXPECT_EQ(clamped_command(0.05, kLimit).u_c, 0.05);
   EXPECT_EQ(clamped_command(1.0, kLimit).u_c, kLimit);
   EXPECT_EQ(clamped_command(-kInf, kLimit).u_c, 0.0);

@@ -78,7 +78,7 @@ const indi::FilterConfig kFilters[] = {
 // 4.26 / (zeta wn) = 48 ms at 20 Hz, zeta = 0.7071. For the default zeta = 1 (double pole),
 // 1 - y = (1 + wn t) exp(-wn t), which falls monotonically: 2 % at wn t = 5.83, 18.6 ms at 50 Hz.
 // For order 1, t_s = ln(50) / wn = 31 ms at 20 Hz.
-TEST(indi, constant_disturbance_estimate_settles_within_2_percent_in_the_filters_time) {
+TEST(Indi, ConstantDisturbanceEstimateSettlesWithin2PercentInTheFiltersTime) {
   // [rad/s^2]: moves pitch by 1 deg in the transient. Much larger (about 5) kicks the wing into
   // its limit cycle, where f's nonlinearity makes the filtered f(x) and f(filtered x) differ.
   const double d = 1.0;
@@ -110,7 +110,7 @@ TEST(indi, constant_disturbance_estimate_settles_within_2_percent_in_the_filters
 // already excites the limit cycle), so the amplitude keeps the wing near linear (0.6 deg); what
 // INDI then returns is the disturbance through the filter's own discrete frequency response
 // H(2 Hz): amplitude |H| A and lag -arg(H) / w.
-TEST(indi, sine_disturbance_estimate_matches_the_filters_frequency_response) {
+TEST(Indi, SineDisturbanceEstimateMatchesTheFiltersFrequencyResponse) {
   const double A = 0.1;              // [rad/s^2]
   const double w = 2.0 * kPi * 2.0;  // [rad/s]
   for (const indi::FilterConfig& fc : kFilters) {

@@ -76,7 +76,7 @@ std::vector<Tick> run_loop(const scenario::Scenario& s, const test::Disturbance&
 
 }  // namespace
 
-TEST(indi, residue_of_a_cancellable_disturbance_tends_to_zero_with_indi_alone) {
+TEST(Indi, ResidueOfACancellableDisturbanceTendsToZeroWithIndiAlone) {
   const scenario::Scenario s = indi_scenario();
   const model::WingModel m(s.params);
   const double c = deg2rad(3.0);  // [rad] the flap the disturbance is worth: well inside 10 deg
@@ -115,7 +115,7 @@ TEST(indi, residue_of_a_cancellable_disturbance_tends_to_zero_with_indi_alone) {
 // The remainder of the tanh law shrinks as the disturbance does (third order in beta_d): a
 // disturbance of a tenth the size leaves a residue about a thousandth the size, so the residue
 // of a small cancellable disturbance does tend to zero.
-TEST(indi, tanh_law_remainder_vanishes_with_the_disturbance) {
+TEST(Indi, TanhLawRemainderVanishesWithTheDisturbance) {
   const double k_u = 4.0, L = deg2rad(10.0);
   const double r1 = deg2rad(3.0) + law_fixed_point(-deg2rad(3.0), k_u, L);
   const double r2 = deg2rad(0.3) + law_fixed_point(-deg2rad(0.3), k_u, L);

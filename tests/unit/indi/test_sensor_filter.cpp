@@ -52,7 +52,7 @@ std::complex<double> measured_response(const FilterConfig& c, double f_hz, bool 
 
 }  // namespace
 
-TEST(indi, filter_response_is_what_a_sinusoid_comes_out_as) {
+TEST(Indi, FilterResponseIsWhatASinusoidComesOutAs) {
   for (int order : {1, 2}) {
     for (double fc : {5.0, 20.0, 60.0}) {
       const FilterConfig c{order, fc, 0.7071, 1e-3};
@@ -68,7 +68,7 @@ TEST(indi, filter_response_is_what_a_sinusoid_comes_out_as) {
   }
 }
 
-TEST(indi, filter_response_follows_the_continuous_prototype_well_below_nyquist) {
+TEST(Indi, FilterResponseFollowsTheContinuousPrototypeWellBelowNyquist) {
   // 2nd order, zeta = 0.7071: |H(j wn)| = 1/sqrt(2) and the phase at wn is -90 deg; Tustin
   // without pre-warping moves the cutoff by tan(x)/x - 1 with x = wn dt / 2: 0.13 % at 20 Hz.
   const SensorFilter f(FilterConfig{2, 20.0, 0.7071, 1e-3});
@@ -81,7 +81,7 @@ TEST(indi, filter_response_follows_the_continuous_prototype_well_below_nyquist) 
   EXPECT_NEAR(ratio.imag(), 2.0 * kPi * 2.0, 1e-3 * 2.0 * kPi * 2.0);
 }
 
-TEST(indi, filter_derivative_of_a_ramp_is_its_slope) {
+TEST(Indi, FilterDerivativeOfARampIsItsSlope) {
   for (int order : {1, 2}) {
     SensorFilter f(FilterConfig{order, 20.0, 0.7071, 1e-3});
     const double slope = 3.7;  // [1/s]
@@ -95,7 +95,7 @@ TEST(indi, filter_derivative_of_a_ramp_is_its_slope) {
   }
 }
 
-TEST(indi, filter_settling_time_bound_holds_for_its_step_response) {
+TEST(Indi, FilterSettlingTimeBoundHoldsForItsStepResponse) {
   for (int order : {1, 2}) {
     for (double zeta : {0.5, 0.7071, 1.0, 1.5}) {
       if (order == 1 && zeta != 0.7071) continue;
@@ -116,7 +116,7 @@ TEST(indi, filter_settling_time_bound_holds_for_its_step_response) {
   }
 }
 
-TEST(indi, filter_rejects_a_nonfinite_sample_and_holds_the_last_good_one) {
+TEST(Indi, FilterRejectsANonfiniteSampleAndHoldsTheLastGoodOne) {
   SensorFilter f(FilterConfig{2, 20.0, 0.7071, 1e-3});
   SensorFilter ref(FilterConfig{2, 20.0, 0.7071, 1e-3});
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -139,7 +139,7 @@ TEST(indi, filter_rejects_a_nonfinite_sample_and_holds_the_last_good_one) {
   EXPECT_EQ(f.rejected(), 2);
 }
 
-TEST(indi, filter_configure_fails_with_an_order_or_cutoff_it_cannot_run) {
+TEST(Indi, FilterConfigureFailsWithAnOrderOrCutoffItCannotRun) {
   EXPECT_THROW(SensorFilter(FilterConfig{3, 20.0, 0.7, 1e-3}), std::invalid_argument);
   EXPECT_THROW(SensorFilter(FilterConfig{2, 0.0, 0.7, 1e-3}), std::invalid_argument);
   EXPECT_THROW(SensorFilter(FilterConfig{2, 500.0, 0.7, 1e-3}), std::invalid_argument);

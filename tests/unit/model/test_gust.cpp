@@ -7,7 +7,7 @@
 using gustguard::model::Gust;
 using gustguard::model::kPi;
 
-TEST(gust, OneMinusCosineShape) {
+TEST(Gust, OneMinusCosineShape) {
   const Gust g{4.0, 2.0, 0.3};
   EXPECT_DOUBLE_EQ(g.velocity(0.3), 0.0);
   EXPECT_NEAR(g.velocity(0.3 + 0.25), 4.0, 1e-12);  // peak at half the period
@@ -17,7 +17,7 @@ TEST(gust, OneMinusCosineShape) {
   EXPECT_NEAR(g.velocity(0.3 + 0.125), g.velocity(0.3 + 0.375), 1e-12);  // symmetric
 }
 
-TEST(gust, ZeroOutsideItsWindow) {
+TEST(Gust, ZeroOutsideItsWindow) {
   const Gust g{4.0, 2.0, 0.3};
   EXPECT_EQ(g.velocity(0.0), 0.0);
   EXPECT_EQ(g.velocity(0.2999), 0.0);
@@ -26,7 +26,7 @@ TEST(gust, ZeroOutsideItsWindow) {
   EXPECT_NEAR(g.end_s(), 0.8, 1e-15);
 }
 
-TEST(gust, RepeatsOnItsPeriodAndStopsAfterItsCount) {
+TEST(Gust, RepeatsOnItsPeriodAndStopsAfterItsCount) {
   Gust g{4.0, 2.0, 0.3};
   g.repeat_s = 2.0;
   g.repeat_count = 3;

@@ -21,7 +21,7 @@ std::vector<GustMeasurement> reports(const GustSensorConfig& c, const Gust& g, l
   return out;
 }
 
-TEST(gust_sensor, reports_the_gust_lead_s_before_it_reaches_the_wing) {
+TEST(GustSensor, ReportsTheGustLeadSecondsBeforeItReachesTheWing) {
   const Gust g{4.0, 2.0, 0.2};
   GustSensorConfig c;
   c.lead_s = 0.04;
@@ -46,7 +46,7 @@ TEST(gust_sensor, reports_the_gust_lead_s_before_it_reaches_the_wing) {
   EXPECT_GT(r[40 + 170].gust_mps, 0.0);
 }
 
-TEST(gust_sensor, first_order_lag_delays_a_ramp_by_its_time_constant) {
+TEST(GustSensor, FirstOrderLagDelaysARampByItsTimeConstant) {
   // A gust long and slow enough to be a step at the start: 0.5 Hz, the sensor at 200 Hz.
   const Gust g{4.0, 0.05, 0.01};
   GustSensorConfig c;
@@ -67,7 +67,7 @@ TEST(gust_sensor, first_order_lag_delays_a_ramp_by_its_time_constant) {
   EXPECT_NEAR((u - y) / slope, expect, 1e-4);
 }
 
-TEST(gust_sensor, noise_is_seeded_and_of_the_given_size) {
+TEST(GustSensor, NoiseIsSeededAndOfTheGivenSize) {
   const Gust g{4.0, 2.0, 10.0};  // no gust in the first 10 s: the reports are the noise
   GustSensorConfig c;
   c.noise_std_mps = 0.2;
@@ -85,7 +85,7 @@ TEST(gust_sensor, noise_is_seeded_and_of_the_given_size) {
   EXPECT_NEAR(std::sqrt(ss / static_cast<double>(a.size())), 0.2, 0.005);
 }
 
-TEST(gust_sensor, reports_at_its_rate_and_not_in_an_outage) {
+TEST(GustSensor, ReportsAtItsRateAndNotInAnOutage) {
   const Gust g{4.0, 2.0, 0.0};
   GustSensorConfig c;
   c.period_samples = 4;  // 250 Hz
@@ -111,7 +111,7 @@ TEST(gust_sensor, reports_at_its_rate_and_not_in_an_outage) {
 
 // What a reader waits for before it solves from sample seq (the worker in lockstep): the newest
 // sample the sensor reports on through seq, the same as the reports step() gives.
-TEST(gust_sensor, newest_report_through_is_the_newest_report_step_gives) {
+TEST(GustSensor, NewestReportThroughIsTheNewestReportStepGives) {
   const Gust g{4.0, 2.0, 0.0};
   GustSensorConfig c;
   c.lead_s = 0.0125;

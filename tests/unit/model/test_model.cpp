@@ -59,7 +59,7 @@ TEST_P(OpenLoopTable, MatchesModelSpec) {
   EXPECT_NEAR(r.max_abs_h_mm, row.h_mm, 0.05);
 }
 
-INSTANTIATE_TEST_SUITE_P(model, OpenLoopTable,
+INSTANTIATE_TEST_SUITE_P(Model, OpenLoopTable,
                          ::testing::Values(TableRow{1, 6.72, -4.39, 8.93},
                                            TableRow{2, 13.10, -5.07, 8.26},
                                            TableRow{3, 18.82, -4.83, 8.62},
@@ -70,7 +70,7 @@ INSTANTIATE_TEST_SUITE_P(model, OpenLoopTable,
                            return name;
                          });
 
-TEST(model, EveryGustSettlesOnTheSameLimitCycle) {
+TEST(Model, EveryGustSettlesOnTheSameLimitCycle) {
   for (double G : {1.0, 2.0, 3.0, 4.0}) {
     const Response r = open_loop(G, 5.0, paper());
     EXPECT_NEAR(r.lco_lo_deg, -4.12, 0.03) << "G = " << G;
@@ -81,7 +81,7 @@ TEST(model, EveryGustSettlesOnTheSameLimitCycle) {
   EXPECT_NEAR(settled.lco_hi_deg, 5.50, 0.02);
 }
 
-TEST(model, EigenvaluesAtTheOrigin) {
+TEST(Model, EigenvaluesAtTheOrigin) {
   const WingModel m(paper());
   StateJacobian A;
   InputJacobian B;
@@ -121,7 +121,7 @@ void expect_jacobians_match(const WingModel& m, const State& x, double u, double
   for (int i = 0; i < kNx; ++i) EXPECT_NEAR(B[i], fdu[i], 1e-6 * std::max(1.0, std::fabs(fdu[i])));
 }
 
-TEST(model, JacobiansMatchCentralDifferences) {
+TEST(Model, JacobiansMatchCentralDifferences) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   for (const GustCoupling c : {GustCoupling::kPaper, GustCoupling::kAeroOnly}) {
@@ -138,7 +138,7 @@ TEST(model, JacobiansMatchCentralDifferences) {
   }
 }
 
-TEST(model, InputAffineSplitReproducesTheAccelerations) {
+TEST(Model, InputAffineSplitReproducesTheAccelerations) {
   const WingModel m(paper());
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
@@ -153,7 +153,7 @@ TEST(model, InputAffineSplitReproducesTheAccelerations) {
   EXPECT_NEAR(m.g_accel()[1], -24.6, 0.1);
 }
 
-TEST(model, AeroOnlyCouplingKeepsTheRestoringMomentAtAlpha) {
+TEST(Model, AeroOnlyCouplingKeepsTheRestoringMomentAtAlpha) {
   Params p = paper();
   p.gust_coupling = GustCoupling::kAeroOnly;
   const Response ph = open_loop(4.0, 2.0, p);
@@ -163,7 +163,7 @@ TEST(model, AeroOnlyCouplingKeepsTheRestoringMomentAtAlpha) {
   EXPECT_GT(std::fabs(ph.max_alpha_deg - pp.max_alpha_deg), 0.1);
 }
 
-TEST(model, SmallOffsetDecaysUnderRk4) {
+TEST(Model, SmallOffsetDecaysUnderRk4) {
   // RK4 at 1 ms keeps the unforced, slightly displaced wing decaying toward the stable origin
   // (the LCO is hard-excited; a small offset decays, the slowest mode as exp(-0.338 t)).
   const WingModel m(paper());

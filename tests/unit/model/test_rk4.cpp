@@ -99,7 +99,7 @@ double scaled_error(const State& a, const State& b, const State& scale) {
 const State kScale = (State() << 0.01, 0.1, 0.1, 1.0, 0.05).finished();
 const State kStart = (State() << 0.008, 0.12, -0.05, 0.6, 0.03).finished();  // [m, rad, ...]
 
-TEST(rk4, linear_wing_matches_its_exact_solution) {
+TEST(Rk4, LinearWingMatchesItsExactSolution) {
   const LinearWing lw;
   // 1 s of the plant's 1 ms steps: the free response, then with a flap command held.
   for (const double u : {0.0, 0.1}) {
@@ -139,7 +139,7 @@ void expect_fourth_order(const std::function<State(double h, int n)>& integrate,
   }
 }
 
-TEST(rk4, converges_at_fourth_order) {
+TEST(Rk4, ConvergesAtFourthOrder) {
   const LinearWing lw;
   const double T = 0.4;
   expect_fourth_order(
@@ -167,7 +167,7 @@ TEST(rk4, converges_at_fourth_order) {
       lw.exact(kStart, -0.05, T, w, d0, d1), "substeps with a time-varying acceleration");
 }
 
-TEST(rk4, one_step_of_the_linear_wing_is_the_rk4_polynomial) {
+TEST(Rk4, OneStepOfTheLinearWingIsTheRk4Polynomial) {
   // For x' = A x + B u, RK4 gives x+ = P(hA) x + h Q(hA) B u with P(Z) = I + Z + Z^2/2 + Z^3/6 +
   // Z^4/24 and Q(Z) = I + Z/2 + Z^2/6 + Z^3/24; P is also the step's state sensitivity and
   // h Q B its input sensitivity.
@@ -202,7 +202,7 @@ TEST(rk4, one_step_of_the_linear_wing_is_the_rk4_polynomial) {
   }
 }
 
-TEST(rk4, shooting_map_is_substeps_of_the_plant_step) {
+TEST(Rk4, ShootingMapIsSubstepsOfThePlantStep) {
   // The NMPC's n substeps and the plant's step are the same RK4, to the bit, on the full model.
   const WingModel m(paper());
   Sampler s;
@@ -221,7 +221,7 @@ TEST(rk4, shooting_map_is_substeps_of_the_plant_step) {
   }
 }
 
-TEST(rk4, forcings_of_the_same_step_agree) {
+TEST(Rk4, ForcingsOfTheSameStepAgree) {
   const WingModel m(paper());
   Sampler s;
   const Gust g{4.0, 2.0, 0.0};
@@ -268,7 +268,7 @@ void check_sensitivities(const StepMap& F, const State& x, double u, const char*
   }
 }
 
-TEST(rk4, sensitivities_match_central_differences) {
+TEST(Rk4, SensitivitiesMatchCentralDifferences) {
   const WingModel m(paper());
   Sampler s;
   const Gust g{4.0, 2.0, 0.0};
@@ -296,7 +296,7 @@ TEST(rk4, sensitivities_match_central_differences) {
   }
 }
 
-TEST(rk4, state_is_the_same_with_or_without_sensitivities) {
+TEST(Rk4, StateIsTheSameWithOrWithoutSensitivities) {
   const WingModel m(paper());
   Sampler s;
   const Gust g{4.0, 2.0, 0.0};

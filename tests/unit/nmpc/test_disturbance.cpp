@@ -30,7 +30,7 @@ State gust_state() {
   return x;
 }
 
-TEST(disturbance, horizon_forcing_samples_the_law_at_the_rk4_times) {
+TEST(Disturbance, HorizonForcingSamplesTheLawAtTheRk4Times) {
   DisturbanceConfig c;
   DisturbanceInput d;
   d.w = {0.5, 300.0};
@@ -66,7 +66,7 @@ TEST(disturbance, horizon_forcing_samples_the_law_at_the_rk4_times) {
 // The plan's states follow the disturbed dynamics interval by interval: x*_{i+1} is the model's
 // RK4 from x*_i under u*_i with the law's forcing of interval i (hold and decay, both
 // formulations).
-TEST(disturbance, plan_meets_the_disturbed_dynamics) {
+TEST(Disturbance, PlanMeetsTheDisturbedDynamics) {
   const State x0 = gust_state();
   const model::WingModel m(paper());
   for (const DisturbanceLaw law : {DisturbanceLaw::kHold, DisturbanceLaw::kDecay}) {
@@ -115,7 +115,7 @@ bool same_plan(const Plan& a, const Plan& b) {
 
 // Without a law the estimate is not used: the plan is the nominal one to the bit. With one, a
 // disturbance pushing the pitch up makes the plan act against it sooner.
-TEST(disturbance, estimate_matters_only_under_a_law) {
+TEST(Disturbance, EstimateMattersOnlyUnderALaw) {
   const State x0 = gust_state();
   SolverOptions o;
   Solver a(paper(), o), b(paper(), o);
@@ -153,7 +153,7 @@ DerivativeCheck check(DisturbanceLaw law, Formulation f, bool second_order) {
   return s.check_derivatives(gust_state(), 1200.0, second_order, 1e-4, d);
 }
 
-TEST(disturbance, derivative_checker_single_shooting_hold) {
+TEST(Disturbance, DerivativeCheckerSingleShootingHold) {
   for (bool second : {false, true}) {
     const DerivativeCheck r = check(DisturbanceLaw::kHold, Formulation::kSingleShooting, second);
     ASSERT_TRUE(r.ran);
@@ -166,7 +166,7 @@ TEST(disturbance, derivative_checker_single_shooting_hold) {
   }
 }
 
-TEST(disturbance, derivative_checker_multiple_shooting_decay) {
+TEST(Disturbance, DerivativeCheckerMultipleShootingDecay) {
   const DerivativeCheck r = check(DisturbanceLaw::kDecay, Formulation::kMultipleShooting, true);
   ASSERT_TRUE(r.ran);
   EXPECT_EQ(r.errors, 0) << r.log;

@@ -16,7 +16,7 @@ model::GustMeasurement report(long seq, double lead_s, double g) {
   return {seq, 1e-3 * static_cast<double>(seq), lead_s, g};
 }
 
-TEST(gust_preview, covers_from_the_oldest_report_to_the_newest_plus_its_lead) {
+TEST(GustPreview, CoversFromTheOldestReportToTheNewestPlusItsLead) {
   GustPreview p;
   double g = 0.0;
   EXPECT_FALSE(p.gust_at(0.0, &g));
@@ -39,7 +39,7 @@ TEST(gust_preview, covers_from_the_oldest_report_to_the_newest_plus_its_lead) {
   EXPECT_DOUBLE_EQ(g, 2.0);
 }
 
-TEST(gust_preview, keeps_the_newest_when_full) {
+TEST(GustPreview, KeepsTheNewestWhenFull) {
   GustPreview p;
   for (long seq = 0; seq < GustPreview::kCapacity + 100; ++seq) p.add(report(seq, 0.0, 1.0));
   double g = 0.0;
@@ -48,7 +48,7 @@ TEST(gust_preview, keeps_the_newest_when_full) {
   EXPECT_TRUE(p.gust_at(1e-3 * (GustPreview::kCapacity + 99), &g));
 }
 
-TEST(gust_preview, law_carries_the_preview_where_it_reaches_and_the_decay_beyond) {
+TEST(GustPreview, LawCarriesThePreviewWhereItReachesAndTheDecayBeyond) {
   GustPreview p;
   for (long seq = 0; seq <= 200; ++seq) p.add(report(seq, 0.05, 3.0));
   DisturbanceConfig c;

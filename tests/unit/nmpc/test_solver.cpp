@@ -80,17 +80,17 @@ struct SolverConfig {
   const char* name;
 };
 const SolverConfig kSolverGrid[] = {
-    {Formulation::kMultipleShooting, HessianMode::kExact, "multiple_shooting_exact_hessian"},
-    {Formulation::kMultipleShooting, HessianMode::kGaussNewton, "multiple_shooting_gauss_newton"},
-    {Formulation::kSingleShooting, HessianMode::kExact, "single_shooting_exact_hessian"},
-    {Formulation::kSingleShooting, HessianMode::kGaussNewton, "single_shooting_gauss_newton"}};
+    {Formulation::kMultipleShooting, HessianMode::kExact, "MultipleShootingExactHessian"},
+    {Formulation::kMultipleShooting, HessianMode::kGaussNewton, "MultipleShootingGaussNewton"},
+    {Formulation::kSingleShooting, HessianMode::kExact, "SingleShootingExactHessian"},
+    {Formulation::kSingleShooting, HessianMode::kGaussNewton, "SingleShootingGaussNewton"}};
 
 // Its name in the test's name (CTest's too), not its bytes.
 void PrintTo(const SolverConfig& c, std::ostream* os) { *os << c.name; }
 
-class nmpc_grid : public ::testing::TestWithParam<SolverConfig> {};
+class NmpcGrid : public ::testing::TestWithParam<SolverConfig> {};
 
-TEST_P(nmpc_grid, converges_along_the_open_loop_lco_warm_and_cold) {
+TEST_P(NmpcGrid, ConvergesAlongTheOpenLoopLcoWarmAndCold) {
   SolverOptions o;
   o.hessian = GetParam().hessian;
   o.ocp.formulation = GetParam().formulation;
@@ -126,12 +126,12 @@ TEST_P(nmpc_grid, converges_along_the_open_loop_lco_warm_and_cold) {
   std::printf("max defect %.3g, max |u_warm - u_cold| %.3g rad\n", worst_defect, worst_du);
 }
 
-INSTANTIATE_TEST_SUITE_P(, nmpc_grid, ::testing::ValuesIn(kSolverGrid),
+INSTANTIATE_TEST_SUITE_P(, NmpcGrid, ::testing::ValuesIn(kSolverGrid),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // The two formulations pose the same problem: from the same states (gust, LCO, an infeasible
 // start, tightened bounds) they give the same plan to solver tolerance.
-TEST(nmpc, single_and_multiple_shooting_give_the_same_plan) {
+TEST(Nmpc, SingleAndMultipleShootingGiveTheSamePlan) {
   SolverOptions ms;
   ms.ocp.formulation = Formulation::kMultipleShooting;
   ms.tolerance = 1e-9;
@@ -186,7 +186,7 @@ TEST(nmpc, single_and_multiple_shooting_give_the_same_plan) {
               worst_du, worst_dx, worst_ds);
 }
 
-TEST(nmpc, tightened_bounds_are_in_the_plan_and_respected_up_to_slack) {
+TEST(Nmpc, TightenedBoundsAreInThePlanAndRespectedUpToSlack) {
   SolverOptions o;
   Solver s(paper(), o);
   const std::vector<State> xs = open_loop_states(0.6, 50);
@@ -210,7 +210,7 @@ double max_slack(const Plan& p, bool* on_bound) {
   return p.slack[k];
 }
 
-TEST(nmpc, infeasible_start_returns_a_plan_with_slack) {
+TEST(Nmpc, InfeasibleStartReturnsAPlanWithSlack) {
   SolverOptions o;
   Solver s(paper(), o);
   State x = State::Zero();
@@ -229,7 +229,7 @@ TEST(nmpc, infeasible_start_returns_a_plan_with_slack) {
   EXPECT_TRUE(on_bound);
 }
 
-TEST(nmpc, non_finite_input_is_a_failed_plan_and_the_next_solve_is_cold) {
+TEST(Nmpc, NonFiniteInputIsAFailedPlanAndTheNextSolveIsCold) {
   SolverOptions o;
   Solver s(paper(), o);
   EXPECT_TRUE(s.solve(State::Zero(), 0.0).usable());
@@ -267,16 +267,16 @@ struct CheckConfig {
   const char* name;
 };
 const CheckConfig kCheckGrid[] = {
-    {Formulation::kMultipleShooting, false, 500, "multiple_shooting_first_order"},
-    {Formulation::kMultipleShooting, true, 800, "multiple_shooting_second_order_exact_hessian"},
-    {Formulation::kSingleShooting, false, 250, "single_shooting_first_order"},
-    {Formulation::kSingleShooting, true, 300, "single_shooting_second_order_exact_hessian"}};
+    {Formulation::kMultipleShooting, false, 500, "MultipleShootingFirstOrder"},
+    {Formulation::kMultipleShooting, true, 800, "MultipleShootingSecondOrderExactHessian"},
+    {Formulation::kSingleShooting, false, 250, "SingleShootingFirstOrder"},
+    {Formulation::kSingleShooting, true, 300, "SingleShootingSecondOrderExactHessian"}};
 
 void PrintTo(const CheckConfig& c, std::ostream* os) { *os << c.name; }
 
-class nmpc_derivative_checker : public ::testing::TestWithParam<CheckConfig> {};
+class NmpcDerivativeChecker : public ::testing::TestWithParam<CheckConfig> {};
 
-TEST_P(nmpc_derivative_checker, passes_at_a_state_on_the_lco) {
+TEST_P(NmpcDerivativeChecker, PassesAtAStateOnTheLco) {
   const CheckConfig& c = GetParam();
   const DerivativeCheck r =
       check_at_lco(c.second_order ? HessianMode::kExact : HessianMode::kGaussNewton, c.second_order,
@@ -292,7 +292,7 @@ TEST_P(nmpc_derivative_checker, passes_at_a_state_on_the_lco) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(, nmpc_derivative_checker, ::testing::ValuesIn(kCheckGrid),
+INSTANTIATE_TEST_SUITE_P(, NmpcDerivativeChecker, ::testing::ValuesIn(kCheckGrid),
                          [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
@@ -309,7 +309,7 @@ double rusage_s(const rusage& r) {
 // ipopt_clock.cpp answers Ipopt's getrusage calls from the monotonic clock during a solve: the
 // plans must not change, the calls must be answered there, and every call outside a solve must
 // still get the kernel's answer (the process's CPU time, not the time since boot).
-TEST(nmpc, quiet_ipopt_clock_changes_no_plan_and_only_calls_inside_a_solve) {
+TEST(Nmpc, QuietIpoptClockChangesNoPlanAndOnlyCallsInsideASolve) {
   SolverOptions quiet_o, kernel_o;
   kernel_o.quiet_ipopt_clock = false;
   Solver quiet(paper(), quiet_o), kernel(paper(), kernel_o);
@@ -361,7 +361,7 @@ namespace {
 // The realtime worker's solve budget: a solve that cannot finish in time ends with status
 // time_limit (unusable, inputs within their bounds), and the next solve warm-starts from its
 // iterate. (How late after the budget it stops is a benchmark figure, not asserted here.)
-TEST(nmpc, time_limit_stops_a_solve_and_the_next_one_warm_starts) {
+TEST(Nmpc, TimeLimitStopsASolveAndTheNextOneWarmStarts) {
   SolverOptions o;
   o.time_limit_ms = 0.3;  // about one iteration: a cold gust-peak solve takes ten or more
   Solver s(paper(), o);

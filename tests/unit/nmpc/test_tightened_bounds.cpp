@@ -13,7 +13,7 @@ using model::rad2deg;
 constexpr int kN = 15;
 constexpr double kStep = 0.01;  // [s] T / N with T = 0.15 s
 
-TEST(nmpc, tightened_bound_matches_paper_at_wbar_3500_step_1) {
+TEST(Nmpc, TightenedBoundMatchesPaperAtWbar3500Step1) {
   TightenedBounds b(TighteningParams{}, kN, kStep);
   b.update(3500.0);
   EXPECT_NEAR(rad2deg(b.deviation(1)), 10.55, 0.01);
@@ -21,7 +21,7 @@ TEST(nmpc, tightened_bound_matches_paper_at_wbar_3500_step_1) {
   EXPECT_DOUBLE_EQ(b.lo(1), -b.hi(1));
 }
 
-TEST(nmpc, tightened_bound_matches_paper_at_wbar_1200_step_2) {
+TEST(Nmpc, TightenedBoundMatchesPaperAtWbar1200Step2) {
   TightenedBounds b(TighteningParams{}, kN, kStep);
   b.update(1200.0);
   EXPECT_NEAR(rad2deg(b.deviation(2)), 15.24, 0.01);
@@ -30,7 +30,7 @@ TEST(nmpc, tightened_bound_matches_paper_at_wbar_1200_step_2) {
   EXPECT_NEAR(rad2deg(b.lo(2)), -5.0, 1e-12);
 }
 
-TEST(nmpc, zero_wbar_gives_the_nominal_20_deg) {
+TEST(Nmpc, ZeroWbarGivesTheNominal20Deg) {
   TightenedBounds b(TighteningParams{}, kN, kStep);
   b.update(0.0);
   for (int i = 1; i <= kN; ++i) {
@@ -40,7 +40,7 @@ TEST(nmpc, zero_wbar_gives_the_nominal_20_deg) {
   }
 }
 
-TEST(nmpc, margin_is_never_tighter_than_5_deg) {
+TEST(Nmpc, MarginIsNeverTighterThan5Deg) {
   TightenedBounds b(TighteningParams{}, kN, kStep);
   for (double w : {1.0, 10.0, 100.0, 220.0, 1200.0, 1260.0, 3500.0, 1e4, 1e5, 1e6}) {
     b.update(w);

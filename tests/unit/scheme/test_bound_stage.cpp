@@ -8,7 +8,7 @@
 
 using namespace gustguard;
 
-TEST(bound, stage_gives_the_initial_value_then_the_window_supremum_of_valid_residues) {
+TEST(BoundStage, GivesTheInitialValueThenTheWindowSupremumOfValidResidues) {
   scenario::Scenario s;
   s.controller.scheme = "indi_robust_nmpc";
   s.controller.wbar_online = true;

@@ -71,7 +71,7 @@ Seen watch(const scenario::Scenario& s) {
   return seen;
 }
 
-TEST(disturbance_aware, worker_predicts_with_the_estimate_indi_makes_at_the_same_tick) {
+TEST(DisturbanceAware, WorkerPredictsWithTheEstimateIndiMakesAtTheSameTick) {
   const Seen seen = watch(aware(0.6));
   EXPECT_EQ(seen.ticks, 61);
   EXPECT_GT(seen.valid, 50);
@@ -80,7 +80,7 @@ TEST(disturbance_aware, worker_predicts_with_the_estimate_indi_makes_at_the_same
   EXPECT_EQ(seen.max_beta_d_error, 0.0);
 }
 
-TEST(disturbance_aware, residue_is_the_error_of_the_last_prediction) {
+TEST(DisturbanceAware, ResidueIsTheErrorOfTheLastPrediction) {
   const Seen seen = watch(aware(0.6));
   EXPECT_GT(seen.checked_residue, 50);
   EXPECT_LT(seen.max_residue_error, 1e-9 * seen.max_residue);

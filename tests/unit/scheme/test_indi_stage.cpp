@@ -43,7 +43,7 @@ void rest(scheme::IndiStage& st, long n) {
 
 }  // namespace
 
-TEST(indi, stage_uses_the_plan_at_its_age) {
+TEST(IndiStage, UsesThePlanAtItsAge) {
   auto st = scheme::make_indi_stage(make("indi_robust_nmpc"));
   rest(*st, 100);
   const nmpc::Plan p = ramp_plan();
@@ -64,7 +64,7 @@ TEST(indi, stage_uses_the_plan_at_its_age) {
   EXPECT_NEAR(c.beta_c, 0.04 + du * std::tanh(X / du), 1e-12);
 }
 
-TEST(indi, stage_with_compensation_off_commands_the_plan) {
+TEST(IndiStage, WithCompensationOffCommandsThePlan) {
   for (const char* scheme : {"nmpc", "robust_nmpc"}) {
     auto st = scheme::make_indi_stage(make(scheme));
     rest(*st, 100);
@@ -86,7 +86,7 @@ TEST(indi, stage_with_compensation_off_commands_the_plan) {
   }
 }
 
-TEST(indi, stage_falls_back_to_a_zero_plan_without_a_usable_one) {
+TEST(IndiStage, FallsBackToAZeroPlanWithoutAUsableOne) {
   const scenario::Scenario s = make("indi_robust_nmpc");
   auto st = scheme::make_indi_stage(s);
   rest(*st, 100);
@@ -108,7 +108,7 @@ TEST(indi, stage_falls_back_to_a_zero_plan_without_a_usable_one) {
   EXPECT_FALSE(st->command(10, 100, &p, 0, &r).fallback);
 }
 
-TEST(indi, stage_survives_a_nonfinite_measurement) {
+TEST(IndiStage, SurvivesANonfiniteMeasurement) {
   auto st = scheme::make_indi_stage(make("indi_robust_nmpc"));
   rest(*st, 100);
   model::State bad = model::State::Zero();

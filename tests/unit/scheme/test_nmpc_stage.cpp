@@ -18,7 +18,7 @@ scenario::Scenario load(const std::string& name) {
   return scenario::load_scenario(std::string(GUSTGUARD_SOURCE_DIR) + "/deploy/scenarios/" + name);
 }
 
-TEST(nmpc, stage_solves_on_its_period_and_stamps_the_plan) {
+TEST(NmpcStage, SolvesOnItsPeriodAndStampsThePlan) {
   const scenario::Scenario s = load("nmpc_6p67hz_g4.yaml");
   ASSERT_EQ(s.controller.nmpc_period_ticks, 15);
   auto stage = make_nmpc_stage(s);
@@ -40,7 +40,7 @@ TEST(nmpc, stage_solves_on_its_period_and_stamps_the_plan) {
   EXPECT_GT(p.solve_ms, 0.0);
 }
 
-TEST(nmpc, stage_reports_a_non_finite_state_as_a_failed_plan) {
+TEST(NmpcStage, ReportsANonFiniteStateAsAFailedPlan) {
   auto stage = make_nmpc_stage(load("robust_nmpc_g4.yaml"));
   model::State x = model::State::Zero();
   x[model::kAlphadot] = INFINITY;
@@ -51,7 +51,7 @@ TEST(nmpc, stage_reports_a_non_finite_state_as_a_failed_plan) {
 }
 
 // controller.formulation selects the NLP; single shooting by default; other values are refused.
-TEST(nmpc, scenario_selects_the_formulation) {
+TEST(NmpcStage, ScenarioSelectsTheFormulation) {
   const scenario::Scenario d = load("nmpc_100hz_g4.yaml");
   EXPECT_EQ(nmpc::solver_options(d.controller).ocp.formulation, nmpc::Formulation::kSingleShooting);
   const std::string path = ::testing::TempDir() + "gustguard_formulation.yaml";

@@ -52,7 +52,7 @@ Seen watch(const scenario::Scenario& s, int expect_steps) {
   return seen;
 }
 
-TEST(preview_scheme, plan_carries_the_preview_and_indi_adds_nothing_to_a_fresh_plan) {
+TEST(PreviewScheme, PlanCarriesThePreviewAndIndiAddsNothingToAFreshPlan) {
   // 100 ms of lead over 10 ms steps: steps 0..10 have a preview.
   const Seen seen = watch(base(0.6), 11);
   EXPECT_EQ(seen.solves, 61);
@@ -63,7 +63,7 @@ TEST(preview_scheme, plan_carries_the_preview_and_indi_adds_nothing_to_a_fresh_p
   EXPECT_LT(seen.max_beta_d_error, 1e-12);
 }
 
-TEST(preview_scheme, stale_preview_is_none_and_the_decay_law_carries_the_horizon) {
+TEST(PreviewScheme, StalePreviewIsNoneAndTheDecayLawCarriesTheHorizon) {
   scenario::Scenario s = base(0.6);
   s.sensors.gust_preview.outage_start_s = 0.2;
   s.sensors.gust_preview.outage_s = 1.0;

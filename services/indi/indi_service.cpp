@@ -196,7 +196,7 @@ bool IndiService::command_tick(long k, long seq) {
   if (use.shifted) ++shifted_;
   scheme::ResidueSample r;
   const scheme::CommandSample c =
-      stage_->command(k, seq, use.plan, static_cast<int>(use.age), &r, use.step);
+      stage_->command({k, seq}, use.plan, static_cast<int>(use.age), &r, use.step);
   if (c.fallback && fallback_++ % 100 == 0) {
     spdlog::warn("tick {}: no usable plan (age {} ticks): fallback law ({} ticks so far)", k,
                  use.plan ? use.age : -1, fallback_);
@@ -219,7 +219,7 @@ void IndiService::publish_estimate(long k, const msg::State& st) {
   // The worker of the disturbance-aware scheme solves tick k with this (in lockstep it waits for
   // it): sent as soon as sample 10k is filtered, before indi waits for the plan of tick k.
   if (!estimate_w_ || !order_.worker_solves_at(k)) return;
-  dds::from_estimate(stage_->estimate(k, st.hdr().seq()), &estimate_msg_);
+  dds::from_estimate(stage_->estimate({k, st.hdr().seq()}), &estimate_msg_);
   dds::stamp(estimate_msg_.hdr(), st.hdr().seq(), k, st.hdr().sim_time_s(), st.hdr().flags());
   if (!estimate_w_->write(estimate_msg_)) spdlog::warn("estimate {}: write failed", k);
 }

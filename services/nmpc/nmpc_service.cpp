@@ -208,8 +208,8 @@ void NmpcService::take_reports() {
     }
     report_newest_ = static_cast<long>(gm.sample());
     reports_.push_back(dds::to_gust_report(gm));
-    if (sensor_lost_) spdlog::info("gust sensor reports again (sample {})", report_newest_);
-    sensor_lost_ = false;
+    if (report_wait_.on_report())
+      spdlog::info("gust sensor reports again (sample {})", report_newest_);
   }
 }
 
@@ -252,25 +252,30 @@ bool NmpcService::step() {
     }
     // Lockstep, disturbance-aware: indi's estimate of tick k too.
     if (clock_ == Clock::kLockstep && estimate_r_ && !estimates_.ready(k)) return false;
-    // Lockstep, preview: every report the sensor makes up to sample seq, while it is there: its
-    // writer matched, and a report within kSensorPatience (a sensor killed outright stays matched
-    // until its lease ends, longer than the plant waits for a tick). matched_writers(), not
-    // matched(): this runs under m_ in another reader's handler, and matched() takes the report
-    // reader's lock, which its own handler holds while it waits for m_.
-    if (clock_ == Clock::kLockstep && report_r_ && !sensor_lost_ &&
-        report_newest_ < sensor_->newest_report_through(seq) &&
-        !report_r_->matched_writers().empty()) {
-      const auto now = std::chrono::steady_clock::now();
-      if (!report_waiting_) report_wait_since_ = now;
-      report_waiting_ = true;
-      if (now - report_wait_since_ < kSensorPatience) return false;
-      sensor_lost_ = true;
-      spdlog::warn(
-          "tick {}: no gust report for {} s: the sensor is taken as lost, the decay law "
-          "until it reports again",
-          k, std::chrono::duration<double>(kSensorPatience).count());
+    // Lockstep, preview: every report the sensor makes up to sample seq, while it is there
+    // (scheme::ReportWait). matched_writers(), not matched(): this runs under m_ in another
+    // reader's handler, and matched() takes the report reader's lock, which its own handler
+    // holds while it waits for m_.
+    if (clock_ == Clock::kLockstep && report_r_) {
+      const bool missing =
+          !report_wait_.lost() && report_newest_ < sensor_->newest_report_through(seq);
+      const bool matched = missing && !report_r_->matched_writers().empty();
+      const double now_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+              .count();
+      switch (report_wait_.check(missing, matched, now_s)) {
+        case scheme::ReportWait::Verdict::kWait:
+          return false;
+        case scheme::ReportWait::Verdict::kLost:
+          spdlog::warn(
+              "tick {}: no gust report for {} s: the sensor is taken as lost, the decay law "
+              "until it reports again",
+              k, report_wait_.patience_s());
+          break;
+        case scheme::ReportWait::Verdict::kSolve:
+          break;
+      }
     }
-    report_waiting_ = false;
     while (!reports_.empty() && reports_.front().seq <= seq) {
       stage_->on_preview(reports_.front());
       reports_.pop_front();
@@ -295,7 +300,7 @@ bool NmpcService::step() {
       }
     }
     const nmpc::Plan& p =
-        stage_->solve(k + lead, seq, st.hdr().sim_time_s(), x, bounds_.for_solve(k),
+        stage_->solve({k + lead, seq, st.hdr().sim_time_s()}, x, bounds_.for_solve(k),
                       estimate_r_ ? estimates_.for_solve(k) : scheme::EstimateSample{});
     if (compensate_) compensator_.published(k, p.tick);
     if (p.usable()) {
@@ -381,7 +386,7 @@ int NmpcService::run() {
   loop.step = [this] {
     std::lock_guard<std::mutex> l(m_);
     // Inline, a solve waiting for a sensor that sends nothing more is retried from here.
-    if (inline_ && report_waiting_) step();
+    if (inline_ && report_wait_.waiting()) step();
     const bool idle = inline_ ? states_.empty() : step();
     return end_ && idle;
   };

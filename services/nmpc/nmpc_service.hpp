@@ -15,6 +15,7 @@
 #include "gustguard/scheme/clock_offset.hpp"
 #include "gustguard/scheme/estimate_choice.hpp"
 #include "gustguard/scheme/latency_compensator.hpp"
+#include "gustguard/scheme/report_wait.hpp"
 #include "gustguard/scheme/sample_gate.hpp"
 #include "gustguard/scheme/stages.hpp"
 #include "gustguard/scheme/tick_order.hpp"
@@ -72,18 +73,15 @@ class NmpcService {
   // preview_nmpc only: the gust sensor's reports (gustguard-gustsensor), in sample order, given
   // to the stage up to the sample each solve starts from (as the in-process runner gives them).
   // Lockstep waits for the newest report the sensor makes up to that sample (`sensor_` knows
-  // which) while the sensor's writer is matched and for at most kSensorPatience; a lost sensor
-  // leaves the worker to the decay law (Plan::preview_steps 0, counted) until it reports again.
+  // which) while the sensor's writer is matched, for at most scheme::ReportWait's patience; a
+  // lost sensor leaves the worker to the decay law (Plan::preview_steps 0, counted) until it
+  // reports again.
   std::unique_ptr<dds::GustReportReader> report_r_;
   std::unique_ptr<model::GustSensor> sensor_;
   std::deque<model::GustMeasurement> reports_;
   long report_newest_ = 0;  // sample of the newest report taken (sensor_->first_sample() - 1: none)
   std::uint64_t preview_fallbacks_ = 0;  // solves without a fresh preview
-  // Below indi's patience with a silent worker (PlanHolder's lost_patience_s, 2 s), so that indi
-  // keeps the worker's plans while it waits for a lost sensor.
-  static constexpr std::chrono::milliseconds kSensorPatience{1000};
-  bool report_waiting_ = false, sensor_lost_ = false;
-  std::chrono::steady_clock::time_point report_wait_since_{};
+  scheme::ReportWait report_wait_;
   scheme::WriterGate report_writers_{1, 0.3, {"gustsensor"}};
   // Realtime with realtime.latency_compensation: the commands tell how late plans arrive.
   // Realtime: the commands also close the clock-offset exchange (scheme::ClockOffset).

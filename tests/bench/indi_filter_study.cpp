@@ -156,7 +156,7 @@ LoopFigures indi_alone(const Candidate& c, double gust_mps, double noise_scale, 
     indi_stage->on_sample(seq, t, plant.measured());
     if (seq % 10 == 0) {
       scheme::ResidueSample res;
-      const scheme::CommandSample cmd = indi_stage->command(seq / 10, seq, &plan, 0, &res);
+      const scheme::CommandSample cmd = indi_stage->command({seq / 10, seq}, &plan, 0, &res);
       beta_c = cmd.beta_c;
       ++ticks;
       sat += cmd.saturated;
@@ -227,7 +227,7 @@ ClosedFigures closed_loop(const std::string& scheme, int period, double wbar, bo
       const long k = seq / 10;
       dev.add_measurement(k, plant.truth()[model::kAlpha]);
       if (nmpc_stage->solves_at(k)) {
-        plan = nmpc_stage->solve(k, seq, t, plant.measured(), online ? bound_prev : wbar);
+        plan = nmpc_stage->solve({k, seq, t}, plant.measured(), online ? bound_prev : wbar);
         have_plan = true;
         ++r.solves;
         r.wbar_used += plan.wbar;
@@ -242,7 +242,7 @@ ClosedFigures closed_loop(const std::string& scheme, int period, double wbar, bo
       scheme::ResidueSample res;
       const int age = have_plan ? static_cast<int>(k - plan.tick) : 0;
       const scheme::CommandSample cmd =
-          indi_stage->command(k, seq, have_plan ? &plan : nullptr, age, &res);
+          indi_stage->command({k, seq}, have_plan ? &plan : nullptr, age, &res);
       beta_c = cmd.beta_c;
       ++ticks;
       sat += cmd.saturated;

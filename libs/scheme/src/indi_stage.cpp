@@ -60,10 +60,10 @@ class IndiStageImpl final : public IndiStage {
     measured_ = measured;
   }
 
-  EstimateSample estimate(long tick, long seq) const override {
+  EstimateSample estimate(const TickTime& at) const override {
     EstimateSample e;
-    e.seq = seq;
-    e.tick = tick;
+    e.seq = at.seq;
+    e.tick = at.tick;
     const Eigen::Vector2d w = current();
     e.w_h = w[0];
     e.w_alpha = w[1];
@@ -71,10 +71,11 @@ class IndiStageImpl final : public IndiStage {
     return e;
   }
 
-  CommandSample command(long tick, long seq, const nmpc::Plan* plan, int plan_age,
+  CommandSample command(const TickTime& at, const nmpc::Plan* plan, int plan_age,
                         ResidueSample* residue, int step = -1) override {
+    const long tick = at.tick;
     CommandSample c;
-    c.seq = seq;
+    c.seq = at.seq;
     c.tick = tick;
     c.plan_age = plan_age;
     c.plan_tick = plan != nullptr ? plan->tick : -1;
@@ -142,7 +143,7 @@ class IndiStageImpl final : public IndiStage {
 
     if (residue != nullptr) {
       const Eigen::Vector2d r = indi::residue(mispredicted, g, c.beta_f, c.beta_ref);
-      residue->seq = seq;
+      residue->seq = at.seq;
       residue->tick = tick;
       residue->w_h = w[0];
       residue->w_alpha = w[1];

@@ -41,8 +41,9 @@ class NmpcStageImpl final : public NmpcStage {
 
   bool solves_at(long tick) const override { return order_.worker_solves_at(tick); }
 
-  const nmpc::Plan& solve(long tick, long seq, double t, const model::State& x, double wbar,
+  const nmpc::Plan& solve(const TickTime& at, const model::State& x, double wbar,
                           const EstimateSample& estimate) override {
+    const long tick = at.tick;
     // Solver::solve reports failures as a status; the guard keeps any other surprise (e.g. an
     // allocation failure) out of the control loop as well.
     try {
@@ -58,11 +59,11 @@ class NmpcStageImpl final : public NmpcStage {
         }
         if (estimate.valid) d.w -= correction_->explained(x);
       }
-      d.t_s = t;
+      d.t_s = at.t;
       // A preview is fresh while its newest report is at most stale_ms older than the state;
       // without one the decay law carries the whole horizon (counted: Plan::preview_steps 0).
       const bool fresh = preview_on_ && !preview_.empty() &&
-                         static_cast<double>(seq - preview_.newest_seq()) <= stale_samples_;
+                         static_cast<double>(at.seq - preview_.newest_seq()) <= stale_samples_;
       if (fresh) d.preview = &preview_;
       plan_ = solver_.solve(x, wbar, d);
       if (preview_on_) record_preview(d, &plan_);
@@ -71,9 +72,9 @@ class NmpcStageImpl final : public NmpcStage {
     } catch (...) {
       fail(tick, "an exception that is not a std::exception");
     }
-    plan_.seq = seq;
+    plan_.seq = at.seq;
     plan_.tick = tick;
-    plan_.t = t;
+    plan_.t = at.t;
     return plan_;
   }
 

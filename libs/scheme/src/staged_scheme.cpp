@@ -33,15 +33,15 @@ void StagedScheme::on_sample(long seq, double t, const model::State& measured) {
   if (order_.is_tick_sample(seq)) latest_ = measured;  // the worker solves from state 10 k
 }
 
-TickOutput StagedScheme::on_tick(long k, long seq, double t) {
+TickOutput StagedScheme::on_tick(const TickTime& at) {
+  const long k = at.tick;
   TickRecord rec;
   rec.tick = k;
-  rec.seq = seq;
+  rec.seq = at.seq;
   // 2. The worker solves from state 10k with bound k-1 (online) or the offline value.
   const nmpc::Plan* solved = nullptr;
   if (order_.worker_solves_at(k)) {
-    const nmpc::Plan& p =
-        nmpc_->solve(k, seq, t, latest_, bounds_.for_solve(k), indi_->estimate(k, seq));
+    const nmpc::Plan& p = nmpc_->solve(at, latest_, bounds_.for_solve(k), indi_->estimate(at));
     solved = &p;
     record_solve(p, &rec);
     // A plan that failed is treated as stale: indi keeps shifting the last usable one.
@@ -53,7 +53,7 @@ TickOutput StagedScheme::on_tick(long k, long seq, double t) {
   }
   // 3. indi: command and residue from every sample up to 10k and the plan in use.
   const PlanUse use = plans_.use(k);
-  rec.command = indi_->command(k, seq, use.plan, static_cast<int>(use.age), &rec.residue, use.step);
+  rec.command = indi_->command(at, use.plan, static_cast<int>(use.age), &rec.residue, use.step);
   rec.has_command = rec.has_residue = true;
   if (use.plan != nullptr) record_plan_in_use(*use.plan, use.age, use.step, &rec);
   // 4. The bound monitor folds the residue in; the next solve uses it.

@@ -93,7 +93,7 @@ Trajectory run(const scenario::Scenario& s, scheme::ControlScheme* scheme,
     const double t = plant.time();
     scheme->on_sample(i, t, plant.measured());
     if (i % ticks_per_period == 0) {
-      const scheme::TickOutput out = scheme->on_tick(i / ticks_per_period, i, t);
+      const scheme::TickOutput out = scheme->on_tick({i / ticks_per_period, i, t});
       // The actuator clamps it; the trajectory records the command applied (as the plant's
       // truth does in a distributed run).
       plant.hold(out.beta_c);

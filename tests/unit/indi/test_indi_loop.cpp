@@ -65,7 +65,7 @@ std::vector<Tick> run_loop(const scenario::Scenario& s, const test::Disturbance&
     stage->on_sample(seq, plant.t(), plant.x());
     if (seq % 10 == 0) {
       Tick k{plant.t(), {}, {}, plant.x()};
-      k.c = stage->command(seq / 10, seq, plan, 0, &k.r);
+      k.c = stage->command({seq / 10, seq}, plan, 0, &k.r);
       beta_c = k.c.beta_c;
       out.push_back(k);
     }

@@ -86,14 +86,14 @@ TEST(DegradedLaw, IndiStageCommandsItWithoutAUsablePlan) {
   x[model::kAlpha] = 0.02;
   for (long i = 0; i <= 200; ++i) st->on_sample(i, i * 1e-3, x);
   scheme::ResidueSample r;
-  const scheme::CommandSample c = st->command(20, 200, nullptr, 0, &r);
+  const scheme::CommandSample c = st->command({20, 200}, nullptr, 0, &r);
   EXPECT_TRUE(c.fallback);
   EXPECT_NE(c.u0, 0.0);
   EXPECT_NE(c.beta_d, c.beta_ref);  // INDI is on
   s.degraded.law = "zero_plan";
   auto zero = scheme::make_indi_stage(s);
   for (long i = 0; i <= 200; ++i) zero->on_sample(i, i * 1e-3, x);
-  const scheme::CommandSample z = zero->command(20, 200, nullptr, 0, &r);
+  const scheme::CommandSample z = zero->command({20, 200}, nullptr, 0, &r);
   EXPECT_TRUE(z.fallback);
   EXPECT_EQ(z.u0, 0.0);
   EXPECT_EQ(z.beta_c, 0.0);  // compensation off: zero deflection

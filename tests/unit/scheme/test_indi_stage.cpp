@@ -48,7 +48,7 @@ TEST(IndiStage, UsesThePlanAtItsAge) {
   rest(*st, 100);
   const nmpc::Plan p = ramp_plan();
   scheme::ResidueSample r;
-  const scheme::CommandSample c = st->command(13, 130, &p, 3, &r);
+  const scheme::CommandSample c = st->command({13, 130}, &p, 3, &r);
   EXPECT_FALSE(c.fallback);
   EXPECT_EQ(c.plan_age, 3);
   EXPECT_DOUBLE_EQ(c.u0, 0.04);
@@ -70,17 +70,17 @@ TEST(IndiStage, WithCompensationOffCommandsThePlan) {
     rest(*st, 100);
     nmpc::Plan p = ramp_plan();
     scheme::ResidueSample r;
-    scheme::CommandSample c = st->command(10, 100, &p, 2, &r);
+    scheme::CommandSample c = st->command({10, 100}, &p, 2, &r);
     EXPECT_DOUBLE_EQ(c.beta_c, 0.03) << scheme;
     EXPECT_DOUBLE_EQ(c.beta_d, c.beta_ref) << scheme;
     EXPECT_FALSE(c.fallback);
     EXPECT_TRUE(r.valid);  // reported in every scheme
     p.u[14] = 1.0;         // beyond the limit: clamped, and flagged saturated
-    c = st->command(11, 110, &p, 14, &r);
+    c = st->command({11, 110}, &p, 14, &r);
     EXPECT_DOUBLE_EQ(c.beta_c, deg2rad(10.0));
     EXPECT_TRUE(c.saturated);
     p.u[14] = std::numeric_limits<double>::quiet_NaN();
-    c = st->command(12, 120, &p, 14, &r);
+    c = st->command({12, 120}, &p, 14, &r);
     EXPECT_EQ(c.beta_c, 0.0);
     EXPECT_TRUE(c.nonfinite);
   }
@@ -93,19 +93,19 @@ TEST(IndiStage, FallsBackToAZeroPlanWithoutAUsableOne) {
   nmpc::Plan p = ramp_plan();
   scheme::ResidueSample r;
   // No plan yet.
-  scheme::CommandSample c = st->command(10, 100, nullptr, 0, &r);
+  scheme::CommandSample c = st->command({10, 100}, nullptr, 0, &r);
   EXPECT_TRUE(c.fallback);
   EXPECT_EQ(c.u0, 0.0);
   EXPECT_EQ(c.beta_ref, 0.0);
   EXPECT_NEAR(c.beta_c, 0.0, 1e-12);  // INDI alone, nothing to reject
   // Too old: 16 ticks = 160 ms > plan_max_age_ms = 150 ms; 15 ticks is still used.
-  EXPECT_FALSE(st->command(10, 100, &p, 15, &r).fallback);
-  EXPECT_TRUE(st->command(10, 100, &p, 16, &r).fallback);
+  EXPECT_FALSE(st->command({10, 100}, &p, 15, &r).fallback);
+  EXPECT_TRUE(st->command({10, 100}, &p, 16, &r).fallback);
   // A failed solve.
   p.status = nmpc::SolveStatus::kFailed;
-  EXPECT_TRUE(st->command(10, 100, &p, 0, &r).fallback);
+  EXPECT_TRUE(st->command({10, 100}, &p, 0, &r).fallback);
   p.status = nmpc::SolveStatus::kAcceptable;
-  EXPECT_FALSE(st->command(10, 100, &p, 0, &r).fallback);
+  EXPECT_FALSE(st->command({10, 100}, &p, 0, &r).fallback);
 }
 
 TEST(IndiStage, SurvivesANonfiniteMeasurement) {
@@ -116,7 +116,7 @@ TEST(IndiStage, SurvivesANonfiniteMeasurement) {
   st->on_sample(101, 0.101, bad);
   const nmpc::Plan p = ramp_plan();
   scheme::ResidueSample r;
-  const scheme::CommandSample c = st->command(11, 110, &p, 0, &r);
+  const scheme::CommandSample c = st->command({11, 110}, &p, 0, &r);
   EXPECT_TRUE(std::isfinite(c.beta_c));
   EXPECT_FALSE(c.nonfinite);  // the filter held the last good sample: nothing non-finite left
   EXPECT_TRUE(r.valid);

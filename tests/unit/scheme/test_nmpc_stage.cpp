@@ -29,7 +29,7 @@ TEST(NmpcStage, SolvesOnItsPeriodAndStampsThePlan) {
   EXPECT_TRUE(stage->solves_at(30));
   model::State x = model::State::Zero();
   x[model::kAlpha] = model::deg2rad(10.0);
-  const nmpc::Plan& p = stage->solve(15, 150, 0.15, x, 0.0);
+  const nmpc::Plan& p = stage->solve({15, 150, 0.15}, x, 0.0);
   EXPECT_TRUE(p.usable()) << nmpc::to_string(p.status);
   EXPECT_EQ(p.tick, 15);
   EXPECT_EQ(p.seq, 150);
@@ -44,8 +44,8 @@ TEST(NmpcStage, ReportsANonFiniteStateAsAFailedPlan) {
   auto stage = make_nmpc_stage(load("robust_nmpc_g4.yaml"));
   model::State x = model::State::Zero();
   x[model::kAlphadot] = INFINITY;
-  EXPECT_EQ(stage->solve(0, 0, 0.0, x, 1200.0).status, nmpc::SolveStatus::kFailed);
-  const nmpc::Plan& p = stage->solve(1, 10, 0.01, model::State::Zero(), 1200.0);
+  EXPECT_EQ(stage->solve({0, 0, 0.0}, x, 1200.0).status, nmpc::SolveStatus::kFailed);
+  const nmpc::Plan& p = stage->solve({1, 10, 0.01}, model::State::Zero(), 1200.0);
   EXPECT_TRUE(p.usable());
   EXPECT_NEAR(p.alpha_hi[1], model::deg2rad(5.0), 1e-12);  // wbar 1200: the margin at step 2
 }
@@ -64,7 +64,7 @@ TEST(NmpcStage, ScenarioSelectsTheFormulation) {
   const scenario::Scenario m = scenario::load_scenario(path);
   EXPECT_EQ(nmpc::solver_options(m.controller).ocp.formulation,
             nmpc::Formulation::kMultipleShooting);
-  EXPECT_TRUE(make_nmpc_stage(m)->solve(0, 0, 0.0, model::State::Zero(), 0.0).usable());
+  EXPECT_TRUE(make_nmpc_stage(m)->solve({0, 0, 0.0}, model::State::Zero(), 0.0).usable());
   with("direct_collocation");
   EXPECT_ANY_THROW(scenario::load_scenario(path));
   std::remove(path.c_str());

@@ -10,6 +10,7 @@
 #include "gustguard/scheme/command_hold.hpp"
 #include "gustguard/scheme/estimate_choice.hpp"
 #include "gustguard/scheme/plan_holder.hpp"
+#include "gustguard/scheme/report_wait.hpp"
 #include "gustguard/scheme/tick_order.hpp"
 #include "gustguard/scheme/tick_record.hpp"
 
@@ -372,4 +373,34 @@ TEST(PlanHolder, LockstepWithoutAWorkerGoesOnAfterTheLongerPatienceUntilOneDeliv
   h.offer(plan(3), 0);  // a restarted worker delivers: waited for again
   EXPECT_TRUE(h.alive(0));
   EXPECT_FALSE(h.lockstep_ready(4, 4.0));
+
+TEST(ReportWait, WaitsForAMatchedSensorWithinItsPatienceThenTakesItAsLost) {
+  using V = scheme::ReportWait::Verdict;
+  scheme::ReportWait w(1.0);
+  EXPECT_EQ(w.check(false, true, 10.0), V::kSolve);  // nothing missing
+  EXPECT_EQ(w.check(true, false, 10.0), V::kSolve);  // missing, but no sensor is matched
+  EXPECT_FALSE(w.waiting());
+  EXPECT_EQ(w.check(true, true, 10.0), V::kWait);  // the wait starts
+  EXPECT_TRUE(w.waiting());
+  EXPECT_EQ(w.check(true, true, 10.99), V::kWait);
+  EXPECT_EQ(w.check(true, true, 11.0), V::kLost);  // the patience is spent
+  EXPECT_TRUE(w.lost());
+  EXPECT_FALSE(w.waiting());
+  EXPECT_EQ(w.check(true, true, 11.5), V::kSolve);  // a lost sensor is not waited for
+  EXPECT_TRUE(w.on_report());                       // it reports again
+  EXPECT_FALSE(w.lost());
+  EXPECT_FALSE(w.on_report());
+  EXPECT_EQ(w.check(true, true, 20.0), V::kWait);  // and is waited for again, from now
+  EXPECT_EQ(w.check(true, true, 20.5), V::kWait);
+}
+
+TEST(ReportWait, AReportInTimeEndsTheWaitAndTheNextOneStartsAfresh) {
+  using V = scheme::ReportWait::Verdict;
+  scheme::ReportWait w(1.0);
+  EXPECT_EQ(w.check(true, true, 0.0), V::kWait);
+  EXPECT_EQ(w.check(false, true, 0.9), V::kSolve);  // the report came
+  EXPECT_EQ(w.check(true, true, 5.0), V::kWait);    // a new wait, not 5 s into the old one
+  EXPECT_EQ(w.check(true, true, 5.9), V::kWait);
+  EXPECT_EQ(w.check(true, true, 6.0), V::kLost);
+}
 }

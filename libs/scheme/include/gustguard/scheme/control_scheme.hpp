@@ -12,6 +12,7 @@
 
 #include "gustguard/model/types.hpp"
 #include "gustguard/scenario/scenario.hpp"
+#include "gustguard/scheme/tick_time.hpp"
 
 namespace gustguard::scheme {
 
@@ -26,7 +27,7 @@ class ControlScheme {
   // Every 1 kHz measured sample (seq 0 is the initial state).
   virtual void on_sample(long seq, double t, const model::State& measured) = 0;
   // Tick k, at sample seq = k * ticks_per_period.
-  virtual TickOutput on_tick(long k, long seq, double t) = 0;
+  virtual TickOutput on_tick(const TickTime& at) = 0;
   // Extra trajectory.csv columns and this tick's values for them (held over the tick's rows).
   virtual std::vector<std::string> columns() const { return {}; }
   virtual void values(std::vector<double>* out) const { out->clear(); }
@@ -39,7 +40,7 @@ class OpenLoop final : public ControlScheme {
  public:
   std::string name() const override { return "open_loop"; }
   void on_sample(long, double, const model::State&) override {}
-  TickOutput on_tick(long, long, double) override { return {}; }
+  TickOutput on_tick(const TickTime&) override { return {}; }
 };
 
 // Builds the scheme named by scenario.controller.scheme.

@@ -14,13 +14,13 @@ class LostWorker final : public NmpcStage {
   LostWorker(const scenario::Scenario& s, long lost_at)
       : inner_(make_nmpc_stage(s)), lost_at_(lost_at) {}
   bool solves_at(long tick) const override { return inner_->solves_at(tick); }
-  const nmpc::Plan& solve(long tick, long seq, double t, const model::State& x, double wbar,
+  const nmpc::Plan& solve(const TickTime& at, const model::State& x, double wbar,
                           const EstimateSample& estimate = {}) override {
-    if (tick < lost_at_) return inner_->solve(tick, seq, t, x, wbar, estimate);
+    if (at.tick < lost_at_) return inner_->solve(at, x, wbar, estimate);
     failed_ = nmpc::Plan{};
-    failed_.tick = tick;
-    failed_.seq = seq;
-    failed_.t = t;
+    failed_.tick = at.tick;
+    failed_.seq = at.seq;
+    failed_.t = at.t;
     failed_.status = nmpc::SolveStatus::kFailed;
     return failed_;
   }

@@ -18,7 +18,7 @@ class PitchDamper final : public ControlScheme {
 
   std::string name() const override { return "pitch_damper"; }
   void on_sample(long, double, const model::State& x) override { x_ = x; }
-  TickOutput on_tick(long, long, double) override {
+  TickOutput on_tick(const TickTime&) override {
     const double u = -(k_alpha_ * x_[model::kAlpha] + k_alphadot_ * x_[model::kAlphadot]);
     return {std::clamp(std::isfinite(u) ? u : 0.0, -beta_max_, beta_max_)};
   }

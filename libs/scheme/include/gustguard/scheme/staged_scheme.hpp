@@ -24,7 +24,7 @@ class StagedScheme final : public ControlScheme {
 
   std::string name() const override { return name_; }
   void on_sample(long seq, double t, const model::State& measured) override;
-  TickOutput on_tick(long k, long seq, double t) override;
+  TickOutput on_tick(const TickTime& at) override;
   std::vector<std::string> columns() const override;
   void values(std::vector<double>* out) const override;
   void summarize(nlohmann::json* summary) const override;

@@ -10,6 +10,7 @@
 #include "gustguard/nmpc/disturbance.hpp"
 #include "gustguard/nmpc/plan.hpp"
 #include "gustguard/scenario/scenario.hpp"
+#include "gustguard/scheme/tick_time.hpp"
 
 namespace gustguard::scheme {
 
@@ -61,11 +62,11 @@ class NmpcStage {
  public:
   virtual ~NmpcStage() = default;
   virtual bool solves_at(long tick) const = 0;
-  // Solves from state x (sample seq, tick k) with bound wbar [rad/s^2] (the scenario's offline
-  // value, or the online bound k-1) and indi's estimate of tick k (used by the
-  // disturbance-aware scheme only; an invalid one is a zero estimate). Never throws: failures
-  // are a status in the plan.
-  virtual const nmpc::Plan& solve(long tick, long seq, double t, const model::State& x, double wbar,
+  // Solves for tick at.tick from state x (sample at.seq, time at.t) with bound wbar [rad/s^2]
+  // (the scenario's offline value, or the online bound k-1) and indi's estimate of tick k (used
+  // by the disturbance-aware scheme only; an invalid one is a zero estimate). Never throws:
+  // failures are a status in the plan.
+  virtual const nmpc::Plan& solve(const TickTime& at, const model::State& x, double wbar,
                                   const EstimateSample& estimate = {}) = 0;
   // A gust sensor's report (preview_nmpc; in seq order): the next solves predict with it.
   virtual void on_preview(const model::GustMeasurement& /*m*/) {}
@@ -82,13 +83,13 @@ class IndiStage {
   virtual ~IndiStage() = default;
   // Every measured 1 kHz sample, in order.
   virtual void on_sample(long seq, double t, const model::State& measured) = 0;
-  // The estimate from the samples up to seq (tick k's sample), before tick k's command: the
+  // The estimate from the samples up to at.seq (tick k's sample), before tick k's command: the
   // worker's input in the disturbance-aware scheme. The same numbers as the tick's residue.
-  virtual EstimateSample estimate(long tick, long seq) const = 0;
-  // Tick k at sample seq: the newest plan (may be null: none yet), its age in ticks (a plan older
-  // than realtime.plan_max_age_ms is not used) and the step of it to apply (-1: its age;
+  virtual EstimateSample estimate(const TickTime& at) const = 0;
+  // Tick at.tick at sample at.seq: the newest plan (may be null: none yet), its age in ticks (a
+  // plan older than realtime.plan_max_age_ms is not used) and the step of it to apply (-1: its age;
   // PlanUse::step).
-  virtual CommandSample command(long tick, long seq, const nmpc::Plan* plan, int plan_age,
+  virtual CommandSample command(const TickTime& at, const nmpc::Plan* plan, int plan_age,
                                 ResidueSample* residue, int step = -1) = 0;
 };
 std::unique_ptr<IndiStage> make_indi_stage(const scenario::Scenario& s);

@@ -80,6 +80,7 @@ if(GUSTGUARD_SANITIZE)
 endif()
 
 add_subdirectory(libs)
+add_subdirectory(idl)
 add_subdirectory(services)
 # Install rules, the build tree's share/gustguard and the Debian package (cmake/install.cmake).
 include(cmake/install.cmake)

@@ -12,7 +12,7 @@ for every struct S:
   - fields::visit_mut(msg::S&, f): f(name, field) with the same names in the same order, field a
     reference to the member (an element of an array; a whole char array);
   - fields::Info<msg::S>: the struct's own members (kMembers, for the conversions' check in
-    services/common/src/convert.cpp), its columns with their CDR primitive (kColumns, for the
+    services/dds/src/io/convert.cpp), its columns with their CDR primitive (kColumns, for the
     test that walks serialized samples) and its maximum CDR size (kMaxCdrSize).
 
 Column names: a member of struct type contributes its own columns, unprefixed (every sample's

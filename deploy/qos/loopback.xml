@@ -4,7 +4,7 @@
      the default participant profile.
      Select with FASTRTPS_DEFAULT_PROFILES_FILE=deploy/qos/loopback.xml (Fast DDS 2.9 reads that
      spelling). A service takes the default participant profile, or the one named by
-     GUSTGUARD_PARTICIPANT_PROFILE (services/common/src/participant.cpp):
+     GUSTGUARD_PARTICIPANT_PROFILE (services/dds/src/participant/participant.cpp):
        gg.participant.loopback      (default) shared memory and UDP on 127.0.0.1;
        gg.participant.loopback.udp  UDP on 127.0.0.1 only.
      The two differ only in their transports (system.Qos.* checks it). Deadlines are not set

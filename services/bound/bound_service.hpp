@@ -2,11 +2,11 @@
 #include <memory>
 #include <mutex>
 
-#include "gustguard/dds/convert.hpp"
-#include "gustguard/dds/envelope.hpp"
-#include "gustguard/dds/node.hpp"
-#include "gustguard/dds/service_main.hpp"
-#include "gustguard/dds/status_board.hpp"
+#include "gustguard/dds/admission/validation.hpp"
+#include "gustguard/dds/io/convert.hpp"
+#include "gustguard/dds/run/node.hpp"
+#include "gustguard/dds/run/service_main.hpp"
+#include "gustguard/dds/run/status_board.hpp"
 #include "gustguard/scheme/sample_gate.hpp"
 #include "gustguard/scheme/stages.hpp"
 #include "gustguard/scheme/tick_order.hpp"

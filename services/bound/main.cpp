@@ -1,7 +1,7 @@
 // gustguard-bound: the bound monitor. Folds each residue into the sliding window and publishes
 // the bound the next tick's tightening uses (scheme::BoundStage on DDS samples).
 #include "bound_service.hpp"
-#include "gustguard/dds/service_main.hpp"
+#include "gustguard/dds/run/service_main.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"gustguard-bound: the online residue bound"};

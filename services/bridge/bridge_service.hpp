@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "foxglove_server.hpp"
-#include "gustguard/dds/node.hpp"
-#include "gustguard/dds/service_main.hpp"
-#include "gustguard/dds/status_board.hpp"
+#include "gustguard/dds/run/node.hpp"
+#include "gustguard/dds/run/service_main.hpp"
+#include "gustguard/dds/run/status_board.hpp"
 
 namespace gustguard::view {
 

@@ -12,7 +12,7 @@
 #include <string_view>
 #include <vector>
 
-#include "gustguard/dds/fields.hpp"
+#include "gustguard/dds/io/fields.hpp"
 
 namespace gustguard::view {
 

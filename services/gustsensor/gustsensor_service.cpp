@@ -3,9 +3,9 @@
 #include <spdlog/spdlog.h>
 
 #include "gustguard/config/reader.hpp"
-#include "gustguard/dds/admission.hpp"
-#include "gustguard/dds/consumer_loop.hpp"
-#include "gustguard/dds/end_of_run.hpp"
+#include "gustguard/dds/admission/admission.hpp"
+#include "gustguard/dds/run/consumer_loop.hpp"
+#include "gustguard/dds/run/end_of_run.hpp"
 #include "gustguard/scheme/tick_order.hpp"
 
 namespace gustguard {

@@ -2,7 +2,7 @@
 // sensor on every plant state and publishes each report, with its stamp and lead time, on
 // gustguard/gust_report (model::GustSensor on DDS samples); the preview_nmpc worker predicts
 // with them.
-#include "gustguard/dds/service_main.hpp"
+#include "gustguard/dds/run/service_main.hpp"
 #include "gustsensor_service.hpp"
 
 int main(int argc, char** argv) {

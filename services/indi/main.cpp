@@ -2,7 +2,7 @@
 // command and the residue of each control tick (scheme::IndiStage on DDS samples).
 #include <string>
 
-#include "gustguard/dds/service_main.hpp"
+#include "gustguard/dds/run/service_main.hpp"
 #include "indi_service.hpp"
 
 int main(int argc, char** argv) {

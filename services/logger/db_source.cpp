@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "gustguard/dds/convert.hpp"
+#include "gustguard/dds/io/convert.hpp"
 
 namespace gustguard::logger {
 

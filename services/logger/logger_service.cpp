@@ -13,7 +13,7 @@
 #include <type_traits>
 
 #include "db_source.hpp"
-#include "gustguard/dds/journal.hpp"
+#include "gustguard/dds/io/journal.hpp"
 #include "gustguard/scheme/clock_offset_hops.hpp"
 #include "gustguard/sim/run.hpp"
 #include "gustguard/sim/run_log.hpp"

@@ -9,11 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "gustguard/dds/convert.hpp"
-#include "gustguard/dds/envelope.hpp"
-#include "gustguard/dds/node.hpp"
-#include "gustguard/dds/service_main.hpp"
-#include "gustguard/dds/status_board.hpp"
+#include "gustguard/dds/admission/admission.hpp"
+#include "gustguard/dds/admission/envelope.hpp"
+#include "gustguard/dds/io/convert.hpp"
+#include "gustguard/dds/run/node.hpp"
+#include "gustguard/dds/run/service_main.hpp"
+#include "gustguard/dds/run/status_board.hpp"
 #include "gustguard/sim/run_log.hpp"
 #include "sqlite_store.hpp"
 

@@ -9,7 +9,7 @@
 #include <filesystem>
 
 #include "db_source.hpp"
-#include "gustguard/dds/service_main.hpp"
+#include "gustguard/dds/run/service_main.hpp"
 #include "logger_service.hpp"
 #include "record_size.hpp"
 

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "gustguard/dds/fields.hpp"
+#include "gustguard/dds/io/fields.hpp"
 #include "gustguard/scheme/tick_order.hpp"
 #include "gustguard/scheme/tick_record.hpp"
 #include "gustguard_topics.h"

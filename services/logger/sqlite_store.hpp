@@ -8,7 +8,7 @@
 #include <variant>
 #include <vector>
 
-#include "gustguard/dds/fields.hpp"
+#include "gustguard/dds/io/fields.hpp"
 
 struct sqlite3;
 struct sqlite3_stmt;

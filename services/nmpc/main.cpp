@@ -3,7 +3,7 @@
 // (scheme::NmpcStage on DDS samples).
 #include <string>
 
-#include "gustguard/dds/service_main.hpp"
+#include "gustguard/dds/run/service_main.hpp"
 #include "nmpc_service.hpp"
 
 int main(int argc, char** argv) {

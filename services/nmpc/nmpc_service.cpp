@@ -7,9 +7,9 @@
 #include <cmath>
 #include <thread>
 
-#include "gustguard/dds/admission.hpp"
-#include "gustguard/dds/consumer_loop.hpp"
-#include "gustguard/dds/end_of_run.hpp"
+#include "gustguard/dds/admission/admission.hpp"
+#include "gustguard/dds/run/consumer_loop.hpp"
+#include "gustguard/dds/run/end_of_run.hpp"
 
 namespace gustguard {
 

@@ -1,7 +1,7 @@
 // gustguard-plant: the simulated wing on DDS. Publishes the measured state (1 kHz) and the truth,
 // applies indi's command; lockstep (waits for the command of each tick) or realtime (1 kHz
 // wall-clock loop, zero-order hold, stale-command rule).
-#include "gustguard/dds/service_main.hpp"
+#include "gustguard/dds/run/service_main.hpp"
 #include "plant_service.hpp"
 
 int main(int argc, char** argv) {

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "gustguard/dds/admission.hpp"
-#include "gustguard/dds/end_of_run.hpp"
+#include "gustguard/dds/admission/admission.hpp"
+#include "gustguard/dds/run/end_of_run.hpp"
 
 namespace gustguard {
 

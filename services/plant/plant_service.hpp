@@ -4,12 +4,12 @@
 #include <string>
 #include <vector>
 
-#include "gustguard/dds/convert.hpp"
-#include "gustguard/dds/envelope.hpp"
-#include "gustguard/dds/journal.hpp"
-#include "gustguard/dds/node.hpp"
-#include "gustguard/dds/service_main.hpp"
-#include "gustguard/dds/status_board.hpp"
+#include "gustguard/dds/admission/validation.hpp"
+#include "gustguard/dds/io/convert.hpp"
+#include "gustguard/dds/io/journal.hpp"
+#include "gustguard/dds/run/node.hpp"
+#include "gustguard/dds/run/service_main.hpp"
+#include "gustguard/dds/run/status_board.hpp"
 #include "gustguard/scheme/command_hold.hpp"
 #include "gustguard/scheme/sample_gate.hpp"
 #include "gustguard/scheme/tick_order.hpp"

@@ -1,7 +1,7 @@
 // gustguard-top: a look inside a running system, like `ros2 topic hz` or PX4's `uorb top`: every
 // topic with its rate, last sample age and newest seq, and each service's status. Best-effort
 // readers only, so it never slows a writer down.
-#include "gustguard/dds/service_main.hpp"
+#include "gustguard/dds/run/service_main.hpp"
 #include "top_monitor.hpp"
 
 int main(int argc, char** argv) {

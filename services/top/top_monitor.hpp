@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "gustguard/dds/node.hpp"
-#include "gustguard/dds/service_main.hpp"
-#include "gustguard/dds/status_board.hpp"
+#include "gustguard/dds/run/node.hpp"
+#include "gustguard/dds/run/service_main.hpp"
+#include "gustguard/dds/run/status_board.hpp"
 
 namespace gustguard {
 

@@ -15,7 +15,7 @@
 #include <thread>
 #include <vector>
 
-#include "gustguard/dds/node.hpp"
+#include "gustguard/dds/run/node.hpp"
 
 namespace ggdds = gustguard::dds;
 namespace msg = gustguard::msg;

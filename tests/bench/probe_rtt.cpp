@@ -26,7 +26,7 @@
 #include <thread>
 #include <vector>
 
-#include "gustguard/dds/node.hpp"
+#include "gustguard/dds/run/node.hpp"
 #include "gustguard/scheme/run_summary.hpp"
 
 namespace ggdds = gustguard::dds;

@@ -9,17 +9,17 @@ set(GG_FUZZ_SECONDS 20 CACHE STRING "Seconds at most per fuzz target in a CTest 
 # Only the sources the targets exercise, not gg_dds (which pulls in every stage and Ipopt).
 add_library(gg_fuzz_support STATIC
   fuzz_support.cpp
-  ${CMAKE_SOURCE_DIR}/services/common/src/convert.cpp
-  ${CMAKE_SOURCE_DIR}/services/common/src/validation.cpp
-  ${CMAKE_SOURCE_DIR}/services/common/src/envelope.cpp
-  ${CMAKE_SOURCE_DIR}/services/common/src/guarded_type.cpp
-  ${CMAKE_SOURCE_DIR}/services/common/src/sample_filter.cpp
-  ${CMAKE_SOURCE_DIR}/services/common/src/node.cpp
-  ${CMAKE_SOURCE_DIR}/services/common/src/threads.cpp
-  ${CMAKE_SOURCE_DIR}/services/common/src/participant.cpp
+  ${CMAKE_SOURCE_DIR}/services/dds/src/participant/participant.cpp
+  ${CMAKE_SOURCE_DIR}/services/dds/src/participant/guarded_type.cpp
+  ${CMAKE_SOURCE_DIR}/services/dds/src/participant/sample_filter.cpp
+  ${CMAKE_SOURCE_DIR}/services/dds/src/participant/threads.cpp
+  ${CMAKE_SOURCE_DIR}/services/dds/src/io/convert.cpp
+  ${CMAKE_SOURCE_DIR}/services/dds/src/admission/envelope.cpp
+  ${CMAKE_SOURCE_DIR}/services/dds/src/admission/validation.cpp
+  ${CMAKE_SOURCE_DIR}/services/dds/src/run/node.cpp
   ${CMAKE_SOURCE_DIR}/libs/scheme/src/run_key.cpp)
 target_include_directories(gg_fuzz_support PUBLIC
-  ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/services/common/include
+  ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/services/dds/include
   ${CMAKE_SOURCE_DIR}/libs/scheme/include ${CMAKE_SOURCE_DIR}/libs/nmpc/include)
 target_compile_definitions(gg_fuzz_support PUBLIC GUSTGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(gg_fuzz_support PUBLIC gg_topics gg_scenario gg_model gg_config

@@ -13,7 +13,7 @@
 
 #include "fuzz_support.hpp"
 #include "gustguard/config/reader.hpp"
-#include "gustguard/dds/node.hpp"
+#include "gustguard/dds/run/node.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
 

@@ -13,11 +13,11 @@
 #include <type_traits>
 
 #include "fuzz_support.hpp"
-#include "gustguard/dds/convert.hpp"
-#include "gustguard/dds/fields.hpp"
-#include "gustguard/dds/guarded_type.hpp"
-#include "gustguard/dds/sample_filter.hpp"
-#include "gustguard/dds/validation.hpp"
+#include "gustguard/dds/admission/validation.hpp"
+#include "gustguard/dds/io/convert.hpp"
+#include "gustguard/dds/io/fields.hpp"
+#include "gustguard/dds/participant/guarded_type.hpp"
+#include "gustguard/dds/participant/sample_filter.hpp"
 #include "gustguard_topicsPubSubTypes.h"
 
 namespace ggdds = gustguard::dds;

@@ -8,9 +8,9 @@
 #include <type_traits>
 
 #include "fuzz_support.hpp"
-#include "gustguard/dds/fields.hpp"
-#include "gustguard/dds/guarded_type.hpp"
-#include "gustguard/dds/validation.hpp"
+#include "gustguard/dds/admission/validation.hpp"
+#include "gustguard/dds/io/fields.hpp"
+#include "gustguard/dds/participant/guarded_type.hpp"
 #include "gustguard_topicsPubSubTypes.h"
 
 namespace ggdds = gustguard::dds;

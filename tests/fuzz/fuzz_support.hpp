@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "gustguard/dds/envelope.hpp"
+#include "gustguard/dds/admission/envelope.hpp"
 
 namespace gg_fuzz {
 

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "gustguard/dds/fields.hpp"
-#include "gustguard/dds/raw_writer.hpp"
+#include "gustguard/dds/io/fields.hpp"
+#include "gustguard/dds/testing/raw_writer.hpp"
 #include "gustguard_topicsPubSubTypes.h"
 
 namespace fields = gustguard::dds::fields;

@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "gustguard/dds/node.hpp"
+#include "gustguard/dds/run/node.hpp"
 
 namespace gustguard::rogue {
 

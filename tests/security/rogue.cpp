@@ -53,8 +53,8 @@
 #include <thread>
 #include <vector>
 
-#include "gustguard/dds/node.hpp"
-#include "gustguard/dds/service_main.hpp"
+#include "gustguard/dds/run/node.hpp"
+#include "gustguard/dds/run/service_main.hpp"
 #include "raw_writer.hpp"
 #include "rogue_payloads.hpp"
 

@@ -10,7 +10,7 @@ gg_add_test(test_distributed system SOURCES test_distributed.cpp system_helpers.
 gg_add_test(test_realtime system SOURCES test_realtime.cpp system_helpers.cpp
             LIBS nlohmann_json::nlohmann_json SERIAL TIMEOUT 600)
 gg_add_test(test_samples system SOURCES test_samples.cpp test_endpoints.cpp system_helpers.cpp
-            LIBS gg_dds nlohmann_json::nlohmann_json TIMEOUT 300)
+            LIBS gg_dds gg_dds_testing nlohmann_json::nlohmann_json TIMEOUT 300)
 # The participant profiles of deploy/qos/loopback.xml (no process started).
 gg_add_test(test_qos system SOURCES test_qos.cpp system_helpers.cpp LIBS gg_dds TIMEOUT 120)
 # Bad scenarios, QoS files and launch.sh options: refused with exit code 2, nothing started.

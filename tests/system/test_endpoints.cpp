@@ -13,10 +13,10 @@
 #include <thread>
 #include <vector>
 
-#include "gustguard/dds/node.hpp"
-#include "gustguard/dds/raw_writer.hpp"
-#include "gustguard/dds/service_main.hpp"
-#include "gustguard/dds/status_board.hpp"
+#include "gustguard/dds/run/node.hpp"
+#include "gustguard/dds/run/service_main.hpp"
+#include "gustguard/dds/run/status_board.hpp"
+#include "gustguard/dds/testing/raw_writer.hpp"
 #include "system_helpers.hpp"
 
 using namespace gg_system;

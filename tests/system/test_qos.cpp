@@ -11,7 +11,7 @@
 #include <string>
 
 #include "gustguard/config/reader.hpp"
-#include "gustguard/dds/node.hpp"
+#include "gustguard/dds/run/node.hpp"
 #include "system_helpers.hpp"
 
 using namespace gg_system;

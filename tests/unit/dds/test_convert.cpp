@@ -1,8 +1,8 @@
 // The conversions between topic types and library types carry every field they handle both ways.
 #include <gtest/gtest.h>
 
-#include "gustguard/dds/convert.hpp"
-#include "gustguard/dds/node.hpp"
+#include "gustguard/dds/io/convert.hpp"
+#include "gustguard/dds/run/node.hpp"
 
 namespace msg = gustguard::msg;
 namespace ggdds = gustguard::dds;

@@ -12,7 +12,7 @@
 #include <variant>
 #include <vector>
 
-#include "gustguard/dds/fields.hpp"
+#include "gustguard/dds/io/fields.hpp"
 #include "gustguard_topicsPubSubTypes.h"
 
 namespace msg = gustguard::msg;

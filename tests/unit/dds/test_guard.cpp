@@ -7,9 +7,9 @@
 #include <cstring>
 #include <vector>
 
-#include "gustguard/dds/guarded_type.hpp"
-#include "gustguard/dds/node.hpp"
-#include "gustguard/dds/raw_writer.hpp"
+#include "gustguard/dds/participant/guarded_type.hpp"
+#include "gustguard/dds/run/node.hpp"
+#include "gustguard/dds/testing/raw_writer.hpp"
 #include "gustguard_topicsPubSubTypes.h"
 
 namespace msg = gustguard::msg;

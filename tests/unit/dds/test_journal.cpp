@@ -8,8 +8,8 @@
 #include <fstream>
 #include <vector>
 
-#include "gustguard/dds/journal.hpp"
-#include "gustguard/dds/node.hpp"
+#include "gustguard/dds/io/journal.hpp"
+#include "gustguard/dds/run/node.hpp"
 
 namespace ggdds = gustguard::dds;
 namespace msg = gustguard::msg;

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 
-#include "gustguard/dds/envelope.hpp"
-#include "gustguard/dds/node.hpp"
-#include "gustguard/dds/validation.hpp"
+#include "gustguard/dds/admission/envelope.hpp"
+#include "gustguard/dds/admission/validation.hpp"
+#include "gustguard/dds/run/node.hpp"
 #include "gustguard/scenario/scenario.hpp"
 
 namespace msg = gustguard::msg;

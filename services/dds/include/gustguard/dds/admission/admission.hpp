@@ -1,0 +1,61 @@
+#pragma once
+// The checks a received control sample passes before it may act, in this order, each rejection
+// counted and logged under the reader's topic (Rejections, health.rejected): its writer
+// (docs/architecture.md, "Authority": the gate's roles with a run key, first come without), its
+// contents (check() against the run's envelope), then its tick or seq (scheme::TickGate).
+#include <chrono>
+#include <string>
+
+#include "gustguard/dds/admission/validation.hpp"
+#include "gustguard/dds/participant/participant.hpp"
+#include "gustguard/scheme/sample_gate.hpp"
+
+namespace gustguard::dds {
+
+// Command authority (scheme::WriterGate): may the sample `reader` took from `from` act? Asks the
+// reader for its matched writers only when `from` holds no place.
+// With a run key, only writers whose participant proved one of the gate's roles.
+template <class R>
+bool admitted(scheme::WriterGate& gate, const R& reader, const WriterId& from) {
+  const double now_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  const Participant& p = reader.participant();
+  if (p.keyed()) {
+    if (gate.admits_proven(from, now_s, [&](const WriterId& w) { return p.proven_role(w); }))
+      return true;
+    // Proven foreign (Participant::is_foreign): the logger counts its samples without storing them.
+    p.mark_foreign_if_unproven(from);
+    return false;
+  }
+  return gate.admits(from, now_s, [&] { return reader.matched_writers(); });
+}
+
+// The writer and the contents of `m`, taken by `reader` from `from`.
+template <class Msg, class R>
+bool admit(Rejections& rej, const R& reader, scheme::WriterGate& writers, const WriterId& from,
+           const Msg& m, const Envelope& envelope) {
+  if (!admitted(writers, reader, from)) {
+    std::string who;
+    for (const std::string& r : writers.roles()) who += (who.empty() ? "" : " or ") + r;
+    rej.accept(reader.topic_name(), m.hdr().seq(),
+               "from a writer that is not this run's " + (who.empty() ? "writer" : who));
+    return false;
+  }
+  return rej.accept(reader.topic_name(), m.hdr().seq(), check(m, envelope));
+}
+
+// Tick (or seq) `t` of a sample of `topic` against `ticks`, the receiver being at `now` (-1: it
+// has no tick of its own); `unit` names t in the log ("tick", "seq").
+bool admit_tick(Rejections& rej, const std::string& topic, long long seq, scheme::TickGate& ticks,
+                long t, long now, const char* unit = "tick");
+
+// A state sample: its writer and contents (admit), then its seq, monotone per writer (`seqs`).
+template <class Msg, class R>
+bool admit_state(Rejections& rej, const R& reader, scheme::WriterGate& writers,
+                 const WriterId& from, const Msg& m, const Envelope& envelope,
+                 scheme::TickGate& seqs) {
+  return admit(rej, reader, writers, from, m, envelope) &&
+         admit_tick(rej, reader.topic_name(), m.hdr().seq(), seqs, m.hdr().seq(), -1, "seq");
+}
+
+}  // namespace gustguard::dds

@@ -6,5 +6,7 @@ target_include_directories(gg_test_helpers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 gg_add_test(test_sim_runs closedloop SOURCES test_sim_runs.cpp LIBS gg_test_helpers)
 gg_add_test(test_schemes closedloop SOURCES test_schemes.cpp LIBS gg_test_helpers)
 gg_add_test(test_suite closedloop SOURCES test_suite.cpp LIBS gg_test_helpers TIMEOUT 600)
-gg_add_test(test_degraded closedloop SOURCES test_degraded.cpp LIBS gg_test_helpers gg_sim)
+# tests/unit/support: the shipped scenarios, loaded in-process as the unit tests load them.
+gg_add_test(test_degraded closedloop SOURCES test_degraded.cpp
+  LIBS gg_test_helpers gg_sim gg_test_support)
 gg_add_test(test_preview closedloop SOURCES test_preview.cpp LIBS gg_test_helpers)

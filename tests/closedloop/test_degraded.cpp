@@ -12,6 +12,7 @@
 #include "gustguard/scheme/staged_scheme.hpp"
 #include "gustguard/sim/run.hpp"
 #include "run_helpers.hpp"
+#include "scenarios.hpp"
 
 using namespace gustguard;
 
@@ -36,8 +37,7 @@ double open_loop_peak(scenario::Scenario s) {
 class WorkerLostForGood : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(WorkerLostForGood, DegradedLawRemovesTheLcoAndKeepsThePeak) {
-  const scenario::Scenario s =
-      scenario::load_scenario(gg_test::source_path(std::string("deploy/scenarios/") + GetParam()));
+  const scenario::Scenario s = test::shipped_scenario(GetParam());
   const double limit =
       std::max(open_loop_peak(s), run_lost(s, 1L << 40)["peak_pitch_deg"].get<double>());
   for (long lost_at : {30L, 60L}) {  // mid-gust (0.3 s) and just after its peak
@@ -53,8 +53,7 @@ INSTANTIATE_TEST_SUITE_P(Schemes, WorkerLostForGood,
                                            "nmpc_100hz_g4.yaml"));
 
 TEST(WorkerLostForGoodZeroPlan, LeavesTheLcoInPlace) {
-  scenario::Scenario s = scenario::load_scenario(
-      gg_test::source_path("deploy/scenarios/indi_robust_nmpc_online_g4.yaml"));
+  scenario::Scenario s = test::headline_scenario();
   s.degraded.law = "zero_plan";
   EXPECT_GT(run_lost(s, 30)["lco_pitch_amplitude_deg"].get<double>(), 4.0);
 }

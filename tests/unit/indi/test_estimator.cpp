@@ -10,6 +10,7 @@
 #include "gustguard/indi/disturbance_estimator.hpp"
 #include "gustguard/indi/sensor_filter.hpp"
 #include "gustguard/scenario/scenario.hpp"
+#include "paper_params.hpp"
 #include "wing_plant.hpp"
 
 using namespace gustguard;
@@ -23,7 +24,7 @@ struct Record {
 
 // Flap held at zero; the estimate at every 1 kHz sample.
 Record run(const indi::FilterConfig& fc, const test::Disturbance& d, double duration_s) {
-  const model::Params p = model::load_params("paper");
+  const model::Params& p = test::paper_params();
   test::WingPlant plant(p, d);
   indi::SensorFilter filter(fc);
   const indi::DisturbanceEstimator est(p);

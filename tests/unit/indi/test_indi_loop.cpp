@@ -10,19 +10,13 @@
 #include "gustguard/model/params.hpp"
 #include "gustguard/scenario/scenario.hpp"
 #include "gustguard/scheme/stages.hpp"
+#include "scenarios.hpp"
 #include "wing_plant.hpp"
 
 using namespace gustguard;
 using model::deg2rad;
 
 namespace {
-
-scenario::Scenario indi_scenario() {
-  scenario::Scenario s;
-  s.params = model::load_params("paper");
-  s.controller.scheme = "indi_robust_nmpc";
-  return s;
-}
 
 nmpc::Plan zero_plan() {
   nmpc::Plan p;
@@ -77,7 +71,7 @@ std::vector<Tick> run_loop(const scenario::Scenario& s, const test::Disturbance&
 }  // namespace
 
 TEST(Indi, ResidueOfACancellableDisturbanceTendsToZeroWithIndiAlone) {
-  const scenario::Scenario s = indi_scenario();
+  const scenario::Scenario s = test::paper_scenario("indi_robust_nmpc");
   const model::WingModel m(s.params);
   const double c = deg2rad(3.0);  // [rad] the flap the disturbance is worth: well inside 10 deg
   const Eigen::Vector2d g = m.g_accel();

@@ -9,6 +9,7 @@
 #include "gustguard/model/params.hpp"
 #include "gustguard/model/rk4.hpp"
 #include "gustguard/model/wing_model.hpp"
+#include "paper_params.hpp"
 
 namespace gm = gustguard::model;
 using gustguard::indi::ModelCorrection;
@@ -18,7 +19,7 @@ namespace {
 // The plant flies a flap sine from a pitched start at 1 kHz; every 10 ms the correction gets
 // the state and the exact disturbance against the model (no gust: all of it is model error).
 ModelCorrection identify(double spring, double flap, double seconds) {
-  const gm::Params model = gm::load_params("paper");
+  const gm::Params& model = gustguard::test::paper_params();
   gm::Params plant = model;
   plant.k_a[0] *= spring;
   plant.c_mb *= flap;
@@ -65,7 +66,7 @@ TEST(ModelCorrection, AMatchedPlantLeavesTheModelAsItIs) {
 }
 
 TEST(ModelCorrection, AWingAtRestNeitherMovesNorWindsUpTheEstimate) {
-  ModelCorrection mc(gm::load_params("paper"), 0.01, 0.5);
+  ModelCorrection mc(gustguard::test::paper_params(), 0.01, 0.5);
   for (int k = 0; k < 100000; ++k) mc.update(gm::State::Zero(), Eigen::Vector2d::Zero());
   EXPECT_EQ(mc.stiffness_error(), 0.0);
   // After 1000 s without excitation one disturbed sample moves the estimate only within range.

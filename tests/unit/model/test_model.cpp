@@ -10,8 +10,10 @@
 #include "gustguard/model/params.hpp"
 #include "gustguard/model/rk4.hpp"
 #include "gustguard/model/wing_model.hpp"
+#include "paper_params.hpp"
 
 using namespace gustguard::model;
+using gustguard::test::paper_params;
 
 namespace {
 
@@ -41,8 +43,6 @@ Response open_loop(double G, double duration_s, const Params& p) {
   return r;
 }
 
-Params paper() { return load_params("paper"); }
-
 }  // namespace
 
 struct TableRow {
@@ -53,7 +53,7 @@ class OpenLoopTable : public ::testing::TestWithParam<TableRow> {};
 
 TEST_P(OpenLoopTable, MatchesModelSpec) {
   const TableRow row = GetParam();
-  const Response r = open_loop(row.G, 5.0, paper());
+  const Response r = open_loop(row.G, 5.0, paper_params());
   EXPECT_NEAR(r.max_alpha_deg, row.max_deg, 0.02);
   EXPECT_NEAR(r.min_alpha_deg, row.min_deg, 0.02);
   EXPECT_NEAR(r.max_abs_h_mm, row.h_mm, 0.05);
@@ -72,17 +72,17 @@ INSTANTIATE_TEST_SUITE_P(Model, OpenLoopTable,
 
 TEST(Model, EveryGustSettlesOnTheSameLimitCycle) {
   for (double G : {1.0, 2.0, 3.0, 4.0}) {
-    const Response r = open_loop(G, 5.0, paper());
+    const Response r = open_loop(G, 5.0, paper_params());
     EXPECT_NEAR(r.lco_lo_deg, -4.12, 0.03) << "G = " << G;
     EXPECT_NEAR(r.lco_hi_deg, 5.52, 0.03) << "G = " << G;
   }
-  const Response settled = open_loop(4.0, 30.0, paper());
+  const Response settled = open_loop(4.0, 30.0, paper_params());
   EXPECT_NEAR(settled.lco_lo_deg, -4.11, 0.02);
   EXPECT_NEAR(settled.lco_hi_deg, 5.50, 0.02);
 }
 
 TEST(Model, EigenvaluesAtTheOrigin) {
-  const WingModel m(paper());
+  const WingModel m(paper_params());
   StateJacobian A;
   InputJacobian B;
   m.derivative(State::Zero(), 0.0, 0.0, &A, &B);
@@ -125,7 +125,7 @@ TEST(Model, JacobiansMatchCentralDifferences) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   for (const GustCoupling c : {GustCoupling::kPaper, GustCoupling::kAeroOnly}) {
-    Params p = paper();
+    Params p = paper_params();
     p.gust_coupling = c;
     const WingModel m(p);
     for (int k = 0; k < 50; ++k) {
@@ -139,7 +139,7 @@ TEST(Model, JacobiansMatchCentralDifferences) {
 }
 
 TEST(Model, InputAffineSplitReproducesTheAccelerations) {
-  const WingModel m(paper());
+  const WingModel m(paper_params());
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   for (int k = 0; k < 20; ++k) {
@@ -154,10 +154,10 @@ TEST(Model, InputAffineSplitReproducesTheAccelerations) {
 }
 
 TEST(Model, AeroOnlyCouplingKeepsTheRestoringMomentAtAlpha) {
-  Params p = paper();
+  Params p = paper_params();
   p.gust_coupling = GustCoupling::kAeroOnly;
   const Response ph = open_loop(4.0, 2.0, p);
-  const Response pp = open_loop(4.0, 2.0, paper());
+  const Response pp = open_loop(4.0, 2.0, paper_params());
   // Different readings give different responses; both stay finite.
   EXPECT_TRUE(std::isfinite(ph.max_alpha_deg));
   EXPECT_GT(std::fabs(ph.max_alpha_deg - pp.max_alpha_deg), 0.1);
@@ -166,7 +166,7 @@ TEST(Model, AeroOnlyCouplingKeepsTheRestoringMomentAtAlpha) {
 TEST(Model, SmallOffsetDecaysUnderRk4) {
   // RK4 at 1 ms keeps the unforced, slightly displaced wing decaying toward the stable origin
   // (the LCO is hard-excited; a small offset decays, the slowest mode as exp(-0.338 t)).
-  const WingModel m(paper());
+  const WingModel m(paper_params());
   State x = State::Zero();
   x[kAlpha] = deg2rad(0.5);
   const Gust none{0.0, 2.0, 0.0};

@@ -19,8 +19,10 @@
 #include "gustguard/model/params.hpp"
 #include "gustguard/model/rk4.hpp"
 #include "gustguard/model/wing_model.hpp"
+#include "paper_params.hpp"
 
 using namespace gustguard::model;
+using gustguard::test::paper_params;
 
 namespace {
 
@@ -49,15 +51,10 @@ struct Sampler {
   }
 };
 
-const Params& paper() {
-  static const Params p = load_params("paper");
-  return p;
-}
-
 // The paper's wing with its two springs made linear: exactly x' = A x + B beta_c without a gust
 // (the model skips the disturbed angle's atan2 when g_w = 0).
 Params linear_params() {
-  Params p = paper();
+  Params p = paper_params();
   p.k_h2 = 0.0;
   p.k_a = {p.k_a[0], 0.0, 0.0, 0.0, 0.0};
   return p;
@@ -204,7 +201,7 @@ TEST(Rk4, OneStepOfTheLinearWingIsTheRk4Polynomial) {
 
 TEST(Rk4, ShootingMapIsSubstepsOfThePlantStep) {
   // The NMPC's n substeps and the plant's step are the same RK4, to the bit, on the full model.
-  const WingModel m(paper());
+  const WingModel m(paper_params());
   Sampler s;
   for (int ns : {1, 2, 5, 10}) {
     for (int k = 0; k < 200; ++k) {
@@ -222,7 +219,7 @@ TEST(Rk4, ShootingMapIsSubstepsOfThePlantStep) {
 }
 
 TEST(Rk4, ForcingsOfTheSameStepAgree) {
-  const WingModel m(paper());
+  const WingModel m(paper_params());
   Sampler s;
   const Gust g{4.0, 2.0, 0.0};
   const Eigen::Vector2d w(0.2, -30.0);
@@ -269,7 +266,7 @@ void check_sensitivities(const StepMap& F, const State& x, double u, const char*
 }
 
 TEST(Rk4, SensitivitiesMatchCentralDifferences) {
-  const WingModel m(paper());
+  const WingModel m(paper_params());
   Sampler s;
   const Gust g{4.0, 2.0, 0.0};
   for (int k = 0; k < 20; ++k) {
@@ -297,7 +294,7 @@ TEST(Rk4, SensitivitiesMatchCentralDifferences) {
 }
 
 TEST(Rk4, StateIsTheSameWithOrWithoutSensitivities) {
-  const WingModel m(paper());
+  const WingModel m(paper_params());
   Sampler s;
   const Gust g{4.0, 2.0, 0.0};
   for (int k = 0; k < 200; ++k) {

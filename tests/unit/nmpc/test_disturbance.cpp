@@ -13,17 +13,18 @@
 #include "gustguard/model/rk4.hpp"
 #include "gustguard/nmpc/disturbance.hpp"
 #include "gustguard/nmpc/solver.hpp"
+#include "paper_params.hpp"
 
 namespace gustguard::nmpc {
 namespace {
 
 using model::State;
 
-model::Params paper() { return model::load_params("paper"); }
+using test::paper_params;
 
 // A state of the open-loop G = 4 m/s gust at t = 0.2 s (pitch ~16 deg, rising).
 State gust_state() {
-  const model::WingModel m(paper());
+  const model::WingModel m(paper_params());
   const model::Gust g{4.0, 2.0, 0.0};
   State x = State::Zero();
   for (int k = 0; k < 200; ++k) x = model::rk4_step(m, x, 0.0, k * 1e-3, 1e-3, g);
@@ -68,14 +69,14 @@ TEST(Disturbance, HorizonForcingSamplesTheLawAtTheRk4Times) {
 // formulations).
 TEST(Disturbance, PlanMeetsTheDisturbedDynamics) {
   const State x0 = gust_state();
-  const model::WingModel m(paper());
+  const model::WingModel m(paper_params());
   for (const DisturbanceLaw law : {DisturbanceLaw::kHold, DisturbanceLaw::kDecay}) {
     for (const Formulation f : {Formulation::kSingleShooting, Formulation::kMultipleShooting}) {
       SolverOptions o;
       o.ocp.formulation = f;
       o.ocp.disturbance.law = law;
       o.ocp.disturbance.decay_s = 0.03;
-      Solver s(paper(), o);
+      Solver s(paper_params(), o);
       DisturbanceInput d;
       d.w = {0.2, 900.0};
       const Plan p = s.solve(x0, 1200.0, d);
@@ -118,12 +119,12 @@ bool same_plan(const Plan& a, const Plan& b) {
 TEST(Disturbance, EstimateMattersOnlyUnderALaw) {
   const State x0 = gust_state();
   SolverOptions o;
-  Solver a(paper(), o), b(paper(), o);
+  Solver a(paper_params(), o), b(paper_params(), o);
   DisturbanceInput d;
   d.w = {0.0, 1500.0};
   EXPECT_TRUE(same_plan(a.solve(x0, 0.0), b.solve(x0, 0.0, d)));
   o.ocp.disturbance.law = DisturbanceLaw::kHold;
-  Solver c(paper(), o);
+  Solver c(paper_params(), o);
   const Plan nominal = a.solve(x0, 0.0);
   const Plan aware = c.solve(x0, 0.0, d);
   ASSERT_TRUE(aware.usable());
@@ -144,7 +145,7 @@ DerivativeCheck check(DisturbanceLaw law, Formulation f, bool second_order) {
   o.ocp.hessian_substeps = o.ocp.rk4_substeps;
   o.ocp.disturbance.law = law;
   o.ocp.disturbance.decay_s = 0.05;
-  Solver s(paper(), o);
+  Solver s(paper_params(), o);
   // A moderate estimate: 300 rad/s^2 held drives the single-shooting prediction deep into the
   // soft constraint, where the objective is large enough that Ipopt's forward differences of it
   // (step 1e-8) differ from the exact gradient by ~1.5e-4.

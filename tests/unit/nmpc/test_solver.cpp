@@ -18,6 +18,7 @@
 #include "gustguard/nmpc/ipopt_clock.hpp"
 #include "gustguard/nmpc/ocp.hpp"
 #include "gustguard/nmpc/solver.hpp"
+#include "paper_params.hpp"
 
 namespace gustguard::nmpc {
 namespace {
@@ -25,11 +26,11 @@ namespace {
 using model::deg2rad;
 using model::State;
 
-model::Params paper() { return model::load_params("paper"); }
+using test::paper_params;
 
 // States of the open-loop response (beta_c = 0) every `every_ms`, from 0 to `end_s`.
 std::vector<State> open_loop_states(double end_s, int every_ms) {
-  const model::WingModel plant(paper());
+  const model::WingModel plant(paper_params());
   const model::Gust g{4.0, 2.0, 0.0};
   std::vector<State> out;
   State x = State::Zero();
@@ -49,8 +50,8 @@ State shoot(const model::WingModel& m, const State& x, double u, int substeps) {
 
 // Checks everything a usable plan promises. Returns the largest scaled defect.
 double check_plan(const Plan& p, const State& x0, const SolverOptions& o, const char* what) {
-  const model::WingModel m(paper());
-  const double bmax = paper().beta_max;
+  const model::WingModel m(paper_params());
+  const double bmax = paper_params().beta_max;
   EXPECT_TRUE(p.usable()) << what << ": status " << to_string(p.status);
   EXPECT_EQ(p.horizon, o.ocp.horizon);
   for (int j = 0; j < model::kNx; ++j) EXPECT_EQ(p.x[0][j], x0[j]) << what;
@@ -97,10 +98,10 @@ TEST_P(NmpcGrid, ConvergesAlongTheOpenLoopLcoWarmAndCold) {
   o.tolerance = 1e-9;  // so that "the same solution" can be checked tightly
   // Tol 1e-9 is not always reached; an exit at the acceptable level must still mean 1e-8.
   o.ipopt_options = {"acceptable_tol 1e-8"};
-  Solver warm(paper(), o);
+  Solver warm(paper_params(), o);
   SolverOptions oc = o;
   oc.warm_start = false;
-  Solver cold(paper(), oc);
+  Solver cold(paper_params(), oc);
   // Every 20 ms over the gust and the first LCO periods (peak ~24 deg: outside +/-20 deg).
   const std::vector<State> xs = open_loop_states(1.5, 20);
   double worst_defect = 0.0, worst_du = 0.0;
@@ -139,7 +140,7 @@ TEST(Nmpc, SingleAndMultipleShootingGiveTheSamePlan) {
   ms.ipopt_options = {"acceptable_tol 1e-8"};
   SolverOptions ss = ms;
   ss.ocp.formulation = Formulation::kSingleShooting;
-  Solver a(paper(), ms), b(paper(), ss);
+  Solver a(paper_params(), ms), b(paper_params(), ss);
   std::vector<State> xs = open_loop_states(1.5, 20);
   State far = State::Zero();
   far[model::kAlpha] = deg2rad(35.0);
@@ -188,7 +189,7 @@ TEST(Nmpc, SingleAndMultipleShootingGiveTheSamePlan) {
 
 TEST(Nmpc, TightenedBoundsAreInThePlanAndRespectedUpToSlack) {
   SolverOptions o;
-  Solver s(paper(), o);
+  Solver s(paper_params(), o);
   const std::vector<State> xs = open_loop_states(0.6, 50);
   for (const State& x : xs) {
     const Plan& p = s.solve(x, 1200.0);
@@ -212,7 +213,7 @@ double max_slack(const Plan& p, bool* on_bound) {
 
 TEST(Nmpc, InfeasibleStartReturnsAPlanWithSlack) {
   SolverOptions o;
-  Solver s(paper(), o);
+  Solver s(paper_params(), o);
   State x = State::Zero();
   // Far outside +/-20 deg. The stiffening spring swings the pitch back through zero within
   // 10 ms and up again to ~31 deg; the flap (about 4 rad/s^2) cannot prevent either.
@@ -231,7 +232,7 @@ TEST(Nmpc, InfeasibleStartReturnsAPlanWithSlack) {
 
 TEST(Nmpc, NonFiniteInputIsAFailedPlanAndTheNextSolveIsCold) {
   SolverOptions o;
-  Solver s(paper(), o);
+  Solver s(paper_params(), o);
   EXPECT_TRUE(s.solve(State::Zero(), 0.0).usable());
   EXPECT_TRUE(s.next_is_warm());
   State bad = State::Zero();
@@ -252,7 +253,7 @@ DerivativeCheck check_at_lco(HessianMode mode, bool second_order,
   // The exact construction: curvature of the full shooting map (single shooting defaults to
   // a one-substep map for its curvature, an approximation the checker would flag).
   o.ocp.hessian_substeps = o.ocp.rk4_substeps;
-  Solver s(paper(), o);
+  Solver s(paper_params(), o);
   const std::vector<State> xs = open_loop_states(0.3, 300);  // t = 0.3 s: pitch ~22 deg
   return s.check_derivatives(xs.back(), 1200.0, second_order);
 }
@@ -312,7 +313,7 @@ double rusage_s(const rusage& r) {
 TEST(Nmpc, QuietIpoptClockChangesNoPlanAndOnlyCallsInsideASolve) {
   SolverOptions quiet_o, kernel_o;
   kernel_o.quiet_ipopt_clock = false;
-  Solver quiet(paper(), quiet_o), kernel(paper(), kernel_o);
+  Solver quiet(paper_params(), quiet_o), kernel(paper_params(), kernel_o);
   const long before = detail::quiet_rusage_calls();
   for (const State& x : open_loop_states(0.3, 30)) {
     const Plan& a = quiet.solve(x, 1200.0);
@@ -364,7 +365,7 @@ namespace {
 TEST(Nmpc, TimeLimitStopsASolveAndTheNextOneWarmStarts) {
   SolverOptions o;
   o.time_limit_ms = 0.3;  // about one iteration: a cold gust-peak solve takes ten or more
-  Solver s(paper(), o);
+  Solver s(paper_params(), o);
   const std::vector<State> xs = open_loop_states(0.3, 10);
   const State& peak = xs[25];  // t = 0.25 s, in the gust
   const Plan& p = s.solve(peak, 1200.0);
@@ -376,7 +377,7 @@ TEST(Nmpc, TimeLimitStopsASolveAndTheNextOneWarmStarts) {
 
   SolverOptions free = o;
   free.time_limit_ms = 0.0;
-  Solver f(paper(), free);
+  Solver f(paper_params(), free);
   const Plan& q = f.solve(peak, 1200.0);
   ASSERT_TRUE(q.usable());
   EXPECT_NE(q.status, SolveStatus::kTimeLimit);

@@ -10,6 +10,7 @@
 #include "gustguard/model/wing_model.hpp"
 #include "gustguard/scheme/degraded_law.hpp"
 #include "gustguard/scheme/stages.hpp"
+#include "scenarios.hpp"
 
 using namespace gustguard;
 
@@ -18,7 +19,7 @@ namespace {
 scheme::DegradedLaw law(double scale) {
   scheme::DegradedLaw::Weights w = scheme::DegradedLaw::nmpc_weights(0.01);
   w.r *= scale;
-  return scheme::DegradedLaw(model::load_params("paper"), 0.01, w);
+  return scheme::DegradedLaw(test::paper_params(), 0.01, w);
 }
 
 }  // namespace
@@ -30,7 +31,7 @@ TEST(DegradedLaw, IsTheLqrOfTheSampledLinearisation) {
   // The Riccati solution is stationary: K = (R + B'PB)^-1 B'PA at the fixed point. Check the
   // optimality condition differently: a perturbed gain costs more over a long simulation of the
   // sampled linear model.
-  const model::Params p = model::load_params("paper");
+  const model::Params& p = test::paper_params();
   model::StateJacobian A;
   model::InputJacobian B;
   model::WingModel(p).derivative(model::State::Zero(), 0.0, 0.0, &A, &B);
@@ -66,7 +67,7 @@ TEST(DegradedLaw, IsTheLqrOfTheSampledLinearisation) {
 
 TEST(DegradedLaw, CommandsWithinTheFlapLimitsAndPredictsTheActuator) {
   const scheme::DegradedLaw l = law(30.0);
-  const double max = model::load_params("paper").beta_max;
+  const double max = test::paper_params().beta_max;
   model::State x = model::State::Zero();
   EXPECT_EQ(l.u0(x), 0.0);
   x[model::kAlpha] = 5.0;  // far outside the linear range: the command saturates
@@ -78,9 +79,8 @@ TEST(DegradedLaw, CommandsWithinTheFlapLimitsAndPredictsTheActuator) {
 }
 
 TEST(DegradedLaw, IndiStageCommandsItWithoutAUsablePlan) {
-  scenario::Scenario s;
-  s.params = model::load_params("paper");
-  s.controller.scheme = "robust_nmpc";  // compensation off: the degraded mode turns INDI on
+  // Compensation off: the degraded mode turns INDI on.
+  scenario::Scenario s = test::paper_scenario("robust_nmpc");
   auto st = scheme::make_indi_stage(s);
   model::State x = model::State::Zero();
   x[model::kAlpha] = 0.02;

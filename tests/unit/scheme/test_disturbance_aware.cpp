@@ -10,6 +10,7 @@
 #include "gustguard/scenario/scenario.hpp"
 #include "gustguard/scheme/staged_scheme.hpp"
 #include "gustguard/sim/run.hpp"
+#include "scenarios.hpp"
 
 namespace gustguard {
 namespace {
@@ -17,8 +18,7 @@ namespace {
 // The base scenario under the hold law, whose prediction the checks below write out: the plan
 // carries the estimate unchanged, so at age 0 indi adds nothing and the residue is w - w_plan.
 scenario::Scenario aware(double duration_s) {
-  scenario::Scenario s = scenario::load_scenario(
-      std::string(GUSTGUARD_SOURCE_DIR) + "/deploy/scenarios/disturbance_aware_nmpc_g4.yaml");
+  scenario::Scenario s = test::shipped_scenario("disturbance_aware_nmpc_g4.yaml");
   s.duration_s = duration_s;
   s.controller.nmpc.disturbance_law = "hold";
   return s;

@@ -9,18 +9,12 @@
 #include "gustguard/model/wing_model.hpp"
 #include "gustguard/scenario/scenario.hpp"
 #include "gustguard/scheme/stages.hpp"
+#include "scenarios.hpp"
 
 using namespace gustguard;
 using model::deg2rad;
 
 namespace {
-
-scenario::Scenario make(const char* scheme) {
-  scenario::Scenario s;
-  s.params = model::load_params("paper");
-  s.controller.scheme = scheme;
-  return s;
-}
 
 // A plan whose step j asks u*_j = 0.01 (j + 1) and predicts beta x*_{j+1} = 0.02 (j + 1).
 nmpc::Plan ramp_plan() {
@@ -44,7 +38,7 @@ void rest(scheme::IndiStage& st, long n) {
 }  // namespace
 
 TEST(IndiStage, UsesThePlanAtItsAge) {
-  auto st = scheme::make_indi_stage(make("indi_robust_nmpc"));
+  auto st = scheme::make_indi_stage(test::paper_scenario("indi_robust_nmpc"));
   rest(*st, 100);
   const nmpc::Plan p = ramp_plan();
   scheme::ResidueSample r;
@@ -56,7 +50,7 @@ TEST(IndiStage, UsesThePlanAtItsAge) {
   // Wing at rest, no disturbance: w = 0, so beta_d = beta_ref, and the residue is g beta_ref.
   EXPECT_NEAR(r.w_alpha, 0.0, 1e-12);
   EXPECT_NEAR(c.beta_d, 0.08, 1e-12);
-  const double g_alpha = model::WingModel(model::load_params("paper")).g_accel()[1];
+  const double g_alpha = model::WingModel(test::paper_params()).g_accel()[1];
   EXPECT_NEAR(r.w_res_alpha, g_alpha * (0.0 - 0.08), 1e-12);
   EXPECT_TRUE(r.valid);
   // The bounded law with beta_f = 0: X = 5 beta_d - u0.
@@ -66,7 +60,7 @@ TEST(IndiStage, UsesThePlanAtItsAge) {
 
 TEST(IndiStage, WithCompensationOffCommandsThePlan) {
   for (const char* scheme : {"nmpc", "robust_nmpc"}) {
-    auto st = scheme::make_indi_stage(make(scheme));
+    auto st = scheme::make_indi_stage(test::paper_scenario(scheme));
     rest(*st, 100);
     nmpc::Plan p = ramp_plan();
     scheme::ResidueSample r;
@@ -87,7 +81,7 @@ TEST(IndiStage, WithCompensationOffCommandsThePlan) {
 }
 
 TEST(IndiStage, FallsBackToAZeroPlanWithoutAUsableOne) {
-  const scenario::Scenario s = make("indi_robust_nmpc");
+  const scenario::Scenario s = test::paper_scenario("indi_robust_nmpc");
   auto st = scheme::make_indi_stage(s);
   rest(*st, 100);
   nmpc::Plan p = ramp_plan();
@@ -109,7 +103,7 @@ TEST(IndiStage, FallsBackToAZeroPlanWithoutAUsableOne) {
 }
 
 TEST(IndiStage, SurvivesANonfiniteMeasurement) {
-  auto st = scheme::make_indi_stage(make("indi_robust_nmpc"));
+  auto st = scheme::make_indi_stage(test::paper_scenario("indi_robust_nmpc"));
   rest(*st, 100);
   model::State bad = model::State::Zero();
   bad[model::kAlphadot] = std::numeric_limits<double>::infinity();

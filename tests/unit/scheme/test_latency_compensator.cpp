@@ -5,20 +5,12 @@
 #include "gustguard/model/params.hpp"
 #include "gustguard/model/wing_model.hpp"
 #include "gustguard/scheme/latency_compensator.hpp"
+#include "scenarios.hpp"
 
 using namespace gustguard;
 
-namespace {
-scenario::Scenario make() {
-  scenario::Scenario s;
-  s.params = model::load_params("paper");
-  s.controller.scheme = "indi_robust_nmpc";
-  return s;
-}
-}  // namespace
-
 TEST(LatencyCompensator, LeadIsTheNinetiethPercentileOfTheFirstUseDelays) {
-  scheme::LatencyCompensator c(make(), 10);
+  scheme::LatencyCompensator c(test::paper_scenario(), 10);
   EXPECT_EQ(c.lead_ticks(), 0);  // nothing observed yet
   for (long k = 0; k < 10; ++k) {
     c.published(k, k);                // solved from tick k, applies from k
@@ -41,7 +33,7 @@ TEST(LatencyCompensator, LeadIsTheNinetiethPercentileOfTheFirstUseDelays) {
 // (the delay shrank) is held up to the tick after the last plan, one past the end is cut to it,
 // and once the last tick has its plan a solve has no tick left.
 TEST(LatencyCompensator, LeadKeepsPlanTicksIncreasingAndInsideTheRun) {
-  scheme::LatencyCompensator c(make(), 4);
+  scheme::LatencyCompensator c(test::paper_scenario(), 4);
   EXPECT_EQ(c.lead_for(0, 400), 0);  // no delay seen, nothing published
   // The delay falls to zero just after a plan solved three ticks ahead went out.
   for (long k = 10; k < 14; ++k) {
@@ -65,7 +57,7 @@ TEST(LatencyCompensator, LeadKeepsPlanTicksIncreasingAndInsideTheRun) {
 }
 
 TEST(LatencyCompensator, PredictsTheNominalModelUnderThePreviousPlan) {
-  const scenario::Scenario s = make();
+  const scenario::Scenario s = test::paper_scenario();
   scheme::LatencyCompensator c(s);
   model::State x = model::State::Zero();
   x[model::kAlpha] = 0.05;

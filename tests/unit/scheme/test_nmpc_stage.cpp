@@ -10,16 +10,15 @@
 #include "gustguard/nmpc/from_scenario.hpp"
 #include "gustguard/scenario/scenario.hpp"
 #include "gustguard/scheme/stages.hpp"
+#include "scenarios.hpp"
 
 namespace gustguard::scheme {
 namespace {
 
-scenario::Scenario load(const std::string& name) {
-  return scenario::load_scenario(std::string(GUSTGUARD_SOURCE_DIR) + "/deploy/scenarios/" + name);
-}
+using test::shipped_scenario;
 
 TEST(NmpcStage, SolvesOnItsPeriodAndStampsThePlan) {
-  const scenario::Scenario s = load("nmpc_6p67hz_g4.yaml");
+  const scenario::Scenario s = shipped_scenario("nmpc_6p67hz_g4.yaml");
   ASSERT_EQ(s.controller.nmpc_period_ticks, 15);
   auto stage = make_nmpc_stage(s);
   EXPECT_TRUE(stage->solves_at(0));
@@ -41,7 +40,7 @@ TEST(NmpcStage, SolvesOnItsPeriodAndStampsThePlan) {
 }
 
 TEST(NmpcStage, ReportsANonFiniteStateAsAFailedPlan) {
-  auto stage = make_nmpc_stage(load("robust_nmpc_g4.yaml"));
+  auto stage = make_nmpc_stage(shipped_scenario("robust_nmpc_g4.yaml"));
   model::State x = model::State::Zero();
   x[model::kAlphadot] = INFINITY;
   EXPECT_EQ(stage->solve({0, 0, 0.0}, x, 1200.0).status, nmpc::SolveStatus::kFailed);
@@ -52,7 +51,7 @@ TEST(NmpcStage, ReportsANonFiniteStateAsAFailedPlan) {
 
 // controller.formulation selects the NLP; single shooting by default; other values are refused.
 TEST(NmpcStage, ScenarioSelectsTheFormulation) {
-  const scenario::Scenario d = load("nmpc_100hz_g4.yaml");
+  const scenario::Scenario d = shipped_scenario("nmpc_100hz_g4.yaml");
   EXPECT_EQ(nmpc::solver_options(d.controller).ocp.formulation, nmpc::Formulation::kSingleShooting);
   const std::string path = ::testing::TempDir() + "gustguard_formulation.yaml";
   auto with = [&](const std::string& value) {

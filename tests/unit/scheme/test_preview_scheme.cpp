@@ -10,13 +10,13 @@
 #include "gustguard/scenario/scenario.hpp"
 #include "gustguard/scheme/staged_scheme.hpp"
 #include "gustguard/sim/run.hpp"
+#include "scenarios.hpp"
 
 namespace gustguard {
 namespace {
 
 scenario::Scenario base(double duration_s) {
-  scenario::Scenario s = scenario::load_scenario(std::string(GUSTGUARD_SOURCE_DIR) +
-                                                 "/deploy/scenarios/preview_nmpc_g4.yaml");
+  scenario::Scenario s = test::shipped_scenario("preview_nmpc_g4.yaml");
   s.duration_s = duration_s;
   return s;
 }

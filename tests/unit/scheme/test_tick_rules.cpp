@@ -13,6 +13,7 @@
 #include "gustguard/scheme/report_wait.hpp"
 #include "gustguard/scheme/tick_order.hpp"
 #include "gustguard/scheme/tick_record.hpp"
+#include "scenarios.hpp"
 
 using namespace gustguard;
 using scheme::PlanHolder;
@@ -21,9 +22,7 @@ using scheme::PlanOffer;
 namespace {
 
 scenario::Scenario make(const char* scheme, int period = 1, bool online = false) {
-  scenario::Scenario s;
-  s.params = model::load_params("paper");
-  s.controller.scheme = scheme;
+  scenario::Scenario s = test::paper_scenario(scheme);
   s.controller.nmpc_period_ticks = period;
   s.controller.wbar_online = online;
   s.controller.wbar = online ? 0.0 : 1200.0;
@@ -255,7 +254,7 @@ TEST(CommandHold, RealtimeHoldsAStaleCommandThenZeroesItAndCounts) {
 }
 
 TEST(CommandHold, AppliesOnlyWhatTheActuatorCanTake) {
-  const double max = model::load_params("paper").beta_max;
+  const double max = test::paper_params().beta_max;
   EXPECT_EQ(scheme::CommandHold::limited(std::numeric_limits<double>::quiet_NaN(), max), 0.0);
   EXPECT_EQ(scheme::CommandHold::limited(1.0, max), max);
   EXPECT_EQ(scheme::CommandHold::limited(-1.0, max), -max);

@@ -16,19 +16,21 @@
 #include "gustguard/scheme/staged_scheme.hpp"
 #include "gustguard/sim/run.hpp"
 #include "gustguard/sim/run_log.hpp"
+#include "scenarios.hpp"
 
 using namespace gustguard;
 
 namespace {
 
 scenario::Scenario load(const char* name, double duration_s) {
-  scenario::Scenario s =
-      scenario::load_scenario(std::string(GUSTGUARD_SOURCE_DIR) + "/deploy/scenarios/" + name);
+  scenario::Scenario s = test::shipped_scenario(name);
   s.duration_s = duration_s;
   return s;
 }
 scenario::Scenario headline(double duration_s) {
-  return load("indi_robust_nmpc_online_g4.yaml", duration_s);
+  scenario::Scenario s = test::headline_scenario();
+  s.duration_s = duration_s;
+  return s;
 }
 
 std::string slurp(const std::string& path) {

@@ -7,6 +7,9 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <ostream>
+#include <string>
 #include <vector>
 
 #include "gustguard/model/params.hpp"
@@ -154,30 +157,41 @@ DerivativeCheck check(DisturbanceLaw law, Formulation f, bool second_order) {
   return s.check_derivatives(gust_state(), 1200.0, second_order, 1e-4, d);
 }
 
-TEST(Disturbance, DerivativeCheckerSingleShootingHold) {
+// The checker's cases: the orders checked and how many entries each at least has.
+struct CheckCase {
+  DisturbanceLaw law;
+  Formulation formulation;
+  bool first_order, second_order;
+  int min_entries;
+  const char* name;
+};
+
+const CheckCase kCheckCases[] = {
+    {DisturbanceLaw::kHold, Formulation::kSingleShooting, true, true, 250, "SingleShootingHold"},
+    {DisturbanceLaw::kDecay, Formulation::kMultipleShooting, false, true, 800,
+     "MultipleShootingDecay"}};
+
+void PrintTo(const CheckCase& c, std::ostream* os) { *os << c.name; }
+
+class DisturbanceDerivativeChecker : public ::testing::TestWithParam<CheckCase> {};
+
+TEST_P(DisturbanceDerivativeChecker, Passes) {
+  const CheckCase& c = GetParam();
   for (bool second : {false, true}) {
-    const DerivativeCheck r = check(DisturbanceLaw::kHold, Formulation::kSingleShooting, second);
+    if (!(second ? c.second_order : c.first_order)) continue;
+    const DerivativeCheck r = check(c.law, c.formulation, second);
     ASSERT_TRUE(r.ran);
     EXPECT_EQ(r.errors, 0) << r.log;
-    EXPECT_GT(r.entries, 250);
+    EXPECT_GT(r.entries, c.min_entries);
     EXPECT_LT(r.max_rel_error, 1e-4) << r.log;
-    std::printf("single shooting, hold, %s: %d entries, max relative error %.3g (Hessian %.3g)\n",
+    std::printf("%s, %s: %d entries, max relative error %.3g (Hessian %.3g)\n", c.name,
                 second ? "second order" : "first order", r.entries, r.max_rel_error,
                 r.max_rel_error_hessian);
   }
 }
 
-TEST(Disturbance, DerivativeCheckerMultipleShootingDecay) {
-  const DerivativeCheck r = check(DisturbanceLaw::kDecay, Formulation::kMultipleShooting, true);
-  ASSERT_TRUE(r.ran);
-  EXPECT_EQ(r.errors, 0) << r.log;
-  EXPECT_GT(r.entries, 800);
-  EXPECT_LT(r.max_rel_error, 1e-4) << r.log;
-  std::printf(
-      "multiple shooting, decay, second order: %d entries, max relative error %.3g "
-      "(Hessian %.3g)\n",
-      r.entries, r.max_rel_error, r.max_rel_error_hessian);
-}
+INSTANTIATE_TEST_SUITE_P(, DisturbanceDerivativeChecker, ::testing::ValuesIn(kCheckCases),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace gustguard::nmpc

@@ -1,6 +1,9 @@
 // Eq. 21 against the figures of docs/nmpc.md, "Tightened constraints", and the +/-5 deg margin.
 #include <gtest/gtest.h>
 
+#include <ostream>
+#include <string>
+
 #include "gustguard/model/types.hpp"
 #include "gustguard/nmpc/tightened_bounds.hpp"
 
@@ -13,22 +16,36 @@ using model::rad2deg;
 constexpr int kN = 15;
 constexpr double kStep = 0.01;  // [s] T / N with T = 0.15 s
 
-TEST(Nmpc, TightenedBoundMatchesPaperAtWbar3500Step1) {
+// The paper's figures: the deviation bound at step i for a wbar, and the pitch bound it leaves,
+// 20 deg less the deviation or, where that is tighter, the 5 deg margin.
+struct PaperFigure {
+  double wbar;           // [rad/s^2]
+  int step;              // i of eq. 21
+  double deviation_deg;  // [deg] B_a(i) wbar, as the paper gives it
+  bool at_margin;        // 20 - deviation is under 5 deg: the margin is the bound
+  const char* name;
+};
+
+const PaperFigure kPaperFigures[] = {
+    {3500.0, 1, 10.55, false, "Wbar3500Step1"},
+    {1200.0, 2, 15.24, true, "Wbar1200Step2"}};  // 20 - 15.24 = 4.76 deg, widened to 5 deg
+
+void PrintTo(const PaperFigure& f, std::ostream* os) { *os << f.name; }
+
+class TightenedBound : public ::testing::TestWithParam<PaperFigure> {};
+
+TEST_P(TightenedBound, MatchesThePaper) {
+  const PaperFigure& f = GetParam();
   TightenedBounds b(TighteningParams{}, kN, kStep);
-  b.update(3500.0);
-  EXPECT_NEAR(rad2deg(b.deviation(1)), 10.55, 0.01);
-  EXPECT_NEAR(rad2deg(b.hi(1)), 20.0 - rad2deg(b.deviation(1)), 1e-12);
-  EXPECT_DOUBLE_EQ(b.lo(1), -b.hi(1));
+  b.update(f.wbar);
+  const double deviation_deg = rad2deg(b.deviation(f.step));
+  EXPECT_NEAR(deviation_deg, f.deviation_deg, 0.01);
+  EXPECT_NEAR(rad2deg(b.hi(f.step)), f.at_margin ? 5.0 : 20.0 - deviation_deg, 1e-12);
+  EXPECT_DOUBLE_EQ(b.lo(f.step), -b.hi(f.step));
 }
 
-TEST(Nmpc, TightenedBoundMatchesPaperAtWbar1200Step2) {
-  TightenedBounds b(TighteningParams{}, kN, kStep);
-  b.update(1200.0);
-  EXPECT_NEAR(rad2deg(b.deviation(2)), 15.24, 0.01);
-  // 20 - 15.24 = 4.76 deg, which the margin widens to 5 deg.
-  EXPECT_NEAR(rad2deg(b.hi(2)), 5.0, 1e-12);
-  EXPECT_NEAR(rad2deg(b.lo(2)), -5.0, 1e-12);
-}
+INSTANTIATE_TEST_SUITE_P(, TightenedBound, ::testing::ValuesIn(kPaperFigures),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Nmpc, ZeroWbarGivesTheNominal20Deg) {
   TightenedBounds b(TighteningParams{}, kN, kStep);

@@ -23,7 +23,7 @@ using gustguard::scenario::load_scenario;
 
 namespace {
 
-class Validation : public ScenarioFiles {};
+class ScenarioValidation : public ScenarioFiles {};
 
 const std::string kGood =
     "duration_s: 1.0\n"
@@ -47,7 +47,7 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 
 }  // namespace
 
-TEST_F(Validation, GoodScenarioLoadsWithDefaults) {
+TEST_F(ScenarioValidation, GoodScenarioLoadsWithDefaults) {
   const auto s = load_scenario(write("good.yaml", kGood));
   EXPECT_EQ(s.name, "good");
   EXPECT_DOUBLE_EQ(s.duration_s, 1.0);
@@ -58,13 +58,13 @@ TEST_F(Validation, GoodScenarioLoadsWithDefaults) {
   EXPECT_NEAR(s.params.I_a(), 0.0558004, 1e-7);
 }
 
-TEST_F(Validation, UnknownKeyIsRefused) {
+TEST_F(ScenarioValidation, UnknownKeyIsRefused) {
   expect_refused(kGood + "gust_size: 3\n", "gust_size", 7, "unknown key");
   expect_refused(replace(kGood, "  frequency_hz: 2\n", "  frequency_hz: 2\n  phase: 1\n"),
                  "gust.phase", 5, "unknown key");
 }
 
-TEST_F(Validation, WrongTypeIsRefused) {
+TEST_F(ScenarioValidation, WrongTypeIsRefused) {
   expect_refused(replace(kGood, "duration_s: 1.0", "duration_s: long"), "duration_s", 1,
                  "expected a number");
   expect_refused(replace(kGood, "  amplitude_mps: 4", "  amplitude_mps: [4, 5]"),
@@ -73,11 +73,11 @@ TEST_F(Validation, WrongTypeIsRefused) {
                  "one of");
 }
 
-TEST_F(Validation, MissingRequiredValueIsRefused) {
+TEST_F(ScenarioValidation, MissingRequiredValueIsRefused) {
   expect_refused(replace(kGood, "duration_s: 1.0\n", ""), "duration_s", 0, "required");
 }
 
-TEST_F(Validation, OutOfRangeValuesAreRefused) {
+TEST_F(ScenarioValidation, OutOfRangeValuesAreRefused) {
   expect_refused(replace(kGood, "duration_s: 1.0", "duration_s: 0"), "duration_s", 1,
                  "(0, 604800]");
   expect_refused(replace(kGood, "duration_s: 1.0", "duration_s: -2"), "duration_s", 1,
@@ -88,7 +88,7 @@ TEST_F(Validation, OutOfRangeValuesAreRefused) {
                  "(0, 100]");
 }
 
-TEST_F(Validation, NonFiniteNumbersAreRefused) {
+TEST_F(ScenarioValidation, NonFiniteNumbersAreRefused) {
   expect_refused(replace(kGood, "duration_s: 1.0", "duration_s: .inf"), "duration_s", 1, "finite");
   expect_refused(replace(kGood, "amplitude_mps: 4", "amplitude_mps: .nan"), "gust.amplitude_mps", 3,
                  "finite");
@@ -96,7 +96,7 @@ TEST_F(Validation, NonFiniteNumbersAreRefused) {
                  "finite");
 }
 
-TEST_F(Validation, MissingFileNamesThePath) {
+TEST_F(ScenarioValidation, MissingFileNamesThePath) {
   const std::string path = (dir_ / "nope.yaml").string();
   try {
     load_scenario(path);
@@ -107,7 +107,7 @@ TEST_F(Validation, MissingFileNamesThePath) {
   }
 }
 
-TEST_F(Validation, BadParameterFileNamesThatFile) {
+TEST_F(ScenarioValidation, BadParameterFileNamesThatFile) {
   const std::string good = paper_params_text();
   struct Case {
     std::string from, to, key, expected;
@@ -136,7 +136,7 @@ TEST_F(Validation, BadParameterFileNamesThatFile) {
   }
 }
 
-TEST_F(Validation, ParameterOverridesAreChecked) {
+TEST_F(ScenarioValidation, ParameterOverridesAreChecked) {
   const auto s = load_scenario(write("o.yaml", kGood + "parameter_overrides:\n  c_lb: 6.716\n"));
   EXPECT_DOUBLE_EQ(s.params.c_lb, 6.716);
   try {
@@ -153,7 +153,7 @@ TEST_F(Validation, ParameterOverridesAreChecked) {
   }
 }
 
-TEST_F(Validation, PlantOverridesChangeThePlantAloneAndKaIsAListOfFive) {
+TEST_F(ScenarioValidation, PlantOverridesChangeThePlantAloneAndKaIsAListOfFive) {
   const auto s =
       load_scenario(write("p.yaml", kGood + "parameter_overrides:\n  c_lb: 6.716\n"
                                             "plant:\n  parameter_overrides:\n"
@@ -176,7 +176,7 @@ TEST_F(Validation, PlantOverridesChangeThePlantAloneAndKaIsAListOfFive) {
   EXPECT_FALSE(load_scenario(write("q.yaml", kGood)).plant_differs());
 }
 
-TEST_F(Validation, BadPlantOverridesNameTheirKey) {
+TEST_F(ScenarioValidation, BadPlantOverridesNameTheirKey) {
   expect_refused(kGood + "plant:\n  parameter_overrides:\n    w_c: -3\n",
                  "plant.parameter_overrides.w_c", 0, "expected a number");
   expect_refused(kGood + "plant:\n  parameter_overrides:\n    span: 3\n",
@@ -188,7 +188,7 @@ TEST_F(Validation, BadPlantOverridesNameTheirKey) {
   expect_refused(kGood + "plant:\n  gain: 3\n", "plant.gain", 0, "");
 }
 
-TEST_F(Validation, SimulatorExitsTwoWithTheMessage) {
+TEST_F(ScenarioValidation, SimulatorExitsTwoWithTheMessage) {
   const std::string sim = std::string(GUSTGUARD_BINARY_DIR) + "/bin/gustguard-sim";
   const std::string bad = write("bad.yaml", replace(kGood, "duration_s: 1.0", "duration_s: -1"));
   const std::string missing = (dir_ / "missing.yaml").string();
@@ -208,7 +208,7 @@ TEST_F(Validation, SimulatorExitsTwoWithTheMessage) {
   }
 }
 
-TEST_F(Validation, DirectoryIsRefused) {
+TEST_F(ScenarioValidation, DirectoryIsRefused) {
   for (const std::string& path : {dir_.string(), std::string("/dev/null")}) {
     try {
       load_scenario(path);
@@ -220,7 +220,7 @@ TEST_F(Validation, DirectoryIsRefused) {
   }
 }
 
-TEST_F(Validation, KeyGivenTwiceIsRefused) {
+TEST_F(ScenarioValidation, KeyGivenTwiceIsRefused) {
   expect_refused(kGood + "duration_s: 2.0\n", "duration_s", 7, "given twice (first at line 1)");
   expect_refused(replace(kGood, "  frequency_hz: 2\n", "  frequency_hz: 2\n  frequency_hz: 3\n"),
                  "gust.frequency_hz", 5, "given twice (first at line 4)");
@@ -237,7 +237,7 @@ TEST_F(Validation, KeyGivenTwiceIsRefused) {
   }
 }
 
-TEST_F(Validation, HorizonBeyondThePlanSampleIsRefused) {
+TEST_F(ScenarioValidation, HorizonBeyondThePlanSampleIsRefused) {
   // A plan sample holds at most 32 steps; 33 was once clamped while the manifest said 33.
   expect_refused(kGood + "  horizon_steps: 33\n", "controller.horizon_steps", 7, "[1, 32]");
   EXPECT_EQ(
@@ -245,7 +245,7 @@ TEST_F(Validation, HorizonBeyondThePlanSampleIsRefused) {
       32);
 }
 
-TEST_F(Validation, StaleCommandRuleCannotBeSwitchedOff) {
+TEST_F(ScenarioValidation, StaleCommandRuleCannotBeSwitchedOff) {
   // 1e300 ms of hold would never zero a stale command.
   expect_refused(kGood + "realtime:\n  command_hold_ms: 1e300\n", "realtime.command_hold_ms", 8,
                  "(0, 1000]");
@@ -268,7 +268,7 @@ void numeric_keys(const nlohmann::json& j, const std::string& prefix,
 }
 }  // namespace
 
-TEST_F(Validation, EveryNumberHasABoundedRange) {
+TEST_F(ScenarioValidation, EveryNumberHasABoundedRange) {
   // Each scheme, so that its own keys are there too.
   for (const std::string& scheme : gustguard::scenario::known_schemes()) {
     std::string base = replace(kGood, "scheme: open_loop", "scheme: " + scheme);
@@ -313,7 +313,7 @@ TEST_F(Validation, EveryNumberHasABoundedRange) {
   }
 }
 
-TEST_F(Validation, UntilStoppedAndARepeatedGustAreRead) {
+TEST_F(ScenarioValidation, UntilStoppedAndARepeatedGustAreRead) {
   const auto s = load_scenario(write(
       "long.yaml",
       replace(replace(kGood, "duration_s: 1.0", "duration_s: until_stopped"), "  frequency_hz: 2\n",
@@ -327,7 +327,7 @@ TEST_F(Validation, UntilStoppedAndARepeatedGustAreRead) {
   EXPECT_FALSE(once.gust.repeats());
 }
 
-TEST_F(Validation, BadRepeatsAndDurationsNameTheirKey) {
+TEST_F(ScenarioValidation, BadRepeatsAndDurationsNameTheirKey) {
   // A gust of 0.5 s cannot come every 0.4 s.
   expect_refused(replace(kGood, "  frequency_hz: 2\n", "  frequency_hz: 2\n  repeat_s: 0.4\n"),
                  "gust.repeat_s", 5, "at least the gust's length 0.5 s");

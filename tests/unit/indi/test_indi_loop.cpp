@@ -10,6 +10,7 @@
 #include "gustguard/model/params.hpp"
 #include "gustguard/scenario/scenario.hpp"
 #include "gustguard/scheme/stages.hpp"
+#include "plans.hpp"
 #include "scenarios.hpp"
 #include "wing_plant.hpp"
 
@@ -17,15 +18,6 @@ using namespace gustguard;
 using model::deg2rad;
 
 namespace {
-
-nmpc::Plan zero_plan() {
-  nmpc::Plan p;
-  p.status = nmpc::SolveStatus::kSuccess;
-  p.horizon = 15;
-  // Plan's x{} does not zero Eigen vectors (their default constructor leaves them unset).
-  for (model::State& x : p.x) x.setZero();
-  return p;
-}
 
 // Where the bounded law settles for a constant beta_d: beta = u_c(u0 = 0, beta_d, beta_f = beta).
 // u_c - beta falls monotonically in beta, so bisection finds it. The tanh compresses the command
@@ -76,7 +68,7 @@ TEST(Indi, ResidueOfACancellableDisturbanceTendsToZeroWithIndiAlone) {
   const double c = deg2rad(3.0);  // [rad] the flap the disturbance is worth: well inside 10 deg
   const Eigen::Vector2d g = m.g_accel();
   const double t0 = 0.2;  // [s]
-  const nmpc::Plan plan = zero_plan();
+  const nmpc::Plan plan = test::zero_plan();
   const auto ticks = run_loop(
       s, [&](double t) { return t >= t0 ? Eigen::Vector2d(c * g) : Eigen::Vector2d(0, 0); }, 3.0,
       &plan);

@@ -9,6 +9,7 @@
 #include "gustguard/model/wing_model.hpp"
 #include "gustguard/scenario/scenario.hpp"
 #include "gustguard/scheme/stages.hpp"
+#include "plans.hpp"
 #include "scenarios.hpp"
 
 using namespace gustguard;
@@ -18,11 +19,8 @@ namespace {
 
 // A plan whose step j asks u*_j = 0.01 (j + 1) and predicts beta x*_{j+1} = 0.02 (j + 1).
 nmpc::Plan ramp_plan() {
-  nmpc::Plan p;
-  p.status = nmpc::SolveStatus::kSuccess;
-  p.horizon = 15;
+  nmpc::Plan p = test::zero_plan();
   p.tick = 0;
-  for (model::State& x : p.x) x.setZero();
   for (int j = 0; j < 15; ++j) {
     p.u[static_cast<size_t>(j)] = 0.01 * (j + 1);
     p.x[static_cast<size_t>(j + 1)][model::kBeta] = 0.02 * (j + 1);

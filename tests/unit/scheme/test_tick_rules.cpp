@@ -13,6 +13,7 @@
 #include "gustguard/scheme/report_wait.hpp"
 #include "gustguard/scheme/tick_order.hpp"
 #include "gustguard/scheme/tick_record.hpp"
+#include "plans.hpp"
 #include "scenarios.hpp"
 
 using namespace gustguard;
@@ -32,10 +33,9 @@ scenario::Scenario make(const char* scheme, int period = 1, bool online = false)
 }
 
 nmpc::Plan plan(long tick, nmpc::SolveStatus st = nmpc::SolveStatus::kSuccess) {
-  nmpc::Plan p;
+  nmpc::Plan p = test::zero_plan();
   p.tick = tick;
   p.seq = 10 * tick;
-  p.horizon = 15;
   p.status = st;
   for (int j = 0; j < 15; ++j) p.u[static_cast<size_t>(j)] = 0.01 * (j + 1) + tick;
   return p;

@@ -7,12 +7,14 @@
 #include <cmath>
 #include <random>
 
+#include "central_differences.hpp"
 #include "gustguard/model/params.hpp"
 #include "gustguard/model/rk4.hpp"
 #include "gustguard/model/wing_model.hpp"
 #include "paper_params.hpp"
 
 using namespace gustguard::model;
+using gustguard::test::expect_jacobians_match;
 using gustguard::test::paper_params;
 
 namespace {
@@ -99,26 +101,11 @@ TEST(Model, EigenvaluesAtTheOrigin) {
   EXPECT_TRUE(near({-60.0, 0.0}));
 }
 
-// Relative check with an absolute floor for entries that are structurally tiny.
-void expect_jacobians_match(const WingModel& m, const State& x, double u, double gw) {
-  StateJacobian A;
-  InputJacobian B;
-  m.derivative(x, u, gw, &A, &B);
-  for (int j = 0; j < kNx; ++j) {
-    const double h = 1e-6 * std::max(1.0, std::fabs(x[j]));
-    State xp = x, xm = x;
-    xp[j] += h;
-    xm[j] -= h;
-    const State fd = (m.derivative(xp, u, gw) - m.derivative(xm, u, gw)) / (2 * h);
-    for (int i = 0; i < kNx; ++i) {
-      const double scale =
-          std::max(std::fabs(fd[i]), 1e-3 * A.row(i).cwiseAbs().maxCoeff() + 1e-12);
-      EXPECT_LE(std::fabs(A(i, j) - fd[i]) / scale, 1e-6) << "A(" << i << "," << j << ")";
-    }
-  }
-  const double h = 1e-6;
-  const State fdu = (m.derivative(x, u + h, gw) - m.derivative(x, u - h, gw)) / (2 * h);
-  for (int i = 0; i < kNx; ++i) EXPECT_NEAR(B[i], fdu[i], 1e-6 * std::max(1.0, std::fabs(fdu[i])));
+// The wing's derivative under a gust of `gw` [m/s], as a map of state and input.
+gustguard::test::StateMap derivative_map(const WingModel& m, double gw) {
+  return [&m, gw](const State& y, double v, StateJacobian* A, InputJacobian* B) {
+    return A ? m.derivative(y, v, gw, A, B) : m.derivative(y, v, gw);
+  };
 }
 
 TEST(Model, JacobiansMatchCentralDifferences) {
@@ -132,8 +119,9 @@ TEST(Model, JacobiansMatchCentralDifferences) {
       State x;
       x << 0.02 * uni(rng), 0.4 * uni(rng), 0.3 * uni(rng), 5.0 * uni(rng), 0.17 * uni(rng);
       const double u = 0.17 * uni(rng);
-      expect_jacobians_match(m, x, u, 0.0);                           // nominal model
-      expect_jacobians_match(m, x, u, 4.0 * (uni(rng) + 1.0) / 2.0);  // with the gust
+      expect_jacobians_match(derivative_map(m, 0.0), x, u, "nominal model");
+      expect_jacobians_match(derivative_map(m, 4.0 * (uni(rng) + 1.0) / 2.0), x, u,
+                             "with the gust");
     }
   }
 }

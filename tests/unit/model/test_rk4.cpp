@@ -16,12 +16,14 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
+#include "central_differences.hpp"
 #include "gustguard/model/params.hpp"
 #include "gustguard/model/rk4.hpp"
 #include "gustguard/model/wing_model.hpp"
 #include "paper_params.hpp"
 
 using namespace gustguard::model;
+using gustguard::test::expect_jacobians_match;
 using gustguard::test::paper_params;
 
 namespace {
@@ -237,34 +239,6 @@ TEST(Rk4, ForcingsOfTheSameStepAgree) {
   }
 }
 
-// Central differences of the state map in each state and in the input, with the steps and the
-// relative tolerance (floored for structurally tiny entries) of the model's own Jacobian test.
-using StepMap = std::function<State(const State&, double, StateJacobian*, InputJacobian*)>;
-void check_sensitivities(const StepMap& F, const State& x, double u, const char* what) {
-  StateJacobian A;
-  InputJacobian B;
-  F(x, u, &A, &B);
-  for (int j = 0; j < kNx; ++j) {
-    const double h = 1e-6 * std::max(1.0, std::fabs(x[j]));
-    State xp = x, xm = x;
-    xp[j] += h;
-    xm[j] -= h;
-    const State fd = (F(xp, u, nullptr, nullptr) - F(xm, u, nullptr, nullptr)) / (2 * h);
-    for (int r = 0; r < kNx; ++r) {
-      const double scale =
-          std::max(std::fabs(fd[r]), 1e-3 * A.row(r).cwiseAbs().maxCoeff() + 1e-12);
-      EXPECT_LE(std::fabs(A(r, j) - fd[r]) / scale, 1e-6)
-          << what << ": A(" << r << ", " << j << ")";
-    }
-  }
-  const double h = 1e-6;
-  const State fdu = (F(x, u + h, nullptr, nullptr) - F(x, u - h, nullptr, nullptr)) / (2 * h);
-  for (int r = 0; r < kNx; ++r) {
-    EXPECT_NEAR(B[r], fdu[r], 1e-6 * std::max(1.0, std::fabs(fdu[r])))
-        << what << ": B(" << r << ")";
-  }
-}
-
 TEST(Rk4, SensitivitiesMatchCentralDifferences) {
   const WingModel m(paper_params());
   Sampler s;
@@ -277,15 +251,15 @@ TEST(Rk4, SensitivitiesMatchCentralDifferences) {
     const StepForcing fg = StepForcing::of(g, t, 1e-3);
     const std::vector<StepForcing> fw(5,
                                       StepForcing::held(Eigen::Vector2d(0.5, -200.0 + 40.0 * k)));
-    check_sensitivities([&](const State& y, double v, StateJacobian* A,
-                            InputJacobian* B) { return rk4_step(m, y, v, 1e-3, fg, A, B); },
-                        x, u, "one step with the gust");
-    check_sensitivities(
+    expect_jacobians_match([&](const State& y, double v, StateJacobian* A,
+                               InputJacobian* B) { return rk4_step(m, y, v, 1e-3, fg, A, B); },
+                           x, u, "one step with the gust");
+    expect_jacobians_match(
         [&](const State& y, double v, StateJacobian* A, InputJacobian* B) {
           return rk4_steps(m, y, v, 2e-3, 5, fw.data(), A, B);
         },
         x, u, "5 substeps with a held acceleration");
-    check_sensitivities(
+    expect_jacobians_match(
         [&](const State& y, double v, StateJacobian* A, InputJacobian* B) {
           return rk4_steps(m, y, v, 2e-3, 5, nullptr, A, B);
         },

@@ -18,8 +18,7 @@ namespace {
 // The base scenario under the hold law, whose prediction the checks below write out: the plan
 // carries the estimate unchanged, so at age 0 indi adds nothing and the residue is w - w_plan.
 scenario::Scenario aware(double duration_s) {
-  scenario::Scenario s = test::shipped_scenario("disturbance_aware_nmpc_g4.yaml");
-  s.duration_s = duration_s;
+  scenario::Scenario s = test::shipped_scenario("disturbance_aware_nmpc_g4.yaml", duration_s);
   s.controller.nmpc.disturbance_law = "hold";
   return s;
 }

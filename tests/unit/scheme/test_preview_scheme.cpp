@@ -15,12 +15,6 @@
 namespace gustguard {
 namespace {
 
-scenario::Scenario base(double duration_s) {
-  scenario::Scenario s = test::shipped_scenario("preview_nmpc_g4.yaml");
-  s.duration_s = duration_s;
-  return s;
-}
-
 struct Seen {
   long solves = 0, full = 0, none = 0, checked = 0;
   double max_plan_w_error = 0.0;  // [rad/s^2]
@@ -54,7 +48,7 @@ Seen watch(const scenario::Scenario& s, int expect_steps) {
 
 TEST(PreviewScheme, PlanCarriesThePreviewAndIndiAddsNothingToAFreshPlan) {
   // 100 ms of lead over 10 ms steps: steps 0..10 have a preview.
-  const Seen seen = watch(base(0.6), 11);
+  const Seen seen = watch(test::shipped_scenario("preview_nmpc_g4.yaml", 0.6), 11);
   EXPECT_EQ(seen.solves, 61);
   EXPECT_EQ(seen.full, 61);
   EXPECT_GT(seen.max_preview_gust, 3.5);  // the gust's peak 4 m/s at 0.25 s is in the preview
@@ -64,7 +58,7 @@ TEST(PreviewScheme, PlanCarriesThePreviewAndIndiAddsNothingToAFreshPlan) {
 }
 
 TEST(PreviewScheme, StalePreviewIsNoneAndTheDecayLawCarriesTheHorizon) {
-  scenario::Scenario s = base(0.6);
+  scenario::Scenario s = test::shipped_scenario("preview_nmpc_g4.yaml", 0.6);
   s.sensors.gust_preview.outage_start_s = 0.2;
   s.sensors.gust_preview.outage_s = 1.0;
   const Seen seen = watch(s, 11);

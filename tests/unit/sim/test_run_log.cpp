@@ -22,16 +22,7 @@ using namespace gustguard;
 
 namespace {
 
-scenario::Scenario load(const char* name, double duration_s) {
-  scenario::Scenario s = test::shipped_scenario(name);
-  s.duration_s = duration_s;
-  return s;
-}
-scenario::Scenario headline(double duration_s) {
-  scenario::Scenario s = test::headline_scenario();
-  s.duration_s = duration_s;
-  return s;
-}
+using test::headline_scenario;
 
 std::string slurp(const std::string& path) {
   std::ifstream f(path);
@@ -70,7 +61,7 @@ sim::Trajectory run_into(const scenario::Scenario& s, sim::RunLog* log, nlohmann
 }  // namespace
 
 TEST(RunLog, RebuildsTheInProcessRunToTheBit) {
-  const scenario::Scenario s = headline(1.0);
+  const scenario::Scenario s = headline_scenario(1.0);
   sim::RunLog log(s);
   nlohmann::json in_process;
   const sim::Trajectory tr = run_into(s, &log, &in_process);
@@ -86,7 +77,7 @@ TEST(RunLog, RebuildsTheInProcessRunToTheBit) {
 }
 
 TEST(RunLog, SamplesOutsideTheRunAreRefusedAndBoundNothing) {
-  const scenario::Scenario s = headline(0.1);
+  const scenario::Scenario s = headline_scenario(0.1);
   sim::RunLog log(s);
   EXPECT_TRUE(log.add_state(0, 1));
   EXPECT_FALSE(log.add_state(0, 2));                 // repeated
@@ -109,7 +100,7 @@ TEST(RunLog, SamplesOutsideTheRunAreRefusedAndBoundNothing) {
 // Incomplete is loud: a record missing truth rows says which and how many, and the trajectory's
 // figures (the LCO among them) are not given as the run's but under over_gaps.
 TEST(RunLog, AGappyRecordSaysWhatIsMissingAndGivesNoFigureOverTheGap) {
-  const scenario::Scenario s = headline(1.0);
+  const scenario::Scenario s = headline_scenario(1.0);
   sim::RunLog full(s);
   nlohmann::json in_process;
   run_into(s, &full, &in_process);
@@ -141,7 +132,7 @@ TEST(RunLog, AGappyRecordSaysWhatIsMissingAndGivesNoFigureOverTheGap) {
 }
 
 TEST(RunLog, StreamedCsvIsWriteTrajectoryCsvByteForByte) {
-  const scenario::Scenario s = headline(0.3);
+  const scenario::Scenario s = headline_scenario(0.3);
   sim::RunLog log(s);
   nlohmann::json in_process;
   const sim::Trajectory tr = run_into(s, &log, &in_process);
@@ -165,7 +156,7 @@ TEST(RunLog, StreamedCsvIsWriteTrajectoryCsvByteForByte) {
 TEST(RunLog, MetricsInConstantMemoryAreComputeMetricsToTheBit) {
   // The open loop in a strong gust: the pitch passes 20 deg (time above the limit counts), and a
   // run longer than the accumulator's 2 s tail.
-  scenario::Scenario s = load("openloop_g4.yaml", 6.0);
+  scenario::Scenario s = test::shipped_scenario("openloop_g4.yaml", 6.0);
   const sim::Trajectory tr = sim::run(s);
   for (double limit : {20.0, 2.0, 1e9}) {
     sim::MetricsAccumulator acc(limit);
@@ -233,7 +224,7 @@ TEST(RunLog, AStoppedWorkersLastPlanIsFoundOutsideTheWindow) {
   // The worker "stops" after tick 50: every later command uses plan 50, 12 s later still (beyond
   // the rebuild's 10 s window of plans); a standby's plan of tick 40 only, and plans arriving
   // out of order, repeated.
-  const scenario::Scenario s = headline(12.0);
+  const scenario::Scenario s = headline_scenario(12.0);
   scheme::StagedScheme sch(s);
   std::map<std::pair<long, int>, nmpc::Plan> plans;
   std::map<long, scheme::CommandSample> commands;

@@ -21,10 +21,19 @@ inline scenario::Scenario paper_scenario(const std::string& scheme_name = "indi_
 inline scenario::Scenario shipped_scenario(const std::string& file) {
   return scenario::load_scenario(std::string(GUSTGUARD_SOURCE_DIR) + "/deploy/scenarios/" + file);
 }
+// The same, cut (or run on) to `duration_s` [s].
+inline scenario::Scenario shipped_scenario(const std::string& file, double duration_s) {
+  scenario::Scenario s = shipped_scenario(file);
+  s.duration_s = duration_s;
+  return s;
+}
 
 // The headline scenario (README): INDI-coupled robust NMPC with the online bound, G = 4 m/s.
 inline scenario::Scenario headline_scenario() {
   return shipped_scenario("indi_robust_nmpc_online_g4.yaml");
+}
+inline scenario::Scenario headline_scenario(double duration_s) {
+  return shipped_scenario("indi_robust_nmpc_online_g4.yaml", duration_s);
 }
 
 }  // namespace gustguard::test

@@ -372,6 +372,7 @@ TEST(PlanHolder, LockstepWithoutAWorkerGoesOnAfterTheLongerPatienceUntilOneDeliv
   h.offer(plan(3), 0);  // a restarted worker delivers: waited for again
   EXPECT_TRUE(h.alive(0));
   EXPECT_FALSE(h.lockstep_ready(4, 4.0));
+}
 
 TEST(ReportWait, WaitsForAMatchedSensorWithinItsPatienceThenTakesItAsLost) {
   using V = scheme::ReportWait::Verdict;
@@ -401,5 +402,4 @@ TEST(ReportWait, AReportInTimeEndsTheWaitAndTheNextOneStartsAfresh) {
   EXPECT_EQ(w.check(true, true, 5.0), V::kWait);    // a new wait, not 5 s into the old one
   EXPECT_EQ(w.check(true, true, 5.9), V::kWait);
   EXPECT_EQ(w.check(true, true, 6.0), V::kLost);
-}
 }

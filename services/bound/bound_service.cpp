@@ -49,16 +49,13 @@ void BoundService::publish_status() {
 }
 
 void BoundService::take_inputs() {
-  msg::Residue m;
-  dds::WriterId from{};
-  while (residue_r_.take(m, nullptr, &from)) {
-    if (!dds::admit(rejections_, residue_r_, residue_writers_, from, m, envelope_)) continue;
+  const auto fold_residue = [&](const msg::Residue& m) {
     if (m.hdr().flags() & msg::kFlagEndOfRun) end_ = true;
-    if (!closed_loop_) continue;
+    if (!closed_loop_) return;
     // The window moves forward only, within the run.
     if (!dds::admit_tick(rejections_, dds::topic::kResidue, m.hdr().seq(), residue_ticks_,
                          m.hdr().tick(), -1))
-      continue;
+      return;
     last_tick_ = m.hdr().tick();
     const scheme::ResidueSample r = dds::to_residue(m);
     if (!r.valid) ++invalid_;
@@ -70,7 +67,9 @@ void BoundService::take_inputs() {
                m.hdr().flags());
     if (!bound_w_.write(bound_msg_)) spdlog::warn("bound {}: write failed", b.tick);
     node_.health().last_seq = m.hdr().seq();
-  }
+  };
+  msg::Residue taken;
+  dds::take_admitted(rejections_, residue_r_, residue_writers_, envelope_, taken, fold_residue);
 }
 
 int BoundService::run() {

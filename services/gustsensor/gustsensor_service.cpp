@@ -67,11 +67,7 @@ void GustSensorService::publish_status() {
 }
 
 void GustSensorService::take_states() {
-  msg::State sm;
-  dds::WriterId from{};
-  while (state_r_.take(sm, nullptr, &from)) {
-    if (!dds::admit_state(rejections_, state_r_, state_writers_, from, sm, envelope_, state_seqs_))
-      continue;
+  const auto step_sensor = [&](const msg::State& sm) {
     if (sm.hdr().flags() & msg::kFlagEndOfRun) end_ = true;
     const long seq = sm.hdr().seq();
     // The library's sensor (the in-process runner's): every report up to sample seq.
@@ -82,7 +78,10 @@ void GustSensorService::take_states() {
       ++reports_;
     });
     node_.health().last_seq = seq;
-  }
+  };
+  msg::State taken;
+  dds::take_admitted_states(rejections_, state_r_, state_writers_, envelope_, state_seqs_, taken,
+                            step_sensor);
 }
 
 int GustSensorService::run() {

@@ -118,49 +118,46 @@ bool IndiService::writers_matched() const {
 }
 
 void IndiService::take_states() {
-  msg::State sm;
-  dds::WriterId from{};
-  while (state_r_.take(sm, nullptr, &from)) {
-    if (!dds::admit_state(rejections_, state_r_, state_writers_, from, sm, envelope_, state_seqs_))
-      continue;
-    states_.push_back(sm);
-  }
+  msg::State taken;
+  dds::take_admitted_states(rejections_, state_r_, state_writers_, envelope_, state_seqs_, taken,
+                            [&](const msg::State& sm) { states_.push_back(sm); });
 }
 
 void IndiService::take_plans() {
-  msg::Plan pm;
-  dds::WriterId from{};
+  msg::Plan taken;
   std::uint64_t rx = 0;
-  while (plan_r_.take(pm, &rx, &from)) {
-    if (!dds::admit(rejections_, plan_r_, plan_writers_, from, pm, envelope_)) continue;
-    const nmpc::Plan p = dds::to_plan(pm);
-    if (p.source >= 0 && p.source < workers_) {
-      const long now = expected_seq_ > 0 ? order_.tick_of(expected_seq_ - 1) : -1;
-      if (!dds::admit_tick(rejections_, dds::topic::kPlan, pm.hdr().seq(),
-                           plan_ticks_[static_cast<size_t>(p.source)], p.tick, now))
-        continue;
-    }
-    switch (plans_.offer(p, p.source)) {
-      case scheme::PlanOffer::kAccepted:
-        plan_publish_ns_[static_cast<size_t>(p.source)] = pm.hdr().publish_ns();
-        plan_receipt_ns_[static_cast<size_t>(p.source)] = rx;
-        break;
-      case scheme::PlanOffer::kUnknownSource:
-        if (foreign_plans_++ % 100 == 0) {
-          spdlog::warn("plan {} from source {}: this run has {} worker(s): dropped ({} so far)",
-                       p.tick, p.source, workers_, foreign_plans_);
+  dds::take_admitted(
+      rejections_, plan_r_, plan_writers_, envelope_, taken,
+      [&](const msg::Plan& pm) {
+        const nmpc::Plan p = dds::to_plan(pm);
+        if (p.source >= 0 && p.source < workers_) {
+          const long now = expected_seq_ > 0 ? order_.tick_of(expected_seq_ - 1) : -1;
+          if (!dds::admit_tick(rejections_, dds::topic::kPlan, pm.hdr().seq(),
+                               plan_ticks_[static_cast<size_t>(p.source)], p.tick, now))
+            return;
         }
-        break;
-      case scheme::PlanOffer::kUnusable:
-        if (plans_.unusable() % 20 == 1) {
-          spdlog::warn("plan {}: solve {}: the last usable plan goes on ({} unusable so far)",
-                       p.tick, nmpc::to_string(p.status), plans_.unusable());
+        switch (plans_.offer(p, p.source)) {
+          case scheme::PlanOffer::kAccepted:
+            plan_publish_ns_[static_cast<size_t>(p.source)] = pm.hdr().publish_ns();
+            plan_receipt_ns_[static_cast<size_t>(p.source)] = rx;
+            break;
+          case scheme::PlanOffer::kUnknownSource:
+            if (foreign_plans_++ % 100 == 0) {
+              spdlog::warn("plan {} from source {}: this run has {} worker(s): dropped ({} so far)",
+                           p.tick, p.source, workers_, foreign_plans_);
+            }
+            break;
+          case scheme::PlanOffer::kUnusable:
+            if (plans_.unusable() % 20 == 1) {
+              spdlog::warn("plan {}: solve {}: the last usable plan goes on ({} unusable so far)",
+                           p.tick, nmpc::to_string(p.status), plans_.unusable());
+            }
+            break;
+          default:
+            break;
         }
-        break;
-      default:
-        break;
-    }
-  }
+      },
+      &rx);
 }
 
 void IndiService::warn_deadline_misses() {

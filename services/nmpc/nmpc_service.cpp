@@ -151,66 +151,55 @@ void NmpcService::publish_status() {
 }
 
 void NmpcService::take_states() {
-  msg::State sm;
-  dds::WriterId from{};
+  msg::State taken;
   std::uint64_t rx = 0;
-  while (state_r_.take(sm, &rx, &from)) {
-    if (!dds::admit_state(rejections_, state_r_, state_writers_, from, sm, envelope_, state_seqs_))
-      continue;
-    if (sm.hdr().flags() & msg::kFlagEndOfRun) end_ = true;
-    if (!closed_loop_) continue;
-    // Only the samples of the worker's own ticks matter.
-    const long seq = sm.hdr().seq();
-    if (order_.is_tick_sample(seq) && order_.worker_solves_at(order_.tick_of(seq))) {
-      rx_[static_cast<size_t>(order_.tick_of(seq)) % rx_.size()] = {seq, rx};
-      states_.push_back(sm);
-    }
-  }
+  dds::take_admitted_states(
+      rejections_, state_r_, state_writers_, envelope_, state_seqs_, taken,
+      [&](const msg::State& sm) {
+        if (sm.hdr().flags() & msg::kFlagEndOfRun) end_ = true;
+        if (!closed_loop_) return;
+        // Only the samples of the worker's own ticks matter.
+        const long seq = sm.hdr().seq();
+        if (order_.is_tick_sample(seq) && order_.worker_solves_at(order_.tick_of(seq))) {
+          rx_[static_cast<size_t>(order_.tick_of(seq)) % rx_.size()] = {seq, rx};
+          states_.push_back(sm);
+        }
+      },
+      &rx);
 }
 
 void NmpcService::take_bounds() {
-  msg::Bound bm;
-  dds::WriterId from{};
-  while (bound_r_.take(bm, nullptr, &from)) {
-    if (!dds::admit(rejections_, bound_r_, bound_writers_, from, bm, envelope_) ||
-        !dds::admit_tick(rejections_, dds::topic::kBound, bm.hdr().seq(), bound_ticks_,
-                         bm.hdr().tick(), -1))
-      continue;
-    bounds_.offer(bm.hdr().tick(), bm.wbar());
-  }
+  msg::Bound taken;
+  dds::take_admitted_ticks(
+      rejections_, bound_r_, bound_writers_, envelope_, bound_ticks_, -1, taken,
+      [&](const msg::Bound& bm) { bounds_.offer(bm.hdr().tick(), bm.wbar()); });
 }
 
 void NmpcService::take_estimates() {
   if (!estimate_r_) return;
-  msg::Estimate em;
-  dds::WriterId from{};
-  while (estimate_r_->take(em, nullptr, &from)) {
-    if (!dds::admit(rejections_, *estimate_r_, estimate_writers_, from, em, envelope_) ||
-        !dds::admit_tick(rejections_, dds::topic::kEstimate, em.hdr().seq(), estimate_ticks_,
-                         em.hdr().tick(), -1))
-      continue;
-    estimates_.offer(dds::to_estimate(em));
-  }
+  msg::Estimate taken;
+  dds::take_admitted_ticks(
+      rejections_, *estimate_r_, estimate_writers_, envelope_, estimate_ticks_, -1, taken,
+      [&](const msg::Estimate& em) { estimates_.offer(dds::to_estimate(em)); });
 }
 
 void NmpcService::take_reports() {
   if (!report_r_) return;
-  msg::GustReport gm;
-  dds::WriterId from{};
-  while (report_r_->take(gm, nullptr, &from)) {
-    if (!dds::admit(rejections_, *report_r_, report_writers_, from, gm, envelope_)) continue;
-    // The sensor reports each sample once, in order: an older or repeated one is not news.
-    if (gm.sample() <= report_newest_) {
-      rejections_.accept(
-          dds::topic::kGustReport, gm.hdr().seq(),
-          fmt::format("sample {} not after the newest report's {}", gm.sample(), report_newest_));
-      continue;
-    }
-    report_newest_ = static_cast<long>(gm.sample());
-    reports_.push_back(dds::to_gust_report(gm));
-    if (report_wait_.on_report())
-      spdlog::info("gust sensor reports again (sample {})", report_newest_);
-  }
+  msg::GustReport taken;
+  dds::take_admitted(
+      rejections_, *report_r_, report_writers_, envelope_, taken, [&](const msg::GustReport& gm) {
+        // The sensor reports each sample once, in order: an older or repeated one is not news.
+        if (gm.sample() <= report_newest_) {
+          rejections_.accept(dds::topic::kGustReport, gm.hdr().seq(),
+                             fmt::format("sample {} not after the newest report's {}", gm.sample(),
+                                         report_newest_));
+          return;
+        }
+        report_newest_ = static_cast<long>(gm.sample());
+        reports_.push_back(dds::to_gust_report(gm));
+        if (report_wait_.on_report())
+          spdlog::info("gust sensor reports again (sample {})", report_newest_);
+      });
 }
 
 void NmpcService::take_commands() {

@@ -150,15 +150,10 @@ bool PlantService::start_barrier() {
 
 void PlantService::take_commands() {
   std::uint64_t rx = 0;
-  dds::WriterId from{};
-  while (cmd_r_.take(cmd_msg_, &rx, &from)) {
-    if (!dds::admit(rejections_, cmd_r_, cmd_writers_, from, cmd_msg_, envelope_)) continue;
-    // indi's command k comes from state 10k, which the plant has published: never ahead of it.
-    if (!dds::admit_tick(rejections_, dds::topic::kCommand, cmd_msg_.hdr().seq(), cmd_ticks_,
-                         cmd_msg_.hdr().tick(), std::max(tick_now_, 0L)))
-      continue;
-    hold_.offer(cmd_msg_.hdr().tick(), cmd_msg_.beta_c(), rx);
-  }
+  // indi's command k comes from state 10k, which the plant has published: never ahead of it.
+  dds::take_admitted_ticks(
+      rejections_, cmd_r_, cmd_writers_, envelope_, cmd_ticks_, std::max(tick_now_, 0L), cmd_msg_,
+      [&](const msg::Command& c) { hold_.offer(c.hdr().tick(), c.beta_c(), rx); }, &rx);
 }
 
 void PlantService::publish_state(long i, std::uint32_t flags) {

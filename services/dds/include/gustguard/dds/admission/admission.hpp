@@ -4,7 +4,9 @@
 // (docs/architecture.md, "Authority": the gate's roles with a run key, first come without), its
 // contents (check() against the run's envelope), then its tick or seq (scheme::TickGate).
 #include <chrono>
+#include <cstdint>
 #include <string>
+#include <utility>
 
 #include "gustguard/dds/admission/validation.hpp"
 #include "gustguard/dds/participant/participant.hpp"
@@ -56,6 +58,57 @@ bool admit_state(Rejections& rej, const R& reader, scheme::WriterGate& writers,
                  scheme::TickGate& seqs) {
   return admit(rej, reader, writers, from, m, envelope) &&
          admit_tick(rej, reader.topic_name(), m.hdr().seq(), seqs, m.hdr().seq(), -1, "seq");
+}
+
+// The take-and-admit loop of a service's input, in one place: takes every sample `reader` has
+// into `m` (its receipt time [ns] into *rx, if given) and calls on_admitted(m) for each that
+// passes the checks above, in their order, each rejection counted in `rej`:
+//   take_admitted         its writer and contents (admit);
+//   take_admitted_ticks   then its tick against `ticks`, the receiver being at `now` (admit_tick);
+//   take_admitted_states  then its seq against `seqs`, monotone per writer (admit_state).
+// A service whose tick check depends on the sample (indi's plans: per source) or comes after
+// other work (the bound monitor: after the end-of-run flag) calls admit_tick from on_admitted.
+template <class Msg, class R, class Admits, class OnAdmitted>
+void take_each(R& reader, Msg& m, std::uint64_t* rx, Admits&& admits, OnAdmitted&& on_admitted) {
+  WriterId from{};
+  while (reader.take(m, rx, &from)) {
+    if (admits(from)) on_admitted(static_cast<const Msg&>(m));
+  }
+}
+
+template <class Msg, class R, class OnAdmitted>
+void take_admitted(Rejections& rej, R& reader, scheme::WriterGate& writers,
+                   const Envelope& envelope, Msg& m, OnAdmitted&& on_admitted,
+                   std::uint64_t* rx = nullptr) {
+  take_each(
+      reader, m, rx,
+      [&](const WriterId& from) { return admit(rej, reader, writers, from, m, envelope); },
+      std::forward<OnAdmitted>(on_admitted));
+}
+
+template <class Msg, class R, class OnAdmitted>
+void take_admitted_ticks(Rejections& rej, R& reader, scheme::WriterGate& writers,
+                         const Envelope& envelope, scheme::TickGate& ticks, long now, Msg& m,
+                         OnAdmitted&& on_admitted, std::uint64_t* rx = nullptr) {
+  take_each(
+      reader, m, rx,
+      [&](const WriterId& from) {
+        return admit(rej, reader, writers, from, m, envelope) &&
+               admit_tick(rej, reader.topic_name(), m.hdr().seq(), ticks, m.hdr().tick(), now);
+      },
+      std::forward<OnAdmitted>(on_admitted));
+}
+
+template <class Msg, class R, class OnAdmitted>
+void take_admitted_states(Rejections& rej, R& reader, scheme::WriterGate& writers,
+                          const Envelope& envelope, scheme::TickGate& seqs, Msg& m,
+                          OnAdmitted&& on_admitted, std::uint64_t* rx = nullptr) {
+  take_each(
+      reader, m, rx,
+      [&](const WriterId& from) {
+        return admit_state(rej, reader, writers, from, m, envelope, seqs);
+      },
+      std::forward<OnAdmitted>(on_admitted));
 }
 
 }  // namespace gustguard::dds

@@ -12,8 +12,7 @@ using dds::Clock;
 using dds::ServiceState;
 
 BoundService::BoundService(const dds::ServiceOptions& opt, bool waitset)
-    : s_(opt.scenario),
-      clock_(opt.clock),
+    : dds::ServiceCore("bound", opt.scenario, opt.clock, !waitset),
       closed_loop_(opt.scenario.closed_loop()),
       stage_(closed_loop_ ? scheme::make_bound_stage(opt.scenario) : nullptr),
       node_("bound", opt.domain, opt.clock),
@@ -21,15 +20,12 @@ BoundService::BoundService(const dds::ServiceOptions& opt, bool waitset)
       bound_w_(node_.participant(), dds::topic::kBound, dds::data_profile(clock_)),
       status_w_(dds::make_status_writer<msg::BoundStatus, msg::BoundStatusPubSubType>(node_)),
       board_(node_.participant(), {"plant", "indi", "logger"}),
-      inline_(!waitset),
       workers_(opt.workers),
       residue_ticks_(scheme::TickOrder(opt.scenario).last_tick(),
                      scheme::TickOrder(opt.scenario).last_tick()) {
   if (stage_) wbar_ = stage_->initial();
   dds::serve(node_, residue_r_, inline_, m_, [this] { take_inputs(); });
-  board_.attach(node_);
-  node_.set_status_publisher([this] { publish_status(); });
-  dds::set_stop_handler([this] { node_.request_stop(); });
+  dds::start_node(node_, board_, [this] { publish_status(); });
 }
 
 BoundService::~BoundService() { residue_r_.stop_handler(); }

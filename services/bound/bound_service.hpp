@@ -5,6 +5,7 @@
 #include "gustguard/dds/admission/validation.hpp"
 #include "gustguard/dds/io/convert.hpp"
 #include "gustguard/dds/run/node.hpp"
+#include "gustguard/dds/run/service_core.hpp"
 #include "gustguard/dds/run/service_main.hpp"
 #include "gustguard/dds/run/status_board.hpp"
 #include "gustguard/scheme/sample_gate.hpp"
@@ -13,7 +14,7 @@
 
 namespace gustguard {
 
-class BoundService {
+class BoundService : private dds::ServiceCore {
  public:
   // waitset: drain the residue reader on the service's thread (for comparison).
   explicit BoundService(const dds::ServiceOptions& opt, bool waitset = false);
@@ -24,10 +25,6 @@ class BoundService {
   void take_inputs();
   void publish_status();
 
-  const scenario::Scenario& s_;
-  // What a sample of this run may say (dds::check; docs/architecture.md, "Validation").
-  const dds::Envelope envelope_ = dds::envelope_of(s_);
-  dds::Clock clock_;
   bool closed_loop_;
   std::unique_ptr<scheme::BoundStage> stage_;
   dds::Node node_;
@@ -35,12 +32,10 @@ class BoundService {
   dds::BoundWriter bound_w_;
   dds::StatusWriter<msg::BoundStatus, msg::BoundStatusPubSubType> status_w_;
   dds::StatusBoard board_;
-  dds::Rejections rejections_{"bound"};
   // Inline (default): residues are taken and the bound written on Fast DDS's receive thread
-  // (architecture.md, "Inline handlers"); m_ guards what follows against it and the status.
-  bool inline_;
+  // (architecture.md, "Inline handlers"); m_ (ServiceCore) guards what follows against it and the
+  // status.
   int workers_;  // NMPC workers reading the bound (2 with a standby)
-  std::mutex m_;
   msg::Bound bound_msg_;
   double wbar_ = 0.0;
   long fill_ = 0;

@@ -5,13 +5,8 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"gustguard-bound: the online residue bound"};
-  gustguard::dds::ServiceOptions opt;
   bool waitset = false;
-  app.add_flag("--waitset", waitset,
-               "drain the residue reader on the service's thread, woken by a waitset, instead "
-               "of inline on Fast DDS's receive thread (for comparison)");
-  return gustguard::dds::service_main("bound", argc, argv, app, opt, [&](auto& o) {
-    gustguard::BoundService svc(o, waitset);
-    return gustguard::dds::run_service(svc);
-  });
+  gustguard::dds::add_waitset_flag(app, waitset, "drain the residue reader");
+  return gustguard::dds::service_main_of<gustguard::BoundService>("bound", argc, argv, app,
+                                                                  waitset);
 }

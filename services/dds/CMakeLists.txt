@@ -6,8 +6,9 @@
 #   io/           typed readers and writers, deadlines, the field tables, the conversions to the
 #                 library's types, the controllers' journals
 #   admission/    what a taken sample must pass: its writer, the run's envelope, its tick
-#   run/          a service's frame and lifecycle: node and waitset, status board, consumer loop,
-#                 end of run, service_main (command line, scenario, run key, realtime, signals)
+#   run/          a service's frame and lifecycle: node and waitset, status board, the consumer
+#                 services' core, consumer loop, end of run, service_main (command line, startup
+#                 checks, realtime settings, signals)
 # The topic types (gg_topics) are generated in idl/CMakeLists.txt.
 add_library(gg_dds STATIC
   src/participant/participant.cpp src/participant/guarded_type.cpp

@@ -25,8 +25,7 @@ const scenario::Scenario& with_preview(const scenario::Scenario& s) {
 }  // namespace
 
 GustSensorService::GustSensorService(const dds::ServiceOptions& opt, bool waitset)
-    : s_(with_preview(opt.scenario)),
-      clock_(opt.clock),
+    : dds::ServiceCore("gustsensor", with_preview(opt.scenario), opt.clock, !waitset),
       sensor_(scenario::gust_sensor_config(s_), s_.gust, s_.dt_s),
       workers_(opt.workers),
       node_("gustsensor", opt.domain, opt.clock),
@@ -37,12 +36,9 @@ GustSensorService::GustSensorService(const dds::ServiceOptions& opt, bool waitse
       status_w_(
           dds::make_status_writer<msg::GustSensorStatus, msg::GustSensorStatusPubSubType>(node_)),
       board_(node_.participant(), {"plant", "logger"}),
-      inline_(!waitset),
       state_seqs_(scheme::TickOrder(s_).last_seq(), scheme::TickOrder(s_).last_seq()) {
   dds::serve(node_, state_r_, inline_, m_, [this] { take_states(); });
-  board_.attach(node_);
-  node_.set_status_publisher([this] { publish_status(); });
-  dds::set_stop_handler([this] { node_.request_stop(); });
+  dds::start_node(node_, board_, [this] { publish_status(); });
   const model::GustSensorConfig& c = sensor_.config();
   spdlog::info(
       "scenario {}: gust sensor {:.1f} ms ahead, {:.4g} Hz lag, noise {:.4g} m/s, a report every "

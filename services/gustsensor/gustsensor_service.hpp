@@ -5,6 +5,7 @@
 #include "gustguard/dds/admission/validation.hpp"
 #include "gustguard/dds/io/convert.hpp"
 #include "gustguard/dds/run/node.hpp"
+#include "gustguard/dds/run/service_core.hpp"
 #include "gustguard/dds/run/service_main.hpp"
 #include "gustguard/dds/run/status_board.hpp"
 #include "gustguard/model/gust_sensor.hpp"
@@ -16,7 +17,7 @@ namespace gustguard {
 // clock of its own: each plant state it takes steps the sensor to that sample, and every report
 // on the way goes out on gustguard/gust_report, so that the reports of a lockstep run are those
 // of the in-process runner.
-class GustSensorService {
+class GustSensorService : private dds::ServiceCore {
  public:
   // waitset: drain the state reader on the service's thread (for comparison).
   explicit GustSensorService(const dds::ServiceOptions& opt, bool waitset = false);
@@ -27,10 +28,6 @@ class GustSensorService {
   void take_states();
   void publish_status();
 
-  const scenario::Scenario& s_;
-  // What a sample of this run may say (dds::check; docs/architecture.md, "Validation").
-  const dds::Envelope envelope_ = dds::envelope_of(s_);
-  dds::Clock clock_;
   model::GustSensor sensor_;
   int workers_;  // NMPC workers reading the reports (2 with a standby)
   dds::Node node_;
@@ -38,11 +35,9 @@ class GustSensorService {
   dds::GustReportWriter report_w_;
   dds::StatusWriter<msg::GustSensorStatus, msg::GustSensorStatusPubSubType> status_w_;
   dds::StatusBoard board_;
-  dds::Rejections rejections_{"gustsensor"};
   // Inline (default): states are taken and the reports written on Fast DDS's receive thread
-  // (architecture.md, "Inline handlers"); m_ guards what follows against it and the status.
-  bool inline_;
-  std::mutex m_;
+  // (architecture.md, "Inline handlers"); m_ (ServiceCore) guards what follows against it and the
+  // status.
   msg::GustReport report_msg_;
   bool end_ = false;
   std::uint64_t reports_ = 0;

@@ -9,9 +9,7 @@ int main(int argc, char** argv) {
   CLI::App app{"gustguard-gustsensor: the gust sensor ahead of the wing"};
   gustguard::dds::ServiceOptions opt;
   bool waitset = false;
-  app.add_flag("--waitset", waitset,
-               "drain the state reader on the service's thread, woken by a waitset, instead of "
-               "inline on Fast DDS's receive thread (for comparison)");
+  gustguard::dds::add_waitset_flag(app, waitset, "drain the state reader");
   bool probe = false;
   app.add_flag("--in-scenario", probe,
                "exit 0 if the scenario has a gust sensor (sensors.gust_preview), 1 if not; "

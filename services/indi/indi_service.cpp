@@ -15,8 +15,7 @@ using dds::ServiceState;
 
 IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset,
                          const std::string& journal_dir)
-    : s_(opt.scenario),
-      clock_(opt.clock),
+    : dds::ServiceCore("indi", opt.scenario, opt.clock, !waitset),
       closed_loop_(opt.scenario.closed_loop()),
       order_(opt.scenario),
       stage_(closed_loop_ ? scheme::make_indi_stage(opt.scenario) : nullptr),
@@ -39,7 +38,6 @@ IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset,
       residue_w_(node_.participant(), dds::topic::kResidue, dds::data_profile(clock_)),
       status_w_(dds::make_status_writer<msg::IndiStatus, msg::IndiStatusPubSubType>(node_)),
       board_(node_.participant(), {"plant", "logger"}),
-      inline_(!waitset),
       plans_(scheme::PlanHolder::Options{opt.workers, order_.plan_period_ticks(), 0,
                                          opt.scenario.realtime.latency_compensation}),
       plan_publish_ns_(static_cast<size_t>(std::max(1, opt.workers)), 0),
@@ -71,9 +69,7 @@ IndiService::IndiService(const dds::ServiceOptions& opt, bool waitset,
     take_plans();
     step();
   });
-  board_.attach(node_);
-  node_.set_status_publisher([this] { publish_status(); });
-  dds::set_stop_handler([this] { node_.request_stop(); });
+  dds::start_node(node_, board_, [this] { publish_status(); });
   spdlog::info("scenario {}: {} scheme, plan every {} ticks, {} clock, {}", s_.name,
                s_.controller.scheme, order_.plan_period_ticks(), dds::to_string(clock_),
                inline_ ? "inline handlers" : "waitset");

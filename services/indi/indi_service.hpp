@@ -9,6 +9,7 @@
 #include "gustguard/dds/io/convert.hpp"
 #include "gustguard/dds/io/journal.hpp"
 #include "gustguard/dds/run/node.hpp"
+#include "gustguard/dds/run/service_core.hpp"
 #include "gustguard/dds/run/service_main.hpp"
 #include "gustguard/dds/run/status_board.hpp"
 #include "gustguard/scheme/plan_holder.hpp"
@@ -18,7 +19,7 @@
 
 namespace gustguard {
 
-class IndiService {
+class IndiService : private dds::ServiceCore {
  public:
   // waitset: drain the readers on the service's thread (for comparison).
   // journal_dir (realtime, launch.sh): indi's own record of its commands and residues
@@ -39,10 +40,6 @@ class IndiService {
   void publish_status();
   bool writers_matched() const;
 
-  const scenario::Scenario& s_;
-  // What a sample of this run may say (dds::check; docs/architecture.md, "Validation").
-  const dds::Envelope envelope_ = dds::envelope_of(s_);
-  dds::Clock clock_;
   bool closed_loop_;
   scheme::TickOrder order_;
   std::unique_ptr<scheme::IndiStage> stage_;
@@ -55,14 +52,11 @@ class IndiService {
   std::unique_ptr<dds::EstimateWriter> estimate_w_;
   dds::StatusWriter<msg::IndiStatus, msg::IndiStatusPubSubType> status_w_;
   dds::StatusBoard board_;
-  dds::Rejections rejections_{"indi"};
 
   // Inline handlers (default): the state and plan readers are drained and the tick computed on
   // Fast DDS's receive threads (two of them when the plan comes over UDP and the state over
-  // shared memory); m_ guards everything below against them and the status publisher. Off
-  // (--waitset): everything on the service's thread, woken by the waitset.
-  bool inline_;
-  std::mutex m_;
+  // shared memory); m_ (ServiceCore) guards everything below against them and the status
+  // publisher. Off (--waitset): everything on the service's thread, woken by the waitset.
   std::deque<msg::State> states_;
   scheme::PlanHolder plans_;
   std::vector<std::uint64_t> plan_publish_ns_;  // per source: publish stamp of its newest plan

@@ -7,18 +7,13 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"gustguard-indi: INDI and the command of every tick"};
-  gustguard::dds::ServiceOptions opt;
   bool waitset = false;
-  app.add_flag("--waitset", waitset,
-               "drain the readers on the service's thread, woken by a waitset, instead of inline "
-               "on Fast DDS's receive threads (for comparison)");
+  gustguard::dds::add_waitset_flag(app, waitset, "drain the readers", "threads");
   std::string journal;
   app.add_option("--journal", journal,
                  "directory for indi's own record of every command and residue it wrote "
                  "(DIR/indi.command.journal, DIR/indi.residue.journal), merged by the logger where "
                  "the network lost samples (launch.sh gives it in realtime)");
-  return gustguard::dds::service_main("indi", argc, argv, app, opt, [&](auto& o) {
-    gustguard::IndiService svc(o, waitset, journal);
-    return gustguard::dds::run_service(svc);
-  });
+  return gustguard::dds::service_main_of<gustguard::IndiService>("indi", argc, argv, app, waitset,
+                                                                 journal);
 }

@@ -88,9 +88,7 @@ LoggerService::LoggerService(const dds::ServiceOptions& opt, const Options& lo)
                   &estimate_r_.condition(), &report_r_.condition()}) {
     node_.attach(*c);
   }
-  board_->attach(node_);
-  node_.set_status_publisher([this] { publish_status(); });
-  dds::set_stop_handler([this] { node_.request_stop(); });
+  dds::start_node(node_, *board_, [this] { publish_status(); });
   spdlog::info("recording domain {} into {}", opt.domain, db_path_of(lo_));
 }
 

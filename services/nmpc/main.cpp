@@ -8,15 +8,12 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"gustguard-nmpc: the NMPC worker"};
-  gustguard::dds::ServiceOptions opt;
   bool all_states = false;
   app.add_flag("--all-states", all_states,
                "subscribe to every state sample, not only those of the solving ticks (the "
                "comparison in docs/benchmarks.md)");
   bool waitset = false;
-  app.add_flag("--waitset", waitset,
-               "lockstep: drain the readers and solve on the service's thread, woken by a "
-               "waitset, instead of inline on Fast DDS's receive thread (for comparison)");
+  gustguard::dds::add_waitset_flag(app, waitset, "lockstep: drain the readers and solve");
   // The flag is the service's name too: service_main takes `name` by reference and first reads
   // it after parsing the command line.
   bool standby = false;
@@ -34,8 +31,6 @@ int main(int argc, char** argv) {
                  "directory for the worker's own record of every plan it wrote "
                  "(DIR/nmpc.plan.journal, DIR/standby.plan.journal), merged by the logger where "
                  "the network lost samples (launch.sh gives it in realtime)");
-  return gustguard::dds::service_main(name, argc, argv, app, opt, [&](auto& o) {
-    gustguard::NmpcService svc(o, all_states, waitset, standby, journal);
-    return gustguard::dds::run_service(svc);
-  });
+  return gustguard::dds::service_main_of<gustguard::NmpcService>(name, argc, argv, app, all_states,
+                                                                 waitset, standby, journal);
 }

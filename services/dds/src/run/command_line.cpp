@@ -43,4 +43,13 @@ std::optional<int> parse_command_line(const std::string& name, CLI::App& app, in
   return std::nullopt;
 }
 
+void add_waitset_flag(CLI::App& app, bool& waitset, const std::string& drains,
+                      const std::string& threads) {
+  app.add_flag("--waitset", waitset,
+               drains +
+                   " on the service's thread, woken by a waitset, instead of inline on Fast "
+                   "DDS's receive " +
+                   threads + " (for comparison)");
+}
+
 }  // namespace gustguard::dds

@@ -5,6 +5,7 @@
 #include "gustguard/dds/admission/admission.hpp"
 #include "gustguard/dds/admission/validation.hpp"
 #include "gustguard/dds/io/fields.hpp"
+#include "gustguard/dds/run/signals.hpp"
 
 namespace gustguard::dds {
 
@@ -154,6 +155,12 @@ int StatusBoard::matched(const std::string& service) const {
     if (e->service == service) return e->matched();
   }
   return 0;
+}
+
+void start_node(Node& node, StatusBoard& board, std::function<void()> publish_status) {
+  board.attach(node);
+  node.set_status_publisher(std::move(publish_status));
+  set_stop_handler([&node] { node.request_stop(); });
 }
 
 }  // namespace gustguard::dds

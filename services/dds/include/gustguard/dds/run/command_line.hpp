@@ -33,4 +33,10 @@ void add_service_options(CLI::App& app, ServiceOptions& opt, bool need_scenario,
 std::optional<int> parse_command_line(const std::string& name, CLI::App& app, int argc, char** argv,
                                       ServiceOptions& opt);
 
+// --waitset (indi, the worker, the bound monitor, the gust sensor): `drains` (what the service then
+// does on its own thread, "drain the state reader") woken by a waitset, instead of inline on Fast
+// DDS's receive `threads` (Reader::on_data), for comparison.
+void add_waitset_flag(CLI::App& app, bool& waitset, const std::string& drains,
+                      const std::string& threads = "thread");
+
 }  // namespace gustguard::dds

@@ -32,4 +32,16 @@ int run_service(Service& svc) {
 int service_main(const std::string& name, int argc, char** argv, CLI::App& app, ServiceOptions& opt,
                  const std::function<int(ServiceOptions&)>& run, bool need_scenario = true);
 
+// A service's main(): service_main, whose run builds Service(opt, args...) and runs it
+// (run_service). `args` are read when the service is built, after the command line is parsed.
+template <class Service, class... Args>
+int service_main_of(const std::string& name, int argc, char** argv, CLI::App& app,
+                    const Args&... args) {
+  ServiceOptions opt;
+  return service_main(name, argc, argv, app, opt, [&](ServiceOptions& o) {
+    Service svc(o, args...);
+    return run_service(svc);
+  });
+}
+
 }  // namespace gustguard::dds

@@ -47,4 +47,9 @@ class StatusBoard {
   std::uint64_t rejected_ = 0;
 };
 
+// The end of a service's constructor, once its readers and writers exist: `board` wakes the node's
+// waitset, the node publishes the service's status (`publish_status`, once a second and at each
+// state), and SIGINT or SIGTERM stop the node (set_stop_handler).
+void start_node(Node& node, StatusBoard& board, std::function<void()> publish_status);
+
 }  // namespace gustguard::dds

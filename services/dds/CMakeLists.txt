@@ -15,9 +15,9 @@ add_library(gg_dds STATIC
   src/participant/sample_filter.cpp src/participant/threads.cpp
   src/io/convert.cpp
   src/admission/envelope.cpp src/admission/validation.cpp src/admission/admission.cpp
-  src/run/node.cpp src/run/status_board.cpp src/run/consumer_loop.cpp src/run/end_of_run.cpp
-  src/run/command_line.cpp src/run/startup_checks.cpp src/run/realtime.cpp src/run/signals.cpp
-  src/run/service_main.cpp)
+  src/run/node.cpp src/run/status_board.cpp src/run/service_core.cpp src/run/consumer_loop.cpp
+  src/run/end_of_run.cpp src/run/command_line.cpp src/run/startup_checks.cpp src/run/realtime.cpp
+  src/run/signals.cpp src/run/service_main.cpp)
 target_include_directories(gg_dds PUBLIC include)
 target_link_libraries(gg_dds PUBLIC gg_topics gg_scheme gg_scenario gg_model spdlog::spdlog
                       CLI11::CLI11 Threads::Threads)

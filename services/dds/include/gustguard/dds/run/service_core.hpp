@@ -17,13 +17,9 @@ namespace gustguard::dds {
 
 class ServiceCore {
  protected:
+  // `service` names the rejections in the log; the envelope is derived from `s` (envelope_of).
   ServiceCore(const std::string& service, const scenario::Scenario& s, Clock clock,
-              bool inline_handlers)
-      : s_(s),
-        envelope_(envelope_of(s)),
-        clock_(clock),
-        rejections_(service),
-        inline_(inline_handlers) {}
+              bool inline_handlers);
 
   const scenario::Scenario& s_;
   // What a sample of this run may say (dds::check; docs/architecture.md, "Validation").

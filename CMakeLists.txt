@@ -38,8 +38,15 @@ endif()
 if(GUSTGUARD_SANITIZE)
   if(GUSTGUARD_SANITIZE STREQUAL "address,undefined" OR GUSTGUARD_SANITIZE STREQUAL "thread")
     # A report ends the process (exit code of the sanitizer), so a test cannot pass over one.
+    # Line tables only (-g1, clang's -gline-tables-only): a report names file and line, and the
+    # tree compiles in about two thirds of the time full debug information takes.
     add_compile_options(-fsanitize=${GUSTGUARD_SANITIZE} -fno-sanitize-recover=all
-                        -fno-omit-frame-pointer -g)
+                        -fno-omit-frame-pointer)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+      add_compile_options(-gline-tables-only)
+    else()
+      add_compile_options(-g1)
+    endif()
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
       # GCC 12 under -fsanitize=address warns "may be used uninitialized" inside libstdc++'s
       # <regex> (std::function moved in _NFA::_M_insert_subexpr_*): not our code, and the

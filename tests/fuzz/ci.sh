@@ -28,5 +28,6 @@ echo "fuzz: $build (-j$jobs, clang, ASan+UBSan), log in $log"
 cmake -S "$root" -B "$build" "${args[@]}" >"$log" 2>&1 || { cat "$log" >&2; exit 1; }
 cmake --build "$build" -j "$jobs" --target gg_fuzzers >>"$log" 2>&1 ||
   { tail -40 "$log" >&2; exit 1; }
+echo "fuzz: built in ${SECONDS} s"
 cd "$build"
 ctest --output-on-failure -j "$jobs" -L fuzz

@@ -37,6 +37,7 @@ if [[ $# -gt 0 ]]; then targets=(all); fi
 for t in "${targets[@]}"; do
   cmake --build "$build" -j "$jobs" --target "$t" >>"$log" 2>&1 || { tail -40 "$log" >&2; exit 1; }
 done
+echo "sanitize: built in ${SECONDS} s"
 cd "$build"
 if [[ $# -eq 0 ]]; then
   set -- -R '^(system\.(Schemes/|Samples\.|BadInput\.)|unit\.(RunKey|WriterGate|TickGate|LatencyCompensator|Convert|Validation|Guard|Envelope)\.)'

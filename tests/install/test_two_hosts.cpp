@@ -12,7 +12,8 @@
 //     launcher restarts it, the LCO is still removed; the worker measured the offset and kept
 //     the plans' publish phase; A's summary.json gives that offset and the hops between A and B
 //     corrected by it.
-// Needs root (namespaces, mounts): skipped otherwise, saying so. RUN_SERIAL.
+// Needs root (namespaces, mounts): skipped otherwise, saying so. The realtime case runs alone
+// (RUN_SERIAL).
 #include <gtest/gtest.h>
 #include <unistd.h>
 

@@ -11,16 +11,12 @@ add_executable(gustguard-bench-session-key bench_session_key.cpp)
 target_link_libraries(gustguard-bench-session-key PRIVATE OpenSSL::Crypto)
 set_target_properties(gustguard-bench-session-key PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-gg_add_test(test_security security SOURCES test_security.cpp ../system/system_helpers.cpp
-            ../system/trajectory_check.cpp
-            LIBS nlohmann_json::nlohmann_json TIMEOUT 300)
-target_include_directories(test_security PRIVATE ../system)
+gg_add_test(test_security security SOURCES test_security.cpp LIBS gg_system_support TIMEOUT 300)
 add_dependencies(test_security gustguard-rogue gustguard-sim gustguard-plant gustguard-logger
                  gustguard-indi gustguard-nmpc gustguard-bound gustguard-gustsensor)
 # One bundle of credentials per host (make-certs.sh --host).
-gg_add_test(test_host_bundles security SOURCES test_host_bundles.cpp ../system/system_helpers.cpp
-            ../system/trajectory_check.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 300)
-target_include_directories(test_host_bundles PRIVATE ../system)
+gg_add_test(test_host_bundles security SOURCES test_host_bundles.cpp LIBS gg_system_support
+            TIMEOUT 300)
 add_dependencies(test_host_bundles gustguard-rogue gustguard-sim gustguard-plant gustguard-logger
                  gustguard-indi gustguard-nmpc gustguard-bound)
 # system.MultiHost's secure case runs the rogue in a namespace of its own.

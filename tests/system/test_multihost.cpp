@@ -3,14 +3,15 @@
 // four services in the other, in lockstep, with the multi-host profiles that
 // deploy/qos/make-multihost.sh writes (UDP on the namespace's veth address only, no shared
 // memory, no multicast). The trajectory must equal gustguard-sim's, as over loopback.
-//   - lockstep_across_namespaces_equals_in_process: discovery by initial peers; one launch.sh
+//   - LockstepAcrossNamespacesEqualsInProcess: discovery by initial peers; one launch.sh
 //     in the first namespace starts the worker in the second (--netns-of, --qos-of);
-//   - lockstep_through_discovery_server_equals_in_process: a Fast DDS Discovery Server in the
+//   - LockstepThroughDiscoveryServerEqualsInProcess: a Fast DDS Discovery Server in the
 //     first namespace; one launch.sh per namespace, as on two real machines;
-//   - secure_lockstep_across_namespaces_keeps_a_rogue_out: the first with launch.sh --secure, and
+//   - SecureLockstepAcrossNamespacesKeepsARogueOut: the first with launch.sh --secure, and
 //     a rogue without credentials in the worker's namespace (docs/security.md).
 // Needs root and `ip netns` (GTEST_SKIP otherwise). The namespaces (netns.hpp) are named after this
-// process's pid and removed, with every process left in them, whatever the outcome. RUN_SERIAL.
+// process's pid and removed, with every process left in them, whatever the outcome. No two
+// namespace tests run at once (CTest RESOURCE_LOCK netns); lockstep, they run beside others.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -107,7 +108,7 @@ void report(const std::string& what, const fs::path& dds, const NetnsPair& net) 
 }  // namespace
 
 // Initial peers: one launcher in namespace a (plant, indi, bound, logger), the worker in b.
-TEST(MultiHost, lockstep_across_namespaces_equals_in_process) {
+TEST(MultiHost, LockstepAcrossNamespacesEqualsInProcess) {
   const Fixture f = check_prerequisites();
   if (!f.skip.empty()) GTEST_SKIP() << f.skip;
   TempDir tmp("multihost-peers");
@@ -149,7 +150,7 @@ TEST(MultiHost, lockstep_across_namespaces_equals_in_process) {
 }
 
 // Discovery Server in namespace a; one launcher per namespace, as on two machines.
-TEST(MultiHost, lockstep_through_discovery_server_equals_in_process) {
+TEST(MultiHost, LockstepThroughDiscoveryServerEqualsInProcess) {
   const Fixture f = check_prerequisites();
   if (!f.skip.empty()) GTEST_SKIP() << f.skip;
   const std::string server_exe = which("fast-discovery-server");
@@ -209,7 +210,7 @@ TEST(MultiHost, lockstep_through_discovery_server_equals_in_process) {
 // DDS Security across namespaces: launch.sh --secure makes each service's secure profile on top
 // of the multi-host one it is given (--qos-of for the worker), and a rogue without credentials in
 // the worker's namespace, whose profile reaches the others over the veth, never matches a service.
-TEST(MultiHost, secure_lockstep_across_namespaces_keeps_a_rogue_out) {
+TEST(MultiHost, SecureLockstepAcrossNamespacesKeepsARogueOut) {
   const Fixture f = check_prerequisites();
   if (!f.skip.empty()) GTEST_SKIP() << f.skip;
   if (!have("gustguard-rogue")) GTEST_SKIP() << "gustguard-rogue is not built yet";

@@ -4,12 +4,8 @@
 # come from deploy/view/setup.sh (run by the tests); without node, npm or the packages, or
 # without Chromium for the page, a test skips and says what is missing.
 find_package(SQLite3 REQUIRED)
-add_executable(test_view test_view.cpp ../system/system_helpers.cpp)
-target_include_directories(test_view PRIVATE ../system)
-target_link_libraries(test_view PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
-                      SQLite::SQLite3)
-target_compile_definitions(test_view PRIVATE GUSTGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-                                             GUSTGUARD_BINARY_DIR="${CMAKE_BINARY_DIR}")
+add_executable(test_view test_view.cpp)
+target_link_libraries(test_view PRIVATE GTest::gtest_main gg_system_support SQLite::SQLite3)
 set_target_properties(test_view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_dependencies(test_view gustguard-bridge gustguard-export gustguard-view-web gustguard-plant
                  gustguard-logger gustguard-indi gustguard-nmpc gustguard-bound)

@@ -288,7 +288,9 @@ TEST(LinkEm, TimedCutsLoseOneContiguousStretchEach) {
   const auto s = em.stats();
   EXPECT_EQ(count(s, "a_to_b", "cut"), static_cast<std::uint64_t>(lost));
   EXPECT_EQ(s["cuts"].get<int>(), 2);
-  EXPECT_GE(s["cut_s"].get<double>(), 0.4);
+  // At least the two cuts of 0.2 s, by the emulator's own stamps of their start and end: the
+  // timer that ends a cut may stamp it a fraction of a millisecond early (0.39985 s seen).
+  EXPECT_GE(s["cut_s"].get<double>(), 0.4 - 1e-3);
   std::printf(
       "[ linkem cuts 2 x 0.2 s ] datagrams (1 per ms) lost: seq %d..%d and %d..%d; cut for %.4f s "
       "in all\n",

@@ -8,6 +8,7 @@
 #include "gustguard/dds/admission/validation.hpp"
 #include "gustguard/dds/run/node.hpp"
 #include "gustguard/scenario/scenario.hpp"
+#include "scenarios.hpp"
 
 namespace msg = gustguard::msg;
 namespace ggdds = gustguard::dds;
@@ -16,8 +17,7 @@ namespace scenario = gustguard::scenario;
 
 namespace {
 const scenario::Scenario& headline() {
-  static const scenario::Scenario s = scenario::load_scenario(
-      std::string(GUSTGUARD_SOURCE_DIR) + "/deploy/scenarios/indi_robust_nmpc_online_g4.yaml");
+  static const scenario::Scenario s = gustguard::test::headline_scenario();
   return s;
 }
 const ggdds::Envelope& env() {
@@ -195,8 +195,7 @@ TEST(Validation, GustReportsAreThoseOfThisRunsSensor) {
   msg::GustReport none;
   ggdds::stamp(none.hdr(), 0, -1, 0.0);
   EXPECT_NE(ggdds::check(none, env()).find("sensors.gust_preview"), std::string::npos);
-  static const scenario::Scenario s = scenario::load_scenario(
-      std::string(GUSTGUARD_SOURCE_DIR) + "/deploy/scenarios/preview_nmpc_g4.yaml");
+  static const scenario::Scenario s = gustguard::test::shipped_scenario("preview_nmpc_g4.yaml");
   const ggdds::Envelope e = ggdds::envelope_of(s);
   ASSERT_TRUE(e.preview);
   EXPECT_EQ(e.preview_first_sample, -100);  // 100 ms ahead: the first step reports from -0.1 s

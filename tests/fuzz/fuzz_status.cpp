@@ -1,7 +1,7 @@
 // libFuzzer target over the status types: the first byte picks PlantStatus, IndiStatus,
-// NmpcStatus, BoundStatus or LoggerStatus (modulo 5), the rest is the serialized payload, taken
-// through the guarded decode, the field table the logger stores and gustguard-top prints, and
-// the status check the StatusBoard applies.
+// NmpcStatus, BoundStatus, GustSensorStatus or LoggerStatus (modulo 6), the rest is the serialized
+// payload, taken through the guarded decode, the field table the logger stores and gustguard-top
+// prints, and the status check the StatusBoard applies.
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -43,7 +43,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size - 1));
   if (size > 1) std::memcpy(payload.data, data + 1, size - 1);
   payload.length = static_cast<std::uint32_t>(size - 1);
-  switch (data[0] % 5) {
+  switch (data[0] % 6) {
     case 0:
       take<msg::PlantStatusPubSubType, msg::PlantStatus>(&payload);
       break;
@@ -55,6 +55,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       break;
     case 3:
       take<msg::BoundStatusPubSubType, msg::BoundStatus>(&payload);
+      break;
+    case 4:
+      take<msg::GustSensorStatusPubSubType, msg::GustSensorStatus>(&payload);
       break;
     default:
       take<msg::LoggerStatusPubSubType, msg::LoggerStatus>(&payload);

@@ -123,6 +123,8 @@ int main(int argc, char** argv) {
   status_seed<msg::IndiStatus, msg::IndiStatusPubSubType>(db, "status_indi", 1, out / "status");
   status_seed<msg::NmpcStatus, msg::NmpcStatusPubSubType>(db, "status_nmpc", 2, out / "status");
   status_seed<msg::BoundStatus, msg::BoundStatusPubSubType>(db, "status_bound", 3, out / "status");
+  status_seed<msg::GustSensorStatus, msg::GustSensorStatusPubSubType>(db, "status_gustsensor", 4,
+                                                                      out / "status");
   sqlite3_close(db);
   return 0;
 }

@@ -513,7 +513,11 @@ import json, sys
 d = json.load(open(sys.argv[1])).get("distributed", {})
 if d.get("record_complete", True) is False:
     m = d.get("missing", {})
-    print("%s truth rows, %s state seqs missing (first gaps %s)" % (m.get("truth_rows"), m.get("state_seqs"), m.get("first_truth_gaps")))
+    end = "" if d.get("end_of_run_seen", True) else "; the end of the run never arrived"
+    print("missing %s truth rows, %s state seqs, %s command ticks, %s residue ticks, %s plans%s"
+          " (first truth gaps %s)" % (m.get("truth_rows"), m.get("state_seqs"),
+                                      m.get("command_ticks"), m.get("residue_ticks"),
+                                      m.get("plans"), end, m.get("first_truth_gaps")))
 ' "$out/summary.json")
   if [ -n "$missing" ]; then
     echo "launch.sh: INCOMPLETE record: $missing; see $out/summary.json" >&2

@@ -288,9 +288,10 @@ TEST(LinkEm, TimedCutsLoseOneContiguousStretchEach) {
   const auto s = em.stats();
   EXPECT_EQ(count(s, "a_to_b", "cut"), static_cast<std::uint64_t>(lost));
   EXPECT_EQ(s["cuts"].get<int>(), 2);
-  // At least the two cuts of 0.2 s, by the emulator's own stamps of their start and end: the
-  // timer that ends a cut may stamp it a fraction of a millisecond early (0.39985 s seen).
-  EXPECT_GE(s["cut_s"].get<double>(), 0.4 - 1e-3);
+  // The two cuts of 0.2 s by the emulator's own stamps: it stamps a cut's start and end when its
+  // loop wakes, each late by that wake-up, so the sum may fall a few milliseconds short (0.39985 s
+  // alone, 0.3985 s beside the suite); the datagrams lost above are the exact measure.
+  EXPECT_GE(s["cut_s"].get<double>(), 0.4 - 5e-3);
   std::printf(
       "[ linkem cuts 2 x 0.2 s ] datagrams (1 per ms) lost: seq %d..%d and %d..%d; cut for %.4f s "
       "in all\n",

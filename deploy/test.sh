@@ -34,7 +34,7 @@ if [[ $fuzz == 1 || $sanitize == 1 ]]; then
   idle=(nice -n 19)
   if chrt -i 0 true 2>/dev/null; then idle=(chrt -i 0 nice -n 19); fi
   # A session of its own, so that a failure here stops the whole build with it (EXIT trap).
-  GUSTGUARD_CI_STEP=build setsid "${idle[@]}" bash -c '
+  GUSTGUARD_CI_STEP=build setsid --wait "${idle[@]}" bash -c '
     set -e
     start=$SECONDS
     if [[ $1 == 1 ]]; then "$3/tests/fuzz/ci.sh"; fi

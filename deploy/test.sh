@@ -6,7 +6,10 @@
 set -euo pipefail
 # A command that fails unexpectedly is named on the way out (deliberate exits say why themselves).
 trap 'failed="$BASH_COMMAND (line $LINENO)"' ERR
-trap 'rc=$?; if [ $rc != 0 ] && [ -n "${failed:-}" ]; then echo "test.sh: failed: $failed" >&2; fi' EXIT
+# On the way out, the idle builds (below) stop with the script.
+bg=""
+trap 'rc=$?; if [[ -n "$bg" ]]; then kill -- "-$bg" 2>/dev/null || true; fi
+      if [ $rc != 0 ] && [ -n "${failed:-}" ]; then echo "test.sh: failed: $failed" >&2; fi' EXIT
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 # Each phase says its wall and CPU seconds on the way out: where CI's minutes go.
 phase() {
@@ -28,7 +31,6 @@ build_dir="${GUSTGUARD_BUILD_DIR:-$root/build}"
 # The fuzz and sanitizer trees (tests/fuzz/ci.sh, tests/sanitize/ci.sh) build while the suite
 # runs, at SCHED_IDLE: the suite mostly waits on its processes (a third of two cores busy), the
 # builds take the rest, and no test waits for them (realtime threads preempt them at once).
-bg=""
 bg_log="$build_dir/idle-builds.log"
 if [[ $fuzz == 1 || $sanitize == 1 ]]; then
   idle=(nice -n 19)
@@ -42,8 +44,6 @@ if [[ $fuzz == 1 || $sanitize == 1 ]]; then
     echo "idle builds: done in $((SECONDS - start)) s"' _ "$fuzz" "$sanitize" "$root" \
     >"$bg_log" 2>&1 &
   bg=$!
-  trap 'rc=$?; if [[ -n "$bg" ]]; then kill -- "-$bg" 2>/dev/null || true; fi
-        if [ $rc != 0 ] && [ -n "${failed:-}" ]; then echo "test.sh: failed: $failed" >&2; fi' EXIT
 fi
 cd "$build_dir"
 phase ctest ctest --output-on-failure -j "${GUSTGUARD_JOBS:-2}" "$@"

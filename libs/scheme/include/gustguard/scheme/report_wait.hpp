@@ -1,6 +1,6 @@
 #pragma once
 // Whether the preview_nmpc worker in lockstep may solve without the gust sensor's newest report
-// (docs/architecture.md, "Gust preview"). It waits while a report the sensor makes up to the
+// (docs/architecture.md, "Gust reports"). It waits while a report the sensor makes up to the
 // solve's sample is missing and the sensor's writer is matched, for at most the patience (a
 // sensor killed outright stays matched until its lease ends, longer than the plant waits for a
 // tick); then it takes the sensor as lost and predicts with the decay law (a counted fallback)
